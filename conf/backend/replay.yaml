@@ -1,0 +1,6 @@
+defaults:
+  - /schema/backend/base@_here_
+  - _self_
+
+name: replay
+log: ???

@@ -1,0 +1,7 @@
+defaults:
+  - /schema/backend/base@_here_
+  - _self_
+
+name: simavr
+physics_rate_hz: 500
+max_sim_time_s: 300

@@ -1,0 +1,29 @@
+# A run: pick one option per group, override anything on the command line.
+defaults:
+  - run_schema
+  - maze: lab3
+  - lighting: standard
+  - sensors: paper
+  - landmarks: type_a
+  - controller: paper
+  - localization: y_and_posts
+  - planner: bfs
+  - robot: paper
+  - backend: sim
+  - _self_
+
+seed: 0
+dry_run: false
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}_${maze.name}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    chdir: false
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","

@@ -1,0 +1,42 @@
+# The paper's onboard controller: Tables 2, 4 and 5 and its thresholds, verbatim.
+defaults:
+  - /schema/controller/base@_here_
+  - _self_
+
+name: paper
+implementation: python  # python | firmware (the firmware's control core built for the host)
+loop_rate_hz: 20  # the reflective sensors are read at 20 Hz
+
+# Table 2: spot-turn settings per action code (Table 1); pairs are (left, right).
+# dir: rd = 1 forward ("clockwise"), rd = 0 backward. pulses: ne, counted per wheel.
+spot_turns:
+  - {action: 0, duty: [0, 0], dir: [1, 1], pulses: [0, 0]}      # keep direction
+  - {action: 1, duty: [90, 90], dir: [0, 1], pulses: [6, 6]}    # turn left
+  - {action: 2, duty: [90, 90], dir: [1, 0], pulses: [6, 6]}    # turn right
+  - {action: 3, duty: [90, 90], dir: [0, 1], pulses: [13, 13]}  # turn back
+  - {action: 4, duty: [0, 0], dir: [1, 1], pulses: [0, 0]}      # stop
+
+linear:
+  # Table 4: rows are tdL bins, columns tdR bins (us, inclusive).
+  td_left_bins_us: [[0, 38], [39, 80], [81, 150], [151, 2000]]
+  td_right_bins_us: [[0, 39], [40, 80], [81, 140], [141, 2000]]
+  table:
+    - [KD, KD, TR, TR]
+    - [KD, KD, KD, KD]
+    - [TL, KD, KD, TL]
+    - [TL, KD, TR, KD]
+  # Table 5: PWM duty (left, right) per control action.
+  duty:
+    KD: [90, 90]
+    TL: [50, 120]
+    TR: [120, 50]
+
+forward_dir: [1, 1]          # linear displacement only forward
+front_stop_us: 60            # either front sensor below this: full stop, wait for a human
+entrance_pulses: 15          # ne for 'entrance to adjacent cell'
+plan_request_body_fraction: 0.5  # ask for plan updates once more than half the body is in
+
+border:                      # section 6.3
+  y_threshold_uT: -300
+  post_left_us: [0, 38]
+  post_right_us: [0, 39]

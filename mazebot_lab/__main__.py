@@ -1,0 +1,3 @@
+from mazebot_lab.app import main
+
+main()

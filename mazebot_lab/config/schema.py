@@ -1,0 +1,304 @@
+"""Typed schemas for every config group.
+
+Plain dataclasses: Hydra validates the YAML against them at composition, and the code
+receives instances of them (``OmegaConf.to_object``), never DictConfigs. Units are in
+the field names; the paper's units (us, uT, pulses, duty 0..255) at the edges, SI inside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+from mazebot_lab.geometry import Heading
+
+
+# --------------------------------------------------------------------------- maze / task
+
+
+@dataclass
+class MazeConfig:
+    """A maze: shipped inline as ``layout`` (micromouse text format) or read from ``path``."""
+
+    name: str = "unnamed"
+    description: str = ""
+    layout: Optional[str] = None
+    path: Optional[str] = None
+    format: str = "auto"  # auto | text | num | maz
+    byte_order: str = "auto"  # .maz only: auto | xy (index x*16+y) | yx (index y*16+x)
+    start: Optional[list[int]] = None
+    heading: Optional[Heading] = None
+    target: Optional[list[int]] = None
+
+
+@dataclass
+class TargetChange:
+    """The user picks a new target at a sim time, or when the robot's true cell is ``at_cell``."""
+
+    target: list[int] = field(default_factory=list)
+    time_s: Optional[float] = None
+    at_cell: Optional[list[int]] = None
+
+
+@dataclass
+class TaskConfig:
+    start: Optional[list[int]] = None
+    heading: Optional[Heading] = None
+    target: Optional[list[int]] = None
+    target_changes: list[TargetChange] = field(default_factory=list)
+
+
+# --------------------------------------------------------------------------- planner
+
+
+@dataclass
+class PlannerConfig:
+    name: str = "bfs"  # bfs | dijkstra | astar | student
+    entry: Optional[str] = None  # student only: PATH.py:function or module:function
+    sparse: bool = False  # pass a scipy.sparse CSR matrix instead of a dense array
+    max_dense_vertices: int = 4096  # a dense V x V matrix beyond this is refused
+
+
+# --------------------------------------------------------------------------- robot
+
+
+@dataclass
+class SensorMount:
+    """A reflective sensor in the robot frame (x forward, y left, origin at the body centre)."""
+
+    name: str = ""
+    x_m: float = 0.0
+    y_m: float = 0.0
+    angle_rad: float = 0.0  # beam direction, counter-clockwise from +x
+
+
+@dataclass
+class MotorConfig:
+    """Duty to wheel speed: v = max_speed * (D - dead_zone) / (255 - dead_zone), first order lag."""
+
+    max_wheel_speed_mps: float = 0.40
+    dead_zone_duty: int = 25
+    time_constant_s: float = 0.05
+    left_gain: float = 1.0
+    right_gain: float = 1.0
+    battery_level: float = 1.0  # 1.0 full; scales both sides (the paper neglects it)
+    coast_time_constant_s: float = 0.08
+
+
+@dataclass
+class RobotConfig:
+    name: str = "paper"
+    body_length_m: float = 0.110
+    body_width_m: float = 0.094
+    body_height_m: float = 0.083
+    mass_kg: float = 0.45
+    wheel_diameter_m: float = 0.061
+    wheel_track_m: float = 0.0764
+    axle_x_m: float = 0.0  # axle position along x in the robot frame
+    encoder_counts_per_rev: int = 19
+    sensors: list[SensorMount] = field(default_factory=list)
+    magnetometer_x_m: float = 0.045
+    magnetometer_y_m: float = 0.0
+    magnetometer_height_m: float = 0.03
+    motors: MotorConfig = field(default_factory=MotorConfig)
+    max_force_n: float = 20.0
+    max_torque_nm: float = 1.0
+
+
+# --------------------------------------------------------------------------- sensors
+
+
+@dataclass
+class ReflectanceConfig:
+    mode: str = "on"  # on | on_and_off
+    rate_hz: float = 20.0
+    timeout_us: float = 2000.0
+    resolution_us: float = 4.0
+    read_noise_us: float = 3.0
+    gain_spread: float = 0.03  # relative, per sensor, drawn once per run
+    max_range_m: float = 0.40
+    beam_half_angle_rad: float = 0.26
+    partition_intercept_us: float = 0.0
+    partition_slope_us_per_cm: float = 15.2
+    partition_far_slope_us_per_cm: float = 60.0  # beyond partition_linear_max_cm
+    partition_linear_max_cm: float = 32.0
+    post_mean_us: float = 12.0
+    post_spread_us: float = 10.0
+
+
+@dataclass
+class MagnetometerConfig:
+    rate_hz: float = 20.0
+    noise_uT: float = 4.0
+    range_uT: float = 800.0
+
+
+@dataclass
+class EncoderConfig:
+    poll_rate_hz: float = 1000.0
+    slip: float = 0.0  # fraction of wheel travel lost
+
+
+@dataclass
+class CameraConfig:
+    rate_hz: float = 10.0
+    position_noise_m: float = 0.003
+    heading_noise_rad: float = 0.02
+
+
+@dataclass
+class SensorsConfig:
+    name: str = "paper"
+    reflectance: ReflectanceConfig = field(default_factory=ReflectanceConfig)
+    magnetometer: MagnetometerConfig = field(default_factory=MagnetometerConfig)
+    encoders: EncoderConfig = field(default_factory=EncoderConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+
+
+# --------------------------------------------------------------------------- lighting
+
+
+@dataclass
+class LightingConfig:
+    """Ambient infrared, as the emitter-off decay time it causes (long = dark)."""
+
+    name: str = "standard"
+    ambient_td_us: float = 1.0e6
+    sensor_spread: float = 0.1
+    window_azimuth_rad: Optional[float] = None  # direction the light comes from
+    window_elevation_rad: float = 0.6
+    direct_td_us: Optional[float] = None  # emitter-off td of a sensor facing the window
+    wall_height_m: float = 0.100
+    flicker_hz: float = 0.0
+    flicker_depth: float = 0.0
+
+
+# --------------------------------------------------------------------------- landmarks
+
+
+@dataclass
+class ClutterConfig:
+    """Weak magnetic sources in the maze's metal parts, at random positions."""
+
+    sources_per_cell: float = 0.0
+    moment_Am2: float = 0.0
+    depth_m: float = 0.02
+
+
+@dataclass
+class LandmarksConfig:
+    """A magnetic landmark under the middle of every cell border, modelled as a dipole."""
+
+    type: str = "type_a"
+    moment_Am2: float = 0.5
+    depth_m: float = 0.005
+    orientation: str = "along_border"  # along_border | across_border | vertical
+    borders: str = "all"  # all | open (only borders without a partition)
+    earth_field_uT: list[float] = field(default_factory=lambda: [0.0, 20.0, -45.0])
+    clutter: ClutterConfig = field(default_factory=ClutterConfig)
+
+
+# --------------------------------------------------------------------------- controller
+
+
+@dataclass
+class SpotTurn:
+    """Table 2: one action's driver settings; pairs are (left, right)."""
+
+    action: int = 0
+    duty: list[int] = field(default_factory=lambda: [0, 0])
+    dir: list[int] = field(default_factory=lambda: [1, 1])
+    pulses: list[int] = field(default_factory=lambda: [0, 0])
+
+
+@dataclass
+class LinearTable:
+    """Table 4 (rows tdL bins, columns tdR bins) and Table 5 (duty per control action)."""
+
+    td_left_bins_us: list[list[int]] = field(default_factory=list)
+    td_right_bins_us: list[list[int]] = field(default_factory=list)
+    table: list[list[str]] = field(default_factory=list)
+    duty: dict[str, list[int]] = field(default_factory=dict)
+
+
+@dataclass
+class BorderConfig:
+    """Border detection thresholds (section 6.3)."""
+
+    y_threshold_uT: float = -300.0
+    post_left_us: list[int] = field(default_factory=lambda: [0, 38])
+    post_right_us: list[int] = field(default_factory=lambda: [0, 39])
+
+
+@dataclass
+class ControllerConfig:
+    name: str = "paper"
+    implementation: str = "python"  # python | firmware
+    loop_rate_hz: float = 20.0
+    spot_turns: list[SpotTurn] = field(default_factory=list)
+    linear: LinearTable = field(default_factory=LinearTable)
+    forward_dir: list[int] = field(default_factory=lambda: [1, 1])
+    front_stop_us: int = 60
+    entrance_pulses: int = 15
+    plan_request_body_fraction: float = 0.5
+    border: BorderConfig = field(default_factory=BorderConfig)
+
+
+@dataclass
+class LocalizationConfig:
+    strategy: str = "y_and_posts"  # y_and_posts | y_and_z
+    z_threshold_uT: float = 150.0  # y_and_z: |z - baseline| above this confirms a landmark
+    min_pulses_between_borders: int = 8
+
+
+# --------------------------------------------------------------------------- backend
+
+
+@dataclass
+class LinkConfig:
+    latency_s: float = 0.02
+    loss_rate: float = 0.0
+
+
+@dataclass
+class BackendConfig:
+    name: str = "sim"  # sim | serial | simavr | replay
+    physics_rate_hz: float = 500.0
+    max_sim_time_s: float = 300.0
+    link: LinkConfig = field(default_factory=LinkConfig)
+    port: Optional[str] = None
+    baudrate: int = 9600
+    log: Optional[str] = None
+    record: bool = True
+
+
+# --------------------------------------------------------------------------- root
+
+
+@dataclass
+class RunConfig:
+    maze: MazeConfig = field(default_factory=MazeConfig)
+    lighting: LightingConfig = field(default_factory=LightingConfig)
+    sensors: SensorsConfig = field(default_factory=SensorsConfig)
+    landmarks: LandmarksConfig = field(default_factory=LandmarksConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    localization: LocalizationConfig = field(default_factory=LocalizationConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    backend: BackendConfig = field(default_factory=BackendConfig)
+    task: TaskConfig = field(default_factory=TaskConfig)
+    seed: int = 0
+    dry_run: bool = False
+
+
+GROUPS: dict[str, type] = {
+    "maze": MazeConfig,
+    "lighting": LightingConfig,
+    "sensors": SensorsConfig,
+    "landmarks": LandmarksConfig,
+    "controller": ControllerConfig,
+    "localization": LocalizationConfig,
+    "planner": PlannerConfig,
+    "robot": RobotConfig,
+    "backend": BackendConfig,
+}
