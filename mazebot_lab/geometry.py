@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from enum import IntEnum
+from typing import NamedTuple
 
 CELL_M = 0.184  # cell pitch: partition length 170 mm + post 12 mm + fitting play
 POST_M = 0.012  # posts are 12 x 12 mm
@@ -67,3 +68,11 @@ def cell_centre_m(cell: Cell) -> tuple[float, float]:
 def nearest_cell(x_m: float, y_m: float) -> Cell:
     """The cell whose centre is nearest to a point (the paper's pose-to-vertex mapping)."""
     return (math.floor(x_m / CELL_M), math.floor(y_m / CELL_M))
+
+
+class Pose(NamedTuple):
+    """A planar pose in the maze frame: metres and radians (theta ccw from +x)."""
+
+    x_m: float
+    y_m: float
+    theta_rad: float
