@@ -1,24 +1,24 @@
-# lab3: 6 x 6, two loops around the middle so several shortest paths exist.
+# lab3: 6 x 6 cells of the kit; S marks the start, G the target.
 defaults:
   - /schema/maze/base@_here_
   - _self_
 
 name: lab3
-description: 6x6 teaching maze with two loops
+description: 6x6 teaching maze with 3 loops: three shortest paths of 12 steps from the start to the target
 start: [0, 0]
 heading: N
 target: [3, 3]
 layout: |
   o---o---o---o---o---o---o
-  |           |           |
-  o   o---o   o   o---o   o
-  |   |               |   |
-  o   o   o---o---o   o   o
-  |       |       |       |
-  o---o   o   o   o   o---o
-  |       |   |   |       |
+  |       |               |
+  o   o---o   o   o---o---o
+  |           |   |       |
+  o   o---o   o   o   o   o
+  |   |       | G     |   |
   o   o---o   o---o---o   o
   |                   |   |
+  o---o---o---o---o---o   o
+  |                       |
   o   o---o---o---o   o   o
-  | S |               |   |
+  | S                     |
   o---o---o---o---o---o---o
