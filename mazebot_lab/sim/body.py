@@ -1,0 +1,115 @@
+"""The robot's body in pymunk: a dynamic box steered through a kinematic control body.
+
+Setting a body's velocity directly would push it through a partition; instead a kinematic
+control body moves at the wheels' speed and drags the robot along with a force-limited
+pivot joint (translation) and gear joint (rotation), as in pymunk's ``examples/tank.py``.
+A wall then simply out-pushes the joints and the robot stops. The joint limits stand for
+the tyres' traction. Robot frame: x forward, y left, origin at the body centre.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import pymunk
+
+from mazebot_lab.config.schema import RobotConfig
+from mazebot_lab.geometry import Pose
+from mazebot_lab.sim.world import PARTITION, POST, ROBOT_GROUP
+
+ROBOT = 3  # collision type of the robot's shape (the world's walls use 1 and 2)
+WALL_KINDS = {PARTITION: "partition", POST: "post"}
+
+
+@dataclass(frozen=True, slots=True)
+class Collision:
+    """A contact between the robot and a wall began: when, where (maze frame) and with what."""
+
+    t_s: float
+    x_m: float
+    y_m: float
+    hit: str  # the wall's kind, e.g. "partition" or "post"
+
+
+class RobotBody:
+    """The robot in a space that holds the maze's static walls (``world.build_space``).
+
+    Every contact that begins with a partition or a post is appended to ``collisions``.
+    """
+
+    def __init__(self, space: pymunk.Space, cfg: RobotConfig):
+        if cfg.wheel_track_m <= 0 or cfg.mass_kg <= 0:
+            raise ValueError(
+                f"robot needs a positive wheel_track_m and mass_kg, "
+                f"got {cfg.wheel_track_m} and {cfg.mass_kg}"
+            )
+        self.space = space
+        self.half_track_m = cfg.wheel_track_m / 2
+        self.t_s = 0.0
+        self.collisions: list[Collision] = []
+
+        size = (cfg.body_length_m, cfg.body_width_m)
+        self.body = pymunk.Body(cfg.mass_kg, pymunk.moment_for_box(cfg.mass_kg, size))
+        self.shape = pymunk.Poly.create_box(self.body, size)
+        self.shape.collision_type = ROBOT
+        self.shape.friction = 0.3
+        self.shape.elasticity = 0.0
+        self.shape.filter = pymunk.ShapeFilter(group=ROBOT_GROUP)  # sensor rays skip it
+        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+
+        # The wheels push at the axle; max_bias 0 makes both joints pure velocity
+        # constraints, so the control body's drifting position never matters.
+        pivot = pymunk.PivotJoint(self.control, self.body, (0.0, 0.0), (cfg.axle_x_m, 0.0))
+        pivot.max_bias = 0.0
+        pivot.max_force = cfg.max_force_n
+        gear = pymunk.GearJoint(self.control, self.body, 0.0, 1.0)
+        gear.error_bias = 0.0
+        gear.max_bias = 0.0
+        gear.max_force = cfg.max_torque_nm
+        space.add(self.body, self.shape, self.control, pivot, gear)
+
+        for wall_type, hit in WALL_KINDS.items():
+            space.on_collision(ROBOT, wall_type, begin=self._on_begin, data=hit)
+
+    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, hit: Any) -> None:
+        points = arbiter.contact_point_set.points
+        x_m, y_m = points[0].point_a if points else self.body.position
+        self.collisions.append(Collision(self.t_s, float(x_m), float(y_m), str(hit)))
+
+    def place(self, pose: Pose) -> None:
+        """Put the robot at rest at a pose (body centre, maze frame)."""
+        for body in (self.body, self.control):
+            body.position = (pose.x_m, pose.y_m)
+            body.angle = pose.theta_rad
+            body.velocity = (0.0, 0.0)
+            body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.body)
+
+    def step(self, v_left_mps: float, v_right_mps: float, dt_s: float) -> tuple[float, float]:
+        """Drive the wheels at these rim speeds for one physics step.
+
+        Returns each wheel's ground speed (m/s, + forward) after the step, from the body's
+        actual motion: what the wheel really rolled, however hard the motor pushed.
+        """
+        body = self.body
+        angle = body.angle
+        cos_a = math.cos(angle)
+        sin_a = math.sin(angle)
+        v_mps = (v_left_mps + v_right_mps) / 2
+        self.control.velocity = (v_mps * cos_a, v_mps * sin_a)
+        self.control.angular_velocity = (v_right_mps - v_left_mps) / (2 * self.half_track_m)
+        self.t_s += dt_s
+        self.space.step(dt_s)
+        # The axle's forward speed equals the body's (rotation about any point on the
+        # x axis adds nothing along x); each wheel adds its share of the rotation.
+        vx, vy = body.velocity
+        forward_mps = vx * math.cos(body.angle) + vy * math.sin(body.angle)
+        spin_mps = body.angular_velocity * self.half_track_m
+        return forward_mps - spin_mps, forward_mps + spin_mps
+
+    def pose(self) -> Pose:
+        """The body centre and heading, theta in [-pi, pi]."""
+        x_m, y_m = self.body.position
+        return Pose(float(x_m), float(y_m), math.remainder(self.body.angle, math.tau))

@@ -1,0 +1,59 @@
+"""The single-channel optical wheel encoders, read by polling a pin in the main loop.
+
+The disc under the reflective sensor alternates dark and light segments; each segment is
+one pulse, ``pi * wheel_diameter / counts_per_rev`` of wheel travel (about 1 cm). The loop
+sees only the pin's state when it polls: a change since the last poll counts one pulse.
+When the wheel moves more than one segment between polls, changes cancel out and pulses
+are missed. There is no direction channel: the count rises whichever way the wheel turns.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from mazebot_lab.config.schema import EncoderConfig
+
+
+@dataclass(frozen=True, slots=True)
+class EncoderState:
+    """The pin's state at the last poll and the pulses counted since power-on."""
+
+    pin: int
+    count: int = 0
+
+
+def pulse_m(wheel_diameter_m: float, counts_per_rev: int) -> float:
+    """Wheel travel per pulse, m."""
+    if counts_per_rev < 1:
+        raise ValueError(f"encoder_counts_per_rev {counts_per_rev} must be at least 1")
+    return math.pi * wheel_diameter_m / counts_per_rev
+
+
+def disc_pins(
+    travel_m: npt.NDArray[np.float64], pulse_len_m: float, cfg: EncoderConfig
+) -> npt.NDArray[np.int64]:
+    """The pin state seen at each wheel position (signed ground travel, m, phase included).
+
+    Wheel slip loses the fraction ``cfg.slip`` of the travel before it reaches the disc.
+    """
+    segments = np.floor(travel_m * ((1.0 - cfg.slip) / pulse_len_m)).astype(np.int64)
+    return segments & 1
+
+
+def poll(state: EncoderState, pins: npt.NDArray[np.int64]) -> EncoderState:
+    """Count the pin changes seen over a sequence of polls (pin states in poll order)."""
+    if pins.size == 0:
+        return state
+    changes = int(np.count_nonzero(np.diff(pins))) + int(pins[0] != state.pin)
+    return EncoderState(int(pins[-1]), state.count + changes)
+
+
+def poll_times_s(t0_s: float, t1_s: float, poll_rate_hz: float) -> npt.NDArray[np.float64]:
+    """The main loop's poll instants in (t0_s, t1_s], on a fixed 1 / poll_rate_hz grid."""
+    first = math.floor(t0_s * poll_rate_hz + 1e-9) + 1
+    last = math.floor(t1_s * poll_rate_hz + 1e-9)
+    return np.arange(first, last + 1, dtype=np.float64) / poll_rate_hz

@@ -1,0 +1,64 @@
+"""The two DC gear motors behind the L293D drivers: duty and direction to wheel rim speed.
+
+Steady state: v = max_wheel_speed * battery * gain * (D - dead_zone) / (255 - dead_zone),
+signed by rd (1 forward, 0 backward); at or below the dead zone the motor cannot overcome
+its friction and stops. The speed follows the target with a first-order lag. With D = 0
+the driver's outputs float and the wheel coasts down with a slower time constant.
+
+The paper gives no speed; the paper profile assumes 0.40 m/s at D = 255 with a dead zone of
+25, so D = 90 drives about 0.11 m/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from mazebot_lab.config.schema import MotorConfig
+from mazebot_lab.sim.frames import MotorCommand
+
+DUTY_MAX = 255
+
+
+@dataclass(frozen=True, slots=True)
+class MotorState:
+    """Each wheel's rim speed, m/s, + forward."""
+
+    left_mps: float = 0.0
+    right_mps: float = 0.0
+
+
+def check_command(cmd: MotorCommand) -> None:
+    """Reject a command the driver pins cannot carry, naming the bad value."""
+    for name, duty in (("duty_left", cmd.duty_left), ("duty_right", cmd.duty_right)):
+        if not 0 <= duty <= DUTY_MAX:
+            raise ValueError(f"{name} {duty} is outside 0..{DUTY_MAX}")
+    for name, rd in (("dir_left", cmd.dir_left), ("dir_right", cmd.dir_right)):
+        if rd not in (0, 1):
+            raise ValueError(f"{name} {rd} is not 0 or 1")
+
+
+def target_speed_mps(duty: int, rd: int, gain: float, cfg: MotorConfig) -> float:
+    """The steady rim speed one side settles at for a duty and direction, m/s."""
+    if duty <= cfg.dead_zone_duty:
+        return 0.0
+    fraction = (duty - cfg.dead_zone_duty) / (DUTY_MAX - cfg.dead_zone_duty)
+    speed_mps = cfg.max_wheel_speed_mps * cfg.battery_level * gain * fraction
+    return speed_mps if rd == 1 else -speed_mps
+
+
+def _approach(
+    v_mps: float, duty: int, rd: int, gain: float, dt_s: float, cfg: MotorConfig
+) -> float:
+    tau_s = cfg.coast_time_constant_s if duty == 0 else cfg.time_constant_s
+    target_mps = target_speed_mps(duty, rd, gain, cfg)
+    # Exact for a command held over dt_s, so any step size gives the same trajectory.
+    return target_mps + (v_mps - target_mps) * math.exp(-dt_s / tau_s)
+
+
+def motor_step(state: MotorState, cmd: MotorCommand, dt_s: float, cfg: MotorConfig) -> MotorState:
+    """Both wheels' speeds after holding ``cmd`` for ``dt_s`` seconds."""
+    return MotorState(
+        _approach(state.left_mps, cmd.duty_left, cmd.dir_left, cfg.left_gain, dt_s, cfg),
+        _approach(state.right_mps, cmd.duty_right, cmd.dir_right, cfg.right_gain, dt_s, cfg),
+    )
