@@ -4,7 +4,7 @@ defaults:
   - _self_
 
 name: lab1
-description: 4x4 first teaching maze with 2 loops: three shortest paths of 10 steps from the start to the target
+description: 4x4 first teaching maze with 2 loops; three shortest paths of 10 steps from the start to the target
 start: [0, 0]
 heading: N
 target: [3, 3]

@@ -4,7 +4,7 @@ defaults:
   - _self_
 
 name: lab2
-description: 5x5 teaching maze with 3 loops: four shortest paths of 16 steps from the start to the target
+description: 5x5 teaching maze with 3 loops; four shortest paths of 16 steps from the start to the target
 start: [0, 0]
 heading: N
 target: [2, 2]

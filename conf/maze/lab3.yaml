@@ -4,7 +4,7 @@ defaults:
   - _self_
 
 name: lab3
-description: 6x6 teaching maze with 3 loops: three shortest paths of 12 steps from the start to the target
+description: 6x6 teaching maze with 3 loops; three shortest paths of 12 steps from the start to the target
 start: [0, 0]
 heading: N
 target: [3, 3]

@@ -4,7 +4,7 @@ defaults:
   - _self_
 
 name: lab4
-description: 7x7 teaching maze with 4 loops: two shortest paths of 20 steps from the start to the target
+description: 7x7 teaching maze with 4 loops; two shortest paths of 20 steps from the start to the target
 start: [0, 0]
 heading: N
 target: [3, 3]

@@ -4,7 +4,7 @@ defaults:
   - _self_
 
 name: lab5
-description: 8x8 teaching maze with 5 loops: three shortest paths of 30 steps from the start to the target
+description: 8x8 teaching maze with 5 loops; three shortest paths of 30 steps from the start to the target
 start: [0, 0]
 heading: N
 target: [4, 4]
