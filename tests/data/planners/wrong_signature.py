@@ -1,0 +1,5 @@
+"""Takes the adjacency only."""
+
+
+def plan(adjacency):
+    return [0]

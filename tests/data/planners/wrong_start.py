@@ -1,0 +1,5 @@
+"""Forgets the start: the plan begins at the target."""
+
+
+def plan(adjacency, start, target):
+    return [target]
