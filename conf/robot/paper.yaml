@@ -11,9 +11,11 @@ body_width_m: 0.094
 body_height_m: 0.083
 mass_kg: 0.45                # assumed
 wheel_diameter_m: 0.061
-# Assumed: Table 2 turns 90 degrees with 6 pulses (about 6 cm) on each wheel in opposite
-# directions, so the track is 2 * 0.06 m / (pi / 2) = 0.0764 m.
-wheel_track_m: 0.0764
+# Assumed, from Table 2: a turn back takes 13 pulses a wheel, a quarter turn 6, so the 7
+# extra pulses (7 cm of travel, c = pi * 6.1 cm / 19 a pulse) turn the robot pi / 2:
+# track = 2 * 7 c / (pi / 2) = 0.090 m. The rest of a quarter turn's travel is the
+# robot's coasting after D = 0 and the 50 ms until the loop sees the last pulse.
+wheel_track_m: 0.090
 axle_x_m: 0.0
 # About 1 cm of wheel travel per pulse (see DESIGN: pi * 6.1 cm / 19).
 encoder_counts_per_rev: 19
@@ -30,6 +32,9 @@ sensors:
 magnetometer_x_m: 0.040
 magnetometer_y_m: 0.0
 magnetometer_height_m: 0.030
+# Assumed (the paper gives no speed): 0.40 m/s at D = 255 and a dead zone of 25, so D = 90
+# drives about 0.11 m/s. The coasting time constant (0.10 s, about 1.1 cm of coasting from
+# D = 90) is what makes Table 2's 6 and 13 pulses turn 90 and 180 degrees with the track above.
 motors:
   max_wheel_speed_mps: 0.40
   dead_zone_duty: 25
@@ -37,6 +42,8 @@ motors:
   left_gain: 1.0
   right_gain: 1.0
   battery_level: 1.0
-  coast_time_constant_s: 0.08
-max_force_n: 20.0
-max_torque_nm: 1.0
+  coast_time_constant_s: 0.10
+# Assumed: the tyres' traction, about mu m g = 0.8 * 0.45 kg * 9.81 m/s^2, and that force at
+# half the track as the torque; a wall pushes back harder and stops the robot.
+max_force_n: 3.5
+max_torque_nm: 0.16
