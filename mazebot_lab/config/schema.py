@@ -246,9 +246,13 @@ class ControllerConfig:
 
 @dataclass
 class LocalizationConfig:
+    """Border detection (section 6.3); thresholds shared with the controller in its ``border``."""
+
     strategy: str = "y_and_posts"  # y_and_posts | y_and_z
-    z_threshold_uT: float = 150.0  # y_and_z: |z - baseline| above this confirms a landmark
-    min_pulses_between_borders: int = 8
+    z_threshold_uT: float = 150.0  # y_and_z: z above this confirms a landmark on its own
+    # Mean wheel pulses since the exit began before a border may be seen. The side sensors
+    # start 9.2 - 4.0 = 5.2 cm before the next border, so it must stay below about 5.
+    min_pulses_between_borders: int = 2
 
 
 # --------------------------------------------------------------------------- backend

@@ -1,0 +1,57 @@
+"""The executive level (section 6.2): the two control strategies and the front-stop check.
+
+Strategy 1, change of orientation: each wheel driven at its Table 2 duty and direction
+until it has counted its ne pulses since the reset, then that wheel stops.
+Strategy 2, linear displacement: Table 4 on the side sensors picks KD/TL/TR, Table 5 gives
+the duties, both wheels forward.
+"""
+
+from __future__ import annotations
+
+from mazebot_lab.robot.tables import ControlTables, Decision, SpotTurnSetting
+from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+
+_FRONT_LEFT, _FRONT_RIGHT, _SIDE_LEFT, _SIDE_RIGHT = 0, 1, 2, 3  # SensorFrame.td_us
+
+
+class Executive:
+    """Motor commands from the tables; the commands are built once, not per tick."""
+
+    def __init__(self, tables: ControlTables) -> None:
+        self._tables = tables
+        dir_left, dir_right = tables.forward_dir
+        self._linear = {
+            decision: MotorCommand(duty[0], duty[1], dir_left, dir_right)
+            for decision, duty in tables.duty.items()
+        }
+
+    def spot_turn(
+        self, action: int, left_pulses: int, right_pulses: int
+    ) -> tuple[MotorCommand, bool]:
+        """Table 2 for ``action`` given the pulses since the reset; (command, both done)."""
+        return spot_turn_command(self._tables.spot_turns[action], left_pulses, right_pulses)
+
+    def linear(self, frame: SensorFrame) -> tuple[MotorCommand, Decision]:
+        """Tables 4 and 5 on the side sensors: the command and the decision behind it."""
+        decision = self._tables.lookup(frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT])
+        return self._linear[decision], decision
+
+    def front_blocked(self, frame: SensorFrame) -> bool:
+        """Either front sensor below ``front_stop_us`` (too close to an obstacle)."""
+        limit = self._tables.front_stop_us
+        return frame.td_us[_FRONT_LEFT] < limit or frame.td_us[_FRONT_RIGHT] < limit
+
+
+def spot_turn_command(
+    setting: SpotTurnSetting, left_pulses: int, right_pulses: int
+) -> tuple[MotorCommand, bool]:
+    """A wheel runs at its duty and direction until it has counted its pulses, then stops."""
+    left_done = left_pulses >= setting.pulses[0]
+    right_done = right_pulses >= setting.pulses[1]
+    command = MotorCommand(
+        0 if left_done else setting.duty[0],
+        0 if right_done else setting.duty[1],
+        setting.dir[0],
+        setting.dir[1],
+    )
+    return command, left_done and right_done

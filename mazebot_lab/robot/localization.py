@@ -1,0 +1,100 @@
+"""Cell-border detection (section 6.3): when the robot's front is crossing a border.
+
+Two strategies, chosen by name (``localization.strategy``):
+
+- ``y_and_posts`` (this paper): the magnetometer's y axis below the threshold while both
+  side sensors see the border's posts (near-zero td) at the same time.
+- ``y_and_z`` (Skrabanek and Vodicka 2016): the y and z axes together, either one
+  confirming a landmark. The z axis also picks up the maze's metal parts far from any
+  landmark, which is why the paper dropped it.
+
+A debounce ignores any detection until the robot has driven ``min_pulses_between_borders``
+(the mean of both wheels) since the exit began, so a border just crossed is not seen twice.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from mazebot_lab.config.schema import LocalizationConfig
+from mazebot_lab.errors import ConfigError
+from mazebot_lab.robot.tables import FLUX_RANGE_UT, BorderThresholds
+from mazebot_lab.sim.frames import SensorFrame
+
+_SIDE_LEFT, _SIDE_RIGHT = 2, 3  # indices into SensorFrame.td_us
+_Y, _Z = 1, 2  # indices into SensorFrame.mag_uT
+
+
+@dataclass(frozen=True, slots=True)
+class BorderSignal:
+    """The thresholds a strategy compares one frame against."""
+
+    y_threshold_uT: float  # a landmark pulls y below this
+    z_threshold_uT: float  # y_and_z: a landmark pushes z above this
+    post_left_us: tuple[int, int]  # inclusive td interval of a post on the left
+    post_right_us: tuple[int, int]
+
+
+def y_and_posts(frame: SensorFrame, signal: BorderSignal) -> bool:
+    """This paper: y below the threshold while both side sensors see posts."""
+    td_left, td_right = frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT]
+    return (
+        frame.mag_uT[_Y] < signal.y_threshold_uT
+        and signal.post_left_us[0] <= td_left <= signal.post_left_us[1]
+        and signal.post_right_us[0] <= td_right <= signal.post_right_us[1]
+    )
+
+
+def y_and_z(frame: SensorFrame, signal: BorderSignal) -> bool:
+    """The 2016 system: either magnetometer axis confirms a landmark; no reflective sensors."""
+    return frame.mag_uT[_Y] < signal.y_threshold_uT or frame.mag_uT[_Z] > signal.z_threshold_uT
+
+
+STRATEGIES: dict[str, Callable[[SensorFrame, BorderSignal], bool]] = {
+    "y_and_posts": y_and_posts,
+    "y_and_z": y_and_z,
+}
+
+
+@dataclass(frozen=True, slots=True)
+class BorderDetector:
+    """A strategy, its thresholds and the debounce, ready for the per-tick check."""
+
+    strategy: Callable[[SensorFrame, BorderSignal], bool]
+    signal: BorderSignal
+    min_pulses: int  # mean wheel pulses since the exit began before a border may be seen
+
+    @classmethod
+    def from_config(
+        cls, border: BorderThresholds, localization: LocalizationConfig
+    ) -> BorderDetector:
+        strategy = STRATEGIES.get(localization.strategy)
+        if strategy is None:
+            raise ConfigError(
+                f"localization.strategy {localization.strategy!r} is not one of "
+                f"{', '.join(STRATEGIES)}"
+            )
+        z = localization.z_threshold_uT
+        if not -FLUX_RANGE_UT < z < FLUX_RANGE_UT:
+            raise ConfigError(
+                f"localization.z_threshold_uT {z} is outside the magnetometer's range "
+                f"(-{FLUX_RANGE_UT:g}, {FLUX_RANGE_UT:g})"
+            )
+        min_pulses = localization.min_pulses_between_borders
+        if isinstance(min_pulses, bool) or not isinstance(min_pulses, int) or min_pulses < 0:
+            raise ConfigError(
+                f"localization.min_pulses_between_borders {min_pulses!r} must be an integer >= 0"
+            )
+        signal = BorderSignal(
+            y_threshold_uT=border.y_threshold_uT,
+            z_threshold_uT=float(z),
+            post_left_us=border.post_left_us,
+            post_right_us=border.post_right_us,
+        )
+        return cls(strategy=strategy, signal=signal, min_pulses=min_pulses)
+
+    def detect(self, frame: SensorFrame, pulse_sum_since_exit: int) -> bool:
+        """Whether ``frame`` shows a border; ``pulse_sum_since_exit`` is left + right pulses."""
+        # Compare sums, not means: integer arithmetic, as the firmware will do it.
+        return pulse_sum_since_exit >= 2 * self.min_pulses and self.strategy(frame, self.signal)

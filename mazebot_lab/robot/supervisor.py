@@ -1,0 +1,246 @@
+"""The supervising level (section 5): the loop of operations that executes a plan.
+
+Idle until a plan arrives. Then, per cell: 'change orientation' (encoders reset first) runs
+the cell's action; 'exit from current cell' drives until a border is detected (encoders
+reset at the border); 'entrance to adjacent cell' drives ne pulses to the next centre and,
+once more than half the body is in, asks the host for plan updates. The loop ends with a
+'change orientation': on action 4 (stop) or after the plan's last action; the robot then
+waits idle for the host. A front reading below the stop threshold during linear
+displacement stops the robot until a human resumes it.
+
+Distances are the mean of both wheels' pulses, kept as the sum (left + right) compared with
+twice the target: integer arithmetic, no division. The mean is what the body centre
+travels; a single wheel over- or under-counts while Table 4 steers (50 against 120 duty).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from enum import Enum
+from typing import NamedTuple
+
+from mazebot_lab.link.messages import (
+    FinishReason,
+    HostMessage,
+    NoChange,
+    Plan,
+    PlanFinished,
+    PlanRequest,
+    Resume,
+    RobotMessage,
+    Stopped,
+)
+from mazebot_lab.robot.executive import Executive
+from mazebot_lab.robot.localization import BorderDetector
+from mazebot_lab.robot.tables import STOP_ACTION, Decision
+from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
+
+
+class Operation(str, Enum):
+    """The supervising level's operations, as the log's /control/state ``operation``."""
+
+    CHANGE_ORIENTATION = "change_orientation"
+    EXIT_CELL = "exit_cell"
+    ENTER_CELL = "enter_cell"
+    IDLE = "idle"
+    STOPPED = "stopped"
+
+
+class ControllerEvent(NamedTuple):
+    """Something worth a line in the log's /events: ``type`` and a short ``detail``.
+
+    Types: border_detected, front_stop, plan_request, plan_finished, plan_received, resumed.
+    """
+
+    type: str
+    detail: str
+
+
+@dataclass(slots=True)
+class ControllerState:
+    """All the controller remembers between ticks (a fixed, small struct on the firmware)."""
+
+    operation: Operation = Operation.IDLE
+    plan_id: int = 0
+    actions: tuple[int, ...] = ()
+    # The plan's cell the robot is in (from the border on: the cell being entered). -1 after a
+    # plan replaced the rest while the robot was still in its cell: the plan starts next cell.
+    action_index: int = 0
+    turn_action: int = 0  # the action 'change orientation' is executing
+    reset_left: int = 0  # encoder totals at the last reset
+    reset_right: int = 0
+    exit_start_sum: int = 0  # left + right pulses since the reset when the exit began
+    plan_requested: bool = False  # a plan request went out for the cell being entered
+    resume_operation: Operation = Operation.IDLE  # what a Resume returns to after a front stop
+
+
+@dataclass(frozen=True, slots=True)
+class TickOutput:
+    """What one control tick produces."""
+
+    command: MotorCommand
+    outbox: tuple[RobotMessage, ...]
+    operation: str  # an Operation value
+    action_index: int
+    action_code: int | None
+    decision: str | None  # KD/TL/TR during linear displacement, else None
+    enc_left_since_reset: int
+    enc_right_since_reset: int
+    events: tuple[ControllerEvent, ...]
+
+
+_LINEAR = (Operation.EXIT_CELL, Operation.ENTER_CELL)
+
+
+class Supervisor:
+    """The state machine; deterministic: the same frames and messages give the same outputs."""
+
+    def __init__(
+        self,
+        executive: Executive,
+        detector: BorderDetector,
+        entrance_pulses: int,
+        plan_request_pulses: int,
+    ) -> None:
+        self._executive = executive
+        self._detector = detector
+        self._entrance_sum = 2 * entrance_pulses
+        self._request_sum = 2 * plan_request_pulses
+        self._state = ControllerState()
+        self._events: list[ControllerEvent] = []
+        self._outbox: list[RobotMessage] = []
+
+    @property
+    def state(self) -> ControllerState:
+        """A copy of the current state."""
+        return replace(self._state)
+
+    def step(self, frame: SensorFrame, inbox: Sequence[HostMessage]) -> TickOutput:
+        """One control tick: messages first, then the current operation on ``frame``."""
+        self._events.clear()
+        self._outbox.clear()
+        for message in inbox:
+            self._receive(message, frame)
+        command, decision = self._run(frame)
+        s = self._state
+        return TickOutput(
+            command=command,
+            outbox=tuple(self._outbox),
+            operation=s.operation.value,
+            action_index=s.action_index,
+            action_code=self._action_code(),
+            decision=None if decision is None else decision.value,
+            enc_left_since_reset=frame.enc_left - s.reset_left,
+            enc_right_since_reset=frame.enc_right - s.reset_right,
+            events=tuple(self._events),
+        )
+
+    # ------------------------------------------------------------------ link messages
+
+    def _receive(self, message: HostMessage, frame: SensorFrame) -> None:
+        s = self._state
+        if isinstance(message, Plan):
+            self._adopt(message, frame)
+        elif isinstance(message, Resume):
+            if s.operation is Operation.STOPPED:
+                s.operation = s.resume_operation
+                self._events.append(ControllerEvent("resumed", s.operation.value))
+        elif isinstance(message, NoChange):
+            pass  # the plan stands; nothing to do
+
+    def _adopt(self, plan: Plan, frame: SensorFrame) -> None:
+        s = self._state
+        s.plan_id, s.actions = plan.plan_id, plan.actions
+        if s.operation in (Operation.IDLE, Operation.STOPPED):
+            # A reactivation by the host: the loop opens here with 'change orientation'.
+            s.action_index = 0
+            self._events.append(
+                ControllerEvent("plan_received", f"plan {plan.plan_id} starts here")
+            )
+            self._begin_change_orientation(frame)
+            return
+        # While moving: the plan's first action goes to the next 'change orientation'.
+        entering = s.operation is Operation.ENTER_CELL
+        s.action_index = 0 if entering else -1
+        where = "in the cell being entered" if entering else "in the next cell"
+        self._events.append(
+            ControllerEvent("plan_received", f"plan {plan.plan_id} replaces the rest {where}")
+        )
+
+    # ------------------------------------------------------------------ operations
+
+    def _run(self, frame: SensorFrame) -> tuple[MotorCommand, Decision | None]:
+        s = self._state
+        left = frame.enc_left - s.reset_left
+        right = frame.enc_right - s.reset_right
+        if s.operation is Operation.CHANGE_ORIENTATION:
+            command, done = self._executive.spot_turn(s.turn_action, left, right)
+            if not done:
+                return command, None
+            if s.turn_action == STOP_ACTION:
+                return self._finish("stop")
+            if s.action_index + 1 >= len(s.actions):
+                return self._finish("actions_ran_out")
+            s.operation = Operation.EXIT_CELL
+            s.exit_start_sum = left + right
+        if s.operation in _LINEAR and self._executive.front_blocked(frame):
+            s.resume_operation, s.operation = s.operation, Operation.STOPPED
+            self._outbox.append(Stopped("front_stop"))
+            self._events.append(
+                ControllerEvent("front_stop", f"front td {frame.td_us[0]}, {frame.td_us[1]} us")
+            )
+            return STOP, None
+        if s.operation is Operation.EXIT_CELL and self._detector.detect(
+            frame, left + right - s.exit_start_sum
+        ):
+            self._reset(frame)
+            left = right = 0
+            s.action_index += 1
+            s.plan_requested = False
+            s.operation = Operation.ENTER_CELL
+            self._events.append(
+                ControllerEvent("border_detected", f"entering plan cell {s.action_index}")
+            )
+        if s.operation is Operation.ENTER_CELL:
+            if not s.plan_requested and left + right >= self._request_sum:
+                s.plan_requested = True
+                self._outbox.append(PlanRequest(s.plan_id, s.action_index))
+                self._events.append(
+                    ControllerEvent("plan_request", f"plan {s.plan_id} cell {s.action_index}")
+                )
+            if left + right >= self._entrance_sum:
+                self._begin_change_orientation(frame)
+                # The new cell's turn starts this tick; a 'keep direction' falls through to
+                # the exit at once. At most one more level: the encoders were just reset.
+                return self._run(frame)
+        if s.operation in _LINEAR:
+            return self._executive.linear(frame)
+        return STOP, None  # idle or stopped
+
+    def _begin_change_orientation(self, frame: SensorFrame) -> None:
+        s = self._state
+        self._reset(frame)
+        s.turn_action = s.actions[s.action_index]
+        s.operation = Operation.CHANGE_ORIENTATION
+
+    def _reset(self, frame: SensorFrame) -> None:
+        self._state.reset_left = frame.enc_left
+        self._state.reset_right = frame.enc_right
+
+    def _finish(self, reason: FinishReason) -> tuple[MotorCommand, None]:
+        s = self._state
+        s.operation = Operation.IDLE
+        self._outbox.append(PlanFinished(s.plan_id, s.action_index, reason))
+        self._events.append(
+            ControllerEvent("plan_finished", f"plan {s.plan_id} cell {s.action_index}: {reason}")
+        )
+        return STOP, None
+
+    def _action_code(self) -> int | None:
+        s = self._state
+        if s.operation is Operation.CHANGE_ORIENTATION:
+            return s.turn_action
+        if 0 <= s.action_index < len(s.actions):
+            return s.actions[s.action_index]
+        return None

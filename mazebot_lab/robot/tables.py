@@ -1,0 +1,291 @@
+"""The paper's control tables (Tables 2, 4 and 5) and thresholds, validated and typed.
+
+``ControlTables.from_config`` is the one place a ``ControllerConfig`` is checked: the app
+calls it at startup (dry runs too), so a broken table fails before anything moves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from enum import Enum
+from types import MappingProxyType
+from typing import Any, TypeGuard
+
+import numpy as np
+import numpy.typing as npt
+
+from mazebot_lab.config.schema import BorderConfig, ControllerConfig
+from mazebot_lab.errors import ConfigError
+
+TD_MAX_US = 2000  # QTR RC timeout: the reflective sensors read 0..2000 us
+DUTY_MAX = 255  # 8-bit PWM on pins 9 and 10
+FLUX_RANGE_UT = 800.0  # HMC5883L range in the paper's units
+ACTION_CODES = (0, 1, 2, 3, 4)  # Table 1: keep, left, right, back, stop
+STOP_ACTION = 4
+IMPLEMENTATIONS = ("python", "firmware")
+
+
+class Decision(str, Enum):
+    """Table 4's control actions for linear displacement."""
+
+    KD = "KD"  # keep direction (robot in the middle, or position unknown)
+    TL = "TL"  # turn left (close to the right border)
+    TR = "TR"  # turn right (close to the left border)
+
+
+@dataclass(frozen=True, slots=True)
+class SpotTurnSetting:
+    """Table 2 for one action: (left, right) duty 0..255, rd 1/0, pulses ne to count."""
+
+    action: int
+    duty: tuple[int, int]
+    dir: tuple[int, int]
+    pulses: tuple[int, int]
+
+
+@dataclass(frozen=True, slots=True)
+class BorderThresholds:
+    """Section 6.3: a border shows as y below the threshold while both side sensors see posts."""
+
+    y_threshold_uT: float
+    post_left_us: tuple[int, int]  # inclusive td interval for a post on the left
+    post_right_us: tuple[int, int]
+
+
+@dataclass(frozen=True, slots=True)
+class ControlTables:
+    """Everything the onboard controller reads from its config, checked once."""
+
+    spot_turns: tuple[SpotTurnSetting, ...]  # indexed by action code 0..4
+    td_left_bins_us: tuple[tuple[int, int], ...]  # Table 4 rows, inclusive
+    td_right_bins_us: tuple[tuple[int, int], ...]  # Table 4 columns, inclusive
+    decisions: tuple[tuple[Decision, ...], ...]  # [tdL bin][tdR bin]
+    duty: Mapping[Decision, tuple[int, int]]  # Table 5: (DL, DR)
+    forward_dir: tuple[int, int]
+    front_stop_us: int  # either front td below this: full stop
+    entrance_pulses: int  # ne of 'entrance to adjacent cell'
+    plan_request_body_fraction: float  # ask for updates once this much body is in the new cell
+    border: BorderThresholds
+
+    @classmethod
+    def from_config(cls, controller: ControllerConfig) -> ControlTables:
+        """Validate ``controller`` and build the tables; ConfigError names the bad value."""
+        if controller.implementation not in IMPLEMENTATIONS:
+            raise ConfigError(
+                f"controller.implementation {controller.implementation!r} is not one of "
+                f"{', '.join(IMPLEMENTATIONS)}"
+            )
+        if not controller.loop_rate_hz > 0:
+            raise ConfigError(f"controller.loop_rate_hz {controller.loop_rate_hz} must be > 0")
+        linear = controller.linear
+        left_bins = _bins("controller.linear.td_left_bins_us", linear.td_left_bins_us)
+        right_bins = _bins("controller.linear.td_right_bins_us", linear.td_right_bins_us)
+        duty = _duty_table(linear.duty)
+        decisions = _decision_table(linear.table, len(left_bins), len(right_bins), duty)
+        front_stop_us = _int_in("controller.front_stop_us", controller.front_stop_us, 0, TD_MAX_US)
+        entrance_pulses = _int_in("controller.entrance_pulses", controller.entrance_pulses, 1, None)
+        fraction = controller.plan_request_body_fraction
+        if not 0.0 < fraction < 1.0:
+            raise ConfigError(
+                f"controller.plan_request_body_fraction {fraction} must be between 0 and 1"
+            )
+        return cls(
+            spot_turns=_spot_turns(controller),
+            td_left_bins_us=left_bins,
+            td_right_bins_us=right_bins,
+            decisions=decisions,
+            duty=MappingProxyType(duty),
+            forward_dir=_dir_pair("controller.forward_dir", controller.forward_dir),
+            front_stop_us=front_stop_us,
+            entrance_pulses=entrance_pulses,
+            plan_request_body_fraction=float(fraction),
+            border=_border(controller.border),
+        )
+
+    def lookup(self, td_left_us: int, td_right_us: int) -> Decision:
+        """Table 4: the control action for the side sensors' readings (us)."""
+        return self.decisions[_bin_index(self.td_left_bins_us, td_left_us)][
+            _bin_index(self.td_right_bins_us, td_right_us)
+        ]
+
+    def lookup_many(
+        self, td_left_us: npt.ArrayLike, td_right_us: npt.ArrayLike
+    ) -> npt.NDArray[np.str_]:
+        """Table 4 over arrays of readings (for analysis); the decisions' names, e.g. 'KD'."""
+        rows = _bin_indices(self.td_left_bins_us, td_left_us)
+        cols = _bin_indices(self.td_right_bins_us, td_right_us)
+        names = np.array([[d.value for d in row] for row in self.decisions])
+        result: npt.NDArray[np.str_] = names[rows, cols]
+        return result
+
+
+def _bin_index(bins: tuple[tuple[int, int], ...], td_us: int) -> int:
+    # A reading past the timeout (2000 us) belongs to the far bin, below 0 to the near one.
+    for i, (_, high) in enumerate(bins):
+        if td_us <= high:
+            return i
+    return len(bins) - 1
+
+
+def _bin_indices(bins: tuple[tuple[int, int], ...], td_us: npt.ArrayLike) -> npt.NDArray[np.intp]:
+    highs = np.array([high for _, high in bins])
+    index: npt.NDArray[np.intp] = np.minimum(
+        np.searchsorted(highs, np.asarray(td_us), side="left"), len(bins) - 1
+    )
+    return index
+
+
+def _is_int(value: object) -> TypeGuard[int | np.integer[Any]]:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
+def _int_in(name: str, value: object, low: int, high: int | None) -> int:
+    if not _is_int(value):
+        raise ConfigError(f"{name} {value!r} must be an integer")
+    number = int(value)
+    if number < low or (high is not None and number > high):
+        bounds = f"{low}..{'' if high is None else high}"
+        raise ConfigError(f"{name} {number} is out of range {bounds}")
+    return number
+
+
+def _pair(name: str, value: object) -> tuple[object, object]:
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 2:
+        raise ConfigError(f"{name} {value!r} must be a pair [left, right]")
+    return value[0], value[1]
+
+
+def _dir_pair(name: str, value: object) -> tuple[int, int]:
+    left, right = _pair(name, value)
+    return _rd(f"{name} left", left), _rd(f"{name} right", right)
+
+
+def _rd(name: str, value: object) -> int:
+    if not _is_int(value) or value not in (0, 1):
+        raise ConfigError(f"{name} rd {value!r} must be 0 (backward) or 1 (forward)")
+    return int(value)
+
+
+def _duty_pair(name: str, value: object) -> tuple[int, int]:
+    left, right = _pair(name, value)
+    return (
+        _int_in(f"{name} left duty", left, 0, DUTY_MAX),
+        _int_in(f"{name} right duty", right, 0, DUTY_MAX),
+    )
+
+
+def _spot_turns(controller: ControllerConfig) -> tuple[SpotTurnSetting, ...]:
+    by_action: dict[int, SpotTurnSetting] = {}
+    for i, turn in enumerate(controller.spot_turns):
+        name = f"controller.spot_turns[{i}]"
+        action = turn.action
+        if not _is_int(action) or action not in ACTION_CODES:
+            raise ConfigError(f"{name}.action {action!r} is not an action code 0..4")
+        if action in by_action:
+            raise ConfigError(f"{name}.action {action} appears twice in Table 2")
+        left_pulses, right_pulses = _pair(f"{name}.pulses", turn.pulses)
+        by_action[action] = SpotTurnSetting(
+            action=action,
+            duty=_duty_pair(f"{name}.duty", turn.duty),
+            dir=_dir_pair(f"{name}.dir", turn.dir),
+            pulses=(
+                _int_in(f"{name}.pulses left", left_pulses, 0, None),
+                _int_in(f"{name}.pulses right", right_pulses, 0, None),
+            ),
+        )
+    missing = [code for code in ACTION_CODES if code not in by_action]
+    if missing:
+        raise ConfigError(f"controller.spot_turns has no entry for action {missing} (Table 2)")
+    if by_action[STOP_ACTION].pulses != (0, 0):
+        raise ConfigError(
+            f"controller.spot_turns action 4 (stop) pulses {list(by_action[STOP_ACTION].pulses)} "
+            "must be [0, 0]: the robot does not turn on 'stop'"
+        )
+    return tuple(by_action[code] for code in ACTION_CODES)
+
+
+def _bins(name: str, bins: object) -> tuple[tuple[int, int], ...]:
+    """Inclusive integer bins covering 0..2000 with no gap and no overlap."""
+    if not isinstance(bins, Sequence) or isinstance(bins, str) or not bins:
+        raise ConfigError(f"{name} {bins!r} must be a non-empty list of [low, high] bins")
+    result: list[tuple[int, int]] = []
+    expected_low = 0
+    for i, item in enumerate(bins):
+        low_raw, high_raw = _pair(f"{name}[{i}]", item)
+        if not _is_int(low_raw) or not _is_int(high_raw):
+            raise ConfigError(f"{name}[{i}] {list(item)} must hold integers (us)")
+        low, high = int(low_raw), int(high_raw)
+        if low > high:
+            raise ConfigError(f"{name}[{i}] [{low}, {high}] has low > high")
+        if low != expected_low:
+            what = "a gap" if low > expected_low else "an overlap"
+            raise ConfigError(
+                f"{name}[{i}] [{low}, {high}] leaves {what}: it must start at {expected_low}"
+                + ("" if i == 0 else f" (bin {i - 1} ends at {expected_low - 1})")
+            )
+        result.append((low, high))
+        expected_low = high + 1
+    if expected_low - 1 != TD_MAX_US:
+        raise ConfigError(
+            f"{name} ends at {expected_low - 1}: the last bin must end at {TD_MAX_US} us"
+        )
+    return tuple(result)
+
+
+def _duty_table(duty: Mapping[str, object]) -> dict[Decision, tuple[int, int]]:
+    names = [d.value for d in Decision]
+    result: dict[Decision, tuple[int, int]] = {}
+    for key, value in duty.items():
+        if key not in names:
+            raise ConfigError(
+                f"controller.linear.duty key {key!r} is not a control action ({', '.join(names)})"
+            )
+        result[Decision(key)] = _duty_pair(f"controller.linear.duty.{key}", value)
+    return result
+
+
+def _decision_table(
+    table: object, rows: int, cols: int, duty: Mapping[Decision, tuple[int, int]]
+) -> tuple[tuple[Decision, ...], ...]:
+    name = "controller.linear.table"
+    if not isinstance(table, Sequence) or len(table) != rows:
+        got = len(table) if isinstance(table, Sequence) else table
+        raise ConfigError(f"{name} has {got} rows; it needs one per tdL bin ({rows})")
+    result: list[tuple[Decision, ...]] = []
+    for i, row in enumerate(table):
+        if not isinstance(row, Sequence) or isinstance(row, str) or len(row) != cols:
+            raise ConfigError(f"{name}[{i}] {row!r} needs one entry per tdR bin ({cols})")
+        decisions: list[Decision] = []
+        for j, entry in enumerate(row):
+            if entry not in {d.value for d in duty}:
+                raise ConfigError(
+                    f"{name}[{i}][{j}] {entry!r} is not a key of Table 5 "
+                    f"(controller.linear.duty: {', '.join(d.value for d in duty)})"
+                )
+            decisions.append(Decision(entry))
+        result.append(tuple(decisions))
+    return tuple(result)
+
+
+def _td_interval(name: str, value: object) -> tuple[int, int]:
+    low, high = _pair(name, value)
+    low_us = _int_in(f"{name} low", low, 0, TD_MAX_US)
+    high_us = _int_in(f"{name} high", high, 0, TD_MAX_US)
+    if low_us > high_us:
+        raise ConfigError(f"{name} [{low_us}, {high_us}] has low > high")
+    return low_us, high_us
+
+
+def _border(border: BorderConfig) -> BorderThresholds:
+    y = border.y_threshold_uT
+    if not -FLUX_RANGE_UT < y < FLUX_RANGE_UT:
+        raise ConfigError(
+            f"controller.border.y_threshold_uT {y} is outside the magnetometer's range "
+            f"(-{FLUX_RANGE_UT:g}, {FLUX_RANGE_UT:g})"
+        )
+    return BorderThresholds(
+        y_threshold_uT=float(y),
+        post_left_us=_td_interval("controller.border.post_left_us", border.post_left_us),
+        post_right_us=_td_interval("controller.border.post_right_us", border.post_right_us),
+    )
