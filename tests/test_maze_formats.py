@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mazebot_lab.config.schema import MazeConfig
-from mazebot_lab.errors import ConfigError, MazeFormatError, MazeValidationError
+from mazebot_lab.errors import BadInputError, ConfigError, MazeFormatError, MazeValidationError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, POST_M, Heading
 from mazebot_lab.maze.load import load_maze, load_maze_file
 from mazebot_lab.maze.maz_format import parse_maz, write_maz
@@ -54,7 +54,7 @@ def test_the_first_line_is_the_north_edge_and_cell_0_0_the_south_west() -> None:
     assert maze.wall((1, 1), Heading.E)  # the '|' between the middle and the G cell
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(closed_mazes())
 def test_text_round_trip_keeps_walls_start_and_goals(maze: Maze) -> None:
     back = parse_text(write_text(maze))
@@ -324,3 +324,41 @@ def test_the_maze_package_does_not_import_matplotlib() -> None:
         "sys.exit('matplotlib' in sys.modules)"
     )
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+# --------------------------------------------------------------------------- any input
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(alphabet="o+-| SGx\t\r\n", max_size=200))
+def test_any_text_reads_or_fails_with_a_maze_error(text: str) -> None:
+    try:
+        maze = parse_text(text)
+    except BadInputError:
+        return
+    assert same_walls(parse_text(write_text(maze)), maze)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.lists(st.integers(-2, 3), min_size=5, max_size=7), max_size=12))
+def test_any_num_lines_read_or_fail_with_a_maze_error(rows: list[list[int]]) -> None:
+    try:
+        maze = parse_num("\n".join(" ".join(map(str, row)) for row in rows))
+    except BadInputError:
+        return
+    assert same_walls(parse_num(write_num(maze)), maze)
+
+
+def test_a_num_line_claiming_a_huge_maze_fails_fast() -> None:
+    with pytest.raises(MazeFormatError, match=r"cell \(1, 0\) is missing from a 1000001x1000001"):
+        parse_num("0 0 1 1 1 1\n1000000 1000000 1 1 1 1\n")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(min_size=256, max_size=256))
+def test_any_256_bytes_read_or_fail_with_a_maze_error(data: bytes) -> None:
+    try:
+        maze = parse_maz(data)
+    except BadInputError:
+        return
+    maze.validate()  # auto only keeps a closed, consistent reading

@@ -56,14 +56,21 @@ def parse_num(text: str, name: str = "unnamed") -> Maze:
 
     width = 1 + max(x for x, _ in rows)
     height = 1 + max(y for _, y in rows)
+    if len(rows) != width * height:
+        # The first gap in row-major order lies within the first len(rows) + 1 cells, so this
+        # stays short even when a stray line claims a huge maze.
+        missing = next(
+            (i % width, i // width)
+            for i in range(len(rows) + 1)
+            if (i % width, i // width) not in rows
+        )
+        raise MazeFormatError(
+            f"maze {name!r}: cell ({missing[0]}, {missing[1]}) is missing from a "
+            f"{width}x{height} maze"
+        )
     grid = np.zeros((height, width), dtype=np.uint8)
-    for y in range(height):
-        for x in range(width):
-            if (x, y) not in rows:
-                raise MazeFormatError(
-                    f"maze {name!r}: cell ({x}, {y}) is missing from a {width}x{height} maze"
-                )
-            grid[y, x] = rows[(x, y)][1]
+    for (x, y), (_, bits) in rows.items():
+        grid[y, x] = bits
     return Maze.from_cell_walls(grid, name=name)
 
 

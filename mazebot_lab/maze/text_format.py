@@ -58,6 +58,10 @@ def parse_text(text: str, name: str = "unnamed") -> Maze:
             "(a post line, then a wall line and a post line per row); the south edge is missing",
         )
     height = (len(numbered) - 1) // 2
+    if height == 0:
+        raise _error(
+            name, first_no + 1, 1, "expected a wall line and a south edge under the north edge"
+        )
     full = PITCH * width + 1
 
     h_walls = np.zeros((height + 1, width), dtype=bool)
