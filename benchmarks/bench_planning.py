@@ -25,6 +25,7 @@ from mazebot_lab.planning import (
     Adjacency,
     bfs,
     build_adjacency,
+    call_planner,
     check_reachable,
     dijkstra,
     make_astar,
@@ -57,6 +58,10 @@ def connected_maze(size: int, extra_openings: float, rng: np.random.Generator) -
     w[ue // size, ue % size + 1] = ~is_open[east]
     h[un // size + 1, un % size] = ~is_open[~east]
     return grid.with_walls(h, w)
+
+
+def planners_for(width: int) -> dict[str, Callable[[Adjacency, int, int], list[int]]]:
+    return {"bfs": bfs, "dijkstra": dijkstra, "astar": make_astar(width)}
 
 
 def best_of(repeats: int, fn: Callable[[], T]) -> tuple[float, T]:
@@ -97,12 +102,7 @@ def main() -> None:
         figures["dense_refusal_s"] = time.perf_counter() - t0
 
     lengths = {}
-    planners: dict[str, Callable[[Adjacency, int, int], list[int]]] = {
-        "bfs": bfs,
-        "dijkstra": dijkstra,
-        "astar": make_astar(maze.width),
-    }
-    for name, plan in planners.items():
+    for name, plan in planners_for(maze.width).items():
         figures[f"{name}_s"], path = best_of(args.repeats, partial(plan, adjacency, s, t))
         lengths[name] = len(path) - 1
     if len(set(lengths.values())) != 1:
@@ -116,6 +116,23 @@ def main() -> None:
         args.repeats, lambda: path_to_actions(cells, Heading.N)
     )
     figures["check_reachable_s"], _ = best_of(1, lambda: check_reachable(maze, start, target))
+
+    def as_the_runner_does() -> list[int]:
+        """Reachability, adjacency, A* through call_planner, validation, Table 1 codes."""
+        check_reachable(maze, start, target)
+        given = build_adjacency(maze, sparse=True, max_dense_vertices=4096)
+        output = call_planner(make_astar(maze.width), given, s, t)
+        return path_to_actions(validate_plan(output, maze, start, target), Heading.N)
+
+    figures["runner_sequence_astar_s"], _ = best_of(1, as_the_runner_does)
+
+    # The default config plans on a dense matrix up to 4096 cells: the largest such maze.
+    small = connected_maze(64, args.extra_openings, rng)
+    dense = build_adjacency(small, sparse=False, max_dense_vertices=4096)
+    for name, plan in planners_for(small.width).items():
+        figures[f"dense_64x64_{name}_s"], _ = best_of(
+            args.repeats, partial(call_planner, plan, dense, 0, small.n_cells - 1)
+        )
 
     width = max(len(k) for k in figures)
     for key, value in figures.items():

@@ -209,6 +209,7 @@ def test_a_routine_is_loaded_from_an_importable_module() -> None:
         ),
         ("mazebot_no_such_package.planner:plan", "no module named 'mazebot_no_such_package'"),
         ("mazebot_lab.planning.builtin:plan", "module has no function 'plan'"),
+        ("good:plan", "no module named 'good' (for the file, write good.py:plan)"),
         ("not a module:plan", "'not a module' is neither a PATH.py file nor a module name"),
         ("notes.txt/x:plan", "file {dir}/notes.txt/x not found"),
     ],
@@ -260,4 +261,23 @@ def test_an_unknown_planner_is_named_with_a_suggestion() -> None:
     assert str(caught.value) == (
         "unknown planner 'a-star': expected one of bfs, dijkstra, astar, student "
         "(did you mean 'astar'?)"
+    )
+
+
+def test_a_module_entry_that_fails_to_import_is_named(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (tmp_path / "course_broken.py").write_text("def plan(adjacency, start, target) return []\n")
+    (tmp_path / "course_raising.py").write_text("raise RuntimeError('no\\nmaze here')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(PlannerLoadError) as caught:
+        load_entry("course_broken:plan", tmp_path)
+    assert str(caught.value).startswith(
+        "planner entry 'course_broken:plan': syntax error in course_broken.py line 1:"
+    )
+    with pytest.raises(PlannerLoadError) as caught:
+        load_entry("course_raising:plan", tmp_path)
+    assert str(caught.value) == (
+        "planner entry 'course_raising:plan': importing course_raising raised "
+        "RuntimeError: no maze here"
     )

@@ -33,7 +33,7 @@ def load_entry(entry: str, base_dir: Path) -> PlanFn:
     if source.endswith(".py") or "/" in source or "\\" in source:
         module, kind = _load_file(entry, base_dir / source), "file"
     else:
-        module, kind = _import_module(entry, source), "module"
+        module, kind = _import_module(entry, source, base_dir), "module"
     return _routine(entry, module, name, kind)
 
 
@@ -41,8 +41,9 @@ def _error(entry: str, what: str) -> PlannerLoadError:
     return PlannerLoadError(f"planner entry {entry!r}: {what}")
 
 
-def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split()) or "(no message)"
+def describe_exception(exc: BaseException) -> str:
+    """'ZeroDivisionError: division by zero', on one line whatever the message holds."""
+    return f"{type(exc).__name__}: {' '.join(str(exc).split()) or '(no message)'}"
 
 
 def _load_file(entry: str, path: Path) -> ModuleType:
@@ -62,28 +63,27 @@ def _load_file(entry: str, path: Path) -> ModuleType:
         raise _error(entry, f"syntax error in {path.name} line {exc.lineno}: {exc.msg}") from None
     except (Exception, SystemExit) as exc:
         del sys.modules[module_name]
-        raise _error(
-            entry, f"importing {path.name} raised {type(exc).__name__}: {_one_line(exc)}"
-        ) from exc
+        raise _error(entry, f"importing {path.name} raised {describe_exception(exc)}") from exc
     return module
 
 
-def _import_module(entry: str, source: str) -> ModuleType:
+def _import_module(entry: str, source: str, base_dir: Path) -> ModuleType:
     if not all(part.isidentifier() for part in source.split(".")):
         raise _error(entry, f"{source!r} is neither a PATH.py file nor a module name")
     try:
         return importlib.import_module(source)
     except ModuleNotFoundError as exc:
         if exc.name is not None and (source == exc.name or source.startswith(exc.name + ".")):
-            raise _error(entry, f"no module named {exc.name!r}") from None
-        raise _error(entry, f"importing {source} raised {_one_line(exc)}") from exc
+            file = f"{source.replace('.', '/')}.py"
+            hint = f" (for the file, write {file}:{entry.rpartition(':')[2]})"
+            found = (base_dir / file).is_file()
+            raise _error(entry, f"no module named {exc.name!r}{hint if found else ''}") from None
+        raise _error(entry, f"importing {source} raised {describe_exception(exc)}") from exc
     except SyntaxError as exc:
         where = Path(exc.filename).name if exc.filename else source
         raise _error(entry, f"syntax error in {where} line {exc.lineno}: {exc.msg}") from None
     except (Exception, SystemExit) as exc:
-        raise _error(
-            entry, f"importing {source} raised {type(exc).__name__}: {_one_line(exc)}"
-        ) from exc
+        raise _error(entry, f"importing {source} raised {describe_exception(exc)}") from exc
 
 
 def _routine(entry: str, module: ModuleType, name: str, kind: str) -> PlanFn:

@@ -12,6 +12,7 @@ from mazebot_lab.geometry import Cell
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.planning.actions import heading_towards
 from mazebot_lab.planning.adjacency import Adjacency, PlanFn
+from mazebot_lab.planning.student import describe_exception
 
 
 def _read_only_copy(adjacency: Adjacency) -> Adjacency:
@@ -31,11 +32,7 @@ def call_planner(plan: PlanFn, adjacency: Adjacency, start: int, target: int) ->
     try:
         return plan(_read_only_copy(adjacency), start, target)
     except (Exception, SystemExit) as exc:  # SystemExit too: a student's exit() must not end a run
-        raise InvalidPlanError(f"planner raised {type(exc).__name__}: {_one_line(exc)}") from exc
-
-
-def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split()) or "(no message)"
+        raise InvalidPlanError(f"planner raised {describe_exception(exc)}") from exc
 
 
 def _vertex(item: object, index: int) -> int:
