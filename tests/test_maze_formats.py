@@ -246,6 +246,11 @@ def test_missing_file_is_named(tmp_path: Path) -> None:
         load_maze_file(missing)
 
 
+def test_a_directory_is_not_a_maze_file(tmp_path: Path) -> None:
+    with pytest.raises(MazeFormatError, match="is a directory"):
+        load_maze_file(tmp_path)
+
+
 def test_non_utf8_text_is_named(tmp_path: Path) -> None:
     (tmp_path / "latin.txt").write_bytes(SMALL.encode() + b"\xe9\n")
     with pytest.raises(MazeFormatError, match="not UTF-8 text: byte 0xe9"):

@@ -12,6 +12,8 @@ from mazebot_lab.maze.num_format import parse_num
 from mazebot_lab.maze.text_format import POSTS, parse_text
 
 FORMATS = ("text", "num", "maz")
+# A 2048 x 2048 maze in the text format is about 34 MB; anything far larger is not a maze.
+MAX_FILE_BYTES = 64 * 2**20
 EXTENSIONS = {".txt": "text", ".map": "text", ".num": "num", ".maz": "maz"}
 # Names a maze config carries when it does not name the maze itself: the schema default and
 # the `file` option's own name. A maze read from a path then takes the file's stem.
@@ -66,9 +68,16 @@ def load_maze_file(
         raise MazeFormatError(f"maze format {format!r} is not one of auto, {', '.join(FORMATS)}")
     if not path.exists():
         raise MazeFormatError(f"maze file not found: '{path}'")
-    if path.is_dir():
-        raise MazeFormatError(f"maze file '{path}' is a directory, expected a file")
+    if not path.is_file():
+        kind = "a directory" if path.is_dir() else "not a regular file"
+        raise MazeFormatError(f"maze file '{path}' is {kind}, expected a file")
     try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise MazeFormatError(
+                f"maze file '{path}' is {size} bytes, more than the {MAX_FILE_BYTES} a maze "
+                "file can be"
+            )
         data = path.read_bytes()
     except OSError as err:
         raise MazeFormatError(f"cannot read maze file '{path}': {err.strerror}") from None
