@@ -1,0 +1,170 @@
+"""The simulated world, stepped one control period at a time.
+
+Each ``step_control`` holds a motor command for one control period (1 / loop_rate_hz),
+advances the physics in ``physics_rate_hz`` substeps, polls the encoders on the main loop's
+grid, and reads the reflective sensors and the magnetometer once, at the period's end:
+that reading is the ``SensorFrame`` the controller sees next. Sensor rays are cast only
+then, never per substep. All randomness comes from the generator passed in, in a fixed
+order, so one seed gives bit-identical frames.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import ConfigError
+from mazebot_lab.geometry import Cell, Heading, Pose, cell_centre_m
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.sim.body import Collision, RobotBody
+from mazebot_lab.sim.camera import CameraReading, observe
+from mazebot_lab.sim.encoders import EncoderState, disc_pins, poll, poll_times_s, pulse_m
+from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+from mazebot_lab.sim.magnetometer import Magnetometer
+from mazebot_lab.sim.motors import MotorState, check_command, motor_step
+from mazebot_lab.sim.reflectance import ReflectanceArray
+from mazebot_lab.sim.world import build_space
+
+
+def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
+    ratio = physics_rate_hz / loop_rate_hz
+    substeps = round(ratio)
+    if substeps < 1 or abs(ratio - substeps) > 1e-9:
+        raise ConfigError(
+            f"backend.physics_rate_hz {physics_rate_hz} must be a whole multiple of "
+            f"controller.loop_rate_hz {loop_rate_hz}"
+        )
+    return substeps
+
+
+def _quantise(td_us: tuple[float, ...]) -> tuple[int, int, int, int]:
+    a, b, c, d = (round(v) for v in td_us)
+    return (a, b, c, d)
+
+
+class Simulator:
+    """The robot in a maze: motors, body, encoders, reflective sensors, magnetometer, camera."""
+
+    def __init__(self, maze: Maze, cfg: RunConfig, rng: np.random.Generator):
+        self.maze = maze
+        self.cfg = cfg
+        self.rng = rng
+        self.substeps = _substeps(cfg.backend.physics_rate_hz, cfg.controller.loop_rate_hz)
+        self.dt_s = 1.0 / cfg.backend.physics_rate_hz
+        camera_hz = cfg.sensors.camera.rate_hz
+        if not 0 < camera_hz <= cfg.backend.physics_rate_hz:
+            raise ConfigError(
+                f"sensors.camera.rate_hz {camera_hz} must be in (0, physics_rate_hz "
+                f"{cfg.backend.physics_rate_hz}]"
+            )
+        self.camera_every = round(cfg.backend.physics_rate_hz / camera_hz)  # substeps
+        self.pulse_m = pulse_m(cfg.robot.wheel_diameter_m, cfg.robot.encoder_counts_per_rev)
+        self.reflectance = ReflectanceArray(
+            cfg.robot.sensors, cfg.sensors.reflectance, cfg.lighting, rng
+        )
+        self.magnetometer = Magnetometer(
+            maze, cfg.landmarks, cfg.sensors.magnetometer, cfg.robot, rng
+        )
+        # Substep times within a control period, and scratch rows for the wheels' travel.
+        self._offsets_s = np.arange(self.substeps + 1) * self.dt_s
+        self._travel_rows = np.zeros((2, self.substeps + 1))
+        self._body: RobotBody | None = None
+        self._step_index = 0  # physics steps since reset
+        self._motor = MotorState()
+        self._travel_m = (0.0, 0.0)  # each wheel's signed travel, disc phase included
+        self._encoders = (EncoderState(0), EncoderState(0))
+        self._camera: CameraReading | None = None
+
+    @property
+    def t_s(self) -> float:
+        return self._step_index * self.dt_s
+
+    @property
+    def body(self) -> RobotBody:
+        if self._body is None:
+            raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
+        return self._body
+
+    @property
+    def collisions(self) -> list[Collision]:
+        return self.body.collisions
+
+    def reset(self, start: Cell, heading: Heading) -> SensorFrame:
+        """Power on at rest at the centre of ``start`` facing ``heading``; the first frame."""
+        self.maze.check_cell(start, "start")
+        space = build_space(self.maze)
+        self._body = RobotBody(space, self.cfg.robot)
+        x_m, y_m = cell_centre_m(start)
+        self._body.place(Pose(x_m, y_m, heading.theta_rad))
+        self._step_index = 0
+        self._motor = MotorState()
+        # The discs stop wherever they stopped last time.
+        phase_l, phase_r = self.rng.uniform(0.0, self.pulse_m, 2)
+        self._travel_m = (float(phase_l), float(phase_r))
+        pins = disc_pins(np.array(self._travel_m), self.pulse_m, self.cfg.sensors.encoders)
+        self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
+        self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
+        return self._sense()
+
+    def step_control(self, cmd: MotorCommand) -> SensorFrame:
+        """Hold ``cmd`` for one control period; the frame sensed at its end."""
+        check_command(cmd)
+        body = self.body
+        step = body.step
+        motors_cfg = self.cfg.robot.motors
+        dt_s = self.dt_s
+        motor = self._motor
+        left_m, right_m = self._travel_m
+        rows = self._travel_rows
+        rows[0, 0] = left_m
+        rows[1, 0] = right_m
+        t0_s = self.t_s
+        first = self._step_index
+        for k in range(1, self.substeps + 1):
+            motor = motor_step(motor, cmd, dt_s, motors_cfg)
+            ground_left_mps, ground_right_mps = step(motor.left_mps, motor.right_mps, dt_s)
+            left_m += ground_left_mps * dt_s
+            right_m += ground_right_mps * dt_s
+            rows[0, k] = left_m
+            rows[1, k] = right_m
+            if (first + k) % self.camera_every == 0:
+                t_s = (first + k) * dt_s
+                self._camera = observe(body.pose(), t_s, self.cfg.sensors.camera, self.rng)
+        self._step_index = first + self.substeps
+        self._motor = motor
+        self._travel_m = (left_m, right_m)
+        self._poll_encoders(t0_s)
+        return self._sense()
+
+    def _poll_encoders(self, t0_s: float) -> None:
+        enc_cfg = self.cfg.sensors.encoders
+        polls_s = poll_times_s(t0_s, self.t_s, enc_cfg.poll_rate_hz) - t0_s
+        left, right = (
+            poll(state, disc_pins(np.interp(polls_s, self._offsets_s, row), self.pulse_m, enc_cfg))
+            for state, row in zip(self._encoders, self._travel_rows, strict=True)
+        )
+        self._encoders = (left, right)
+
+    def _sense(self) -> SensorFrame:
+        pose = self.body.pose()
+        t_s = self.t_s
+        reflectance = self.reflectance.read(self.body.space, pose, t_s, self.rng)
+        x_uT, y_uT, z_uT = self.magnetometer.read(pose, self.rng)
+        off = reflectance.off_td_us
+        return SensorFrame(
+            t_s=t_s,
+            td_us=_quantise(reflectance.td_us),
+            mag_uT=(float(x_uT), float(y_uT), float(z_uT)),
+            enc_left=self._encoders[0].count,
+            enc_right=self._encoders[1].count,
+            td_off_us=None if off is None else _quantise(off),
+        )
+
+    def truth(self) -> Pose:
+        """The robot's true pose (body centre, maze frame)."""
+        return self.body.pose()
+
+    def camera(self) -> CameraReading | None:
+        """The camera's newest frame if one was taken since the last call, else None."""
+        reading, self._camera = self._camera, None
+        return reading
