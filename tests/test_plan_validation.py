@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import overload
 
 import numpy as np
 import pytest
 import scipy.sparse
+from hypothesis import given
+from hypothesis import strategies as st
 
 from mazebot_lab.errors import InvalidPlanError, TaskError
 from mazebot_lab.geometry import Cell
@@ -44,8 +48,8 @@ TARGET: Cell = (2, 0)
 
 def run_student(file: str, adjacency: Adjacency | None = None) -> list[Cell]:
     plan = load_entry(f"{file}:plan", PLANNERS)
-    given = MAZE.adjacency() if adjacency is None else adjacency
-    output = call_planner(plan, given, MAZE.vertex(START), MAZE.vertex(TARGET))
+    matrix = MAZE.adjacency() if adjacency is None else adjacency
+    output = call_planner(plan, matrix, MAZE.vertex(START), MAZE.vertex(TARGET))
     return validate_plan(output, MAZE, START, TARGET)
 
 
@@ -82,9 +86,9 @@ def test_a_routine_that_writes_into_the_matrix_does_not_change_the_maze() -> Non
     dense = MAZE.adjacency()
     sparse = MAZE.adjacency_sparse()
     plan = load_entry("changes_maze.py:plan", PLANNERS)
-    for given in (dense, sparse):
+    for matrix in (dense, sparse):
         with pytest.raises(InvalidPlanError, match="planner raised"):
-            call_planner(plan, given, 0, 2)
+            call_planner(plan, matrix, 0, 2)
     assert dense[0, 1] == 0
     assert sparse[0, 1] == 0
     assert dense.flags.writeable
@@ -188,3 +192,43 @@ def test_a_sparse_copy_keeps_the_callers_matrix_writable() -> None:
     sparse = scipy.sparse.csr_matrix(MAZE.adjacency())
     call_planner(lambda a, s, t: [s], sparse, 0, 0)
     assert sparse.data.flags.writeable
+
+
+class Unreadable(Sequence[int]):
+    """A home-made sequence that fails when read."""
+
+    def __len__(self) -> int:
+        return 3
+
+    @overload
+    def __getitem__(self, index: int) -> int: ...
+    @overload
+    def __getitem__(self, index: slice) -> Sequence[int]: ...
+    def __getitem__(self, index: int | slice) -> int | Sequence[int]:
+        raise KeyError(index)
+
+
+def test_a_sequence_that_cannot_be_read_is_an_invalid_plan() -> None:
+    with pytest.raises(InvalidPlanError, match=r"^reading the plan raised KeyError: 0$"):
+        validate_plan(Unreadable(), MAZE, START, TARGET)
+
+
+anything = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-20, 20)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=3),
+    lambda inner: st.lists(inner, max_size=6) | st.tuples(inner, inner),
+    max_leaves=12,
+)
+
+
+@given(anything | st.lists(st.integers(-2, 10), max_size=8).map(np.array))
+def test_whatever_a_planner_returns_is_a_plan_or_an_invalid_plan(output: object) -> None:
+    try:
+        cells = validate_plan(output, MAZE, START, TARGET)
+    except InvalidPlanError:
+        return
+    assert cells[0] == START
+    assert cells[-1] == TARGET

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import scipy.sparse
@@ -18,7 +19,7 @@ from mazebot_lab.planning.student import describe_exception
 def _read_only_copy(adjacency: Adjacency) -> Adjacency:
     """A copy the routine may not write to: its mistakes cannot change the maze."""
     if scipy.sparse.issparse(adjacency):
-        copy = adjacency.copy()
+        copy: Any = adjacency.copy()  # scipy.sparse is untyped: issparse narrows nothing
         for array in (copy.data, copy.indices, copy.indptr):
             array.setflags(write=False)
         return copy
@@ -59,7 +60,11 @@ def _vertices(output: object) -> list[int]:
             f"planner returned {type(output).__name__} {_short_repr(output)}, "
             "expected a sequence of vertex indices"
         )
-    return [_vertex(item, i) for i, item in enumerate(items)]
+    try:
+        listed = list(items)
+    except Exception as exc:  # a home-made Sequence whose items cannot be read
+        raise InvalidPlanError(f"reading the plan raised {describe_exception(exc)}") from exc
+    return [_vertex(item, i) for i, item in enumerate(listed)]
 
 
 def _short_repr(value: object, limit: int = 40) -> str:
