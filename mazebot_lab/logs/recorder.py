@@ -1,0 +1,353 @@
+"""The recorder: writes a run's MCAP log (JSON messages with JSON Schemas, log time = sim time).
+
+A log must survive the process being killed: chunks are small (64 KiB) and the file is
+flushed to the OS at least every ``flush_interval_s`` of wall time, so a SIGKILL loses
+about the last second; ``python -m mazebot_lab.logs recover`` makes the rest a valid file.
+SIGINT and SIGTERM close the file properly (``install_signal_close``).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import signal
+import subprocess
+import threading
+import time
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from pathlib import Path
+from types import FrameType, TracebackType
+from typing import Any, BinaryIO
+
+from mcap.writer import CompressionType, Writer
+
+from mazebot_lab import __version__
+from mazebot_lab.geometry import CELL_M, Cell, Pose
+from mazebot_lab.logs import scene
+from mazebot_lab.logs.errors import LogError
+from mazebot_lab.logs.topics import (
+    CAMERA_POSE,
+    CONTROL_STATE,
+    ENCODERS,
+    EVENTS,
+    LINK,
+    MAGNETOMETER,
+    MAZE,
+    MESSAGE_ENCODING,
+    META_GIT_COMMIT,
+    META_VERSION,
+    METADATA_NAME,
+    REFLECTANCE,
+    SCENE_MAZE,
+    SCENE_ROBOT,
+    SCHEMA_ENCODING,
+    TF,
+    TOPICS,
+    TRUTH_POSE,
+)
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+
+LIBRARY = f"mazebot_lab/{__version__}"
+_SENSOR_NAMES = ("front_left", "front_right", "side_left", "side_right")
+_REFLECTANCE_ON = tuple(f"{n}_us" for n in _SENSOR_NAMES)
+_REFLECTANCE_OFF = tuple(f"{n}_off_us" for n in _SENSOR_NAMES)
+_POSE_TOPICS = (TRUTH_POSE, CAMERA_POSE)
+
+
+@functools.cache
+def git_commit() -> str | None:
+    """The commit of the mazebot_lab checkout this package runs from, or None (never fails)."""
+    package_dir = Path(__file__).resolve().parents[1]
+    try:
+        top = subprocess.run(
+            ["git", "rev-parse", "--show-toplevel", "HEAD"],
+            cwd=package_dir,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    lines = top.stdout.split()
+    if top.returncode != 0 or len(lines) != 2:
+        return None
+    # An installed package may sit inside some other repository (a venv in a checkout):
+    # only a checkout that holds this very package tells its version.
+    if Path(lines[0]).resolve() / package_dir.name != package_dir:
+        return None
+    return lines[1]
+
+
+class Recorder:
+    """Writes one run's log; a context manager that finishes the file on exit.
+
+    ``metadata`` (string values: the composed config as YAML, the seed, ...) goes into the
+    ``mazebot_lab`` metadata record with the package version and the git commit when known.
+    """
+
+    def __init__(
+        self,
+        path: Path,
+        metadata: Mapping[str, str],
+        chunk_size: int = 64 * 1024,
+        flush_interval_s: float = 1.0,
+    ) -> None:
+        for key, value in metadata.items():
+            if not isinstance(value, str):
+                raise TypeError(f"metadata {key!r} must be a string, got {value!r}")
+        self.path = Path(path)
+        self.flush_interval_s = flush_interval_s
+        try:
+            self._file: BinaryIO = open(self.path, "wb")  # noqa: SIM115 (closed by close())
+        except OSError as e:
+            raise LogError(f"cannot create log {str(self.path)!r}: {e.strerror}") from None
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+        self._writer.start(library=LIBRARY)
+        record = {META_VERSION: __version__}
+        commit = git_commit()
+        if commit is not None:
+            record[META_GIT_COMMIT] = commit
+        record.update(metadata)
+        self._writer.add_metadata(METADATA_NAME, record)
+        # The metadata is on disk before the first message.
+        self._writer.flush()  # type: ignore[no-untyped-call]
+        self._channels: dict[str, int] = {}
+        self._schemas: dict[str, int] = {}
+        self._next_flush_s = time.monotonic() + flush_interval_s
+        self._closed = False
+        # A signal that arrives inside the writer is acted on when the writer is done with
+        # the record: closing the file half way through one would corrupt its last chunk.
+        self._busy = False
+        self._pending_signal: int | None = None
+        self.message_count = 0
+
+    # ------------------------------------------------------------------ lifetime
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def close(self) -> None:
+        """Finish the file (summary and indexes) and close it. Closing twice is harmless."""
+        if self._closed:
+            return
+        self._busy = True
+        try:
+            self._writer.finish()  # type: ignore[no-untyped-call]
+            self._file.close()
+            self._closed = True
+        finally:
+            self._busy = False
+
+    def _on_signal(self, signum: int) -> None:
+        if self._busy:
+            self._pending_signal = signum
+            return
+        self._close_for_signal(signum)
+
+    def _close_for_signal(self, signum: int) -> None:
+        self._pending_signal = None
+        self.close()
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise SystemExit(128 + signum)
+
+    # ------------------------------------------------------------------ messages
+
+    def write(self, topic: str, log_time_ns: int, payload: Mapping[str, Any]) -> None:
+        """Record one message on a topic of the table in ``topics.py``; log time in ns."""
+        self._write_bytes(topic, log_time_ns, json.dumps(payload, separators=(",", ":")).encode())
+
+    def _write_bytes(self, topic: str, log_time_ns: int, data: bytes) -> None:
+        if self._closed:
+            raise ValueError(f"log {str(self.path)!r} is closed; cannot write {topic!r}")
+        if log_time_ns < 0:
+            raise ValueError(f"log time {log_time_ns} ns on {topic!r} is negative")
+        self._busy = True
+        try:
+            channel = self._channels.get(topic)
+            if channel is None:
+                channel = self._register(topic)
+            self._writer.add_message(channel, log_time_ns, data, log_time_ns, self.message_count)
+            self.message_count += 1
+            now_s = time.monotonic()  # about 50 ns: cheap next to encoding the message
+            if now_s >= self._next_flush_s:
+                self._writer.flush()  # type: ignore[no-untyped-call]
+                self._next_flush_s = now_s + self.flush_interval_s
+        finally:
+            self._busy = False
+        if self._pending_signal is not None:
+            self._close_for_signal(self._pending_signal)
+
+    def _register(self, topic: str) -> int:
+        spec = TOPICS.get(topic)
+        if spec is None:
+            raise ValueError(f"unknown topic {topic!r}; the log's topics are {', '.join(TOPICS)}")
+        schema = self._schemas.get(spec.schema_name)
+        if schema is None:
+            schema = self._writer.register_schema(
+                spec.schema_name, SCHEMA_ENCODING, spec.schema_bytes
+            )
+            self._schemas[spec.schema_name] = schema
+        channel: int = self._writer.register_channel(topic, MESSAGE_ENCODING, schema)
+        self._channels[topic] = channel
+        return channel
+
+    # ------------------------------------------------------------------ typed helpers
+
+    def write_frame(
+        self, log_time_ns: int, frame: SensorFrame, enc_since_reset: tuple[int, int]
+    ) -> None:
+        """One sensor frame: reflectance (with the emitters-off values if read),
+        magnetometer and encoders (pulses since the controller's last reset, and totals)."""
+        t_s = log_time_ns / 1e9
+        reflectance: dict[str, Any] = {
+            "t_s": t_s,
+            **dict(zip(_REFLECTANCE_ON, frame.td_us, strict=True)),
+        }
+        if frame.td_off_us is not None:
+            reflectance.update(zip(_REFLECTANCE_OFF, frame.td_off_us, strict=True))
+        self.write(REFLECTANCE, log_time_ns, reflectance)
+        x_uT, y_uT, z_uT = frame.mag_uT
+        self.write(
+            MAGNETOMETER, log_time_ns, {"t_s": t_s, "x_uT": x_uT, "y_uT": y_uT, "z_uT": z_uT}
+        )
+        self.write(
+            ENCODERS,
+            log_time_ns,
+            {
+                "t_s": t_s,
+                "left": enc_since_reset[0],
+                "right": enc_since_reset[1],
+                "left_total": frame.enc_left,
+                "right_total": frame.enc_right,
+            },
+        )
+
+    def write_control_state(
+        self,
+        log_time_ns: int,
+        operation: str,
+        action_index: int,
+        action_code: int,
+        decision: str | None,
+        command: MotorCommand,
+    ) -> None:
+        self.write(
+            CONTROL_STATE,
+            log_time_ns,
+            {
+                "t_s": log_time_ns / 1e9,
+                "operation": operation,
+                "action_index": action_index,
+                "action_code": action_code,
+                "decision": decision,
+                "duty_left": command.duty_left,
+                "duty_right": command.duty_right,
+                "dir_left": command.dir_left,
+                "dir_right": command.dir_right,
+            },
+        )
+
+    def write_pose(
+        self,
+        log_time_ns: int,
+        pose: Pose,
+        cell: Cell,
+        topic: str = TRUTH_POSE,
+        transform: bool = True,
+    ) -> None:
+        """A pose in the maze frame on ``/truth/pose`` or ``/camera/pose``; with
+        ``transform`` also the ``/tf`` maze -> robot that moves the robot in Foxglove."""
+        if topic not in _POSE_TOPICS:
+            raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
+        payload = {
+            "t_s": log_time_ns / 1e9,
+            "x_m": pose.x_m,
+            "y_m": pose.y_m,
+            "theta_rad": pose.theta_rad,
+            "cell": [cell[0], cell[1]],
+        }
+        self.write(topic, log_time_ns, payload)
+        if transform:
+            self.write(TF, log_time_ns, scene.frame_transform(log_time_ns, pose))
+
+    def write_link(
+        self,
+        log_time_ns: int,
+        direction: str,
+        kind: str,
+        payload: Mapping[str, Any] | str | None = None,
+    ) -> None:
+        """A message that crossed the link: ``host_to_robot`` or ``robot_to_host``."""
+        message: dict[str, Any] = {"t_s": log_time_ns / 1e9, "direction": direction, "kind": kind}
+        if payload is not None:
+            message["payload"] = payload
+        self.write(LINK, log_time_ns, message)
+
+    def write_event(self, log_time_ns: int, event_type: str, detail: str = "") -> None:
+        self.write(
+            EVENTS, log_time_ns, {"t_s": log_time_ns / 1e9, "type": event_type, "detail": detail}
+        )
+
+    def write_maze(self, maze: Maze, log_time_ns: int = 0) -> None:
+        """The layout on ``/maze`` (once) and its drawing on ``/scene/maze``."""
+        layout = {
+            "t_s": log_time_ns / 1e9,
+            "name": maze.name,
+            "width": maze.width,
+            "height": maze.height,
+            "cell_m": CELL_M,
+            "h_walls": maze.h_walls.tolist(),
+            "v_walls": maze.v_walls.tolist(),
+            "start": None if maze.start is None else list(maze.start),
+            "goals": [list(g) for g in maze.goals],
+        }
+        self.write(MAZE, log_time_ns, layout)
+        self.write(SCENE_MAZE, log_time_ns, scene.maze_scene(maze, log_time_ns))
+
+    def write_robot_model(
+        self, body_size_m: tuple[float, float, float], log_time_ns: int = 0
+    ) -> None:
+        """The robot body (length, width, height in m) on ``/scene/robot``, drawn at ``/tf``."""
+        self.write(SCENE_ROBOT, log_time_ns, scene.robot_scene(body_size_m, log_time_ns))
+
+
+@contextmanager
+def install_signal_close(recorder: Recorder) -> Iterator[None]:
+    """While active, SIGINT and SIGTERM close the log properly, then raise KeyboardInterrupt
+    (SIGINT) or exit with status 143 (SIGTERM). The previous handlers come back on exit.
+
+    Signals can only be handled in the main thread; elsewhere this does nothing and the
+    caller's ``finally`` (or the recorder's ``with``) closes the log.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    signals = (signal.SIGINT, signal.SIGTERM)
+    previous = {s: signal.getsignal(s) for s in signals}
+
+    def close_on_signal(signum: int, frame: FrameType | None) -> None:
+        recorder._on_signal(signum)
+
+    for s in signals:
+        signal.signal(s, close_on_signal)
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
