@@ -3,4 +3,4 @@ defaults:
   - _self_
 
 name: replay
-log: ???
+log: null  # required: backend.log=RUN.mcap

@@ -7,6 +7,6 @@ defaults:
 
 name: file
 description: a maze read from maze.path
-path: ???
+path: null  # required: maze.path=PATH
 format: auto  # auto (by extension, else by content) | text | num | maz
 byte_order: auto  # .maz only: auto | xy (index x*16+y) | yx (index y*16+x)

@@ -4,5 +4,5 @@ defaults:
   - _self_
 
 name: student
-entry: ???
+entry: null  # required: planner.entry=PATH.py:function or module:function
 sparse: false

@@ -8,10 +8,8 @@ the field names; the paper's units (us, uT, pulses, duty 0..255) at the edges, S
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 from mazebot_lab.geometry import Heading
-
 
 # --------------------------------------------------------------------------- maze / task
 
@@ -22,13 +20,13 @@ class MazeConfig:
 
     name: str = "unnamed"
     description: str = ""
-    layout: Optional[str] = None
-    path: Optional[str] = None
+    layout: str | None = None
+    path: str | None = None
     format: str = "auto"  # auto | text | num | maz
     byte_order: str = "auto"  # .maz only: auto | xy (index x*16+y) | yx (index y*16+x)
-    start: Optional[list[int]] = None
-    heading: Optional[Heading] = None
-    target: Optional[list[int]] = None
+    start: list[int] | None = None
+    heading: Heading | None = None
+    target: list[int] | None = None
 
 
 @dataclass
@@ -36,15 +34,15 @@ class TargetChange:
     """The user picks a new target at a sim time, or when the robot's true cell is ``at_cell``."""
 
     target: list[int] = field(default_factory=list)
-    time_s: Optional[float] = None
-    at_cell: Optional[list[int]] = None
+    time_s: float | None = None
+    at_cell: list[int] | None = None
 
 
 @dataclass
 class TaskConfig:
-    start: Optional[list[int]] = None
-    heading: Optional[Heading] = None
-    target: Optional[list[int]] = None
+    start: list[int] | None = None
+    heading: Heading | None = None
+    target: list[int] | None = None
     target_changes: list[TargetChange] = field(default_factory=list)
 
 
@@ -54,7 +52,7 @@ class TaskConfig:
 @dataclass
 class PlannerConfig:
     name: str = "bfs"  # bfs | dijkstra | astar | student
-    entry: Optional[str] = None  # student only: PATH.py:function or module:function
+    entry: str | None = None  # student only: PATH.py:function or module:function
     sparse: bool = False  # pass a scipy.sparse CSR matrix instead of a dense array
     max_dense_vertices: int = 4096  # a dense V x V matrix beyond this is refused
 
@@ -70,6 +68,7 @@ class SensorMount:
     x_m: float = 0.0
     y_m: float = 0.0
     angle_rad: float = 0.0  # beam direction, counter-clockwise from +x
+    height_m: float = 0.02  # above the floor: a wall shadows the sensor from low sunlight
 
 
 @dataclass
@@ -100,6 +99,10 @@ class RobotConfig:
     magnetometer_x_m: float = 0.045
     magnetometer_y_m: float = 0.0
     magnetometer_height_m: float = 0.03
+    # The magnetometer's axes as robot-frame axes (x forward, y left, z up), in the sensor's
+    # x, y, z order: ["-y", "x", "z"] means the sensor's x points right, its y forward (the
+    # paper's frame: a landmark shows on y) and its z up.
+    magnetometer_axes: list[str] = field(default_factory=lambda: ["-y", "x", "z"])
     motors: MotorConfig = field(default_factory=MotorConfig)
     max_force_n: float = 20.0
     max_torque_nm: float = 1.0
@@ -110,27 +113,43 @@ class RobotConfig:
 
 @dataclass
 class ReflectanceConfig:
-    mode: str = "on"  # on | on_and_off
+    """QTR-RC reflective sensors: decay time td (us) against distance, beam cone, noise.
+
+    td for a partition square to the beam is piecewise linear in the distance l (cm): the
+    paper's characteristic, linear from 2 to 32 cm, steeper beyond. td is inversely
+    proportional to the phototransistor current, so light sources add as 1/td.
+    """
+
+    mode: str = "on"  # on | on_and_off (emitters-off reading compensated, the QTR OnAndOff idea)
     rate_hz: float = 20.0
     timeout_us: float = 2000.0
-    resolution_us: float = 4.0
-    read_noise_us: float = 3.0
+    resolution_us: float = 4.0  # micros() ticks on a 16 MHz AVR
+    read_noise_us: float = 3.0  # one sigma, per reading
     gain_spread: float = 0.03  # relative, per sensor, drawn once per run
-    max_range_m: float = 0.40
-    beam_half_angle_rad: float = 0.26
+    max_range_m: float = 0.40  # beyond this no reflected light is seen
+    beam_half_angle_rad: float = 0.26  # the emitter's cone
+    n_rays: int = 5  # rays across the cone
     partition_intercept_us: float = 0.0
     partition_slope_us_per_cm: float = 15.2
-    partition_far_slope_us_per_cm: float = 60.0  # beyond partition_linear_max_cm
+    partition_far_slope_us_per_cm: float = 190.0  # beyond partition_linear_max_cm
     partition_linear_max_cm: float = 32.0
-    post_mean_us: float = 12.0
-    post_spread_us: float = 10.0
+    # Posts (bare aluminium) glint: a specular return that saturates the phototransistor
+    # (td near zero, erratic) while a post face is square to the beam within
+    # post_glint_range_m, then fades as 1/l^3 (a small mirror: its share of the beam ~ 1/l,
+    # the emitter's image ~ 1/l^2).
+    post_mean_us: float = 12.0  # median td of a square-on glint at post_glint_range_m
+    post_spread_us: float = 10.0  # its erratic spread (lognormal)
+    post_glint_range_m: float = 0.08
+    post_specular_width_rad: float = 0.12  # one-sigma roughness of the specular lobe
 
 
 @dataclass
 class MagnetometerConfig:
+    """HMC5883L: three axes, read at rate_hz, in the paper's units (uT)."""
+
     rate_hz: float = 20.0
-    noise_uT: float = 4.0
-    range_uT: float = 800.0
+    noise_uT: float = 4.0  # one sigma, per axis
+    range_uT: float = 800.0  # readings clip to +-range_uT
 
 
 @dataclass
@@ -160,17 +179,22 @@ class SensorsConfig:
 
 @dataclass
 class LightingConfig:
-    """Ambient infrared, as the emitter-off decay time it causes (long = dark)."""
+    """Ambient infrared, as the emitter-off decay time it causes (long = dark).
+
+    Diffuse light reaches every sensor; a window adds direct light to sensors that look
+    toward it unless a 100 mm wall between them and the window casts a shadow.
+    """
 
     name: str = "standard"
-    ambient_td_us: float = 1.0e6
-    sensor_spread: float = 0.1
-    window_azimuth_rad: Optional[float] = None  # direction the light comes from
-    window_elevation_rad: float = 0.6
-    direct_td_us: Optional[float] = None  # emitter-off td of a sensor facing the window
+    ambient_td_us: float = 1.0e6  # emitter-off td in the diffuse light
+    sensor_spread: float = 0.1  # relative spread of the diffuse level between sensors
+    window_azimuth_rad: float | None = None  # maze-frame direction the light comes from
+    window_elevation_rad: float = 0.6  # the sun's height above the horizon
+    direct_td_us: float | None = None  # emitter-off td of a sensor facing the window
+    direct_half_power_rad: float = 0.5  # off-axis angle where a sensor gets half the direct light
     wall_height_m: float = 0.100
-    flicker_hz: float = 0.0
-    flicker_depth: float = 0.0
+    flicker_hz: float = 0.0  # mains lamps: 100 Hz
+    flicker_depth: float = 0.0  # relative modulation of the diffuse level
 
 
 # --------------------------------------------------------------------------- landmarks
@@ -178,23 +202,32 @@ class LightingConfig:
 
 @dataclass
 class ClutterConfig:
-    """Weak magnetic sources in the maze's metal parts, at random positions."""
+    """Weak magnetic sources in the maze's metal parts (screws, fittings), at random positions.
 
-    sources_per_cell: float = 0.0
-    moment_Am2: float = 0.0
-    depth_m: float = 0.02
+    Their moments are mostly vertical, so they show mostly on z.
+    """
+
+    sources_per_cell: float = 0.0  # mean number per cell (Poisson), drawn once per run
+    moment_Am2: float = 0.0  # largest moment; each source gets 0.5..1 of it
+    depth_m: float = 0.02  # below the floor
+    tilt_rad: float = 0.3  # one-sigma tilt of the moments from vertical
 
 
 @dataclass
 class LandmarksConfig:
-    """A magnetic landmark under the middle of every cell border, modelled as a dipole."""
+    """A magnetic landmark under the middle of every cell border, modelled as dipoles.
+
+    A bar of ``length_m`` along the border is ``segments`` dipoles sharing ``moment_Am2``.
+    """
 
     type: str = "type_a"
     moment_Am2: float = 0.5
-    depth_m: float = 0.005
-    orientation: str = "along_border"  # along_border | across_border | vertical
+    depth_m: float = 0.005  # of the magnet's centre below the floor
+    orientation: str = "vertical"  # vertical (north pole up) | along_border | across_border
+    length_m: float = 0.0  # 0: a point dipole
+    segments: int = 1
     borders: str = "all"  # all | open (only borders without a partition)
-    earth_field_uT: list[float] = field(default_factory=lambda: [0.0, 20.0, -45.0])
+    earth_field_uT: list[float] = field(default_factory=lambda: [0.0, 20.0, -45.0])  # maze frame
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
 
 
@@ -270,9 +303,9 @@ class BackendConfig:
     physics_rate_hz: float = 500.0
     max_sim_time_s: float = 300.0
     link: LinkConfig = field(default_factory=LinkConfig)
-    port: Optional[str] = None
+    port: str | None = None
     baudrate: int = 9600
-    log: Optional[str] = None
+    log: str | None = None
     record: bool = True
 
 

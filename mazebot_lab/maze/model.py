@@ -52,9 +52,13 @@ class Maze:
         if self.width < 1 or self.height < 1:
             raise MazeValidationError(f"maze size {self.width}x{self.height} has no cells")
         if self.h_walls.shape != (self.height + 1, self.width):
-            raise ValueError(f"h_walls shape {self.h_walls.shape} != {(self.height + 1, self.width)}")
+            raise ValueError(
+                f"h_walls shape {self.h_walls.shape} != {(self.height + 1, self.width)}"
+            )
         if self.v_walls.shape != (self.height, self.width + 1):
-            raise ValueError(f"v_walls shape {self.v_walls.shape} != {(self.height, self.width + 1)}")
+            raise ValueError(
+                f"v_walls shape {self.v_walls.shape} != {(self.height, self.width + 1)}"
+            )
         self.h_walls.setflags(write=False)
         self.v_walls.setflags(write=False)
 
@@ -120,7 +124,7 @@ class Maze:
             + self.h_walls[:-1, :] * 4
             + self.v_walls[:, :-1] * 8
         )
-        return bits.astype(np.uint8)
+        return np.asarray(bits, dtype=np.uint8)
 
     def with_walls(self, h_walls: BoolGrid, v_walls: BoolGrid) -> Maze:
         return Maze(self.width, self.height, h_walls, v_walls, self.name, self.start, self.goals)
@@ -241,13 +245,21 @@ class Maze:
             for x in range(self.width):
                 cell, side = ((x, j), Heading.S) if j < self.height else ((x, j - 1), Heading.N)
                 out.append(
-                    Border(cell, side, ((x + 0.5) * CELL_M, j * CELL_M), True, bool(self.h_walls[j, x]))
+                    Border(
+                        cell, side, ((x + 0.5) * CELL_M, j * CELL_M), True, bool(self.h_walls[j, x])
+                    )
                 )
         for y in range(self.height):
             for i in range(self.width + 1):
                 cell, side = ((i, y), Heading.W) if i < self.width else ((i - 1, y), Heading.E)
                 out.append(
-                    Border(cell, side, (i * CELL_M, (y + 0.5) * CELL_M), False, bool(self.v_walls[y, i]))
+                    Border(
+                        cell,
+                        side,
+                        (i * CELL_M, (y + 0.5) * CELL_M),
+                        False,
+                        bool(self.v_walls[y, i]),
+                    )
                 )
         return out
 

@@ -1,0 +1,96 @@
+"""From a composed DictConfig to a validated, typed RunConfig (the only OmegaConf user here)."""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import re
+from collections.abc import Iterable
+
+import yaml
+from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from mazebot_lab.config import schema
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import ConfigError
+
+# Choices for string fields whose set of values is fixed. (key, allowed values)
+CHOICES: dict[str, tuple[str, ...]] = {
+    "maze.format": ("auto", "text", "num", "maz"),
+    "maze.byte_order": ("auto", "xy", "yx"),
+    "planner.name": ("bfs", "dijkstra", "astar", "student"),
+    "backend.name": ("sim", "serial", "simavr", "replay"),
+    "controller.implementation": ("python", "firmware"),
+    "localization.strategy": ("y_and_posts", "y_and_z"),
+    "sensors.reflectance.mode": ("on", "on_and_off"),
+    "landmarks.orientation": ("along_border", "across_border", "vertical"),
+    "landmarks.borders": ("all", "open"),
+}
+
+
+def build_run_config(cfg: DictConfig) -> RunConfig:
+    """Convert and validate; raises ConfigError (or OmegaConf's errors) naming the bad value."""
+    obj = OmegaConf.to_object(cfg)
+    if not isinstance(obj, RunConfig):  # composed without the run schema
+        raise ConfigError(f"config is a {type(obj).__name__}, expected RunConfig")
+    validate_choices(obj)
+    return obj
+
+
+def validate_choices(cfg: RunConfig) -> None:
+    for key, allowed in CHOICES.items():
+        value: object = cfg
+        for part in key.split("."):
+            value = getattr(value, part)
+        check_choice(key, str(value), allowed)
+
+
+def check_choice(key: str, value: str, allowed: Iterable[str]) -> None:
+    allowed = tuple(allowed)
+    if value not in allowed:
+        raise ConfigError(
+            f"{key}={value!r} is not one of {', '.join(allowed)}{suggest(value, allowed)}"
+        )
+
+
+def suggest(value: str, candidates: Iterable[str]) -> str:
+    close = difflib.get_close_matches(value, list(candidates), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def config_errors() -> tuple[type[BaseException], ...]:
+    """Exceptions that mean the config or the overrides are bad (exit status 2)."""
+    return (HydraException, OmegaConfBaseException, yaml.YAMLError)
+
+
+_NOISE = ("reference_type=", "object_type=", "Set the environment variable HYDRA_FULL_ERROR")
+_KEY_NOT_IN = re.compile(r"Key '(?P<key>[^']+)' not in '(?P<schema>\w+)'")
+
+
+def one_line(exc: BaseException) -> str:
+    """A multi-line library message as one line, with a 'did you mean' for unknown keys."""
+    parts = [str(exc)]
+    cause = exc.__cause__
+    if cause is not None and str(cause) not in parts[0]:
+        parts.append(str(cause))
+    lines = [
+        line.strip()
+        for part in parts
+        for line in part.splitlines()
+        if line.strip() and not line.strip().startswith(_NOISE)
+    ]
+    text = "; ".join(lines)
+    match = _KEY_NOT_IN.search(text)
+    if match:
+        fields = _schema_fields(match["schema"])
+        text += suggest(match["key"], fields)
+    return text
+
+
+def _schema_fields(class_name: str) -> list[str]:
+    cls = getattr(schema, class_name, None)
+    if cls is None or not dataclasses.is_dataclass(cls):
+        return []
+    return [f.name for f in dataclasses.fields(cls)]

@@ -1,0 +1,193 @@
+"""The command line as a user meets it: exit statuses, one-line errors, summary.json."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def cli(
+    tmp_path: Path, *overrides: str, cwd: Path | None = None
+) -> subprocess.CompletedProcess[str]:
+    env = {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "MAZEBOT_DEBUG")}
+    return subprocess.run(
+        [sys.executable, "-m", "mazebot_lab", f"hydra.run.dir={tmp_path / 'run'}", *overrides],
+        capture_output=True,
+        text=True,
+        cwd=cwd or ROOT,
+        env=env,
+        timeout=120,
+    )
+
+
+def summary(tmp_path: Path) -> dict[str, object]:
+    data = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert isinstance(data, dict)
+    return data
+
+
+def assert_bad_input(proc: subprocess.CompletedProcess[str], *needles: str) -> None:
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("error: ")
+    assert "Traceback" not in proc.stderr
+    for needle in needles:
+        assert needle in lines[0], lines[0]
+
+
+def test_dry_run_plans_and_converts(tmp_path: Path) -> None:
+    proc = cli(tmp_path, "maze=lab3", "dry_run=true")
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert s["outcome"] == "planned"
+    cells = s["planned_cells"]
+    assert isinstance(cells, list) and cells[0] == s["start"] and cells[-1] == s["target"]
+    actions = s["actions"]
+    assert isinstance(actions, list) and len(actions) == len(cells) and actions[-1] == 4
+    assert s["heading"] in ("N", "E", "S", "W")
+    assert "lab3" in proc.stdout and "planned" in proc.stdout
+
+
+def test_task_overrides(tmp_path: Path) -> None:
+    proc = cli(
+        tmp_path,
+        "maze=lab1",
+        "task.start=[0,0]",
+        "task.heading=E",
+        "task.target=[3,3]",
+        "dry_run=true",
+    )
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert (s["start"], s["heading"], s["target"]) == ([0, 0], "E", [3, 3])
+
+
+def test_maze_file_defaults_to_s_facing_open_side_and_the_central_goal(tmp_path: Path) -> None:
+    maze = tmp_path / "m.txt"
+    maze.write_text(
+        "o---o---o---o\n"
+        "|       | G |\n"
+        "o   o   o   o\n"
+        "|   |   |   |\n"
+        "o   o---o   o\n"
+        "| S         |\n"
+        "o---o---o---o\n"
+    )
+    proc = cli(tmp_path, "maze=file", f"maze.path={maze}", "dry_run=true")
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert (s["start"], s["heading"], s["target"]) == ([0, 0], "N", [2, 2])
+
+
+def test_missing_maze_file(tmp_path: Path) -> None:
+    assert_bad_input(
+        cli(tmp_path, "maze=file", "maze.path=nowhere.txt", "dry_run=true"), "nowhere.txt"
+    )
+
+
+def test_open_maze_names_cell_and_side(tmp_path: Path) -> None:
+    maze = tmp_path / "open.txt"
+    maze.write_text("o---o---o\n|       |\no   o---o\n|        \no---o---o\n")
+    assert_bad_input(
+        cli(tmp_path, "maze=file", f"maze.path={maze}", "dry_run=true"), "(1, 0)", "east"
+    )
+
+
+def test_one_sided_wall_names_both_cells(tmp_path: Path) -> None:
+    maze = tmp_path / "one_sided.num"
+    # 2 x 1: cell (0,0) says east is closed, cell (1,0) says west is open
+    maze.write_text("0 0 1 1 1 1\n1 0 1 1 1 0\n")
+    assert_bad_input(
+        cli(tmp_path, "maze=file", f"maze.path={maze}", "dry_run=true"), "(0, 0)", "(1, 0)"
+    )
+
+
+def test_unreadable_maze_file(tmp_path: Path) -> None:
+    maze = tmp_path / "garbage.txt"
+    maze.write_bytes(b"\x00\xff\xfe not a maze")
+    proc = cli(tmp_path, "maze=file", f"maze.path={maze}", "dry_run=true")
+    assert_bad_input(proc)
+
+
+def test_start_outside_the_maze(tmp_path: Path) -> None:
+    assert_bad_input(
+        cli(tmp_path, "maze=lab1", "task.start=[9,0]", "dry_run=true"), "task.start", "[9, 0]"
+    )
+
+
+def test_target_outside_the_maze(tmp_path: Path) -> None:
+    assert_bad_input(
+        cli(tmp_path, "maze=lab1", "task.target=[0,-1]", "dry_run=true"), "task.target"
+    )
+
+
+def test_unreachable_target(tmp_path: Path) -> None:
+    maze = tmp_path / "split.txt"
+    maze.write_text("o---o---o---o\n|       |   |\no---o---o---o\n")
+    proc = cli(tmp_path, "maze=file", f"maze.path={maze}", "task.target=[2,0]", "dry_run=true")
+    assert_bad_input(proc, "unreachable", "[2, 0]")
+
+
+def test_bad_planner_entry(tmp_path: Path) -> None:
+    proc = cli(
+        tmp_path,
+        "planner=student",
+        "planner.entry=tests/data/planners/missing.py:plan",
+        "dry_run=true",
+    )
+    assert_bad_input(proc, "missing.py")
+
+
+def test_student_planner_without_entry(tmp_path: Path) -> None:
+    assert_bad_input(cli(tmp_path, "planner=student", "dry_run=true"), "planner.entry")
+
+
+def test_unknown_key_and_bad_type(tmp_path: Path) -> None:
+    assert_bad_input(cli(tmp_path, "maze.sizee=3", "dry_run=true"), "sizee")
+    assert_bad_input(cli(tmp_path, "seed=abc", "dry_run=true"), "abc")
+    assert_bad_input(cli(tmp_path, "maze=lab99", "dry_run=true"), "lab99")
+
+
+def test_invalid_student_plan_is_an_outcome_not_a_crash(tmp_path: Path) -> None:
+    # lab1 has a partition between (0, 0) and (1, 0); the routine walks east through it
+    proc = cli(
+        tmp_path,
+        "maze=lab1",
+        "task.start=[0,0]",
+        "task.target=[3,0]",
+        "planner=student",
+        "planner.entry=tests/data/planners/through_wall.py:plan",
+        "dry_run=true",
+    )
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert s["outcome"] == "invalid_plan"
+    assert isinstance(s["reason"], str) and "partition" in s["reason"]
+
+
+def test_student_planner_that_raises(tmp_path: Path) -> None:
+    proc = cli(
+        tmp_path,
+        "planner=student",
+        "planner.entry=tests/data/planners/raises.py:plan",
+        "dry_run=true",
+    )
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert s["outcome"] == "invalid_plan" and "raised" in str(s["reason"])
+
+
+@pytest.mark.parametrize("planner", ["bfs", "dijkstra", "astar"])
+def test_builtin_planners_give_shortest_paths(tmp_path: Path, planner: str) -> None:
+    proc = cli(tmp_path, "maze=lab5", f"planner={planner}", "dry_run=true")
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert len(s["planned_cells"]) == s["shortest_path_cells"] + 1  # type: ignore[operator, arg-type]

@@ -1,0 +1,118 @@
+"""Every option of every config group composes against its schema and builds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_module
+from omegaconf.errors import ValidationError
+
+from mazebot_lab.config.build import build_run_config, one_line
+from mazebot_lab.config.schema import GROUPS, RunConfig
+from mazebot_lab.config.store import register
+from mazebot_lab.errors import ConfigError
+from mazebot_lab.maze.load import load_maze
+from mazebot_lab.robot.tables import ControlTables
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def options(group: str) -> list[str]:
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+def compose_run(overrides: list[str]) -> RunConfig:
+    register()
+    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
+        return build_run_config(compose("config", overrides=overrides))
+
+
+def test_every_group_of_the_design_has_options() -> None:
+    for group in GROUPS:
+        assert options(group), f"conf/{group}/ has no option files"
+
+
+@pytest.mark.parametrize(
+    "group,option", [(g, o) for g in GROUPS for o in options(g) if (g, o) != ("maze", "file")]
+)
+def test_every_option_composes_and_builds(group: str, option: str) -> None:
+    overrides = [f"{group}={option}"]
+    if group == "planner" and option == "student":
+        overrides.append("planner.entry=tests/data/planners/good.py:plan")
+    if group == "backend" and option == "replay":
+        overrides.append("backend.log=run.mcap")
+    cfg = compose_run(overrides)
+    assert isinstance(cfg, RunConfig)
+    assert isinstance(getattr(cfg, group), GROUPS[group])
+    # build what the group describes
+    maze = load_maze(cfg.maze, CONF.parent)
+    maze.validate()
+    tables = ControlTables.from_config(cfg.controller)
+    assert tables is not None
+
+
+def test_maze_file_option_needs_a_path() -> None:
+    cfg = compose_run(["maze=file"])
+    with pytest.raises(ConfigError, match=r"maze\.path"):
+        load_maze(cfg.maze, CONF.parent)
+
+
+def test_unknown_key_fails_at_composition_with_a_suggestion() -> None:
+    with pytest.raises(Exception) as info:
+        compose_run(["maze.staart=[0,0]"])
+    message = one_line(info.value)
+    assert "staart" in message and "did you mean 'start'" in message
+
+
+def test_wrong_type_fails_at_composition() -> None:
+    with pytest.raises(Exception) as info:
+        compose_run(["seed=abc"])
+    assert isinstance(info.value.__cause__, ValidationError) or "abc" in str(info.value)
+
+
+def test_a_misspelt_key_in_an_option_file_fails(tmp_path: Path) -> None:
+    # the schema is strict: a misspelt key in a user's YAML option is an error, not ignored
+    (tmp_path / "controller").mkdir()
+    (tmp_path / "controller" / "mine.yaml").write_text(
+        "defaults:\n  - paper\n  - _self_\nfront_stop: 50\n"
+    )
+    with pytest.raises(Exception) as info:
+        compose_run([f"hydra.searchpath=[file://{tmp_path}]", "controller=mine"])
+    assert "front_stop" in one_line(info.value)
+    assert "did you mean 'front_stop_us'" in one_line(info.value)
+
+
+def test_bad_heading_names_the_value() -> None:
+    with pytest.raises(Exception) as info:
+        compose_run(["task.heading=Q"])
+    assert "Q" in one_line(info.value)
+
+
+def test_bad_choice_names_the_value_and_the_nearest() -> None:
+    with pytest.raises(ConfigError, match="did you mean 'on_and_off'"):
+        compose_run(["sensors.reflectance.mode=on_and_of"])
+
+
+def test_inconsistent_table4_bins_are_rejected() -> None:
+    cfg = compose_run(["controller.linear.td_left_bins_us=[[0,38],[40,80],[81,150],[151,2000]]"])
+    with pytest.raises(ConfigError, match="39"):
+        ControlTables.from_config(cfg.controller)
+
+
+def test_duty_out_of_range_is_rejected() -> None:
+    cfg = compose_run(["controller.linear.duty.KD=[300,90]"])
+    with pytest.raises(ConfigError, match="300"):
+        ControlTables.from_config(cfg.controller)
+
+
+def test_controller_holds_the_papers_tables() -> None:
+    cfg = compose_run([])
+    c = cfg.controller
+    assert [t.pulses for t in c.spot_turns] == [[0, 0], [6, 6], [6, 6], [13, 13], [0, 0]]
+    assert [t.dir for t in c.spot_turns] == [[1, 1], [0, 1], [1, 0], [0, 1], [1, 1]]
+    assert c.linear.duty == {"KD": [90, 90], "TL": [50, 120], "TR": [120, 50]}
+    assert c.linear.table[3] == ["TL", "KD", "TR", "KD"]
+    assert (c.front_stop_us, c.entrance_pulses, c.plan_request_body_fraction) == (60, 15, 0.5)
+    assert c.border.y_threshold_uT == -300
+    assert (c.border.post_left_us, c.border.post_right_us) == ([0, 38], [0, 39])
