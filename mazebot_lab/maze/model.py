@@ -8,7 +8,6 @@ left of cell (i, y) (i = 0 is the west boundary, i = width the east one).
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -219,17 +218,13 @@ class Maze:
 
     def distances_from(self, cell: Cell) -> npt.NDArray[np.int64]:
         """Breadth-first distances (in cells) from ``cell`` to every cell, -1 if unreachable."""
-        dist = np.full((self.height, self.width), -1, dtype=np.int64)
-        dist[cell[1], cell[0]] = 0
-        queue = deque([cell])
-        while queue:
-            c = queue.popleft()
-            d = dist[c[1], c[0]] + 1
-            for _, n in self.open_neighbours(c):
-                if dist[n[1], n[0]] < 0:
-                    dist[n[1], n[0]] = d
-                    queue.append(n)
-        return dist
+        from scipy.sparse import csgraph
+
+        d = csgraph.shortest_path(
+            self.adjacency_sparse(), unweighted=True, indices=self.vertex(cell)
+        )
+        out = np.where(np.isinf(d), -1, d).astype(np.int64)
+        return out.reshape(self.height, self.width)
 
     def shortest_path_length(self, a: Cell, b: Cell) -> int | None:
         """Number of steps of a shortest path from a to b, or None if b is unreachable."""
