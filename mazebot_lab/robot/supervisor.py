@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from enum import Enum
+from enum import StrEnum
 from typing import NamedTuple
 
 from mazebot_lab.link.messages import (
@@ -37,7 +37,7 @@ from mazebot_lab.robot.tables import STOP_ACTION, Decision
 from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
 
 
-class Operation(str, Enum):
+class Operation(StrEnum):
     """The supervising level's operations, as the log's /control/state ``operation``."""
 
     CHANGE_ORIENTATION = "change_orientation"

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from types import MappingProxyType
 from typing import Any, TypeGuard
 
@@ -26,7 +26,7 @@ STOP_ACTION = 4
 IMPLEMENTATIONS = ("python", "firmware")
 
 
-class Decision(str, Enum):
+class Decision(StrEnum):
     """Table 4's control actions for linear displacement."""
 
     KD = "KD"  # keep direction (robot in the middle, or position unknown)
