@@ -35,9 +35,11 @@ def robot_in(maze: Maze, cell: tuple[int, int], theta_rad: float) -> RobotBody:
     return robot
 
 
-def drive(robot: RobotBody, v_left_mps: float, v_right_mps: float, seconds: float) -> None:
-    for _ in range(round(seconds / DT_S)):
-        robot.step(v_left_mps, v_right_mps, DT_S)
+def drive(
+    robot: RobotBody, v_left_mps: float, v_right_mps: float, seconds: float
+) -> tuple[list[float], list[float]]:
+    steps = round(seconds / DT_S)
+    return robot.drive([v_left_mps] * steps, [v_right_mps] * steps, DT_S)
 
 
 def test_on_open_floor_the_body_moves_at_the_wheels_speed() -> None:
@@ -62,7 +64,7 @@ def test_the_wheels_opposite_turn_the_body_on_the_spot() -> None:
 def test_each_wheels_ground_speed_comes_from_the_body_motion() -> None:
     robot = robot_in(Maze.empty(3, 3), (1, 1), 0.0)
     drive(robot, 0.05, 0.15, 0.3)
-    left_mps, right_mps = robot.step(0.05, 0.15, DT_S)
+    (left_mps,), (right_mps,) = drive(robot, 0.05, 0.15, DT_S)
     assert left_mps == pytest.approx(0.05, rel=0.02)
     assert right_mps == pytest.approx(0.15, rel=0.02)
 
@@ -72,7 +74,7 @@ def test_driving_into_a_partition_is_stopped_by_it_and_counted_as_a_collision() 
     wall_face_m = 2 * CELL_M - PARTITION_THICKNESS_M / 2
     front_m = ROBOT.body_length_m / 2
     for _ in range(round(3.0 / DT_S)):  # full speed for 3 s: 1.2 m of wheel travel
-        left_mps, right_mps = robot.step(0.4, 0.4, DT_S)
+        (left_mps,), (right_mps,) = drive(robot, 0.4, 0.4, DT_S)
         assert robot.pose().y_m + front_m < wall_face_m + 0.001  # never through the wall
     assert robot.pose().y_m + front_m == pytest.approx(wall_face_m, abs=0.001)
     assert abs(left_mps) < 0.01 and abs(right_mps) < 0.01  # the wheels slip, the body stays

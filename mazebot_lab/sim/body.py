@@ -10,6 +10,7 @@ the tyres' traction. Robot frame: x forward, y left, origin at the body centre.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -87,27 +88,39 @@ class RobotBody:
             body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.body)
 
-    def step(self, v_left_mps: float, v_right_mps: float, dt_s: float) -> tuple[float, float]:
-        """Drive the wheels at these rim speeds for one physics step.
+    def drive(
+        self, left_mps: Sequence[float], right_mps: Sequence[float], dt_s: float
+    ) -> tuple[list[float], list[float]]:
+        """Run one physics step of ``dt_s`` per pair of wheel rim speeds (m/s, + forward).
 
-        Returns each wheel's ground speed (m/s, + forward) after the step, from the body's
-        actual motion: what the wheel really rolled, however hard the motor pushed.
+        Returns each wheel's ground speed (m/s) over each step, from the body's actual
+        motion: what the wheel really rolled, however hard the motor pushed.
         """
         body = self.body
-        angle = body.angle
-        cos_a = math.cos(angle)
-        sin_a = math.sin(angle)
-        v_mps = (v_left_mps + v_right_mps) / 2
-        self.control.velocity = (v_mps * cos_a, v_mps * sin_a)
-        self.control.angular_velocity = (v_right_mps - v_left_mps) / (2 * self.half_track_m)
-        self.t_s += dt_s
-        self.space.step(dt_s)
-        # The axle's forward speed equals the body's (rotation about any point on the
-        # x axis adds nothing along x); each wheel adds its share of the rotation.
-        vx, vy = body.velocity
-        forward_mps = vx * math.cos(body.angle) + vy * math.sin(body.angle)
-        spin_mps = body.angular_velocity * self.half_track_m
-        return forward_mps - spin_mps, forward_mps + spin_mps
+        control = self.control
+        step = self.space.step
+        half_track_m = self.half_track_m
+        cos = math.cos
+        sin = math.sin
+        ground_left: list[float] = []
+        ground_right: list[float] = []
+        for v_left, v_right in zip(left_mps, right_mps, strict=True):
+            angle = body.angle
+            cos_a = cos(angle)
+            sin_a = sin(angle)
+            v_mps = (v_left + v_right) * 0.5
+            control.velocity = (v_mps * cos_a, v_mps * sin_a)
+            control.angular_velocity = (v_right - v_left) / (2 * half_track_m)
+            self.t_s += dt_s
+            step(dt_s)
+            # The axle's forward speed equals the body's (rotation about any point on the
+            # x axis adds nothing along x); each wheel adds its share of the rotation.
+            vx, vy = body.velocity
+            forward_mps = vx * cos_a + vy * sin_a
+            spin_mps = body.angular_velocity * half_track_m
+            ground_left.append(forward_mps - spin_mps)
+            ground_right.append(forward_mps + spin_mps)
+        return ground_left, ground_right
 
     def pose(self) -> Pose:
         """The body centre and heading, theta in [-pi, pi]."""

@@ -47,18 +47,33 @@ def target_speed_mps(duty: int, rd: int, gain: float, cfg: MotorConfig) -> float
     return speed_mps if rd == 1 else -speed_mps
 
 
-def _approach(
-    v_mps: float, duty: int, rd: int, gain: float, dt_s: float, cfg: MotorConfig
-) -> float:
+def _side_speeds(
+    v_mps: float, duty: int, rd: int, gain: float, dt_s: float, steps: int, cfg: MotorConfig
+) -> list[float]:
     tau_s = cfg.coast_time_constant_s if duty == 0 else cfg.time_constant_s
     target_mps = target_speed_mps(duty, rd, gain, cfg)
     # Exact for a command held over dt_s, so any step size gives the same trajectory.
-    return target_mps + (v_mps - target_mps) * math.exp(-dt_s / tau_s)
+    decay = math.exp(-dt_s / tau_s)
+    speeds = []
+    for _ in range(steps):
+        v_mps = target_mps + (v_mps - target_mps) * decay
+        speeds.append(v_mps)
+    return speeds
+
+
+def motor_steps(
+    state: MotorState, cmd: MotorCommand, dt_s: float, steps: int, cfg: MotorConfig
+) -> tuple[list[float], list[float]]:
+    """Each wheel's speed (m/s) after each of ``steps`` steps of ``dt_s`` holding ``cmd``."""
+    return (
+        _side_speeds(state.left_mps, cmd.duty_left, cmd.dir_left, cfg.left_gain, dt_s, steps, cfg),
+        _side_speeds(
+            state.right_mps, cmd.duty_right, cmd.dir_right, cfg.right_gain, dt_s, steps, cfg
+        ),
+    )
 
 
 def motor_step(state: MotorState, cmd: MotorCommand, dt_s: float, cfg: MotorConfig) -> MotorState:
     """Both wheels' speeds after holding ``cmd`` for ``dt_s`` seconds."""
-    return MotorState(
-        _approach(state.left_mps, cmd.duty_left, cmd.dir_left, cfg.left_gain, dt_s, cfg),
-        _approach(state.right_mps, cmd.duty_right, cmd.dir_right, cfg.right_gain, dt_s, cfg),
-    )
+    (left_mps,), (right_mps,) = motor_steps(state, cmd, dt_s, 1, cfg)
+    return MotorState(left_mps, right_mps)

@@ -21,7 +21,7 @@ from mazebot_lab.sim.camera import CameraReading, observe
 from mazebot_lab.sim.encoders import EncoderState, disc_pins, poll, poll_times_s, pulse_m
 from mazebot_lab.sim.frames import MotorCommand, SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
-from mazebot_lab.sim.motors import MotorState, check_command, motor_step
+from mazebot_lab.sim.motors import MotorState, check_command, motor_steps
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
 
@@ -52,12 +52,10 @@ class Simulator:
         self.substeps = _substeps(cfg.backend.physics_rate_hz, cfg.controller.loop_rate_hz)
         self.dt_s = 1.0 / cfg.backend.physics_rate_hz
         camera_hz = cfg.sensors.camera.rate_hz
-        if not 0 < camera_hz <= cfg.backend.physics_rate_hz:
-            raise ConfigError(
-                f"sensors.camera.rate_hz {camera_hz} must be in (0, physics_rate_hz "
-                f"{cfg.backend.physics_rate_hz}]"
-            )
-        self.camera_every = round(cfg.backend.physics_rate_hz / camera_hz)  # substeps
+        if not camera_hz > 0:
+            raise ConfigError(f"sensors.camera.rate_hz {camera_hz} must be positive")
+        # A camera frame is taken at the first control tick at or after it falls due.
+        self.camera_period_s = 1.0 / camera_hz
         self.pulse_m = pulse_m(cfg.robot.wheel_diameter_m, cfg.robot.encoder_counts_per_rev)
         self.reflectance = ReflectanceArray(
             cfg.robot.sensors, cfg.sensors.reflectance, cfg.lighting, rng
@@ -74,6 +72,7 @@ class Simulator:
         self._travel_m = (0.0, 0.0)  # each wheel's signed travel, disc phase included
         self._encoders = (EncoderState(0), EncoderState(0))
         self._camera: CameraReading | None = None
+        self._camera_due_s = 0.0
 
     @property
     def t_s(self) -> float:
@@ -104,46 +103,43 @@ class Simulator:
         pins = disc_pins(np.array(self._travel_m), self.pulse_m, self.cfg.sensors.encoders)
         self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
+        self._camera_due_s = self.camera_period_s
         return self._sense()
 
     def step_control(self, cmd: MotorCommand) -> SensorFrame:
         """Hold ``cmd`` for one control period; the frame sensed at its end."""
         check_command(cmd)
         body = self.body
-        step = body.step
-        motors_cfg = self.cfg.robot.motors
-        dt_s = self.dt_s
-        motor = self._motor
-        left_m, right_m = self._travel_m
-        rows = self._travel_rows
-        rows[0, 0] = left_m
-        rows[1, 0] = right_m
         t0_s = self.t_s
-        first = self._step_index
-        for k in range(1, self.substeps + 1):
-            motor = motor_step(motor, cmd, dt_s, motors_cfg)
-            ground_left_mps, ground_right_mps = step(motor.left_mps, motor.right_mps, dt_s)
-            left_m += ground_left_mps * dt_s
-            right_m += ground_right_mps * dt_s
-            rows[0, k] = left_m
-            rows[1, k] = right_m
-            if (first + k) % self.camera_every == 0:
-                t_s = (first + k) * dt_s
-                self._camera = observe(body.pose(), t_s, self.cfg.sensors.camera, self.rng)
-        self._step_index = first + self.substeps
-        self._motor = motor
-        self._travel_m = (left_m, right_m)
-        self._poll_encoders(t0_s)
+        left_mps, right_mps = motor_steps(
+            self._motor, cmd, self.dt_s, self.substeps, self.cfg.robot.motors
+        )
+        body.t_s = t0_s
+        ground_left, ground_right = body.drive(left_mps, right_mps, self.dt_s)
+        self._step_index += self.substeps
+        self._motor = MotorState(left_mps[-1], right_mps[-1])
+        self._poll_encoders(t0_s, ground_left, ground_right)
+        if self.t_s >= self._camera_due_s - 1e-9:
+            self._camera = observe(body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
+            self._camera_due_s += self.camera_period_s
         return self._sense()
 
-    def _poll_encoders(self, t0_s: float) -> None:
+    def _poll_encoders(
+        self, t0_s: float, ground_left: list[float], ground_right: list[float]
+    ) -> None:
+        """Poll both encoders over the period just run (ground speeds per substep, m/s)."""
         enc_cfg = self.cfg.sensors.encoders
         polls_s = poll_times_s(t0_s, self.t_s, enc_cfg.poll_rate_hz) - t0_s
-        left, right = (
-            poll(state, disc_pins(np.interp(polls_s, self._offsets_s, row), self.pulse_m, enc_cfg))
-            for state, row in zip(self._encoders, self._travel_rows, strict=True)
-        )
-        self._encoders = (left, right)
+        rows = self._travel_rows  # each wheel's travel at the substep boundaries
+        rows[:, 0] = self._travel_m
+        rows[0, 1:] = ground_left
+        rows[1, 1:] = ground_right
+        rows[:, 1:] *= self.dt_s
+        np.cumsum(rows, axis=1, out=rows)
+        self._travel_m = (float(rows[0, -1]), float(rows[1, -1]))
+        polled = np.array([np.interp(polls_s, self._offsets_s, travel) for travel in rows])
+        pins = disc_pins(polled, self.pulse_m, enc_cfg)
+        self._encoders = (poll(self._encoders[0], pins[0]), poll(self._encoders[1], pins[1]))
 
     def _sense(self) -> SensorFrame:
         pose = self.body.pose()

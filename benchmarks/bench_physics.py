@@ -1,0 +1,156 @@
+"""Physics speed: the bare pymunk floor against the simulator with its sensors (DESIGN 6).
+
+Both drive the robot in lab3's walls with one scripted command sequence (drive, turn,
+stop, reverse), measured side by side in one process:
+- floor: the same pymunk steps, the control body following the wheels each step at each
+  command's steady speed, and nothing else (no motor model, encoders, sensors or
+  recording); also ``space.step`` alone, the control body set once a period;
+- simulator: ``Simulator.step_control``, with the reflective sensors and the
+  magnetometer read once a control period and the camera at its rate.
+Target: the simulator at most 2x the floor and at least 300x real time.
+
+Prints the figures and writes them to benchmarks/results/physics.json.
+Usage: python benchmarks/bench_physics.py [--seconds 60] [--rates 200 400 500 1000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+from hydra import compose, initialize_config_module
+
+from mazebot_lab.config.build import build_run_config
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.config.store import register
+from mazebot_lab.geometry import Heading, Pose, cell_centre_m
+from mazebot_lab.maze.load import load_maze
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.sim.body import RobotBody
+from mazebot_lab.sim.frames import STOP, MotorCommand
+from mazebot_lab.sim.motors import target_speed_mps
+from mazebot_lab.sim.simulator import Simulator
+from mazebot_lab.sim.world import build_space
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results" / "physics.json"
+SCRIPT = (
+    MotorCommand(90, 90, 1, 1),
+    MotorCommand(120, 50, 1, 1),
+    MotorCommand(90, 90, 0, 1),
+    STOP,
+    MotorCommand(50, 120, 0, 0),
+)
+
+
+def command(i: int) -> MotorCommand:
+    return SCRIPT[(i // 15) % len(SCRIPT)]
+
+
+def load_config() -> RunConfig:
+    register()
+    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
+        return build_run_config(compose("config", overrides=["maze=lab3"]))
+
+
+def start_of(maze: Maze) -> tuple[int, int]:
+    return maze.start or (0, 0)
+
+
+def floor(maze: Maze, cfg: RunConfig, periods: int, drive: bool) -> float:
+    """Wall seconds for the bare pymunk steps of ``periods`` control periods.
+
+    With ``drive``, the control body follows the wheels every step (``RobotBody.drive``,
+    the least the robot needs to move right) at each command's steady speed; without it,
+    the control body is set once a period and only ``space.step`` runs.
+    """
+    robot = RobotBody(build_space(maze), cfg.robot)
+    robot.place(Pose(*cell_centre_m(start_of(maze)), Heading.N.theta_rad))
+    space, control, body = robot.space, robot.control, robot.body
+    substeps = round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
+    dt_s = 1.0 / cfg.backend.physics_rate_hz
+    motors = cfg.robot.motors
+    begin = time.perf_counter()
+    for i in range(periods):
+        cmd = command(i)
+        v_left = target_speed_mps(cmd.duty_left, cmd.dir_left, motors.left_gain, motors)
+        v_right = target_speed_mps(cmd.duty_right, cmd.dir_right, motors.right_gain, motors)
+        if drive:
+            robot.drive([v_left] * substeps, [v_right] * substeps, dt_s)
+            continue
+        v_mps = (v_left + v_right) / 2
+        control.velocity = (v_mps * math.cos(body.angle), v_mps * math.sin(body.angle))
+        control.angular_velocity = (v_right - v_left) / cfg.robot.wheel_track_m
+        for _ in range(substeps):
+            space.step(dt_s)
+    return time.perf_counter() - begin
+
+
+def simulator(maze: Maze, cfg: RunConfig, periods: int) -> tuple[float, int]:
+    """Wall seconds for ``periods`` control steps of the simulator, and its collisions."""
+    sim = Simulator(maze, cfg, np.random.default_rng(0))
+    sim.reset(start_of(maze), Heading.N)
+    begin = time.perf_counter()
+    for i in range(periods):
+        sim.step_control(command(i))
+        sim.camera()
+    return time.perf_counter() - begin, len(sim.collisions)
+
+
+def measure(maze: Maze, cfg: RunConfig, seconds: float) -> dict[str, float]:
+    periods = round(seconds * cfg.controller.loop_rate_hz)
+    steps = periods * round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
+    step_only_s = min(floor(maze, cfg, periods, drive=False) for _ in range(3))
+    floor_s = min(floor(maze, cfg, periods, drive=True) for _ in range(3))
+    sim_s, collisions = min(simulator(maze, cfg, periods) for _ in range(3))
+    return {
+        "physics_rate_hz": cfg.backend.physics_rate_hz,
+        "sim_seconds": seconds,
+        "physics_steps": steps,
+        "space_step_only_steps_per_s": steps / step_only_s,
+        "floor_steps_per_s": steps / floor_s,
+        "simulator_steps_per_s": steps / sim_s,
+        "ratio_simulator_to_floor": sim_s / floor_s,
+        "ratio_simulator_to_space_step_only": sim_s / step_only_s,
+        "floor_real_time_factor": seconds / floor_s,
+        "simulator_real_time_factor": seconds / sim_s,
+        "simulator_us_per_control_period": 1e6 * sim_s / periods,
+        "collisions": collisions,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run")
+    parser.add_argument("--rates", type=float, nargs="+", default=[200, 400, 500, 1000])
+    args = parser.parse_args()
+    cfg = load_config()
+    maze = load_maze(cfg.maze, ROOT)
+    rows = []
+    for rate_hz in args.rates:
+        rated = dataclasses.replace(
+            cfg, backend=dataclasses.replace(cfg.backend, physics_rate_hz=rate_hz)
+        )
+        row = measure(maze, rated, args.seconds)
+        rows.append(row)
+        print(
+            f"{rate_hz:6.0f} Hz: space.step only {row['space_step_only_steps_per_s']:8.0f}, "
+            f"floor {row['floor_steps_per_s']:8.0f} steps/s "
+            f"({row['floor_real_time_factor']:5.0f}x real time); simulator "
+            f"{row['simulator_steps_per_s']:8.0f} steps/s "
+            f"({row['simulator_real_time_factor']:5.0f}x real time, "
+            f"{row['simulator_us_per_control_period']:4.0f} us a period); "
+            f"ratio to floor {row['ratio_simulator_to_floor']:.2f}"
+        )
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    RESULTS.write_text(json.dumps({"maze": cfg.maze.name, "runs": rows}, indent=2) + "\n")
+    print(f"wrote {RESULTS.relative_to(ROOT)}")
+
+
+if __name__ == "__main__":
+    main()
