@@ -1,7 +1,12 @@
+# No ambient infrared: the sensors read the emitters' light only (the paper's calibration
+# experiments, section 3.1, were done "without any ambient light").
 defaults:
   - /schema/lighting/base@_here_
   - _self_
 
 name: dark
-ambient_td_us: 1.0e7   # no ambient infrared
-sensor_spread: 0.0
+ambient_td_us: 1.0e7      # us: emitter-off decay time in the diffuse light (far beyond the 2000 us timeout)
+sensor_spread: 0.0        # relative spread of the diffuse level between sensors
+window_azimuth_rad: null  # no window
+flicker_hz: 0
+flicker_depth: 0

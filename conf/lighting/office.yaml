@@ -1,9 +1,12 @@
+# Fluorescent office light: more infrared than the standard lighting, flickering at twice
+# the mains frequency. Still far weaker than the emitters at maze distances.
 defaults:
   - /schema/lighting/base@_here_
   - _self_
 
 name: office
-ambient_td_us: 2.0e4   # fluorescent light
-sensor_spread: 0.2
-flicker_hz: 100
-flicker_depth: 0.3
+ambient_td_us: 2.0e4      # us: emitter-off decay time in the diffuse light
+sensor_spread: 0.2        # relative spread of the diffuse level between sensors (lognormal sigma)
+window_azimuth_rad: null  # no window
+flicker_hz: 100           # Hz: twice the 50 Hz mains
+flicker_depth: 0.3        # the diffuse level swings +-30 %

@@ -1,7 +1,12 @@
+# The paper's standardised lighting: lamps with little infrared. A partition at 8 cm
+# (about 122 us) reads under 1 us shorter than in the dark.
 defaults:
   - /schema/lighting/base@_here_
   - _self_
 
 name: standard
-ambient_td_us: 1.0e5   # the paper's standardised lighting: little infrared
-sensor_spread: 0.1
+ambient_td_us: 1.0e5      # us: emitter-off decay time in the diffuse light
+sensor_spread: 0.1        # relative spread of the diffuse level between sensors (lognormal sigma)
+window_azimuth_rad: null  # no window
+flicker_hz: 0
+flicker_depth: 0

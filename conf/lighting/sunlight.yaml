@@ -1,11 +1,19 @@
+# Sunlight through a window (the paper's known failure, section 7): its infrared is as
+# strong as the emitters' own reflections, so every td shrinks, and a sensor looking
+# toward the window reads below the 60 us front-stop threshold even in open space.
+# Walls 100 mm tall cast shadows: a sensor with a wall between it and the window, within
+# (wall_height_m - sensor height) / tan(window_elevation_rad), gets no direct light.
 defaults:
   - /schema/lighting/base@_here_
   - _self_
 
 name: sunlight
-ambient_td_us: 150     # diffuse sunlight through a window
-sensor_spread: 0.2
-window_azimuth_rad: 0.0   # light comes from the east
-window_elevation_rad: 0.6
-direct_td_us: 25       # a sensor looking into the sun
-wall_height_m: 0.100
+ambient_td_us: 150        # us: emitter-off decay time in the diffuse daylight (every sensor)
+sensor_spread: 0.2        # relative spread of the diffuse level between sensors (lognormal sigma)
+window_azimuth_rad: 0.0   # rad, maze frame: the light comes from the east (+x)
+window_elevation_rad: 0.6 # rad: the sun 34 degrees above the horizon (shadows ~12 cm long)
+direct_td_us: 25          # us: emitter-off decay time of a sensor looking straight at the window
+direct_half_power_rad: 0.5 # rad: 29 degrees off the window a sensor gets half the direct light
+wall_height_m: 0.100      # m: partitions and posts
+flicker_hz: 0
+flicker_depth: 0

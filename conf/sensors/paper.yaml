@@ -4,25 +4,34 @@ defaults:
   - _self_
 
 name: paper
+# Reflective sensors (QTR-RC): td is the RC decay time, inversely proportional to the
+# phototransistor's current; shorter = more light. Calibrated so that Table 3 holds at the
+# positions it names (calibration/table3.py): a centred 94 mm body in the 172 mm corridor
+# has 3.9 cm each side, the close/middle boundary is a 2.5 cm gap (td 38), the far side of
+# a robot close to one wall about 5.3 cm (td 80): about 15 us per cm.
 reflectance:
-  mode: "on"                 # on | on_and_off (emitters-off reading subtracted)
-  rate_hz: 20
-  timeout_us: 2000
-  resolution_us: 4
-  read_noise_us: 3
-  gain_spread: 0.03
-  max_range_m: 0.40
-  beam_half_angle_rad: 0.26
-  partition_intercept_us: 0
-  partition_slope_us_per_cm: 15.2
-  partition_far_slope_us_per_cm: 60
-  partition_linear_max_cm: 32
-  post_mean_us: 12
-  post_spread_us: 10
+  mode: "on"                 # on | on_and_off (emitters-off reading compensated, QTR OnAndOff)
+  rate_hz: 20                # Hz
+  timeout_us: 2000           # us: readings clip here (no light seen)
+  resolution_us: 4           # us: micros() ticks on the 16 MHz AVR
+  read_noise_us: 3           # us, one sigma per reading
+  gain_spread: 0.03          # relative sensitivity spread between sensors, drawn once per run
+  max_range_m: 0.40          # m: no reflected light seen beyond
+  beam_half_angle_rad: 0.26  # rad: the emitter's cone (15 degrees)
+  n_rays: 5                  # rays across the cone
+  partition_intercept_us: 0  # us: td of a partition at 0 cm
+  partition_slope_us_per_cm: 15.2      # us/cm from 0 to partition_linear_max_cm
+  partition_far_slope_us_per_cm: 190   # us/cm beyond: reaches the timeout near 40 cm
+  partition_linear_max_cm: 32          # cm
+  post_mean_us: 12           # us: median td of an aluminium post's glint (square on, within range)
+  post_spread_us: 10         # us: its erratic spread (lognormal)
+  post_glint_range_m: 0.08   # m: the glint saturates up to here, then fades as 1/l^3
+  post_specular_width_rad: 0.12  # rad: one-sigma width of the aluminium's specular lobe
+# Magnetometer HMC5883L, in the paper's units.
 magnetometer:
-  rate_hz: 20
-  noise_uT: 4
-  range_uT: 800
+  rate_hz: 20                # Hz
+  noise_uT: 4                # uT, one sigma per axis
+  range_uT: 800              # uT: readings clip to +-range_uT
 encoders:
   poll_rate_hz: 1000
   slip: 0.0

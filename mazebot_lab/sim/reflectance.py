@@ -1,0 +1,203 @@
+"""The four reflective sensors (IR emitter + phototransistor, read the Pololu QTR-RC way).
+
+The RC decay time td is inversely proportional to the phototransistor's current, so light
+sources add as currents (1/td):
+
+- Partitions (white, diffuse): the paper's characteristic td_lin(l) for a partition square
+  to the beam at l cm, summed over the beam's rays with a Gaussian beam profile and
+  Lambert's cosine, normalised so a square-on partition reads exactly td_lin(l).
+- Posts (bare aluminium): a ray meeting a post face near head-on returns a specular glint
+  that saturates the phototransistor within a few cm: near zero and erratic, with no
+  usable distance dependence there. Farther away it fades as 1/l^3, or the front sensors
+  would stop the robot at every post across a long corridor.
+- Ambient infrared (lighting.py) adds its own current: td = 1 / (1/td_r + 1/td_ambient).
+
+Then per-sensor gain (drawn once), read noise, the timer's 4 us ticks and the 2000 us
+timeout. In ``on_and_off`` mode a second reading with the emitters off is taken and the
+ambient current is subtracted: 1/td_comp = 1/td_on - 1/td_off.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+
+from mazebot_lab.config.schema import LightingConfig, ReflectanceConfig, SensorMount
+from mazebot_lab.errors import ConfigError
+from mazebot_lab.geometry import Pose
+from mazebot_lab.sim import rays
+from mazebot_lab.sim.lighting import ambient_td_us
+from mazebot_lab.sim.rays import FloatArray
+from mazebot_lab.sim.world import POST
+
+Td4 = tuple[float, float, float, float]
+MODES = ("on", "on_and_off")
+# How long the emitters-off reading starts after the emitters-on one (s): QTR reads both
+# within one loop iteration, about one timeout apart.
+_OFF_READ_DELAY_S = 0.002
+
+
+@dataclass(frozen=True)
+class ReflectanceReading:
+    """One 20 Hz reading, us, in mount order (front_left, front_right, side_left, side_right).
+
+    In on_and_off mode ``td_us`` is the compensated value and ``off_td_us`` the
+    emitters-off reading; in on mode ``off_td_us`` is None.
+    """
+
+    td_us: Td4
+    off_td_us: Td4 | None = None
+
+
+def partition_td_us(distance_m: FloatArray, cfg: ReflectanceConfig) -> FloatArray:
+    """td (us) of a partition square to the beam at ``distance_m``: linear, steeper beyond."""
+    l_cm = np.maximum(distance_m, 0.0) * 100.0
+    linear_max = cfg.partition_linear_max_cm
+    near = cfg.partition_intercept_us + cfg.partition_slope_us_per_cm * l_cm
+    far = (
+        cfg.partition_intercept_us
+        + cfg.partition_slope_us_per_cm * linear_max
+        + cfg.partition_far_slope_us_per_cm * (l_cm - linear_max)
+    )
+    return np.where(l_cm <= linear_max, near, far)
+
+
+class ReflectanceArray:
+    """The robot's reflective sensors; each sensor's gain and ambient share drawn once."""
+
+    def __init__(
+        self,
+        mounts: Sequence[SensorMount],
+        cfg: ReflectanceConfig,
+        lighting: LightingConfig,
+        rng: np.random.Generator,
+    ) -> None:
+        if len(mounts) != 4:
+            raise ConfigError(
+                f"reflectance needs 4 sensor mounts (front_left, front_right, side_left, "
+                f"side_right), got {len(mounts)}: {[m.name for m in mounts]}"
+            )
+        if cfg.mode not in MODES:
+            raise ConfigError(f"sensors.reflectance.mode={cfg.mode!r} is not one of {MODES}")
+        if cfg.n_rays < 1:
+            raise ConfigError(f"sensors.reflectance.n_rays={cfg.n_rays} must be at least 1")
+        self.mounts = tuple(mounts)
+        self.cfg = cfg
+        self.lighting = lighting
+        self.gains = np.clip(1.0 + cfg.gain_spread * rng.standard_normal(4), 0.5, 1.5)
+        # The diffuse level differs between sensors (housing, aim): a lognormal share.
+        self.ambient_shares = np.exp(lighting.sensor_spread * rng.standard_normal(4))
+        self._mount_x = np.array([m.x_m for m in mounts])
+        self._mount_y = np.array([m.y_m for m in mounts])
+        self._mount_angle = np.array([m.angle_rad for m in mounts])
+        n = cfg.n_rays
+        half = cfg.beam_half_angle_rad
+        self._offsets = np.linspace(-half, half, n) if n > 1 else np.zeros(1)
+        sigma = max(half / 2.0, 1e-9)
+        self._weights = np.exp(-0.5 * (self._offsets / sigma) ** 2)
+        # A square-on partition: ray i meets it at l / cos(a_i) with incidence a_i, and
+        # td_lin is proportional to distance, so its current share is w_i cos^2(a_i).
+        self._norm = float(np.sum(self._weights * np.cos(self._offsets) ** 2))
+        self._glint_sigma = math.log1p(cfg.post_spread_us / max(cfg.post_mean_us, 1e-9))
+
+    def sensor_origins(self, pose: Pose) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Each sensor's position (m) and beam direction (rad) in the maze frame."""
+        cos_t, sin_t = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+        x = pose.x_m + self._mount_x * cos_t - self._mount_y * sin_t
+        y = pose.y_m + self._mount_x * sin_t + self._mount_y * cos_t
+        return x, y, pose.theta_rad + self._mount_angle
+
+    def reflected_current(
+        self, space: pymunk.Space, pose: Pose, rng: np.random.Generator
+    ) -> FloatArray:
+        """The emitters' light that comes back to each sensor (1/us, nominal gain)."""
+        cfg = self.cfg
+        x, y, beam = self.sensor_origins(pose)
+        n = len(self._offsets)
+        traced = rays.boxes_of(space).trace(
+            np.repeat(x, n),
+            np.repeat(y, n),
+            (beam[:, None] + self._offsets).ravel(),
+            cfg.max_range_m,
+        )
+        met = (traced.material != rays.NO_MATERIAL).reshape(4, n)
+        dist = np.where(met, traced.distance_m.reshape(4, n), 1.0)
+        # Partitions and the diffuse part of posts: Lambert's cosine.
+        cos_incidence = traced.cos_incidence.reshape(4, n)
+        diffuse = np.where(met, cos_incidence / partition_td_us(dist, cfg), 0.0)
+        diffuse_current: FloatArray = (diffuse * self._weights).sum(axis=1) / self._norm
+        glint_td_us = cfg.post_mean_us * np.exp(self._glint_sigma * rng.standard_normal(4))
+        post = traced.material.reshape(4, n) == POST
+        if not post.any():
+            return diffuse_current
+        incidence = np.arccos(np.clip(cos_incidence, 0.0, 1.0))
+        lobe = np.exp(-0.5 * (incidence / cfg.post_specular_width_rad) ** 2)
+        fade = (cfg.post_glint_range_m / np.maximum(dist, 1e-3)) ** 3
+        glint = (np.where(post, lobe * fade, 0.0) * self._weights).sum(axis=1)
+        current: FloatArray = diffuse_current + glint / glint_td_us
+        return current
+
+    def _digitise(self, td_us: FloatArray, rng: np.random.Generator) -> FloatArray:
+        """Noise, then the timer: td counted in whole ticks from a random tick phase (so the
+        count is unbiased), clipped to [0, timeout]."""
+        cfg = self.cfg
+        noisy = np.minimum(td_us, cfg.timeout_us) + cfg.read_noise_us * rng.standard_normal(4)
+        phase = rng.uniform(0.0, cfg.resolution_us, 4)
+        ticks = np.floor((noisy + phase) / cfg.resolution_us) * cfg.resolution_us
+        return np.clip(ticks, 0.0, cfg.timeout_us)
+
+    def _ambient_td_us(self, pose: Pose, t_s: float, space: pymunk.Space) -> FloatArray:
+        x, y, beam = self.sensor_origins(pose)
+        gain = self.gains * self.ambient_shares
+        return np.array(
+            [
+                ambient_td_us(
+                    self.lighting,
+                    (float(x[i]), float(y[i])),
+                    float(beam[i]),
+                    t_s,
+                    space,
+                    float(gain[i]),
+                    self.mounts[i].height_m,
+                )
+                for i in range(4)
+            ]
+        )
+
+    def read(
+        self, space: pymunk.Space, pose: Pose, t_s: float, rng: np.random.Generator
+    ) -> ReflectanceReading:
+        """One reading of all four sensors at ``pose`` (maze frame) and sim time ``t_s``."""
+        reflected = self.gains * self.reflected_current(space, pose, rng)
+        on_td = self._digitise(1.0 / (reflected + 1.0 / self._ambient_td_us(pose, t_s, space)), rng)
+        if self.cfg.mode == "on":
+            return ReflectanceReading(_td4(on_td))
+        off_td = self._digitise(self._ambient_td_us(pose, t_s + _OFF_READ_DELAY_S, space), rng)
+        compensated = [
+            self.compensate(float(a), float(b)) for a, b in zip(on_td, off_td, strict=True)
+        ]
+        return ReflectanceReading(_td4(np.array(compensated)), _td4(off_td))
+
+    def compensate(self, on_td_us: float, off_td_us: float) -> float:
+        """Subtract the ambient current: 1/td = 1/td_on - 1/td_off, clipped to the timeout.
+
+        An emitters-off reading at the timeout means less ambient light than the timer can
+        see: nothing is subtracted.
+        """
+        timeout = self.cfg.timeout_us
+        if on_td_us >= timeout:
+            return timeout
+        floor_us = 0.5 * self.cfg.resolution_us
+        on_current = 1.0 / max(on_td_us, floor_us)
+        off_current = 0.0 if off_td_us >= timeout else 1.0 / max(off_td_us, floor_us)
+        current = on_current - off_current
+        return timeout if current <= 1.0 / timeout else 1.0 / current
+
+
+def _td4(values: FloatArray) -> Td4:
+    a, b, c, d = (float(v) for v in values)
+    return (a, b, c, d)
