@@ -13,6 +13,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from test_tables import paper_run_config, paper_tables
 
 from mazebot_lab.geometry import CELL_M
@@ -280,3 +282,60 @@ def test_the_state_is_a_copy_to_inspect() -> None:
     assert (state.reset_left, state.reset_right) == (100, 200)
     state.operation = Operation.IDLE
     assert robot.state.operation is Operation.CHANGE_ORIENTATION
+
+
+def test_a_new_plan_after_a_front_stop_restarts_the_loop_where_the_robot_is() -> None:
+    robot, corridor = controller(), Corridor()
+    run(robot, corridor, 3, {0: [Plan(1, (0, 0, 4))]})
+    corridor.front_td_us = 40
+    assert run(robot, corridor, 1)[0].operation == "stopped"
+    corridor.front_td_us = 500
+    out = run(robot, corridor, 1, {0: [Plan(2, (2, 4))]})[0]
+    assert (out.operation, out.action_index, out.action_code) == ("change_orientation", 0, 2)
+    assert (out.enc_left_since_reset, out.enc_right_since_reset) == (0, 0)
+
+
+frames = st.builds(
+    lambda td, mag, steps: (td, mag, steps),
+    st.tuples(*[st.integers(0, 2500)] * 4),
+    st.tuples(*[st.floats(-800, 800)] * 3),
+    st.tuples(st.integers(0, 3), st.integers(0, 3)),
+)
+host_messages = st.lists(
+    st.one_of(
+        st.builds(Plan, st.integers(0, 9), st.lists(st.integers(0, 4), min_size=1).map(tuple)),
+        st.builds(NoChange, st.integers(0, 9)),
+        st.just(Resume()),
+    ),
+    max_size=2,
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(frames, host_messages), max_size=120))
+def test_any_frames_and_messages_keep_the_state_machine_consistent(
+    script: list[
+        tuple[tuple[tuple[int, ...], tuple[float, ...], tuple[int, int]], list[HostMessage]]
+    ],
+) -> None:
+    robot = controller()
+    enc_left = enc_right = 0
+    requests_since_border = 0
+    for (td, mag, (step_left, step_right)), inbox in script:
+        enc_left, enc_right = enc_left + step_left, enc_right + step_right
+        frame = SensorFrame(
+            0.0, (td[0], td[1], td[2], td[3]), (mag[0], mag[1], mag[2]), enc_left, enc_right
+        )
+        out = robot.step(frame, inbox)
+        assert out.operation in {op.value for op in Operation}
+        assert 0 <= out.command.duty_left <= 255 and 0 <= out.command.duty_right <= 255
+        linear = out.operation in ("exit_cell", "enter_cell")
+        assert (out.decision is not None) == linear
+        if out.operation in ("idle", "stopped"):
+            assert out.command == STOP
+        if any(e.type == "border_detected" for e in out.events):
+            requests_since_border = 0
+        requests_since_border += sum(isinstance(m, PlanRequest) for m in out.outbox)
+        assert requests_since_border <= 1
+        state = robot.state
+        assert -1 <= state.action_index < max(len(state.actions), 1)

@@ -199,8 +199,13 @@ class Supervisor:
             s.action_index += 1
             s.plan_requested = False
             s.operation = Operation.ENTER_CELL
+            _, _, td_left, td_right = frame.td_us
             self._events.append(
-                ControllerEvent("border_detected", f"entering plan cell {s.action_index}")
+                ControllerEvent(
+                    "border_detected",
+                    f"entering plan cell {s.action_index}: y {frame.mag_uT[1]:.0f} uT, "
+                    f"z {frame.mag_uT[2]:.0f} uT, tdL {td_left} us, tdR {td_right} us",
+                )
             )
         if s.operation is Operation.ENTER_CELL:
             if not s.plan_requested and left + right >= self._request_sum:
