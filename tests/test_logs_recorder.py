@@ -1,0 +1,365 @@
+"""The recorder writes the topics and fields of DESIGN section 3, each valid for its schema."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import signal
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from conftest import closed_mazes
+from hypothesis import given, settings
+from mcap.records import Channel, Schema
+
+from mazebot_lab import __version__
+from mazebot_lab.geometry import CELL_M, POST_M, Pose
+from mazebot_lab.logs.errors import LogError
+from mazebot_lab.logs.loader import LogReader, RawMessage, load_log, read_metadata
+from mazebot_lab.logs.recorder import Recorder, git_commit, install_signal_close
+from mazebot_lab.logs.topics import (
+    CAMERA_POSE,
+    CONTROL_STATE,
+    ENCODERS,
+    EVENTS,
+    LINK,
+    MAGNETOMETER,
+    MAZE,
+    METADATA_NAME,
+    REFLECTANCE,
+    SCENE_MAZE,
+    SCENE_ROBOT,
+    TF,
+    TOPICS,
+    TRUTH_POSE,
+)
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+
+META = {"config": "maze:\n  name: lab3\nseed: 7\n", "seed": "7"}
+
+# --------------------------------------------------------------------------- a tiny validator
+
+_TYPES: dict[str, Any] = {
+    "object": dict,
+    "array": list,
+    "string": str,
+    "boolean": bool,
+    "null": type(None),
+}
+
+
+def _is_type(value: Any, name: str) -> bool:
+    if name == "integer":
+        return isinstance(value, int) and not isinstance(value, bool)
+    if name == "number":
+        return isinstance(value, int | float) and not isinstance(value, bool)
+    return isinstance(value, _TYPES[name])
+
+
+def violations(value: Any, schema: dict[str, Any], where: str = "$") -> list[str]:
+    """What is wrong with ``value`` under the subset of JSON Schema the log's schemas use:
+    type, enum, properties, required, additionalProperties: false, items, min/maxItems."""
+    errors: list[str] = []
+    if "enum" in schema and value not in schema["enum"]:
+        errors.append(f"{where}: {value!r} not in {schema['enum']}")
+    if "type" in schema:
+        types = schema["type"] if isinstance(schema["type"], list) else [schema["type"]]
+        if not any(_is_type(value, t) for t in types):
+            return [*errors, f"{where}: {value!r} is not {schema['type']}"]
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        errors += [f"{where}: missing {k!r}" for k in schema.get("required", []) if k not in value]
+        if schema.get("additionalProperties") is False:
+            errors += [f"{where}: unexpected {k!r}" for k in value if k not in props]
+        for k, v in value.items():
+            if k in props:
+                errors += violations(v, props[k], f"{where}.{k}")
+    if isinstance(value, list):
+        if len(value) < schema.get("minItems", 0) or len(value) > schema.get("maxItems", 1 << 62):
+            errors.append(f"{where}: {len(value)} items")
+        if "items" in schema:
+            for i, v in enumerate(value):
+                errors += violations(v, schema["items"], f"{where}[{i}]")
+    return errors
+
+
+def test_the_validator_catches_what_it_checks() -> None:
+    schema = TOPICS[TRUTH_POSE].schema
+    good = {"x_m": 0.1, "y_m": 0.2, "theta_rad": 0.0, "cell": [0, 1]}
+    assert violations(good, schema) == []
+    assert violations({**good, "cell": [0]}, schema)
+    assert violations({**good, "cell": [0.5, 1]}, schema)
+    assert violations({**good, "x_cm": 1.0}, schema)
+    assert violations({k: v for k, v in good.items() if k != "x_m"}, schema)
+    assert violations({**good, "x_m": "0.1"}, schema)
+    assert violations({"operation": "dancing"}, TOPICS[CONTROL_STATE].schema)
+
+
+# --------------------------------------------------------------------------- a sample run
+
+
+def frame(i: int, off: bool) -> SensorFrame:
+    td = (i % 2000, (3 * i) % 2000, 40 + i % 7, 2000)
+    return SensorFrame(
+        t_s=i * 0.05,
+        td_us=td,
+        mag_uT=(12.5 + i, -310.25, 44.0 - i / 8),
+        enc_left=i,
+        enc_right=2 * i,
+        td_off_us=(1999, 1998, 1997, 1996) if off else None,
+    )
+
+
+def record_sample_run(path: Path, n: int) -> Maze:
+    """A short run that uses every topic and every helper."""
+    maze = Maze.empty(3, 2, name="tiny")
+    with Recorder(path, META) as rec:
+        rec.write_maze(maze)
+        rec.write_robot_model((0.110, 0.094, 0.083))
+        for i in range(n):
+            t_ns = i * 50_000_000
+            rec.write_frame(t_ns, frame(i, off=i % 2 == 1), (i % 15, i % 13))
+            rec.write_control_state(
+                t_ns,
+                "exit_cell",
+                i,
+                i % 5,
+                ("KD", "TL", "TR", None)[i % 4],
+                MotorCommand(90, 50, 1, 0),
+            )
+            pose = Pose(0.092 + i * 1e-3, 0.092, math.pi / 2 - i * 1e-2)
+            rec.write_pose(t_ns, pose, (0, 0))
+            rec.write_pose(t_ns, pose, (0, 0), topic=CAMERA_POSE, transform=False)
+        rec.write_link(0, "host_to_robot", "plan", {"actions": [0, 1, 4]})
+        rec.write_link(1, "robot_to_host", "raw", "P?")
+        rec.write_event(2, "border_detected", "cell (0, 1)")
+    return maze
+
+
+def test_every_message_validates_against_the_schema_in_the_log(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    record_sample_run(path, 20)
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    seen: set[str] = set()
+    for record in LogReader(path).records():
+        if isinstance(record, RawMessage):
+            channel = channels[record.channel_id]
+            schema = json.loads(schemas[channel.schema_id].data)
+            assert violations(json.loads(record.data), schema, channel.topic) == []
+            seen.add(channel.topic)
+        elif isinstance(record, Schema):
+            assert record.encoding == "jsonschema"
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            assert record.message_encoding == "json"
+            channels[record.id] = record
+    assert seen == set(TOPICS)
+
+
+def test_foxglove_topics_carry_the_well_known_schema_names() -> None:
+    assert TOPICS[SCENE_MAZE].schema_name == "foxglove.SceneUpdate"
+    assert TOPICS[SCENE_ROBOT].schema_name == "foxglove.SceneUpdate"
+    assert TOPICS[TF].schema_name == "foxglove.FrameTransform"
+
+
+def test_topics_have_the_fields_of_design_section_3() -> None:
+    design = {
+        REFLECTANCE: {"front_left_us", "front_right_us", "side_left_us", "side_right_us"},
+        MAGNETOMETER: {"x_uT", "y_uT", "z_uT"},
+        ENCODERS: {"left", "right", "left_total", "right_total"},
+        CONTROL_STATE: {
+            "operation",
+            "action_index",
+            "action_code",
+            "decision",
+            "duty_left",
+            "duty_right",
+            "dir_left",
+            "dir_right",
+        },
+        TRUTH_POSE: {"x_m", "y_m", "theta_rad", "cell"},
+        CAMERA_POSE: {"x_m", "y_m", "theta_rad", "cell"},
+        LINK: {"direction", "kind"},
+        EVENTS: {"type", "detail"},
+        MAZE: {"width", "height", "h_walls", "v_walls", "cell_m"},
+    }
+    for topic, fields in design.items():
+        assert fields <= set(TOPICS[topic].required), topic
+        assert "t_s" in TOPICS[topic].fields  # every message may carry its time, readable
+    off = {f"{n}_off_us" for n in ("front_left", "front_right", "side_left", "side_right")}
+    assert off <= set(TOPICS[REFLECTANCE].fields) - set(TOPICS[REFLECTANCE].required)
+
+
+# --------------------------------------------------------------------------- round trips
+
+
+def test_what_is_written_loads_back_the_same(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    n = 50
+    record_sample_run(path, n)
+    log = load_log(path)
+    t_s = np.arange(n) * 0.05
+    refl = log[REFLECTANCE]
+    np.testing.assert_allclose(refl.index.to_numpy(), t_s)
+    frames = [frame(i, off=i % 2 == 1) for i in range(n)]
+    assert refl["front_left_us"].tolist() == [f.td_us[0] for f in frames]
+    assert refl["side_right_us"].tolist() == [f.td_us[3] for f in frames]
+    assert refl["front_left_off_us"].isna().tolist() == [i % 2 == 0 for i in range(n)]
+    mag = log[MAGNETOMETER]
+    assert mag["y_uT"].tolist() == [-310.25] * n
+    assert mag["z_uT"].tolist() == [f.mag_uT[2] for f in frames]
+    enc = log[ENCODERS]
+    assert enc["left"].tolist() == [i % 15 for i in range(n)]
+    assert enc["right_total"].tolist() == [2 * i for i in range(n)]
+    state = log[CONTROL_STATE]
+    assert state["decision"].iloc[:3].tolist() == ["KD", "TL", "TR"]
+    assert state["decision"].isna().tolist() == [i % 4 == 3 for i in range(n)]
+    assert state["duty_right"].unique().tolist() == [50]
+    assert state["action_index"].tolist() == list(range(n))
+    pose = log[TRUTH_POSE]
+    assert list(pose.columns) == ["x_m", "y_m", "theta_rad", "cell_x", "cell_y"]
+    np.testing.assert_allclose(pose["theta_rad"], math.pi / 2 - np.arange(n) * 1e-2)
+    assert len(log[CAMERA_POSE]) == n and len(log[TF]) == n
+    link = log[LINK]
+    assert link["payload"].tolist() == [{"actions": [0, 1, 4]}, "P?"]
+    assert log[EVENTS]["type"].tolist() == ["border_detected"]
+
+
+@settings(max_examples=15, deadline=None)
+@given(closed_mazes(max_side=8))
+def test_the_maze_layout_round_trips(maze: Maze) -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "maze.mcap"
+        with Recorder(path, META) as rec:
+            rec.write_maze(maze)
+        row = load_log(path, [MAZE])[MAZE].iloc[0]
+    back = Maze(
+        int(row["width"]),
+        int(row["height"]),
+        np.array(row["h_walls"], dtype=bool).reshape(maze.height + 1, maze.width),
+        np.array(row["v_walls"], dtype=bool).reshape(maze.height, maze.width + 1),
+    )
+    assert np.array_equal(back.h_walls, maze.h_walls)
+    assert np.array_equal(back.v_walls, maze.v_walls)
+    assert row["cell_m"] == CELL_M
+    assert row["start"] == (None if maze.start is None else list(maze.start))
+    assert row["goals"] == [list(g) for g in maze.goals]
+
+
+def test_the_scene_draws_one_cube_per_partition_and_per_post(tmp_path: Path) -> None:
+    path = tmp_path / "scene.mcap"
+    maze = Maze.empty(3, 2)
+    with Recorder(path, META) as rec:
+        rec.write_maze(maze)
+    entities = {e["id"]: e for e in load_log(path, [SCENE_MAZE])[SCENE_MAZE]["entities"].iloc[0]}
+    partitions = entities["maze/partitions"]["cubes"]
+    assert len(partitions) == sum(b.wall for b in maze.borders()) == 10
+    assert len(entities["maze/posts"]["cubes"]) == 4 * 3
+    south_west = partitions[0]["pose"]["position"]  # south border of cell (0, 0)
+    assert (south_west["x"], south_west["y"]) == pytest.approx((CELL_M / 2, 0.0))
+    assert partitions[0]["size"]["x"] == pytest.approx(CELL_M - POST_M)
+    assert all(e["frame_id"] == "maze" for e in entities.values())
+
+
+def test_metadata_holds_config_seed_version_and_commit(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    with Recorder(path, META):
+        pass
+    record = read_metadata(path)[METADATA_NAME]
+    assert record["config"] == META["config"]
+    assert record["seed"] == "7"
+    assert record["version"] == __version__
+    assert record.get("git_commit") == git_commit()
+
+
+def test_git_commit_is_a_sha_or_none_and_never_fails(monkeypatch: pytest.MonkeyPatch) -> None:
+    git_commit.cache_clear()
+    commit = git_commit()
+    assert commit is None or re.fullmatch(r"[0-9a-f]{40}", commit)
+    git_commit.cache_clear()
+    monkeypatch.setenv("PATH", "")  # no git at all
+    assert git_commit() is None
+    git_commit.cache_clear()
+
+
+# --------------------------------------------------------------------------- misuse
+
+
+def test_misuse_names_the_bad_value(tmp_path: Path) -> None:
+    with pytest.raises(TypeError, match="'seed' must be a string, got 7"):
+        Recorder(tmp_path / "a.mcap", {"seed": 7})  # type: ignore[dict-item]
+    with pytest.raises(LogError, match="no/such/dir"):
+        Recorder(tmp_path / "no" / "such" / "dir" / "a.mcap", META)
+    rec = Recorder(tmp_path / "b.mcap", META)
+    with pytest.raises(ValueError, match="'/sensors/sonar'"):
+        rec.write("/sensors/sonar", 0, {})
+    with pytest.raises(ValueError, match="-5 ns"):
+        rec.write(EVENTS, -5, {"type": "x", "detail": ""})
+    with pytest.raises(ValueError, match="'/odometry'"):
+        rec.write_pose(0, Pose(0, 0, 0), (0, 0), topic="/odometry")
+    rec.close()
+    rec.close()  # twice is harmless
+    with pytest.raises(ValueError, match="closed"):
+        rec.write_event(0, "late")
+
+
+# --------------------------------------------------------------------------- staying readable
+
+
+def test_the_file_is_flushed_within_the_flush_interval(tmp_path: Path) -> None:
+    path = tmp_path / "open.mcap"
+    rec = Recorder(path, META, flush_interval_s=0.05)
+    for i in range(10):
+        rec.write_event(i, "tick")
+    time.sleep(0.1)
+    rec.write_event(10, "tick")  # the first write after the interval flushes everything
+    assert len(load_log(path)[EVENTS]) == 11  # read while the recorder is still open
+    rec.close()
+
+
+@pytest.mark.parametrize(
+    ("signum", "raised"), [(signal.SIGTERM, SystemExit), (signal.SIGINT, KeyboardInterrupt)]
+)
+def test_sigterm_and_sigint_close_the_log_and_restore_the_handlers(
+    tmp_path: Path, signum: int, raised: type[BaseException]
+) -> None:
+    path = tmp_path / "signalled.mcap"
+    before = signal.getsignal(signum)
+    rec = Recorder(path, META)
+    with pytest.raises(raised) as caught, install_signal_close(rec):
+        rec.write_event(0, "start")
+        os.kill(os.getpid(), signum)
+        time.sleep(1)  # the handler runs before this returns
+    if isinstance(caught.value, SystemExit):
+        assert caught.value.code == 143
+    assert rec.closed
+    assert signal.getsignal(signum) is before
+    reader = LogReader(path)
+    assert sum(isinstance(r, RawMessage) for r in reader.records()) == 1
+    assert reader.truncated is False  # finished: summary and footer written
+
+
+def test_a_signal_inside_a_write_waits_for_the_record_to_be_whole(tmp_path: Path) -> None:
+    path = tmp_path / "deferred.mcap"
+    rec = Recorder(path, META)
+    real_add = rec._writer.add_message
+
+    def add_message_interrupted(*args: Any, **kwargs: Any) -> None:
+        rec._on_signal(signal.SIGTERM)  # as if SIGTERM arrived inside the writer
+        assert not rec.closed
+        real_add(*args, **kwargs)
+
+    rec._writer.add_message = add_message_interrupted  # type: ignore[method-assign]
+    with pytest.raises(SystemExit):
+        rec.write_event(5, "interrupted")
+    assert rec.closed
+    events = load_log(path)[EVENTS]
+    assert events["type"].tolist() == ["interrupted"]
