@@ -8,13 +8,20 @@ import numpy as np
 import pytest
 
 from mazebot_lab.config.schema import EncoderConfig
-from mazebot_lab.sim.encoders import EncoderState, disc_pins, poll, poll_times_s, pulse_m
+from mazebot_lab.sim.encoders import (
+    EncoderState,
+    disc_pins,
+    poll,
+    poll_times_s,
+    pulse_m,
+    segments_per_m,
+)
 
 PULSE_M = pulse_m(0.061, 19)
 
 
 def count(travel_m: np.ndarray, cfg: EncoderConfig) -> int:
-    pins = disc_pins(travel_m, PULSE_M, cfg)
+    pins = disc_pins(travel_m, segments_per_m(PULSE_M, cfg))
     return poll(EncoderState(int(pins[0])), pins[1:]).count
 
 
@@ -63,3 +70,8 @@ def test_polls_sit_on_one_grid_across_control_periods() -> None:
     assert len(first) == len(second) == 50
     assert first[-1] == pytest.approx(0.05)
     assert second[0] == pytest.approx(0.051)
+
+
+def test_slip_outside_0_to_1_is_refused_by_value() -> None:
+    with pytest.raises(ValueError, match=r"slip 1\.5"):
+        segments_per_m(PULSE_M, EncoderConfig(slip=1.5))

@@ -33,15 +33,19 @@ def pulse_m(wheel_diameter_m: float, counts_per_rev: int) -> float:
     return math.pi * wheel_diameter_m / counts_per_rev
 
 
-def disc_pins(
-    travel_m: npt.NDArray[np.float64], pulse_len_m: float, cfg: EncoderConfig
-) -> npt.NDArray[np.int64]:
-    """The pin state seen at each wheel position (signed ground travel, m, phase included).
+def segments_per_m(pulse_len_m: float, cfg: EncoderConfig) -> float:
+    """Disc segments that pass the sensor per metre of ground travel.
 
     Wheel slip loses the fraction ``cfg.slip`` of the travel before it reaches the disc.
     """
-    segments = np.floor(travel_m * ((1.0 - cfg.slip) / pulse_len_m)).astype(np.int64)
-    return segments & 1
+    if not 0.0 <= cfg.slip < 1.0:
+        raise ValueError(f"encoder slip {cfg.slip} must be in [0, 1)")
+    return (1.0 - cfg.slip) / pulse_len_m
+
+
+def disc_pins(travel_m: npt.NDArray[np.float64], per_m: float) -> npt.NDArray[np.int64]:
+    """The pin state at each wheel position (signed ground travel, m, disc phase included)."""
+    return np.floor(travel_m * per_m).astype(np.int64) & 1
 
 
 def poll(state: EncoderState, pins: npt.NDArray[np.int64]) -> EncoderState:

@@ -10,7 +10,10 @@ order, so one seed gives bit-identical frames.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import numpy.typing as npt
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
@@ -18,7 +21,14 @@ from mazebot_lab.geometry import Cell, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim.body import Collision, RobotBody
 from mazebot_lab.sim.camera import CameraReading, observe
-from mazebot_lab.sim.encoders import EncoderState, disc_pins, poll, poll_times_s, pulse_m
+from mazebot_lab.sim.encoders import (
+    EncoderState,
+    disc_pins,
+    poll,
+    poll_times_s,
+    pulse_m,
+    segments_per_m,
+)
 from mazebot_lab.sim.frames import MotorCommand, SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
 from mazebot_lab.sim.motors import MotorState, check_command, motor_steps
@@ -57,6 +67,7 @@ class Simulator:
         # A camera frame is taken at the first control tick at or after it falls due.
         self.camera_period_s = 1.0 / camera_hz
         self.pulse_m = pulse_m(cfg.robot.wheel_diameter_m, cfg.robot.encoder_counts_per_rev)
+        self.segments_per_m = segments_per_m(self.pulse_m, cfg.sensors.encoders)
         self.reflectance = ReflectanceArray(
             cfg.robot.sensors, cfg.sensors.reflectance, cfg.lighting, rng
         )
@@ -100,7 +111,7 @@ class Simulator:
         # The discs stop wherever they stopped last time.
         phase_l, phase_r = self.rng.uniform(0.0, self.pulse_m, 2)
         self._travel_m = (float(phase_l), float(phase_r))
-        pins = disc_pins(np.array(self._travel_m), self.pulse_m, self.cfg.sensors.encoders)
+        pins = disc_pins(np.array(self._travel_m), self.segments_per_m)
         self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
         self._camera_due_s = self.camera_period_s
@@ -128,8 +139,6 @@ class Simulator:
         self, t0_s: float, ground_left: list[float], ground_right: list[float]
     ) -> None:
         """Poll both encoders over the period just run (ground speeds per substep, m/s)."""
-        enc_cfg = self.cfg.sensors.encoders
-        polls_s = poll_times_s(t0_s, self.t_s, enc_cfg.poll_rate_hz) - t0_s
         rows = self._travel_rows  # each wheel's travel at the substep boundaries
         rows[:, 0] = self._travel_m
         rows[0, 1:] = ground_left
@@ -137,9 +146,19 @@ class Simulator:
         rows[:, 1:] *= self.dt_s
         np.cumsum(rows, axis=1, out=rows)
         self._travel_m = (float(rows[0, -1]), float(rows[1, -1]))
-        polled = np.array([np.interp(polls_s, self._offsets_s, travel) for travel in rows])
-        pins = disc_pins(polled, self.pulse_m, enc_cfg)
-        self._encoders = (poll(self._encoders[0], pins[0]), poll(self._encoders[1], pins[1]))
+        per_m = self.segments_per_m
+        polls_s: npt.NDArray[np.float64] | None = None
+        states = list(self._encoders)
+        for i, (low_m, high_m) in enumerate(zip(rows.min(axis=1), rows.max(axis=1), strict=True)):
+            if math.floor(low_m * per_m) == math.floor(high_m * per_m):
+                continue  # no segment edge passed: the pin held still (most of the time)
+            if polls_s is None:
+                poll_rate_hz = self.cfg.sensors.encoders.poll_rate_hz
+                polls_s = poll_times_s(t0_s, self.t_s, poll_rate_hz) - t0_s
+            states[i] = poll(
+                states[i], disc_pins(np.interp(polls_s, self._offsets_s, rows[i]), per_m)
+            )
+        self._encoders = (states[0], states[1])
 
     def _sense(self) -> SensorFrame:
         pose = self.body.pose()
