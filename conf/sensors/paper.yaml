@@ -32,9 +32,14 @@ magnetometer:
   rate_hz: 20                # Hz
   noise_uT: 4                # uT, one sigma per axis
   range_uT: 800              # uT: readings clip to +-range_uT
+# Section 3.3: pulses are counted by polling the pins in the main loop. Assumed: the loop
+# polls about every millisecond between control ticks, so at these speeds (a pulse is about
+# 1 cm) no pulse is missed; a slower poll misses pulses when the wheel passes more than one
+# segment between polls.
 encoders:
   poll_rate_hz: 1000
-  slip: 0.0
+  slip: 0.0                  # fraction of the wheel's ground travel the count loses
+# Assumed: the paper gives no rate or accuracy for the overhead camera (section 2.3).
 camera:
   rate_hz: 10
   position_noise_m: 0.003
