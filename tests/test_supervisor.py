@@ -205,6 +205,20 @@ def test_a_plan_arriving_during_the_exit_starts_in_the_next_cell() -> None:
     assert len(events(outputs, "border_detected")) == 1
 
 
+def test_a_plan_arriving_before_the_turn_has_counted_a_pulse_replaces_this_cells_action() -> None:
+    out = run(controller(), Corridor(), 1, {0: [Plan(1, (4,)), Plan(2, (1, 4))]})[0]
+    assert (out.operation, out.action_index, out.action_code) == ("change_orientation", 0, 1)
+    assert out.outbox == ()
+
+
+def test_a_plan_arriving_mid_turn_lets_the_turn_finish_and_starts_in_the_next_cell() -> None:
+    outputs = run(controller(), Corridor(), 60, {0: [Plan(1, (1, 4))], 3: [Plan(2, (4,))]})
+    turns = [out.action_code for out in outputs if out.operation == "change_orientation"]
+    assert turns == [1] * 6  # the left turn completes its 6 pulses
+    assert len(events(outputs, "border_detected")) == 1
+    assert messages(outputs)[-1] == PlanFinished(2, 0, "stop")
+
+
 def test_action_4_ends_the_loop_and_the_robot_waits_idle() -> None:
     corridor = Corridor()
     outputs = run(controller(), corridor, 40, {0: [Plan(4, (0, 4, 0, 0))]})

@@ -5,7 +5,9 @@ the cell's action; 'exit from current cell' drives until a border is detected (e
 reset at the border); 'entrance to adjacent cell' drives ne pulses to the next centre and,
 once more than half the body is in, asks the host for plan updates. The loop ends with a
 'change orientation': on action 4 (stop) or after the plan's last action; the robot then
-waits idle for the host. A front reading below the stop threshold during linear
+waits idle for the host. A plan from the host replaces the rest of the current one; its
+first action goes to the next 'change orientation' (this cell's, if its turn has not counted
+a pulse yet). A front reading below the stop threshold during linear
 displacement stops the robot until a human resumes it.
 
 Distances are the mean of both wheels' pulses, kept as the sum (left + right) compared with
@@ -65,7 +67,7 @@ class ControllerState:
     plan_id: int = 0
     actions: tuple[int, ...] = ()
     # The plan's cell the robot is in (from the border on: the cell being entered). -1 after a
-    # plan replaced the rest while the robot was still in its cell: the plan starts next cell.
+    # plan replaced the rest mid-turn or during the exit: that plan starts in the next cell.
     action_index: int = 0
     turn_action: int = 0  # the action 'change orientation' is executing
     reset_left: int = 0  # encoder totals at the last reset
@@ -160,10 +162,21 @@ class Supervisor:
             )
             self._begin_change_orientation(frame)
             return
-        # While moving: the plan's first action goes to the next 'change orientation'.
-        entering = s.operation is Operation.ENTER_CELL
-        s.action_index = 0 if entering else -1
-        where = "in the cell being entered" if entering else "in the next cell"
+        turn_not_started = s.operation is Operation.CHANGE_ORIENTATION and (
+            frame.enc_left == s.reset_left and frame.enc_right == s.reset_right
+        )
+        if turn_not_started:
+            # No wheel has counted a pulse of this cell's turn: the new plan's turn replaces it.
+            s.action_index = 0
+            s.turn_action = plan.actions[0]
+            where = "in this cell"
+        elif s.operation is Operation.ENTER_CELL:
+            s.action_index = 0
+            where = "in the cell being entered"
+        else:
+            # Mid-turn or leaving the cell: this cell's action goes on, the plan starts next.
+            s.action_index = -1
+            where = "in the next cell"
         self._events.append(
             ControllerEvent("plan_received", f"plan {plan.plan_id} replaces the rest {where}")
         )
@@ -178,9 +191,10 @@ class Supervisor:
             command, done = self._executive.spot_turn(s.turn_action, left, right)
             if not done:
                 return command, None
-            if s.turn_action == STOP_ACTION:
+            # At -1 a new plan replaced the rest of the old one and starts in the next cell.
+            if s.action_index >= 0 and s.turn_action == STOP_ACTION:
                 return self._finish("stop")
-            if s.action_index + 1 >= len(s.actions):
+            if s.action_index >= 0 and s.action_index + 1 >= len(s.actions):
                 return self._finish("actions_ran_out")
             s.operation = Operation.EXIT_CELL
             s.exit_start_sum = left + right
