@@ -7,13 +7,19 @@ import traceback
 from collections.abc import Callable
 from pathlib import Path
 
-from mazebot_lab.config.build import config_errors, one_line
+import numpy as np
+
+from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import BadInputError, InvalidPlanError
 from mazebot_lab.host.route import RoutePlanner
-from mazebot_lab.host.task import resolve_task
+from mazebot_lab.host.task import Task, resolve_task
+from mazebot_lab.logs.recorder import Recorder, install_signal_close
+from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
+from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.render import render_text
+from mazebot_lab.report.trajectory import plot_trajectory
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.summary import Summary
 
@@ -51,12 +57,57 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path) -> Summary:
             )
         )
         if not cfg.dry_run:
-            raise BadInputError(
-                f"backend {cfg.backend.name!r} cannot drive a run yet; use dry_run=true to plan"
-            )
+            drive(cfg, maze, task, planner, summary, run_dir)
     summary.wall_time_s = time.perf_counter() - wall_start
     summary.write(run_dir)
     return summary
+
+
+def drive(
+    cfg: RunConfig, maze: Maze, task: Task, planner: RoutePlanner, summary: Summary, run_dir: Path
+) -> None:
+    """Drive the planned run on the configured backend and fill in the summary."""
+    if cfg.backend.name != "sim":
+        raise BadInputError(
+            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "
+            "(or dry_run=true to plan only)"
+        )
+    from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
+
+    tables = ControlTables.from_config(cfg.controller)
+    rng = np.random.default_rng(cfg.seed)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    recorder = None
+    if cfg.backend.record:
+        metadata = {META_CONFIG: to_yaml(cfg), META_SEED: str(cfg.seed)}
+        recorder = Recorder(run_dir / "run.mcap", metadata)
+    try:
+        if recorder is None:
+            result = drive_sim(maze, cfg, task, planner, tables, rng, None)
+        else:
+            with install_signal_close(recorder):
+                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    summary.outcome = result.outcome
+    summary.reached_target = result.outcome == "reached_target"
+    summary.collisions = result.collisions
+    summary.sim_time_s = round(result.sim_time_s, 6)
+    summary.final_cell = list(result.final_cell)
+    summary.replans = result.replans
+    summary.frames = result.frames
+    summary.reason = result.detail or None
+    summary.extra["link_lost"] = result.link_lost
+    plot_trajectory(
+        run_dir / "trajectory.png",
+        maze,
+        result.plans,
+        result.trajectory,
+        result.borders,
+        result.collision_points,
+        title=f"{maze.name}, seed {cfg.seed}: {result.outcome}",
+    )
 
 
 def result_line(summary: Summary, run_dir: Path) -> str:

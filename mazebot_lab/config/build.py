@@ -39,6 +39,11 @@ def build_run_config(cfg: DictConfig) -> RunConfig:
     return obj
 
 
+def to_yaml(cfg: RunConfig) -> str:
+    """The whole config as YAML (for the log's metadata)."""
+    return OmegaConf.to_yaml(OmegaConf.structured(cfg))
+
+
 def validate_choices(cfg: RunConfig) -> None:
     for key, allowed in CHOICES.items():
         value: object = cfg

@@ -1,0 +1,88 @@
+"""The host's answers to the robot: the first plan, then "no change" or a new plan.
+
+The robot asks once more than half its body is in a new cell, so the camera sees it there.
+The host compares the camera's cell with the one the current plan expects and replans from
+the camera's cell and heading when they differ or when the user changed the target.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from mazebot_lab.config.schema import TargetChange
+from mazebot_lab.errors import InvalidPlanError, TaskError
+from mazebot_lab.geometry import Cell, Heading, Pose, nearest_cell
+from mazebot_lab.host.route import Route, RoutePlanner
+from mazebot_lab.link.messages import NoChange, Plan, PlanRequest
+
+
+@dataclass
+class PlanRecord:
+    plan_id: int
+    route: Route
+    reason: str
+
+
+@dataclass
+class PlanServer:
+    planner: RoutePlanner
+    target: Cell
+    target_changes: list[TargetChange] = field(default_factory=list)
+    plans: list[PlanRecord] = field(default_factory=list)
+    failure: str | None = None  # why no plan could be made (the run is then lost)
+
+    @property
+    def current(self) -> PlanRecord:
+        return self.plans[-1]
+
+    @property
+    def replans(self) -> int:
+        return len(self.plans) - 1
+
+    def first_plan(self, start: Cell, heading: Heading) -> Plan:
+        route = self.planner.plan(start, heading, self.target)  # bad plans raise here
+        return self._issue(route, "initial plan")
+
+    def update_target(self, t_s: float, true_cell: Cell) -> None:
+        """Apply the user's target changes that are due (by time or by the robot's cell)."""
+        for change in list(self.target_changes):
+            due_time = change.time_s is not None and t_s >= change.time_s
+            due_cell = change.at_cell is not None and tuple(change.at_cell) == true_cell
+            if due_time or due_cell:
+                self.target_changes.remove(change)
+                self.target = (int(change.target[0]), int(change.target[1]))
+
+    def answer(self, request: PlanRequest, camera: Pose) -> Plan | NoChange | None:
+        """Reply to a plan request; None when no plan can be made (see ``failure``)."""
+        cell = nearest_cell(camera.x_m, camera.y_m)
+        heading = Heading.nearest(camera.theta_rad)
+        plan = self.current
+        cells = plan.route.cells
+        expected = cells[request.action_index] if request.action_index < len(cells) else None
+        if request.plan_id != plan.plan_id:
+            reason = f"robot runs plan {request.plan_id}, host expects {plan.plan_id}"
+        elif cells[-1] != self.target:
+            reason = f"target changed to {list(self.target)}"
+        elif expected != cell:
+            reason = f"robot seen in {list(cell)}, plan expects {list(expected or ())}"
+        else:
+            return NoChange(plan.plan_id)
+        return self._replan(cell, heading, reason)
+
+    def restart(self, camera: Pose, why: str) -> Plan | None:
+        """A new plan for a robot that stopped short of the target."""
+        cell = nearest_cell(camera.x_m, camera.y_m)
+        return self._replan(cell, Heading.nearest(camera.theta_rad), why)
+
+    def _replan(self, cell: Cell, heading: Heading, reason: str) -> Plan | None:
+        try:
+            route = self.planner.plan(cell, heading, self.target)
+        except (TaskError, InvalidPlanError) as exc:
+            self.failure = f"{reason}; no new plan: {exc}"
+            return None
+        return self._issue(route, reason)
+
+    def _issue(self, route: Route, reason: str) -> Plan:
+        plan_id = len(self.plans) % 65536
+        self.plans.append(PlanRecord(plan_id, route, reason))
+        return Plan(plan_id, tuple(route.actions))
