@@ -44,6 +44,7 @@ class TaskConfig:
     heading: Heading | None = None
     target: list[int] | None = None
     target_changes: list[TargetChange] = field(default_factory=list)
+    max_replans: int = 8  # more replans than this and the run is lost
 
 
 # --------------------------------------------------------------------------- planner
