@@ -108,7 +108,8 @@ class LogReader:
                     if decode_chunks:
                         yield _raw_message(data, offset, end)
                 elif opcode == Opcode.FOOTER:
-                    self.truncated = False
+                    # Finished only with the closing magic that seeking readers look for.
+                    self.truncated = data[end : end + len(MCAP_MAGIC)] != MCAP_MAGIC
                     return
                 else:
                     record_type = _PLAIN_RECORDS.get(opcode)
