@@ -10,7 +10,7 @@ from mazebot_lab.config.schema import RobotConfig
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, POST_M, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.text_format import parse_text
-from mazebot_lab.sim.body import RobotBody
+from mazebot_lab.sim.body import CONTACT_SLOP_M, RobotBody
 from mazebot_lab.sim.world import build_space
 
 # The paper's robot with the paper profile's drive (conf/robot/paper.yaml).
@@ -75,8 +75,9 @@ def test_driving_into_a_partition_is_stopped_by_it_and_counted_as_a_collision() 
     front_m = ROBOT.body_length_m / 2
     for _ in range(round(3.0 / DT_S)):  # full speed for 3 s: 1.2 m of wheel travel
         (left_mps,), (right_mps,) = drive(robot, 0.4, 0.4, DT_S)
-        assert robot.pose().y_m + front_m < wall_face_m + 0.001  # never through the wall
-    assert robot.pose().y_m + front_m == pytest.approx(wall_face_m, abs=0.001)
+        # never through the wall: at most one step's travel of overlap, pushed back out
+        assert robot.pose().y_m + front_m < wall_face_m + 0.4 * DT_S + CONTACT_SLOP_M
+    assert robot.pose().y_m + front_m == pytest.approx(wall_face_m, abs=0.0005)
     assert abs(left_mps) < 0.01 and abs(right_mps) < 0.01  # the wheels slip, the body stays
     assert len(robot.collisions) == 1
     hit = robot.collisions[0]

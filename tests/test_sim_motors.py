@@ -7,8 +7,15 @@ import math
 import pytest
 
 from mazebot_lab.config.schema import MotorConfig
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.sim.frames import STOP, MotorCommand
-from mazebot_lab.sim.motors import MotorState, check_command, motor_step, target_speed_mps
+from mazebot_lab.sim.motors import (
+    MotorState,
+    check_command,
+    check_motor_config,
+    motor_step,
+    target_speed_mps,
+)
 
 PAPER = MotorConfig(
     max_wheel_speed_mps=0.40,
@@ -85,3 +92,8 @@ def test_left_right_gain_asymmetry_and_battery_level() -> None:
 def test_a_command_the_pins_cannot_carry_is_refused_by_value(cmd: MotorCommand, bad: str) -> None:
     with pytest.raises(ValueError, match=bad):
         check_command(cmd)
+
+
+def test_a_motor_time_constant_of_zero_is_refused_by_value() -> None:
+    with pytest.raises(ConfigError, match=r"coast_time_constant_s 0\.0"):
+        check_motor_config(MotorConfig(coast_time_constant_s=0.0))

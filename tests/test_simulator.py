@@ -16,6 +16,7 @@ from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Heading, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.text_format import parse_text
+from mazebot_lab.sim.body import CONTACT_SLOP_M
 from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
 from mazebot_lab.sim.simulator import Simulator
 
@@ -133,9 +134,10 @@ def test_driving_into_a_partition_is_stopped_by_it_and_counted_as_a_collision(
     sim = sim_in(BOXED, cfg)
     wall_face_m = 2 * CELL_M - PARTITION_THICKNESS_M / 2
     front_m = cfg.robot.body_length_m / 2
+    one_step_m = cfg.robot.motors.max_wheel_speed_mps / cfg.backend.physics_rate_hz
     for _ in range(60):  # full speed for 3 s
         frame = sim.step_control(MotorCommand(255, 255, 1, 1))
-        assert sim.truth().y_m + front_m < wall_face_m + 0.001
+        assert sim.truth().y_m + front_m < wall_face_m + one_step_m + CONTACT_SLOP_M
     assert [c.hit for c in sim.collisions] == ["partition"]
     # blocked, the wheels slip on the floor and the encoders see no travel
     held = sim.step_control(MotorCommand(255, 255, 1, 1))

@@ -22,6 +22,7 @@ from mazebot_lab.sim.world import PARTITION, POST, ROBOT_GROUP
 
 ROBOT = 3  # collision type of the robot's shape (the world's walls use 1 and 2)
 WALL_KINDS = {PARTITION: "partition", POST: "post"}
+CONTACT_SLOP_M = 0.0002  # overlap left uncorrected between the robot and a wall
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,6 +60,9 @@ class RobotBody:
         self.shape.elasticity = 0.0
         self.shape.filter = pymunk.ShapeFilter(group=ROBOT_GROUP)  # sensor rays skip it
         self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        # The robot is the space's only moving body, so its scale sets the contact tolerance:
+        # pymunk's default slop (0.1) is for pixels and would let it sink 10 cm into a wall.
+        space.collision_slop = CONTACT_SLOP_M
 
         # The wheels push at the axle; max_bias 0 makes both joints pure velocity
         # constraints, so the control body's drifting position never matters.

@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 from mazebot_lab.config.schema import MotorConfig
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.sim.frames import MotorCommand
 
 DUTY_MAX = 255
@@ -26,6 +27,15 @@ class MotorState:
 
     left_mps: float = 0.0
     right_mps: float = 0.0
+
+
+def check_motor_config(cfg: MotorConfig) -> None:
+    """Reject motor constants the model cannot run with, naming the bad value."""
+    for name in ("time_constant_s", "coast_time_constant_s"):
+        if not getattr(cfg, name) > 0:
+            raise ConfigError(f"robot.motors.{name} {getattr(cfg, name)} must be positive")
+    if not 0 <= cfg.dead_zone_duty < DUTY_MAX:
+        raise ConfigError(f"robot.motors.dead_zone_duty {cfg.dead_zone_duty} is outside 0..254")
 
 
 def check_command(cmd: MotorCommand) -> None:

@@ -31,7 +31,7 @@ from mazebot_lab.sim.encoders import (
 )
 from mazebot_lab.sim.frames import MotorCommand, SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
-from mazebot_lab.sim.motors import MotorState, check_command, motor_steps
+from mazebot_lab.sim.motors import MotorState, check_command, check_motor_config, motor_steps
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
 
@@ -59,13 +59,13 @@ class Simulator:
         self.maze = maze
         self.cfg = cfg
         self.rng = rng
+        check_motor_config(cfg.robot.motors)
         self.substeps = _substeps(cfg.backend.physics_rate_hz, cfg.controller.loop_rate_hz)
         self.dt_s = 1.0 / cfg.backend.physics_rate_hz
         camera_hz = cfg.sensors.camera.rate_hz
         if not camera_hz > 0:
             raise ConfigError(f"sensors.camera.rate_hz {camera_hz} must be positive")
         # A camera frame is taken at the first control tick at or after it falls due.
-        self.camera_period_s = 1.0 / camera_hz
         self.pulse_m = pulse_m(cfg.robot.wheel_diameter_m, cfg.robot.encoder_counts_per_rev)
         self.segments_per_m = segments_per_m(self.pulse_m, cfg.sensors.encoders)
         self.reflectance = ReflectanceArray(
@@ -83,7 +83,7 @@ class Simulator:
         self._travel_m = (0.0, 0.0)  # each wheel's signed travel, disc phase included
         self._encoders = (EncoderState(0), EncoderState(0))
         self._camera: CameraReading | None = None
-        self._camera_due_s = 0.0
+        self._camera_frames = 0
 
     @property
     def t_s(self) -> float:
@@ -114,7 +114,7 @@ class Simulator:
         pins = disc_pins(np.array(self._travel_m), self.segments_per_m)
         self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
-        self._camera_due_s = self.camera_period_s
+        self._camera_frames = 1  # frames taken since reset, the first at t = 0
         return self._sense()
 
     def step_control(self, cmd: MotorCommand) -> SensorFrame:
@@ -130,9 +130,10 @@ class Simulator:
         self._step_index += self.substeps
         self._motor = MotorState(left_mps[-1], right_mps[-1])
         self._poll_encoders(t0_s, ground_left, ground_right)
-        if self.t_s >= self._camera_due_s - 1e-9:
+        frames_due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
+        if frames_due > self._camera_frames:
             self._camera = observe(body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
-            self._camera_due_s += self.camera_period_s
+            self._camera_frames = frames_due
         return self._sense()
 
     def _poll_encoders(
