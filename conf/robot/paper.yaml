@@ -19,19 +19,28 @@ wheel_track_m: 0.090
 axle_x_m: 0.0
 # About 1 cm of wheel travel per pulse (see DESIGN: pi * 6.1 cm / 19).
 encoder_counts_per_rev: 19
+# Reflective sensors, robot frame (x forward, y left, origin at the body centre), m and rad.
 # Assumed: the front sensors sit 25 mm behind the body's face. At a cell centre facing a
 # partition the face is 31 mm from it, which would read below the 60 us stop threshold,
-# yet the paper's robot turns in such cells; from 56 mm it reads above it.
+# yet the paper's robot turns in such cells; from 56 mm it reads about 85 us.
+# The side sensors sit on the body's sides (their distance to a partition is the gap
+# Table 3 talks about), 15 mm behind the face; height_m matters for sunlight shadows.
 sensors:
-  - {name: front_left, x_m: 0.030, y_m: 0.030, angle_rad: 0.0}
-  - {name: front_right, x_m: 0.030, y_m: -0.030, angle_rad: 0.0}
-  - {name: side_left, x_m: 0.040, y_m: 0.047, angle_rad: 1.5707963}
-  - {name: side_right, x_m: 0.040, y_m: -0.047, angle_rad: -1.5707963}
-# Assumed: the magnetometer sits level with the side sensors, so a landmark and the posts
-# of its border are seen at the same time (section 6.3).
-magnetometer_x_m: 0.040
+  - {name: front_left, x_m: 0.030, y_m: 0.030, angle_rad: 0.0, height_m: 0.02}
+  - {name: front_right, x_m: 0.030, y_m: -0.030, angle_rad: 0.0, height_m: 0.02}
+  - {name: side_left, x_m: 0.040, y_m: 0.047, angle_rad: 1.5707963, height_m: 0.02}
+  - {name: side_right, x_m: 0.040, y_m: -0.047, angle_rad: -1.5707963, height_m: 0.02}
+# Assumed: the magnetometer sits 24 mm behind the side sensors, 30 mm above the floor.
+# A landmark's y dip is deepest when the sensor is still half its height above the magnet
+# (about 1.8 cm) before it, so from here the dip is centred on the side sensors passing
+# the border's posts: section 6.3 needs y < -300 uT and both side sensors on the posts at
+# the same time (calibration/border.py measures the overlap).
+magnetometer_x_m: 0.016
 magnetometer_y_m: 0.0
 magnetometer_height_m: 0.030
+# The sensor's x, y, z axes as robot axes: x to the right, y forward (the paper's Fig. 1
+# frame: a landmark shows on y), z up.
+magnetometer_axes: ["-y", "x", "z"]
 # Assumed (the paper gives no speed): 0.40 m/s at D = 255 and a dead zone of 25, so D = 90
 # drives about 0.11 m/s. The coasting time constant (0.10 s, about 1.1 cm of coasting from
 # D = 90) is what makes Table 2's 6 and 13 pulses turn 90 and 180 degrees with the track above.
