@@ -102,6 +102,24 @@ def simulator(maze: Maze, cfg: RunConfig, periods: int) -> tuple[float, int]:
     return time.perf_counter() - begin, len(sim.collisions)
 
 
+def sensor_reads_us(maze: Maze, cfg: RunConfig, reads: int = 400) -> dict[str, float]:
+    """Microseconds per reading of each sensor model, at the start pose."""
+    sim = Simulator(maze, cfg, np.random.default_rng(0))
+    sim.reset(start_of(maze), Heading.N)
+    pose, space, rng = sim.truth(), sim.body.space, np.random.default_rng(1)
+    begin = time.perf_counter()
+    for _ in range(reads):
+        sim.reflectance.read(space, pose, 0.0, rng)
+    middle = time.perf_counter()
+    for _ in range(reads):
+        sim.magnetometer.read(pose, rng)
+    end = time.perf_counter()
+    return {
+        "reflectance_read_us": 1e6 * (middle - begin) / reads,
+        "magnetometer_read_us": 1e6 * (end - middle) / reads,
+    }
+
+
 def measure(maze: Maze, cfg: RunConfig, seconds: float) -> dict[str, float]:
     periods = round(seconds * cfg.controller.loop_rate_hz)
     steps = periods * round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
@@ -147,8 +165,14 @@ def main() -> None:
             f"{row['simulator_us_per_control_period']:4.0f} us a period); "
             f"ratio to floor {row['ratio_simulator_to_floor']:.2f}"
         )
+    sensors = sensor_reads_us(maze, cfg)
+    print(
+        f"sensors once a control period: reflectance {sensors['reflectance_read_us']:.0f} us, "
+        f"magnetometer {sensors['magnetometer_read_us']:.0f} us a reading"
+    )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps({"maze": cfg.maze.name, "runs": rows}, indent=2) + "\n")
+    results = {"maze": cfg.maze.name, "runs": rows, "sensors": sensors}
+    RESULTS.write_text(json.dumps(results, indent=2) + "\n")
     print(f"wrote {RESULTS.relative_to(ROOT)}")
 
 
