@@ -7,6 +7,7 @@ import math
 import pytest
 
 from mazebot_lab.config.schema import RobotConfig
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, POST_M, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.text_format import parse_text
@@ -97,3 +98,8 @@ def test_a_post_is_a_collision_too() -> None:
     assert [c.hit for c in robot.collisions][:1] == ["post"]
     first = robot.collisions[0]
     assert math.dist((first.x_m, first.y_m), (2 * CELL_M, 2 * CELL_M)) < POST_M
+
+
+def test_a_robot_without_a_track_is_refused_by_value() -> None:
+    with pytest.raises(ConfigError, match=r"robot\.wheel_track_m 0\.0"):
+        RobotBody(build_space(Maze.empty(1, 1)), RobotConfig(wheel_track_m=0.0))

@@ -17,6 +17,7 @@ from typing import Any
 import pymunk
 
 from mazebot_lab.config.schema import RobotConfig
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Pose
 from mazebot_lab.sim.world import PARTITION, POST, ROBOT_GROUP
 
@@ -42,11 +43,9 @@ class RobotBody:
     """
 
     def __init__(self, space: pymunk.Space, cfg: RobotConfig):
-        if cfg.wheel_track_m <= 0 or cfg.mass_kg <= 0:
-            raise ValueError(
-                f"robot needs a positive wheel_track_m and mass_kg, "
-                f"got {cfg.wheel_track_m} and {cfg.mass_kg}"
-            )
+        for name in ("wheel_track_m", "mass_kg", "body_length_m", "body_width_m"):
+            if not getattr(cfg, name) > 0:
+                raise ConfigError(f"robot.{name} {getattr(cfg, name)} must be positive")
         self.space = space
         self.half_track_m = cfg.wheel_track_m / 2
         self.t_s = 0.0
