@@ -14,11 +14,10 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import lz4.frame  # type: ignore[import-untyped]  # no stubs; mcap depends on it
 import numpy as np
-import pandas as pd
 import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import McapError
@@ -36,6 +35,9 @@ from mazebot_lab.logs.topics import (
     SCHEMA_ENCODING,
     xy_fields,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 _RECORD_HEAD = struct.Struct("<BQ")  # opcode, length
@@ -210,6 +212,10 @@ def _read_topics(path: Path | str, wanted: Iterable[str] | None) -> dict[str, _T
 
 
 def _frame(path: Path | str, topic: str, messages: _TopicMessages) -> pd.DataFrame:
+    # Imported here: pandas takes about 0.3 s to import, and a run that only records
+    # (it imports this package for the recorder) never needs it.
+    import pandas as pd
+
     if messages.message_encoding != MESSAGE_ENCODING:
         raise LogError(
             f"topic {topic!r} in {str(path)!r} has message encoding "
