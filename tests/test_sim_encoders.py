@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from mazebot_lab.config.schema import EncoderConfig
 from mazebot_lab.sim.encoders import (
@@ -75,3 +77,17 @@ def test_polls_sit_on_one_grid_across_control_periods() -> None:
 def test_slip_outside_0_to_1_is_refused_by_value() -> None:
     with pytest.raises(ValueError, match=r"slip 1\.5"):
         segments_per_m(PULSE_M, EncoderConfig(slip=1.5))
+
+
+@given(
+    start_m=st.floats(-1.0, 1.0),
+    steps_m=st.lists(st.floats(-0.0099, 0.0099), min_size=1, max_size=200),
+)
+def test_polled_fast_enough_the_count_is_every_segment_edge_passed(
+    start_m: float, steps_m: list[float]
+) -> None:
+    # Under one segment between polls, each pin change is one edge, either way.
+    travel = start_m + np.concatenate([[0.0], np.cumsum(steps_m)])
+    per_m = segments_per_m(PULSE_M, EncoderConfig())
+    edges = np.abs(np.diff(np.floor(travel * per_m))).sum()
+    assert count(travel, EncoderConfig()) == edges
