@@ -199,3 +199,15 @@ def test_a_physics_rate_that_does_not_divide_into_control_periods_is_refused(
     bad = dataclasses.replace(cfg, backend=dataclasses.replace(cfg.backend, physics_rate_hz=250))
     with pytest.raises(ConfigError, match="physics_rate_hz 250"):
         Simulator(OPEN, bad, np.random.default_rng(0))
+
+
+def test_on_and_off_mode_adds_the_emitters_off_reading_to_the_frame(cfg: RunConfig) -> None:
+    on_and_off = dataclasses.replace(
+        cfg,
+        sensors=dataclasses.replace(
+            cfg.sensors, reflectance=dataclasses.replace(cfg.sensors.reflectance, mode="on_and_off")
+        ),
+    )
+    frame = sim_in(OPEN, on_and_off).step_control(STOP)
+    assert frame.td_off_us is not None and all(isinstance(td, int) for td in frame.td_off_us)
+    assert sim_in(OPEN, cfg).step_control(STOP).td_off_us is None
