@@ -269,6 +269,18 @@ def test_the_scene_draws_one_cube_per_partition_and_per_post(tmp_path: Path) -> 
     assert all(e["frame_id"] == "maze" for e in entities.values())
 
 
+def test_numpy_values_are_written_as_plain_json(tmp_path: Path) -> None:
+    path = tmp_path / "numpy.mcap"
+    with Recorder(path, META) as rec:
+        rec.write(MAGNETOMETER, 0, {"x_uT": np.float64(1.5), "y_uT": np.float32(-2.0), "z_uT": 0})
+        rec.write(
+            TRUTH_POSE, 0, {"x_m": 0.0, "y_m": 0.0, "theta_rad": 0.0, "cell": np.array([2, 3])}
+        )
+    log = load_log(path)
+    assert log[MAGNETOMETER].iloc[0].tolist() == [1.5, -2.0, 0.0]
+    assert log[TRUTH_POSE][["cell_x", "cell_y"]].iloc[0].tolist() == [2, 3]
+
+
 def test_metadata_holds_config_seed_version_and_commit(tmp_path: Path) -> None:
     path = tmp_path / "run.mcap"
     with Recorder(path, META):
@@ -305,6 +317,8 @@ def test_misuse_names_the_bad_value(tmp_path: Path) -> None:
         rec.write(EVENTS, -5, {"type": "x", "detail": ""})
     with pytest.raises(ValueError, match="'/odometry'"):
         rec.write_pose(0, Pose(0, 0, 0), (0, 0), topic="/odometry")
+    with pytest.raises(TypeError, match=r"'/events'.*\{1, 2\} of type set"):
+        rec.write(EVENTS, 0, {"type": "x", "detail": {1, 2}})
     rec.close()
     rec.close()  # twice is harmless
     with pytest.raises(ValueError, match="closed"):

@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import tempfile
 import textwrap
 import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from mcap.reader import make_reader
 
 from mazebot_lab.geometry import Pose
@@ -43,7 +46,7 @@ def seeking_read(path: Path) -> tuple[int, dict[str, str], dict[str, dict[str, s
         reader = make_reader(f)
         summary = reader.get_summary()
         assert summary is not None and summary.statistics is not None
-        assert summary.chunk_indexes  # indexed
+        assert summary.chunk_indexes or summary.statistics.message_count == 0  # indexed
         schemas = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
         metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         return summary.statistics.message_count, schemas, metadata
@@ -76,6 +79,19 @@ def test_a_cut_log_recovers_into_an_indexed_file(run_log: Path, tmp_path: Path) 
     reader = LogReader(out)
     list(reader.records())
     assert reader.truncated is False
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.data())
+def test_a_log_cut_anywhere_recovers_into_a_valid_file(run_log: Path, data: st.DataObject) -> None:
+    raw = run_log.read_bytes()
+    at = data.draw(st.integers(8, len(raw)), label="cut at byte")
+    with tempfile.TemporaryDirectory() as tmp:
+        cut, out = Path(tmp) / "cut.mcap", Path(tmp) / "out.mcap"
+        cut.write_bytes(raw[:at])
+        report = recover(cut, out)
+        assert report.truncated == (at < len(raw))
+        assert seeking_read(out)[0] == report.messages == read_info(cut).message_count
 
 
 def test_a_complete_log_recovers_unchanged(run_log: Path, tmp_path: Path) -> None:

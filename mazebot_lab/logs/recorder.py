@@ -20,6 +20,7 @@ from pathlib import Path
 from types import FrameType, TracebackType
 from typing import Any, BinaryIO
 
+import numpy as np
 from mcap.writer import CompressionType, Writer
 
 from mazebot_lab import __version__
@@ -79,6 +80,14 @@ def git_commit() -> str | None:
     if Path(lines[0]).resolve() / package_dir.name != package_dir:
         return None
     return lines[1]
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars and arrays as Python numbers and lists (json calls this only for
+    types it does not know, so plain payloads pay nothing)."""
+    if isinstance(value, np.generic | np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{value!r} of type {type(value).__name__} is not JSON serializable")
 
 
 class Recorder:
@@ -170,7 +179,11 @@ class Recorder:
 
     def write(self, topic: str, log_time_ns: int, payload: Mapping[str, Any]) -> None:
         """Record one message on a topic of the table in ``topics.py``; log time in ns."""
-        self._write_bytes(topic, log_time_ns, json.dumps(payload, separators=(",", ":")).encode())
+        try:
+            data = json.dumps(payload, separators=(",", ":"), default=_plain).encode()
+        except TypeError as e:
+            raise TypeError(f"message on {topic!r} cannot be JSON-encoded: {e}") from None
+        self._write_bytes(topic, log_time_ns, data)
 
     def _write_bytes(self, topic: str, log_time_ns: int, data: bytes) -> None:
         if self._closed:
