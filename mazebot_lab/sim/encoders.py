@@ -52,7 +52,7 @@ def poll(state: EncoderState, pins: npt.NDArray[np.int64]) -> EncoderState:
     """Count the pin changes seen over a sequence of polls (pin states in poll order)."""
     if pins.size == 0:
         return state
-    changes = int(np.count_nonzero(np.diff(pins))) + int(pins[0] != state.pin)
+    changes = int(np.count_nonzero(pins[1:] != pins[:-1])) + (int(pins[0]) != state.pin)
     return EncoderState(int(pins[-1]), state.count + changes)
 
 

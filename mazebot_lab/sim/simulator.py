@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import numpy.typing as npt
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
@@ -74,9 +73,9 @@ class Simulator:
         self.magnetometer = Magnetometer(
             maze, cfg.landmarks, cfg.sensors.magnetometer, cfg.robot, rng
         )
-        # Substep times within a control period, and scratch rows for the wheels' travel.
+        # Substep times within a control period, and a scratch row for a wheel's travel.
         self._offsets_s = np.arange(self.substeps + 1) * self.dt_s
-        self._travel_rows = np.zeros((2, self.substeps + 1))
+        self._path_m = np.zeros(self.substeps + 1)
         self._body: RobotBody | None = None
         self._step_index = 0  # physics steps since reset
         self._motor = MotorState()
@@ -140,25 +139,34 @@ class Simulator:
         self, t0_s: float, ground_left: list[float], ground_right: list[float]
     ) -> None:
         """Poll both encoders over the period just run (ground speeds per substep, m/s)."""
-        rows = self._travel_rows  # each wheel's travel at the substep boundaries
-        rows[:, 0] = self._travel_m
-        rows[0, 1:] = ground_left
-        rows[1, 1:] = ground_right
-        rows[:, 1:] *= self.dt_s
-        np.cumsum(rows, axis=1, out=rows)
-        self._travel_m = (float(rows[0, -1]), float(rows[1, -1]))
+        dt_s = self.dt_s
         per_m = self.segments_per_m
-        polls_s: npt.NDArray[np.float64] | None = None
+        travel_m = list(self._travel_m)
         states = list(self._encoders)
-        for i, (low_m, high_m) in enumerate(zip(rows.min(axis=1), rows.max(axis=1), strict=True)):
+        for i, ground_mps in enumerate((ground_left, ground_right)):
+            start_m = travel_m[i]
+            end_m = start_m + sum(ground_mps) * dt_s
+            if min(ground_mps) >= 0.0 or max(ground_mps) <= 0.0:
+                low_m, high_m = min(start_m, end_m), max(start_m, end_m)  # one way
+            else:
+                reach_m = sum(map(abs, ground_mps)) * dt_s
+                low_m, high_m = start_m - reach_m, start_m + reach_m
             if math.floor(low_m * per_m) == math.floor(high_m * per_m):
-                continue  # no segment edge passed: the pin held still (most of the time)
-            if polls_s is None:
-                poll_rate_hz = self.cfg.sensors.encoders.poll_rate_hz
-                polls_s = poll_times_s(t0_s, self.t_s, poll_rate_hz) - t0_s
+                # No segment edge passed: the pin held still (most periods).
+                travel_m[i] = end_m
+                continue
+            path_m = self._path_m  # the wheel's travel at the substep boundaries
+            path_m[0] = 0.0
+            path_m[1:] = ground_mps
+            np.cumsum(path_m, out=path_m)
+            path_m *= dt_s
+            path_m += start_m
+            polls_s = poll_times_s(t0_s, self.t_s, self.cfg.sensors.encoders.poll_rate_hz) - t0_s
             states[i] = poll(
-                states[i], disc_pins(np.interp(polls_s, self._offsets_s, rows[i]), per_m)
+                states[i], disc_pins(np.interp(polls_s, self._offsets_s, path_m), per_m)
             )
+            travel_m[i] = float(path_m[-1])
+        self._travel_m = (travel_m[0], travel_m[1])
         self._encoders = (states[0], states[1])
 
     def _sense(self) -> SensorFrame:
