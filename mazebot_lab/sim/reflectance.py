@@ -148,7 +148,10 @@ class ReflectanceArray:
         noisy = np.minimum(td_us, cfg.timeout_us) + cfg.read_noise_us * rng.standard_normal(4)
         phase = rng.uniform(0.0, cfg.resolution_us, 4)
         ticks = np.floor((noisy + phase) / cfg.resolution_us) * cfg.resolution_us
-        return np.clip(ticks, 0.0, cfg.timeout_us)
+        # The read gives up at the timeout: no light seen is exactly the timeout.
+        return np.where(
+            td_us >= cfg.timeout_us, cfg.timeout_us, np.clip(ticks, 0.0, cfg.timeout_us)
+        )
 
     def _ambient_td_us(self, pose: Pose, t_s: float, space: pymunk.Space) -> FloatArray:
         x, y, beam = self.sensor_origins(pose)
