@@ -10,7 +10,7 @@ stop, reverse), measured side by side in one process:
 Target: the simulator at most 2x the floor and at least 300x real time.
 
 Prints the figures and writes them to benchmarks/results/physics.json.
-Usage: python benchmarks/bench_physics.py [--seconds 60] [--rates 200 400 500 1000]
+Usage: python benchmarks/bench_physics.py [--seconds 20] [--repeats 5] [--rates 200 400 500 1000]
 """
 
 from __future__ import annotations
@@ -120,12 +120,16 @@ def sensor_reads_us(maze: Maze, cfg: RunConfig, reads: int = 400) -> dict[str, f
     }
 
 
-def measure(maze: Maze, cfg: RunConfig, seconds: float) -> dict[str, float]:
+def measure(maze: Maze, cfg: RunConfig, seconds: float, repeats: int) -> dict[str, float]:
     periods = round(seconds * cfg.controller.loop_rate_hz)
     steps = periods * round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
-    step_only_s = min(floor(maze, cfg, periods, drive=False) for _ in range(3))
-    floor_s = min(floor(maze, cfg, periods, drive=True) for _ in range(3))
-    sim_s, collisions = min(simulator(maze, cfg, periods) for _ in range(3))
+    # Interleaved, best of each: other work on the machine only ever slows a run down.
+    step_only_s = floor_s = sim_s = math.inf
+    for _ in range(repeats):
+        step_only_s = min(step_only_s, floor(maze, cfg, periods, drive=False))
+        floor_s = min(floor_s, floor(maze, cfg, periods, drive=True))
+        run_s, collisions = simulator(maze, cfg, periods)
+        sim_s = min(sim_s, run_s)
     return {
         "physics_rate_hz": cfg.backend.physics_rate_hz,
         "sim_seconds": seconds,
@@ -144,7 +148,8 @@ def measure(maze: Maze, cfg: RunConfig, seconds: float) -> dict[str, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run")
+    parser.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
+    parser.add_argument("--repeats", type=int, default=5, help="runs of each, the best counts")
     parser.add_argument("--rates", type=float, nargs="+", default=[200, 400, 500, 1000])
     args = parser.parse_args()
     cfg = load_config()
@@ -154,7 +159,7 @@ def main() -> None:
         rated = dataclasses.replace(
             cfg, backend=dataclasses.replace(cfg.backend, physics_rate_hz=rate_hz)
         )
-        row = measure(maze, rated, args.seconds)
+        row = measure(maze, rated, args.seconds, args.repeats)
         rows.append(row)
         print(
             f"{rate_hz:6.0f} Hz: space.step only {row['space_step_only_steps_per_s']:8.0f}, "
