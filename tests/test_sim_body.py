@@ -14,8 +14,7 @@ from mazebot_lab.maze.text_format import parse_text
 from mazebot_lab.sim.body import CONTACT_SLOP_M, RobotBody
 from mazebot_lab.sim.world import build_space
 
-# The paper's robot with the paper profile's drive (conf/robot/paper.yaml).
-ROBOT = RobotConfig(wheel_track_m=0.090, max_force_n=3.5, max_torque_nm=0.16)
+ROBOT = RobotConfig()  # the schema's defaults are the paper's robot
 DT_S = 0.002
 
 # 3 x 3 cells, a partition north of the middle cell.

@@ -82,7 +82,7 @@ class MotorConfig:
     left_gain: float = 1.0
     right_gain: float = 1.0
     battery_level: float = 1.0  # 1.0 full; scales both sides (the paper neglects it)
-    coast_time_constant_s: float = 0.08
+    coast_time_constant_s: float = 0.10
 
 
 @dataclass
@@ -93,7 +93,7 @@ class RobotConfig:
     body_height_m: float = 0.083
     mass_kg: float = 0.45
     wheel_diameter_m: float = 0.061
-    wheel_track_m: float = 0.0764
+    wheel_track_m: float = 0.090  # from Table 2 (conf/robot/paper.yaml)
     axle_x_m: float = 0.0  # axle position along x in the robot frame
     encoder_counts_per_rev: int = 19
     sensors: list[SensorMount] = field(default_factory=list)
@@ -105,8 +105,8 @@ class RobotConfig:
     # paper's frame: a landmark shows on y) and its z up.
     magnetometer_axes: list[str] = field(default_factory=lambda: ["-y", "x", "z"])
     motors: MotorConfig = field(default_factory=MotorConfig)
-    max_force_n: float = 20.0
-    max_torque_nm: float = 1.0
+    max_force_n: float = 3.5  # tyre traction, about mu m g
+    max_torque_nm: float = 0.16  # traction at half the track
 
 
 # --------------------------------------------------------------------------- sensors
