@@ -20,7 +20,10 @@ hydra:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}_${maze.name}
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
-    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+    subdir: ${hydra.job.num}_${path_safe:${hydra.job.override_dirname}}
+  callbacks:
+    aggregate:
+      _target_: mazebot_lab.sweep.callback.AggregateResults
   job:
     chdir: false
     config:

@@ -37,7 +37,7 @@ def _task(cfg: DictConfig) -> None:
     # A sweep job never raises: it records its outcome and error, and the sweep goes on.
     in_sweep = hc.mode == RunMode.MULTIRUN
     try:
-        run_job(lambda: build_run_config(cfg), run_dir, base_dir, record_errors=in_sweep)
+        run_job(lambda: build_run_config(cfg), run_dir, base_dir, in_sweep=in_sweep)
     except Exception as exc:
         _failure.append(exc)
 

@@ -24,8 +24,11 @@ from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.summary import Summary
 
 
-def run(cfg: RunConfig, run_dir: Path, base_dir: Path) -> Summary:
-    """Carry out one run and write its summary.json into run_dir. Bad input raises."""
+def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -> Summary:
+    """Carry out one run and write its summary.json into run_dir. Bad input raises.
+
+    ``show_maze`` prints the maze with the planned path (single runs; a sweep stays terse).
+    """
     wall_start = time.perf_counter()
     maze = load_maze(cfg.maze, base_dir)
     ControlTables.from_config(cfg.controller)  # inconsistent tables fail before anything runs
@@ -47,15 +50,21 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path) -> Summary:
     except InvalidPlanError as exc:
         summary.outcome = "invalid_plan"
         summary.reason = str(exc)
-        print(render_text(maze, start=task.start, heading=task.heading, target=task.target))
+        if show_maze:
+            print(render_text(maze, start=task.start, heading=task.heading, target=task.target))
     else:
         summary.planned_cells = [list(c) for c in route.cells]
         summary.actions = route.actions
-        print(
-            render_text(
-                maze, path=route.cells, start=task.start, heading=task.heading, target=task.target
+        if show_maze:
+            print(
+                render_text(
+                    maze,
+                    path=route.cells,
+                    start=task.start,
+                    heading=task.heading,
+                    target=task.target,
+                )
             )
-        )
         if not cfg.dry_run:
             drive(cfg, maze, task, planner, summary, run_dir)
     summary.wall_time_s = time.perf_counter() - wall_start
@@ -130,18 +139,18 @@ BAD_INPUT: tuple[type[BaseException], ...] = (BadInputError, *config_errors())
 
 
 def run_job(
-    make_cfg: Callable[[], RunConfig], run_dir: Path, base_dir: Path, record_errors: bool
+    make_cfg: Callable[[], RunConfig], run_dir: Path, base_dir: Path, in_sweep: bool
 ) -> Summary:
-    """One job of the CLI. With record_errors (a sweep job), failures become a summary."""
+    """One job of the CLI. In a sweep, failures become the job's summary instead of raising."""
     try:
-        summary = run(make_cfg(), run_dir, base_dir)
+        summary = run(make_cfg(), run_dir, base_dir, show_maze=not in_sweep)
     except BAD_INPUT as exc:
-        if not record_errors:
+        if not in_sweep:
             raise
         summary = Summary(outcome="error", error=one_line(exc))
         summary.write(run_dir)
     except Exception as exc:
-        if not record_errors:
+        if not in_sweep:
             raise
         (run_dir / "error.txt").write_text(traceback.format_exc())
         summary = Summary(outcome="error", error=f"internal {type(exc).__name__}: {exc}")

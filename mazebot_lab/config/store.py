@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+import re
+
 from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
 
 from mazebot_lab.config.schema import GROUPS, RunConfig
 
 
+def path_safe(text: str, max_len: int = 120) -> str:
+    """A job's overrides as one directory name: no separators, no '..', bounded length."""
+    safe = re.sub(r"[^A-Za-z0-9=,._+-]+", "_", text).replace("..", "_")
+    return safe[:max_len] or "job"
+
+
 def register() -> None:
+    if not OmegaConf.has_resolver("path_safe"):
+        OmegaConf.register_new_resolver("path_safe", path_safe)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     for group, schema in GROUPS.items():

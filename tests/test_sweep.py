@@ -1,0 +1,83 @@
+"""A sweep leaves one results table; a failing job is a row, not the end of the sweep."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from mazebot_lab.config.store import path_safe
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def sweep(sweep_dir: Path, *overrides: str) -> subprocess.CompletedProcess[str]:
+    env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    return subprocess.run(
+        [sys.executable, "-m", "mazebot_lab", "-m", f"hydra.sweep.dir={sweep_dir}", *overrides],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+        timeout=300,
+    )
+
+
+def test_a_dry_run_sweep_leaves_one_table_with_overrides_and_summary_fields(
+    tmp_path: Path,
+) -> None:
+    proc = sweep(
+        tmp_path, "maze=lab1,file", "maze.path=null,tests/nothing.txt", "dry_run=true", "seed=3"
+    )
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_csv(tmp_path / "results.csv")
+    assert len(table) == 4
+    parquet = pd.read_parquet(tmp_path / "results.parquet")
+    assert list(parquet["job"]) == list(table["job"])
+    assert list(parquet["outcome"]) == list(table["outcome"])
+    assert {"maze", "maze.path", "seed", "outcome", "planned_cells", "error"} <= set(table.columns)
+    assert set(table["seed"]) == {3}
+    planned = table[table["outcome"] == "planned"]
+    assert list(planned["maze"]) == ["lab1"]
+    errors = table[table["outcome"] == "error"]
+    assert len(errors) == 3  # lab1 with a path too, file with no path, a missing file
+    assert errors["error"].str.contains("got both|got neither|not found").all()
+    # every job had a directory of its own
+    assert table["job"].nunique() == 4
+
+
+def test_aggregate_rebuilds_the_table_alone(tmp_path: Path) -> None:
+    assert sweep(tmp_path, "maze=lab1,lab2", "dry_run=true").returncode == 0
+    (tmp_path / "results.csv").unlink()
+    (tmp_path / "results.parquet").unlink()
+    proc = subprocess.run(
+        [sys.executable, "-m", "mazebot_lab.aggregate", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_parquet(tmp_path / "results.parquet")
+    assert sorted(table["maze"]) == ["lab1", "lab2"]
+    assert set(table["outcome"]) == {"planned"}
+
+
+def test_aggregate_of_a_directory_that_is_no_sweep(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "mazebot_lab.aggregate", str(tmp_path / "none")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("error: ") and "none" in proc.stderr
+
+
+def test_job_directory_names_have_no_separators() -> None:
+    assert path_safe("maze=file,maze.path=../shared/mazes/a b.txt") == (
+        "maze=file,maze.path=__shared_mazes_a_b.txt"
+    )
+    assert "/" not in path_safe("x=/" * 100) and len(path_safe("x" * 500)) == 120
