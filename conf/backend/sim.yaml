@@ -3,7 +3,7 @@ defaults:
   - _self_
 
 name: sim
-physics_rate_hz: 500
+physics_rate_hz: 200
 max_sim_time_s: 300
 link:
   latency_s: 0.02

@@ -3,5 +3,5 @@ defaults:
   - _self_
 
 name: simavr
-physics_rate_hz: 500
+physics_rate_hz: 200
 max_sim_time_s: 300

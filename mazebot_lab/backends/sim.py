@@ -74,8 +74,6 @@ def drive_sim(
     def send_to_robot(message: HostMessage | None, t_s: float) -> None:
         if message is None:
             return
-        if recorder is not None:
-            recorder.write_link(_ns(t_s), "host_to_robot", message.kind, _payload(message))
         if not to_robot.send(message, t_s) and recorder is not None:
             recorder.write_event(_ns(t_s), "link_lost", f"host_to_robot {message.kind}")
 
@@ -106,7 +104,13 @@ def drive_sim(
                 recorder.write_pose(_ns(seen.t_s), seen.pose, seen.cell, CAMERA_POSE, False)
         server.update_target(t_s, true_cell)
 
-        out = controller.step(frame, to_robot.deliver(t_s))
+        # /link holds what the robot received at the tick it received it, and what it sent:
+        # exactly the controller's inputs and outputs, so a replay can feed them back.
+        inbox = to_robot.deliver(t_s)
+        if recorder is not None:
+            for received in inbox:
+                recorder.write_link(t_ns, "host_to_robot", received.kind, _payload(received))
+        out = controller.step(frame, inbox)
         result.frames += 1
         result.trajectory.append(truth)
         if recorder is not None:
