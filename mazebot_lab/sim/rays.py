@@ -23,6 +23,7 @@ from mazebot_lab.sim.world import MATERIALS
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
 NO_MATERIAL = 0  # in a material array: the ray met nothing within range
+ORIGIN_SPREAD_M = 0.10  # one trace's rays start this close to its first ray's origin
 
 
 @dataclass(frozen=True)
@@ -133,7 +134,7 @@ class MazeBoxes:
     ) -> Traced:
         """The first box each ray meets within ``max_range_m`` (rays: 1-d arrays).
 
-        The rays should start within a cell of each other (one robot's sensors). Rays are
+        The rays should start within ORIGIN_SPREAD_M of the first (one robot's sensors). Rays are
         traced against the 3 x 3 cells around the first origin; a hit nearer than the
         block's edge is final (any other box lies beyond the edge), the rest are traced
         again against every box in range.
@@ -149,7 +150,8 @@ class MazeBoxes:
         edge = np.minimum(np.minimum(x_m - x0, x1 - x_m), np.minimum(y_m - y0, y1 - y_m))
         again = (dist > edge) & (edge < max_range_m)
         if again.any():
-            wide = self._block(float(x_m[0]), float(y_m[0]), 1 + math.ceil(max_range_m / CELL_M))
+            reach = math.ceil((max_range_m + ORIGIN_SPREAD_M) / CELL_M)
+            wide = self._block(float(x_m[0]), float(y_m[0]), reach)
             d2, m2, c2 = wide.slab(x_m[again], y_m[again], dx[again], dy[again])
             dist[again], material[again], cos_inc[again] = d2, m2, c2
         met = dist <= max_range_m

@@ -128,7 +128,9 @@ class ReflectanceArray:
         dist = np.where(met, traced.distance_m.reshape(4, n), 1.0)
         # Partitions and the diffuse part of posts: Lambert's cosine.
         cos_incidence = traced.cos_incidence.reshape(4, n)
-        diffuse = np.where(met, cos_incidence / partition_td_us(dist, cfg), 0.0)
+        # A sensor pressed against a wall (distance 0) saturates rather than divides by 0.
+        td_us = np.maximum(partition_td_us(dist, cfg), 0.5 * cfg.resolution_us)
+        diffuse = np.where(met, cos_incidence / td_us, 0.0)
         diffuse_current: FloatArray = (diffuse * self._weights).sum(axis=1) / self._norm
         glint_td_us = cfg.post_mean_us * np.exp(self._glint_sigma * rng.standard_normal(4))
         post = traced.material.reshape(4, n) == POST
