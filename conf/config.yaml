@@ -22,6 +22,8 @@ hydra:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
     subdir: ${hydra.job.num}_${path_safe:${hydra.job.override_dirname}}
   callbacks:
+    progress:
+      _target_: mazebot_lab.sweep.callback.SweepProgress
     aggregate:
       _target_: mazebot_lab.sweep.callback.AggregateResults
   job:

@@ -1,14 +1,22 @@
-"""Hydra callback: write the sweep's results table when the sweep ends."""
+"""Hydra callbacks of a sweep: progress as jobs finish, the results table when it ends."""
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig, OmegaConf
 
 from mazebot_lab.sweep.aggregate import aggregate
+from mazebot_lab.sweep.progress import sweep_progress, write_total
+
+BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
 
 
 class AggregateResults(Callback):
@@ -17,3 +25,55 @@ class AggregateResults(Callback):
         table = aggregate(sweep_dir)
         done = table["outcome"].value_counts().to_dict() if "outcome" in table else {}
         print(f"sweep: {len(table)} jobs {done} -> {sweep_dir / 'results.csv'}")
+
+
+def sweep_job_count(sweeper_params: dict[str, str], task_overrides: Iterable[str]) -> int | None:
+    """How many jobs Hydra's basic sweeper makes of these overrides: the product of the sweep
+    lengths, a command-line key replacing the same key of ``hydra.sweeper.params``.
+
+    None when that is not known before the sweep (a ``glob`` needs the config loader).
+    """
+    parser = OverridesParser.create()
+    lines = [f"{key}={value}" for key, value in sweeper_params.items()] + list(task_overrides)
+    lengths: dict[str, int] = {}
+    for override in parser.parse_overrides(lines):
+        key = override.get_key_element()
+        if not override.is_sweep_override():
+            lengths[key] = 1
+            continue
+        try:
+            lengths[key] = sum(1 for _ in override.sweep_string_iterator())
+        except HydraException:
+            return None
+    return math.prod(lengths.values())
+
+
+class SweepProgress(Callback):
+    """Prints ``[done/total] n reached (rate %)`` each time a sweep job ends.
+
+    The total is written into the sweep directory at the start, and the count is read from
+    the job directories, because jobs end in other processes (joblib) or on other machines.
+    """
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        hydra_cfg = config.hydra
+        total = None
+        if hydra_cfg.sweeper.get("_target_") == BASIC_SWEEPER:
+            params_cfg = hydra_cfg.sweeper.get("params")
+            params = {} if params_cfg is None else OmegaConf.to_container(params_cfg, resolve=True)
+            assert isinstance(params, dict)
+            overrides = OmegaConf.to_container(hydra_cfg.overrides.task)
+            assert isinstance(overrides, list)
+            total = sweep_job_count(
+                {str(k): str(v) for k, v in params.items()}, map(str, overrides)
+            )
+        sweep_dir = Path(hydra_cfg.sweep.dir)
+        write_total(sweep_dir, total)
+        print(
+            f"sweep: {total if total is not None else 'an unknown number of'} jobs -> {sweep_dir}"
+        )
+
+    def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
+        if config.hydra.mode != RunMode.MULTIRUN:
+            return
+        print(sweep_progress(Path(config.hydra.sweep.dir)).line(), flush=True)

@@ -1,0 +1,87 @@
+"""A sweep tells how far it is: jobs done of the total and the running success rate."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from mazebot_lab.sweep.callback import sweep_job_count
+from mazebot_lab.sweep.progress import Progress, main, sweep_progress, write_total
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def fake_job(sweep_dir: Path, name: str, outcome: str) -> None:
+    job = sweep_dir / name
+    job.mkdir(parents=True)
+    summary = {"outcome": outcome, "reached_target": outcome == "reached_target"}
+    (job / "summary.json").write_text(json.dumps(summary))
+
+
+def test_the_line_gives_jobs_done_of_total_and_the_success_rate() -> None:
+    assert Progress(7, 6, 0, 40).line() == "[7/40] 6 reached (86 %)"
+    assert Progress(3, 1, 2, None).line() == "[3/?] 1 reached (33 %), 2 errors"
+    assert Progress(0, 0, 0, 5).success_rate is None
+
+
+def test_progress_counts_finished_jobs_in_the_sweep_directory(tmp_path: Path) -> None:
+    write_total(tmp_path, 5)
+    fake_job(tmp_path, "0_seed=0", "reached_target")
+    fake_job(tmp_path, "1_seed=1", "collision")
+    fake_job(tmp_path, "2_seed=2", "error")
+    (tmp_path / "3_seed=3").mkdir()  # started, not finished
+    (tmp_path / "3_seed=3" / "summary.json").write_text('{"outcome": ')  # being written
+    assert sweep_progress(tmp_path) == Progress(done=3, reached=1, errors=1, total=5)
+
+
+def test_the_job_count_is_the_product_of_the_sweeps() -> None:
+    overrides = ["maze=lab1,lab2,lab3", "seed=range(20)", "dry_run=true", "+experiment=x"]
+    assert sweep_job_count({}, overrides) == 60
+    # the experiment's sweeper params, one of them replaced on the command line
+    params = {"lighting": "standard,sunlight", "seed": "range(20)"}
+    assert sweep_job_count(params, ["seed=range(2)"]) == 4
+    assert sweep_job_count({}, ["maze=glob(lab*)"]) is None  # known only to the sweeper
+
+
+def test_progress_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    fake_job(tmp_path, "0_seed=0", "reached_target")
+    assert main([str(tmp_path)]) == 0
+    assert capsys.readouterr().out.strip() == "[1/?] 1 reached (100 %)"
+    assert main([str(tmp_path / "missing")]) == 2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("launcher", ["basic", "joblib"])
+def test_a_sweep_prints_its_progress_as_jobs_end(tmp_path: Path, launcher: str) -> None:
+    env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mazebot_lab",
+            "-m",
+            f"hydra.sweep.dir={tmp_path}",
+            f"hydra/launcher={launcher}",
+            "maze=lab1,lab2",
+            "seed=0,1",
+            "dry_run=true",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "sweep: 4 jobs" in proc.stdout
+    counts = sorted(
+        int(m) for m in re.findall(r"^\[(\d)/4\] 0 reached \(0 %\)$", proc.stdout, re.M)
+    )
+    # jobs that end at the same moment in parallel may print the same count
+    assert counts[-1] == 4 and len(counts) == 4
