@@ -1,0 +1,37 @@
+"""A RunConfig again from the YAML a log keeps in its metadata, with dotlist overrides."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import yaml
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from mazebot_lab.config.build import one_line, validate_choices
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import ConfigError
+
+
+def run_config_from_yaml(text: str, overrides: Sequence[str] = ()) -> RunConfig:
+    """The config in ``text`` (``to_yaml``'s output) checked against the schema, with
+    ``overrides`` such as ``controller.front_stop_us=40`` applied; ConfigError naming the
+    bad key or value."""
+    for item in overrides:
+        if "=" not in item or not item.split("=", 1)[0].strip():
+            raise ConfigError(f"override {item!r} is not KEY=VALUE")
+    try:
+        data = yaml.safe_load(text)
+        if not isinstance(data, dict):
+            raise ConfigError(f"config YAML holds a {type(data).__name__}, not a mapping")
+        logged = OmegaConf.create(data)
+        merged = OmegaConf.merge(OmegaConf.structured(RunConfig), logged)
+        if overrides:
+            merged = OmegaConf.merge(merged, OmegaConf.from_dotlist(list(overrides)))
+        cfg = OmegaConf.to_object(merged)
+    except (OmegaConfBaseException, yaml.YAMLError, ValueError) as e:
+        raise ConfigError(one_line(e)) from None
+    if not isinstance(cfg, RunConfig):
+        raise ConfigError(f"config is a {type(cfg).__name__}, expected RunConfig")
+    validate_choices(cfg)
+    return cfg
