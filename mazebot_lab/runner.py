@@ -76,6 +76,23 @@ def drive(
     cfg: RunConfig, maze: Maze, task: Task, planner: RoutePlanner, summary: Summary, run_dir: Path
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
+    if cfg.backend.name == "replay":
+        # The recorded run, replayed through a controller built from the log's own config.
+        from mazebot_lab.backends.replay import replay_log
+        from mazebot_lab.replay import describe, plot_replay
+
+        if not cfg.backend.log:
+            raise BadInputError("backend=replay needs the log to replay: backend.log=RUN.mcap")
+        report = replay_log(cfg.backend.log)
+        print(describe(report))
+        summary.outcome = report.recorded_outcome
+        summary.reached_target = report.recorded_outcome == "reached_target"
+        summary.sim_time_s = round(report.end_t_s, 6)
+        summary.frames = report.ticks
+        summary.extra["replay"] = report.summary_dict()
+        run_dir.mkdir(parents=True, exist_ok=True)
+        plot_replay(report, run_dir / "trajectory.png")
+        return
     if cfg.backend.name != "sim":
         raise BadInputError(
             f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "

@@ -97,6 +97,7 @@ class ReplayReport:
 
     path: Path
     ticks: int  # ticks replayed
+    end_t_s: float  # log time (sim time) of the last tick replayed, s
     divergences: tuple[Divergence, ...]
     field_counts: dict[str, int]  # differing ticks per field
     truncated: bool  # the log ended before its footer (only its whole ticks were replayed)
@@ -185,6 +186,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
     return ReplayReport(
         path=path,
         ticks=len(ticks),
+        end_t_s=ticks[-1][0].t_s if ticks else 0.0,
         divergences=tuple(divergences),
         field_counts={k: v for k, v in field_counts.items() if v},
         truncated=truncated,
