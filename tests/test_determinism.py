@@ -41,7 +41,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
                 *RUN,
                 f"seed={seeds[name]}",
                 f"hydra.run.dir={d}",
-            ],  # fmt: skip
+            ],
             cwd=ROOT,
             env=env,
             stdout=subprocess.DEVNULL,
