@@ -22,6 +22,7 @@ from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import Cell
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import load_log
+from mazebot_lab.logs.recorder import git_commit
 from mazebot_lab.logs.topics import CAMERA_POSE, MAZE, TRUTH_POSE
 from mazebot_lab.maze.model import Maze
 
@@ -40,10 +41,17 @@ def describe(report: ReplayReport) -> str:
     if first is None:
         return f"{head}\nagreed: the controller made every recorded decision again"
     fields = ", ".join(f"{name} {n}" for name, n in report.field_counts.items())
-    return (
-        f"{head}\ndiverged on {report.diverged_ticks} of {report.ticks} ticks "
-        f"(ticks per field: {fields})\nfirst divergence: {first.describe()}"
-    )
+    lines = [
+        head,
+        f"diverged on {report.diverged_ticks} of {report.ticks} ticks (ticks per field: {fields})",
+        f"first divergence: {first.describe()}",
+    ]
+    now = git_commit()
+    if report.recorded_commit and now and report.recorded_commit != now and not report.overrides:
+        lines.append(
+            f"note: recorded at commit {report.recorded_commit[:12]}, replayed at {now[:12]}"
+        )
+    return "\n".join(lines)
 
 
 def plot_replay(report: ReplayReport, out_path: Path) -> None:

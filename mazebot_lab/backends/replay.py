@@ -38,6 +38,7 @@ from mazebot_lab.logs.topics import (
     LINK,
     MAGNETOMETER,
     META_CONFIG,
+    META_GIT_COMMIT,
     REFLECTANCE,
 )
 from mazebot_lab.robot.controller import OnboardController
@@ -49,7 +50,8 @@ from mazebot_lab.summary import OUTCOMES
 if TYPE_CHECKING:
     import pandas as pd
 
-REQUIRED_TOPICS = (REFLECTANCE, MAGNETOMETER, ENCODERS, CONTROL_STATE, LINK)
+# The frames and the decisions; /link is absent when nothing crossed the link.
+REQUIRED_TOPICS = (REFLECTANCE, MAGNETOMETER, ENCODERS, CONTROL_STATE)
 _SENSORS = ("front_left", "front_right", "side_left", "side_right")
 TD_COLUMNS = tuple(f"{n}_us" for n in _SENSORS)
 TD_OFF_COLUMNS = tuple(f"{n}_off_us" for n in _SENSORS)
@@ -103,6 +105,7 @@ class ReplayReport:
     truncated: bool  # the log ended before its footer (only its whole ticks were replayed)
     overrides: tuple[str, ...]
     recorded_outcome: str  # the recorded run's outcome (summary.OUTCOMES)
+    recorded_commit: str | None  # the git commit the log was recorded at, when known
     config: RunConfig = field(repr=False)
 
     @property
@@ -161,7 +164,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         ControlTables.from_config(cfg.controller), cfg.localization, cfg.robot
     )
     truncated = _is_truncated(path)
-    topics = load_log(path, (*REQUIRED_TOPICS, EVENTS))
+    topics = load_log(path, (*REQUIRED_TOPICS, LINK, EVENTS))
     missing = [t for t in REQUIRED_TOPICS if t not in topics]
     if missing:
         state = "truncated " if truncated else ""
@@ -192,6 +195,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         truncated=truncated,
         overrides=tuple(overrides),
         recorded_outcome=recorded_outcome(path, topics.get(EVENTS)),
+        recorded_commit=metadata.get(META_GIT_COMMIT),
         config=cfg,
     )
 
@@ -231,7 +235,8 @@ def _ticks(path: Path, topics: dict[str, pd.DataFrame], truncated: bool) -> list
     for df, topic in ((state, CONTROL_STATE), (reflectance, REFLECTANCE)):
         if not df.index.is_unique:
             raise LogError(f"{topic!r} in {str(path)!r} has two messages at one log time")
-    inboxes, outboxes = _link_by_time(path, topics[LINK])
+    link = topics.get(LINK)
+    inboxes, outboxes = ({}, {}) if link is None else _link_by_time(path, link)
     with_off = all(c in reflectance.columns for c in TD_OFF_COLUMNS)
     td = reflectance.loc[times, list(TD_COLUMNS)].to_numpy().tolist()
     td_off = reflectance.loc[times, list(TD_OFF_COLUMNS)].to_numpy().tolist() if with_off else None
