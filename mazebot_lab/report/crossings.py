@@ -1,0 +1,115 @@
+"""Border crossings: the true ones from the pose, and how the detected borders match them.
+
+A border is detected when the side sensors pass the posts (and the magnetometer sees the
+landmark), so a true crossing is the moment the point between the side sensors, ``lead_m``
+ahead of the body centre, passes from one cell into another.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from mazebot_lab.geometry import CELL_M
+from mazebot_lab.logs.topics import EVENTS, TRUTH_POSE
+
+BORDER_EVENT = "border_detected"
+# At the exit speed (duty 90, about 11 cm/s) a landmark's y window of about 4 cm lasts
+# about 0.4 s: a detection further than this from a crossing is not that crossing's.
+DEFAULT_TOLERANCE_S = 0.4
+
+
+def true_crossings(pose: pd.DataFrame, lead_m: float) -> pd.DataFrame:
+    """Every cell change of the point ``lead_m`` ahead of the body (/truth/pose columns).
+
+    Columns ``t_s`` (the first sample in the new cell), ``x_m``, ``y_m`` (midway between the
+    two samples), ``from_x``, ``from_y``, ``to_x``, ``to_y``. A step back over the same
+    border right after crossing it (jitter on the line) cancels the crossing.
+    """
+    columns = ["t_s", "x_m", "y_m", "from_x", "from_y", "to_x", "to_y"]
+    if len(pose) < 2:
+        return pd.DataFrame(columns=columns)
+    theta = pose["theta_rad"].to_numpy()
+    x = pose["x_m"].to_numpy() + lead_m * np.cos(theta)
+    y = pose["y_m"].to_numpy() + lead_m * np.sin(theta)
+    cx = np.floor(x / CELL_M).astype(int)
+    cy = np.floor(y / CELL_M).astype(int)
+    t = pose.index.to_numpy(dtype=float)
+    rows: list[list[float]] = []
+    for i in np.flatnonzero((np.diff(cx) != 0) | (np.diff(cy) != 0)):
+        row = [
+            t[i + 1],
+            (x[i] + x[i + 1]) / 2,
+            (y[i] + y[i + 1]) / 2,
+            cx[i],
+            cy[i],
+            cx[i + 1],
+            cy[i + 1],
+        ]
+        if rows and rows[-1][3:5] == row[5:7] and rows[-1][5:7] == row[3:5]:
+            rows.pop()  # back where it came from: neither step was a crossing
+        else:
+            rows.append(row)
+    table = pd.DataFrame(rows, columns=columns)
+    return table.astype({c: int for c in columns[3:]})
+
+
+def detection_times_s(events: pd.DataFrame) -> list[float]:
+    """The times (s) of the ``border_detected`` events of an /events table."""
+    if events.empty or "type" not in events:
+        return []
+    return [float(t) for t in events.index[events["type"] == BORDER_EVENT]]
+
+
+@dataclass(frozen=True)
+class DetectionMatch:
+    """Detections paired with true crossings, nearest first, each used once."""
+
+    pairs: list[tuple[float, float]]  # (detection s, crossing s)
+    false_s: list[float]  # detections with no crossing within the tolerance
+    missed_s: list[float]  # crossings with no detection within the tolerance
+
+    @property
+    def lags_s(self) -> list[float]:
+        """Detection time minus crossing time, per pair (s; negative = detected early)."""
+        return [d - c for d, c in self.pairs]
+
+
+def match_detections(
+    detected_s: Sequence[float],
+    crossings_s: Sequence[float],
+    tolerance_s: float = DEFAULT_TOLERANCE_S,
+) -> DetectionMatch:
+    candidates = sorted(
+        (abs(d - c), i, j)
+        for i, d in enumerate(detected_s)
+        for j, c in enumerate(crossings_s)
+        if abs(d - c) <= tolerance_s
+    )
+    used_d: set[int] = set()
+    used_c: set[int] = set()
+    pairs: list[tuple[int, int]] = []
+    for _, i, j in candidates:
+        if i not in used_d and j not in used_c:
+            used_d.add(i)
+            used_c.add(j)
+            pairs.append((i, j))
+    pairs.sort()
+    return DetectionMatch(
+        pairs=[(float(detected_s[i]), float(crossings_s[j])) for i, j in pairs],
+        false_s=[float(d) for i, d in enumerate(detected_s) if i not in used_d],
+        missed_s=[float(c) for j, c in enumerate(crossings_s) if j not in used_c],
+    )
+
+
+def run_detections(
+    topics: dict[str, pd.DataFrame], lead_m: float, tolerance_s: float = DEFAULT_TOLERANCE_S
+) -> tuple[pd.DataFrame, DetectionMatch]:
+    """A run's true crossings and its detections matched against them."""
+    crossings = true_crossings(topics.get(TRUTH_POSE, pd.DataFrame()), lead_m)
+    events = topics.get(EVENTS, pd.DataFrame())
+    match = match_detections(detection_times_s(events), list(crossings["t_s"]), tolerance_s)
+    return crossings, match

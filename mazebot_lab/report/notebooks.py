@@ -1,0 +1,133 @@
+"""The notebook-driven report: pick the notebooks that fit an input directory, execute them
+with their input injected (papermill style), export each to HTML with its figures embedded.
+
+Notebooks are jupytext percent ``.py`` files in ``notebooks/`` (``MAZEBOT_NOTEBOOKS_DIR``
+overrides where). Each reads its input from a ``parameters``-tagged cell that takes
+``MAZEBOT_REPORT_INPUT`` when opened by hand; the report injects a cell after it instead.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import nbformat
+
+from mazebot_lab.errors import BadInputError
+from mazebot_lab.report.run_data import SUMMARY_FILE
+from mazebot_lab.report.sweep_data import load_results
+
+INPUT_ENV = "MAZEBOT_REPORT_INPUT"
+NOTEBOOKS_ENV = "MAZEBOT_NOTEBOOKS_DIR"
+PARAMETERS_TAG = "parameters"
+RUN_NOTEBOOKS = ("run_report",)
+# A sweep notebook fits when one of its columns is in the results table (a swept key), or
+# when the sweep's experiment is one it is written for.
+SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "lighting_study": (("lighting", "sensors.reflectance.mode"), ("lighting_study",)),
+    "localization_study": (
+        ("localization", "landmarks.clutter.sources_per_cell", "landmarks.clutter.moment_Am2"),
+        ("localization_study",),
+    ),
+    "planner_grading": (("planner.entry", "planner"), ("planner_grading",)),
+    "sensor_calibration": ((), ("calibration", "paper_results")),
+}
+ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, *SWEEP_NOTEBOOKS)
+
+
+def notebooks_dir() -> Path:
+    configured = os.environ.get(NOTEBOOKS_ENV)
+    return Path(configured) if configured else Path(__file__).resolve().parents[2] / "notebooks"
+
+
+def is_run_dir(path: Path) -> bool:
+    return (path / SUMMARY_FILE).is_file()
+
+
+def notebooks_for(input_dir: Path) -> list[str]:
+    """The notebooks that fit a run directory or a sweep directory (by its columns)."""
+    if is_run_dir(input_dir):
+        return list(RUN_NOTEBOOKS)
+    table = load_results(input_dir)
+    experiments = set(table["experiment"].dropna().astype(str)) if "experiment" in table else set()
+    return [
+        name
+        for name, (columns, for_experiments) in SWEEP_NOTEBOOKS.items()
+        if any(c in table for c in columns) or experiments & set(for_experiments)
+    ]
+
+
+def read_notebook(name: str, input_dir: Path) -> nbformat.NotebookNode:
+    """The notebook ``name`` with a cell setting ``input_dir`` after its parameters cell."""
+    import jupytext  # type: ignore[import-untyped]  # no stubs
+
+    path = notebooks_dir() / f"{name}.py"
+    if not path.is_file():
+        raise BadInputError(f"notebook '{path}' not found (known: {', '.join(ALL_NOTEBOOKS)})")
+    nb: nbformat.NotebookNode = jupytext.read(path)
+    at = next(
+        (i for i, c in enumerate(nb.cells) if PARAMETERS_TAG in c.metadata.get("tags", [])), None
+    )
+    if at is None:
+        raise BadInputError(f"notebook '{path}' has no cell tagged {PARAMETERS_TAG!r}")
+    injected = nbformat.v4.new_code_cell(  # type: ignore[no-untyped-call]
+        f"input_dir = {str(input_dir.resolve())!r}", metadata={"tags": ["injected-parameters"]}
+    )
+    nb.cells.insert(at + 1, injected)
+    return nb
+
+
+def execute(nb: nbformat.NotebookNode, cwd: Path, timeout_s: float = 600) -> None:
+    """Run every cell in a fresh kernel (in place); nbclient raises on a failing cell."""
+    from nbclient import NotebookClient
+
+    NotebookClient(
+        nb, timeout=timeout_s, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
+    ).execute()
+
+
+def to_html(nb: nbformat.NotebookNode) -> str:
+    """The executed notebook as one HTML page, figures embedded, code cells folded away."""
+    from nbconvert import HTMLExporter
+
+    exporter = HTMLExporter(template_name="lab")  # type: ignore[no-untyped-call]
+    exporter.exclude_input_prompt = True
+    exporter.exclude_output_prompt = True
+    body, _ = exporter.from_notebook_node(nb)
+    return str(body)
+
+
+@dataclass(frozen=True)
+class ReportPage:
+    name: str
+    html: Path
+
+
+def build_report(
+    input_dir: Path, out_dir: Path | None = None, names: list[str] | None = None
+) -> list[ReportPage]:
+    """Execute the fitting notebooks (or ``names``) on ``input_dir``; write NAME.html pages
+    into ``out_dir`` (default: ``input_dir/report``). The analyses run with ``out_dir`` as
+    their working directory, so files they write (grades.csv) land beside the pages."""
+    if not input_dir.is_dir():
+        raise BadInputError(f"input directory not found: '{input_dir}'")
+    chosen = names if names is not None else notebooks_for(input_dir)
+    unknown = [n for n in chosen if n not in ALL_NOTEBOOKS]
+    if unknown:
+        raise BadInputError(f"unknown notebook {unknown[0]!r} (known: {', '.join(ALL_NOTEBOOKS)})")
+    if not chosen:
+        raise BadInputError(
+            f"no notebook fits '{input_dir}': its results table has none of the columns "
+            f"{sorted({c for cols, _ in SWEEP_NOTEBOOKS.values() for c in cols})}"
+        )
+    out = out_dir if out_dir is not None else input_dir / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    pages = []
+    for name in chosen:
+        nb = read_notebook(name, input_dir)
+        execute(nb, out)
+        page = out / f"{name}.html"
+        page.write_text(to_html(nb))
+        pages.append(ReportPage(name, page))
+    return pages

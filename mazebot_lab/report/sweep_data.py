@@ -1,0 +1,44 @@
+"""A sweep as the analyses see it: its results table, and its jobs' run directories."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from mazebot_lab.errors import BadInputError
+from mazebot_lab.sweep.aggregate import RESULTS_CSV, RESULTS_PARQUET, aggregate
+
+# Read back from overrides.yaml as YAML 1.1, an unquoted `mode=on` arrives as True.
+_MODE = "sensors.reflectance.mode"
+
+
+def load_results(sweep_dir: Path) -> pd.DataFrame:
+    """The sweep's results table (results.parquet, else results.csv, else built now)."""
+    if not sweep_dir.is_dir():
+        raise BadInputError(f"sweep directory not found: '{sweep_dir}'")
+    if (sweep_dir / RESULTS_PARQUET).exists():
+        table = pd.read_parquet(sweep_dir / RESULTS_PARQUET)
+    elif (sweep_dir / RESULTS_CSV).exists():
+        table = pd.read_csv(sweep_dir / RESULTS_CSV)
+    else:
+        table = aggregate(sweep_dir)
+    if _MODE in table:
+        table[_MODE] = table[_MODE].map(lambda v: {True: "on", False: "off"}.get(v, v))
+    return table
+
+
+def json_field(value: Any) -> Any:
+    """A list or dict column value as stored in the table (JSON text), decoded."""
+    if isinstance(value, str) and value[:1] in "[{":
+        try:
+            return json.loads(value)
+        except ValueError:
+            return value
+    return value
+
+
+def job_dir(sweep_dir: Path, row: pd.Series) -> Path:
+    return sweep_dir / str(row["job"])
