@@ -30,7 +30,8 @@ SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
         ("localization", "landmarks.clutter.sources_per_cell", "landmarks.clutter.moment_Am2"),
         ("localization_study",),
     ),
-    "planner_grading": (("planner.entry", "planner"), ("planner_grading",)),
+    # not "planner": every results table has it (a summary field)
+    "planner_grading": (("planner.entry",), ("planner_grading",)),
     "sensor_calibration": ((), ("calibration", "paper_results")),
 }
 ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, *SWEEP_NOTEBOOKS)

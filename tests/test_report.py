@@ -1,0 +1,173 @@
+"""The analyses behind the report: crossings, detections, Table 3, rates, grades."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from mazebot_lab.geometry import CELL_M
+from mazebot_lab.report.crossings import match_detections, true_crossings
+from mazebot_lab.report.grading import grade_jobs, grade_sheet, write_grades
+from mazebot_lab.report.notebooks import notebooks_for
+from mazebot_lab.report.stats import outcome_shares, rate_table, wilson_interval
+from mazebot_lab.report.table3 import TABLE3, rebuild_table3
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def pose_north(y_m: list[float], x_m: float = 0.5 * CELL_M) -> pd.DataFrame:
+    return pd.DataFrame(
+        {"x_m": x_m, "y_m": y_m, "theta_rad": math.pi / 2},
+        index=pd.Index(np.arange(len(y_m)) * 0.05, name="t_s"),
+    )
+
+
+def test_a_robot_driving_north_crosses_a_border_when_its_side_sensors_pass_it() -> None:
+    # the body centre is 5 cm short of the border at y = 0.184 m when the sensors pass it
+    crossings = true_crossings(pose_north([0.10, 0.12, 0.14, 0.16]), lead_m=0.05)
+    assert len(crossings) == 1
+    row = crossings.iloc[0]
+    assert row["t_s"] == pytest.approx(0.10)
+    assert (row["from_x"], row["from_y"], row["to_x"], row["to_y"]) == (0, 0, 0, 1)
+
+
+def test_jitter_on_a_border_line_is_one_crossing() -> None:
+    y = [0.17, 0.19, 0.18, 0.19, 0.20, 0.25]  # over, back, over again
+    assert len(true_crossings(pose_north(y), lead_m=0.0)) == 1
+
+
+def test_detections_pair_with_the_nearest_crossing_once() -> None:
+    match = match_detections([1.0, 1.1, 5.0], [1.05, 3.0], tolerance_s=0.4)
+    assert len(match.pairs) == 1 and match.pairs[0][1] == 1.05
+    assert match.false_s == [1.1, 5.0] or match.false_s == [1.0, 5.0]
+    assert match.missed_s == [3.0]
+
+
+@given(
+    st.lists(st.floats(0, 100), max_size=20),
+    st.lists(st.floats(0, 100), max_size=20),
+)
+def test_every_detection_and_crossing_is_counted_once(d: list[float], c: list[float]) -> None:
+    match = match_detections(d, c)
+    assert len(match.pairs) + len(match.false_s) == len(d)
+    assert len(match.pairs) + len(match.missed_s) == len(c)
+    assert all(abs(lag) <= 0.4 for lag in match.lags_s)
+
+
+def test_wilson_interval_of_the_textbook_example() -> None:
+    # 8 of 10: the Wilson 95 % interval is about 0.490 to 0.943
+    low, high = wilson_interval(8, 10)
+    assert (round(low, 3), round(high, 3)) == (0.49, 0.943)
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
+
+
+def test_success_rates_and_failure_modes_by_lighting() -> None:
+    table = pd.DataFrame(
+        {
+            "lighting": ["standard"] * 4 + ["sunlight"] * 4,
+            "outcome": ["reached_target"] * 3 + ["collision"] + ["front_stop"] * 4,
+        }
+    )
+    table["reached_target"] = table["outcome"] == "reached_target"
+    rates = rate_table(table, ["lighting"]).set_index("lighting")
+    assert rates.loc["standard", "rate"] == 0.75 and rates.loc["sunlight", "rate"] == 0.0
+    assert rates.loc["sunlight", "ci_low"] == 0.0 < rates.loc["sunlight", "ci_high"] < 0.5
+    shares = outcome_shares(table, ["lighting"])
+    assert shares.loc["sunlight", "front_stop"] == 1.0
+    assert np.allclose(shares.sum(axis=1), 1.0)
+
+
+def test_table3_bins_readings_beside_the_paper_intervals() -> None:
+    samples = pd.DataFrame(
+        {
+            "tdL_us": [20.0, 30.0, 60.0],
+            "tdR_us": [100.0, 120.0, 60.0],
+            "pL": [1, 1, 1],
+            "pR": [1, 1, 1],
+            "position": ["RL", "RL", "RC"],
+        }
+    )
+    table = rebuild_table3(samples).set_index(["pL pR", "position"])
+    assert len(table) == 3 * len(TABLE3)
+    rl = table.loc[("1 1", "RL")]
+    assert rl["n"] == 2 and rl["tdL paper"] == "0-38" and rl["tdL inside"] == 1.0
+    assert rl["tdR paper"] == "81-140" and rl["tdR inside"] == 1.0
+    assert table.loc[("0 0", "RC"), "n"] == 0
+
+
+def grading_table() -> pd.DataFrame:
+    path = [[0, 0], [0, 1], [1, 1]]
+    rows = [
+        ("ana.py:plan", "lab1", "reached_target", path, 2, None),
+        ("ana.py:plan", "lab2", "collision", [*path, [1, 2]], 2, None),  # one step too many
+        ("ben.py:plan", "lab1", "invalid_plan", [], 2, "step 1 goes through a wall"),
+        ("ben.py:plan", "lab2", "reached_target", path, 2, None),
+    ]
+    return pd.DataFrame(
+        [
+            {
+                "planner.entry": e,
+                "maze": m,
+                "outcome": o,
+                "reached_target": o == "reached_target",
+                "planned_cells": json.dumps(p),
+                "shortest_path_cells": s,
+                "reason": r,
+            }
+            for e, m, o, p, s, r in rows
+        ]
+    )
+
+
+def test_grades_say_valid_optimal_and_reached(tmp_path: Path) -> None:
+    jobs = grade_jobs(grading_table())
+    ana = jobs[jobs["student"] == "ana.py:plan"].set_index("maze")
+    assert ana.loc["lab1", "optimal"] and not ana.loc["lab2", "optimal"]
+    assert ana.loc["lab2", "extra_steps"] == 1
+    ben = jobs[jobs["student"] == "ben.py:plan"].set_index("maze")
+    assert not ben.loc["lab1", "valid"] and "wall" in ben.loc["lab1", "why_not_valid"]
+    sheet = grade_sheet(jobs)
+    by_student = sheet.set_index("student")
+    assert by_student.loc["ana.py:plan", ["valid", "optimal", "reached"]].tolist() == [2, 1, 1]
+    assert by_student.loc["ben.py:plan", ["valid", "optimal", "reached"]].tolist() == [1, 1, 1]
+    assert by_student.loc["ben.py:plan", "not_valid_on"] == "lab1"
+    paths = write_grades(jobs, sheet, tmp_path)
+    assert pd.read_csv(paths[0])["student"].tolist() == ["ana.py:plan", "ben.py:plan"]
+    assert "<table" in paths[1].read_text()
+
+
+def test_the_report_picks_the_notebooks_whose_columns_are_present(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "summary.json").write_text('{"outcome": "collision"}')
+    assert notebooks_for(run) == ["run_report"]
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    table = grading_table()
+    table["job"] = [f"{i}_x" for i in range(len(table))]
+    table.to_csv(sweep / "results.csv", index=False)
+    assert notebooks_for(sweep) == ["planner_grading"]
+    table.drop(columns="planner.entry").assign(lighting="dark").to_csv(
+        sweep / "results.csv", index=False
+    )
+    assert notebooks_for(sweep) == ["lighting_study"]
+
+
+def test_report_of_a_missing_directory_is_bad_input(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "mazebot_lab.report", str(tmp_path / "nothing")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("error: ") and "nothing" in proc.stderr
