@@ -27,9 +27,25 @@ def frame(y_uT: float, side: tuple[int, int], z_uT: float = -45.0) -> SensorFram
     )
 
 
-def detector(strategy: str, min_pulses: int = 0) -> BorderDetector:
-    localization = LocalizationConfig(strategy=strategy, min_pulses_between_borders=min_pulses)
+def detector(strategy: str, min_pulses: int = 0, pairing: str = "within_dip") -> BorderDetector:
+    localization = LocalizationConfig(
+        strategy=strategy, min_pulses_between_borders=min_pulses, post_pairing=pairing
+    )
     return BorderDetector.from_config(paper_tables().border, localization)
+
+
+def sees_border(d: BorderDetector, f: SensorFrame, pulse_sum: int = 10) -> bool:
+    return d.detect(f, pulse_sum)[0]
+
+
+def first_border(d: BorderDetector, frames: list[SensorFrame]) -> int | None:
+    """The reading at which a run of frames shows the border (the state carried along)."""
+    seen = 0
+    for i, f in enumerate(frames):
+        found, seen = d.detect(f, 10, seen)
+        if found:
+            return i
+    return None
 
 
 @pytest.mark.parametrize(
@@ -47,34 +63,36 @@ def detector(strategy: str, min_pulses: int = 0) -> BorderDetector:
 def test_the_border_is_detected_only_when_y_is_below_minus_300_and_both_sides_see_posts(
     y_uT: float, side: tuple[int, int], border: bool
 ) -> None:
-    assert detector("y_and_posts").detect(frame(y_uT, side), 10) is border
+    for pairing in ("within_dip", "same_frame"):
+        assert sees_border(detector("y_and_posts", pairing=pairing), frame(y_uT, side)) is border
 
 
 def test_y_and_posts_ignores_a_z_spike() -> None:
-    assert not detector("y_and_posts").detect(frame(20.0, MIDDLE, z_uT=400.0), 10)
+    assert not sees_border(detector("y_and_posts"), frame(20.0, MIDDLE, z_uT=400.0))
 
 
 def test_y_and_z_fires_on_a_z_spike_alone() -> None:
     # The metal parts of the maze: a z signal far from any landmark, no posts in sight.
-    assert detector("y_and_z").detect(frame(20.0, (2000, 2000), z_uT=400.0), 10)
+    assert sees_border(detector("y_and_z"), frame(20.0, (2000, 2000), z_uT=400.0))
 
 
 def test_y_and_z_fires_on_y_alone_and_not_without_either() -> None:
-    assert detector("y_and_z").detect(frame(-350.0, (2000, 2000)), 10)
-    assert not detector("y_and_z").detect(frame(20.0, POSTS, z_uT=150.0), 10)
+    assert sees_border(detector("y_and_z"), frame(-350.0, (2000, 2000)))
+    assert not sees_border(detector("y_and_z"), frame(20.0, POSTS, z_uT=150.0))
 
 
 def test_no_border_before_the_debounce_pulses_since_the_exit_began() -> None:
     debounced = detector("y_and_posts", min_pulses=2)
     border = frame(-350.0, POSTS)
-    assert not debounced.detect(border, 3)  # 1.5 pulses on average
-    assert debounced.detect(border, 4)
+    assert not sees_border(debounced, border, 3)  # 1.5 pulses on average
+    assert sees_border(debounced, border, 4)
 
 
 def test_the_shipped_debounce_does_not_suppress_a_real_border() -> None:
-    # From a cell centre the side sensors (x = 4.0 cm) are 9.2 - 4.0 = 5.2 cm from the border.
+    # From a cell centre the side sensors (x = 5.2 cm) are 9.2 - 5.2 = 4.0 cm from the border.
     config = paper_run_config()
-    sensors_to_border_pulses = (0.092 - 0.040) / pulse_length_m(config.robot)
+    side_x_m = next(m.x_m for m in config.robot.sensors if m.name == "side_left")
+    sensors_to_border_pulses = (0.092 - side_x_m) / pulse_length_m(config.robot)
     assert config.localization.min_pulses_between_borders < sensors_to_border_pulses - 1
     for strategy in ("y_and_posts", "y_and_z"):
         loaded = dataclasses.replace(config.localization, strategy=strategy)
@@ -89,3 +107,30 @@ def test_an_unknown_strategy_is_refused_by_name() -> None:
 def test_a_negative_debounce_is_refused() -> None:
     with pytest.raises(ConfigError, match="min_pulses_between_borders -1"):
         detector("y_and_posts", min_pulses=-1)
+
+
+# A yawed robot passes its left post and its right post at different moments.
+YAWED_CROSSING = [
+    frame(-350.0, (300, 20)),  # the dip has begun; the leading right sensor sees its post
+    frame(-420.0, (300, 60)),  # between the posts' glints
+    frame(-380.0, (10, 60)),  # the trailing left sensor reaches its post
+    frame(-200.0, (60, 60)),  # the dip is over
+]
+
+
+def test_within_dip_pairs_the_two_posts_seen_during_one_dip() -> None:
+    assert first_border(detector("y_and_posts", pairing="within_dip"), YAWED_CROSSING) == 2
+
+
+def test_same_frame_needs_both_posts_in_one_reading() -> None:
+    assert first_border(detector("y_and_posts", pairing="same_frame"), YAWED_CROSSING) is None
+
+
+def test_posts_seen_in_different_dips_do_not_pair() -> None:
+    frames = [frame(-350.0, (300, 20)), frame(20.0, (60, 60)), frame(-350.0, (10, 60))]
+    assert first_border(detector("y_and_posts"), frames) is None
+
+
+def test_an_unknown_post_pairing_is_refused_by_name() -> None:
+    with pytest.raises(ConfigError, match="'together' is not one of same_frame, within_dip"):
+        detector("y_and_posts", pairing="together")

@@ -132,17 +132,22 @@ def test_with_clutter_z_shows_peaks_away_from_borders_where_y_stays_above_minus_
     cfg: RunConfig,
 ) -> None:
     plain = magnetometer(cfg)
-    cluttered = magnetometer(
-        cfg, seed=1, clutter=replace(cfg.landmarks.clutter, sources_per_cell=4.0)
-    )
     travel, quiet = drive(plain, True)
-    _, noisy = drive(cluttered, True)
     away = np.abs(magnetometer_past_border_m(cfg, travel)) > 0.06
     z_baseline = np.median(quiet[away, 2])
     assert np.max(np.abs(quiet[away, 2] - z_baseline)) < cfg.localization.z_threshold_uT
-    false_z = np.abs(noisy[away, 2] - z_baseline) > cfg.localization.z_threshold_uT
-    assert false_z.any()
-    assert np.all(noisy[away, 1][false_z] > -300)
+    # Clutter lies where it falls: over a few mazes' worth of it, z peaks away from the
+    # borders on the driving line, and y stays above -300 wherever it does.
+    peaks = 0
+    for seed in range(1, 7):
+        cluttered = magnetometer(
+            cfg, seed=seed, clutter=replace(cfg.landmarks.clutter, sources_per_cell=4.0)
+        )
+        _, noisy = drive(cluttered, True)
+        false_z = np.abs(noisy[away, 2] - z_baseline) > cfg.localization.z_threshold_uT
+        peaks += int(false_z.sum())
+        assert np.all(noisy[away, 1][false_z] > -300)
+    assert peaks > 0
 
 
 def test_the_sensor_axes_follow_the_config(cfg: RunConfig) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import math
 from pathlib import Path
@@ -40,6 +41,11 @@ def standard() -> RunConfig:
     return cfg
 
 
+def side_x_m(cfg: RunConfig) -> float:
+    """How far ahead of the body centre the side sensors sit (robot config)."""
+    return next(m.x_m for m in cfg.robot.sensors if m.name == "side_left")
+
+
 def readings(cfg: RunConfig, maze: Maze, pose: Pose, n: int = 40, seed: int = 0) -> np.ndarray:
     """n readings (n, 4) at one pose, a new robot (sensor gains) each time."""
     rng = np.random.default_rng(seed)
@@ -54,7 +60,7 @@ def readings(cfg: RunConfig, maze: Maze, pose: Pose, n: int = 40, seed: int = 0)
 def left_gap_pose(gap_m: float, cfg: RunConfig) -> Pose:
     """Facing north in cell (1, 1), the side sensors at the middle of the side partitions."""
     half = cfg.robot.body_width_m / 2
-    return Pose(WEST_FACE_M + gap_m + half, 1.5 * CELL_M - 0.040, math.pi / 2)
+    return Pose(WEST_FACE_M + gap_m + half, 1.5 * CELL_M - side_x_m(cfg), math.pi / 2)
 
 
 def test_the_world_has_every_partition_and_post_as_a_static_box() -> None:
@@ -102,7 +108,7 @@ def test_a_post_reads_near_zero_with_no_usable_distance_dependence(standard: Run
     for gap_cm in (0.5, 2.0, 4.0, 7.0):
         half = standard.robot.body_width_m / 2
         # the side sensors exactly abreast of the border's posts
-        pose = Pose(WEST_FACE_M + gap_cm / 100 + half, 2 * CELL_M - 0.040, math.pi / 2)
+        pose = Pose(WEST_FACE_M + gap_cm / 100 + half, 2 * CELL_M - side_x_m(standard), math.pi / 2)
         td = readings(standard, maze, pose)[:, SL]
         assert np.mean(td <= 38) >= 0.95, (gap_cm, td)
 
@@ -192,7 +198,18 @@ def test_office_light_flickers_at_100_hz() -> None:
 def test_readings_are_quantised_to_4_us_and_clipped_to_the_timeout(standard: RunConfig) -> None:
     td = readings(standard, Maze.empty(7, 7), Pose(3.5 * CELL_M, 3.5 * CELL_M, 0.0))
     assert np.all(td % 4 == 0)
-    assert np.all(td <= 2000) and np.all(td[:, [FL, FR]] == 2000)  # nothing within range
+    assert np.all(td <= 2000)
+    # Nothing at all within a 15 cm range ahead (the nearest posts ahead are farther): the
+    # light never comes back and the read gives up at exactly the timeout.
+    short = dataclasses.replace(
+        standard,
+        sensors=dataclasses.replace(
+            standard.sensors,
+            reflectance=dataclasses.replace(standard.sensors.reflectance, max_range_m=0.15),
+        ),
+    )
+    front = readings(short, Maze.empty(7, 7), Pose(3.5 * CELL_M, 3.5 * CELL_M, 0.0))[:, [FL, FR]]
+    assert np.all(front == 2000)
 
 
 def test_the_same_seed_gives_the_same_readings(standard: RunConfig) -> None:

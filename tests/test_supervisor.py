@@ -33,7 +33,7 @@ from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
 
 ROBOT = paper_run_config().robot
 PULSE_M = pulse_length_m(ROBOT)
-SENSOR_X_M = 0.040
+SENSOR_X_M = next(s.x_m for s in ROBOT.sensors if s.name == "side_left")
 BODY_M = ROBOT.body_length_m
 
 
@@ -73,9 +73,12 @@ class Corridor:
         self.tick += 1
 
 
-def controller(strategy: str = "y_and_posts") -> OnboardController:
+def controller(strategy: str = "y_and_posts", settle_ticks: int = 0) -> OnboardController:
+    """The paper's controller; by default with the loop's operations back to back (no wait
+    for the wheels to stop around a spot turn), so tick counts read off the tables."""
     localization = dataclasses.replace(paper_run_config().localization, strategy=strategy)
-    return OnboardController(paper_tables(), localization, ROBOT)
+    tables = dataclasses.replace(paper_tables(), turn_settle_ticks=settle_ticks)
+    return OnboardController(tables, localization, ROBOT)
 
 
 def run(
@@ -159,18 +162,19 @@ def test_the_encoders_are_reset_before_the_change_of_orientation_and_at_the_bord
 
 
 def test_a_plan_request_is_sent_once_when_more_than_half_the_body_is_in_the_new_cell() -> None:
-    # Detection at the side sensors: L/2 - x = 1.5 cm of the body is in at the border;
-    # 4 pulses (4.04 cm) more make 5.54 cm > 5.5 cm, 3 pulses only 4.53 cm.
-    assert plan_request_pulses(ROBOT, 0.5) == 4
-    assert (
-        BODY_M / 2 - SENSOR_X_M + 3 * PULSE_M < BODY_M / 2 < BODY_M / 2 - SENSOR_X_M + 4 * PULSE_M
-    )
+    # Detection at the side sensors: L/2 - x = 0.3 cm of the body is in at the border.
+    # After a reset at the border n counted pulses guarantee n - 1 pulses of travel:
+    # 7 counted guarantee 6.05 cm more, 6.35 cm > 5.5 cm; 6 counted only 5.35 cm.
+    n = plan_request_pulses(ROBOT, 0.5)
+    assert n == 7
+    inside_m = BODY_M / 2 - SENSOR_X_M
+    assert inside_m + (n - 2) * PULSE_M < BODY_M / 2 < inside_m + (n - 1) * PULSE_M
     outputs = run(controller(), Corridor(), 80, {0: [Plan(5, (0, 0, 4))]})
     requests = [m for m in messages(outputs) if isinstance(m, PlanRequest)]
     assert requests == [PlanRequest(5, 1), PlanRequest(5, 2)]  # one per cell entered
     for tick in events(outputs, "plan_request"):
         assert outputs[tick].operation == "enter_cell"
-        assert outputs[tick].enc_left_since_reset == 4
+        assert outputs[tick].enc_left_since_reset == n
 
 
 def test_no_change_keeps_the_plan() -> None:
@@ -276,7 +280,7 @@ def test_y_and_z_takes_a_z_spike_mid_cell_for_a_border() -> None:
     spike_m = CELL_M / 2 + SENSOR_X_M + 2 * PULSE_M  # two pulses into the exit, no landmark
     paper = run(controller(), Corridor(z_spike_at_m=spike_m), 6, {0: [Plan(1, (0, 0, 4))]})
     old = run(controller("y_and_z"), Corridor(z_spike_at_m=spike_m), 6, {0: [Plan(1, (0, 0, 4))]})
-    assert events(paper, "border_detected") == [5]  # at the posts, 5.2 cm on
+    assert events(paper, "border_detected") == [4]  # at the posts, 9.2 - 5.2 = 4.0 cm on
     assert events(old, "border_detected") == [2]  # the false border
 
 
@@ -353,3 +357,26 @@ def test_any_frames_and_messages_keep_the_state_machine_consistent(
         assert requests_since_border <= 1
         state = robot.state
         assert -1 <= state.action_index < max(len(state.actions), 1)
+
+
+def test_with_settling_the_robot_stands_before_and_after_a_spot_turn() -> None:
+    outputs = run(controller(settle_ticks=20), Corridor(), 12, {0: [Plan(1, (1, 0, 4))]})
+    commands = [out.command for out in outputs]
+    # it was moving (as far as it knows): one standing tick, then the turn from standstill
+    assert outputs[0].operation == "change_orientation" and commands[0] == STOP
+    turn = [i for i, c in enumerate(commands) if c == MotorCommand(90, 90, 0, 1)]
+    assert turn == list(range(1, 7))  # six pulses per wheel, one a tick in the corridor
+    # the last pulse came in the last tick: stand once more, then the exit
+    assert outputs[7].operation == "change_orientation" and commands[7] == STOP
+    assert outputs[8].operation == "exit_cell"
+
+
+def test_settling_gives_up_after_its_tick_limit() -> None:
+    class Coasting(Corridor):
+        def drive(self, command: MotorCommand) -> None:
+            super().drive(command)
+            self.enc_left += 1  # a wheel that never stops turning
+
+    outputs = run(controller(settle_ticks=3), Coasting(), 6, {0: [Plan(1, (1, 0, 4))]})
+    assert [out.command for out in outputs[:3]] == [STOP] * 3
+    assert outputs[3].command != STOP  # the turn starts after three ticks regardless

@@ -35,6 +35,10 @@ forward_dir: [1, 1]          # linear displacement only forward
 front_stop_us: 60            # either front sensor below this: full stop, wait for a human
 entrance_pulses: 15          # ne for 'entrance to adjacent cell'
 plan_request_body_fraction: 0.5  # ask for plan updates once more than half the body is in
+# "The motions are always run separately" (section 4): after a spot turn the robot stands
+# until a tick brings no new encoder pulse (the wheels have stopped coasting), at most this
+# many ticks (20 = 1 s), before the linear displacement starts. 0: no wait.
+turn_settle_ticks: 20
 
 border:                      # section 6.3
   y_threshold_uT: -300

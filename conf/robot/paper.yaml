@@ -24,18 +24,21 @@ encoder_counts_per_rev: 19
 # partition the face is 31 mm from it, which would read below the 60 us stop threshold,
 # yet the paper's robot turns in such cells; from 56 mm it reads about 85 us.
 # The side sensors sit on the body's sides (their distance to a partition is the gap
-# Table 3 talks about), 15 mm behind the face; height_m matters for sunlight shadows.
+# Table 3 talks about), at the front face: the paper's border signal means "the front
+# of the robot is just crossing a border" (section 6.3), and from there ne = 15 pulses
+# (15.1 cm) bring the body centre to the next cell's centre (9.2 cm + 5.2 cm, section 6.2).
+# height_m matters for sunlight shadows.
 sensors:
   - {name: front_left, x_m: 0.030, y_m: 0.030, angle_rad: 0.0, height_m: 0.02}
   - {name: front_right, x_m: 0.030, y_m: -0.030, angle_rad: 0.0, height_m: 0.02}
-  - {name: side_left, x_m: 0.040, y_m: 0.047, angle_rad: 1.5707963, height_m: 0.02}
-  - {name: side_right, x_m: 0.040, y_m: -0.047, angle_rad: -1.5707963, height_m: 0.02}
+  - {name: side_left, x_m: 0.055, y_m: 0.047, angle_rad: 1.5707963, height_m: 0.02}
+  - {name: side_right, x_m: 0.055, y_m: -0.047, angle_rad: -1.5707963, height_m: 0.02}
 # Assumed: the magnetometer sits 24 mm behind the side sensors, 30 mm above the floor.
 # A landmark's y dip is deepest when the sensor is still half its height above the magnet
 # (about 1.8 cm) before it, so from here the dip is centred on the side sensors passing
 # the border's posts: section 6.3 needs y < -300 uT and both side sensors on the posts at
 # the same time (calibration/border.py measures the overlap).
-magnetometer_x_m: 0.016
+magnetometer_x_m: 0.031
 magnetometer_y_m: 0.0
 magnetometer_height_m: 0.030
 # The sensor's x, y, z axes as robot axes: x to the right, y forward (the paper's Fig. 1

@@ -44,3 +44,7 @@ camera:
   rate_hz: 10
   position_noise_m: 0.003
   heading_noise_rad: 0.02
+  # Host side: a robot seen within this distance of the cell its plan expects is taken to
+  # be there. A plan request comes just after the body's middle crossed the border, and a
+  # 10 Hz frame can be 0.1 s (1.1 cm at 0.11 m/s) old, plus 3 sigma of noise (0.9 cm).
+  cell_tolerance_m: 0.025

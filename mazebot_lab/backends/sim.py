@@ -68,7 +68,12 @@ def drive_sim(
     link = cfg.backend.link
     to_robot: LinkChannel[HostMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
     to_host: LinkChannel[RobotMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
-    server = PlanServer(planner, task.target, list(cfg.task.target_changes))
+    server = PlanServer(
+        planner,
+        task.target,
+        list(cfg.task.target_changes),
+        cell_tolerance_m=cfg.sensors.camera.cell_tolerance_m,
+    )
     result = DriveResult("timeout", 0.0, task.start, 0, 0, 0)
 
     def send_to_robot(message: HostMessage | None, t_s: float) -> None:

@@ -164,6 +164,8 @@ class CameraConfig:
     rate_hz: float = 10.0
     position_noise_m: float = 0.003
     heading_noise_rad: float = 0.02
+    # The host takes a robot seen this close to the cell its plan expects as being there.
+    cell_tolerance_m: float = 0.025
 
 
 @dataclass
@@ -275,6 +277,9 @@ class ControllerConfig:
     front_stop_us: int = 60
     entrance_pulses: int = 15
     plan_request_body_fraction: float = 0.5
+    # "The motions are always run separately" (section 4): after a spot turn the robot stands
+    # until a tick brings no new pulse (the wheels stopped), at most this many ticks.
+    turn_settle_ticks: int = 20
     border: BorderConfig = field(default_factory=BorderConfig)
 
 
@@ -287,6 +292,9 @@ class LocalizationConfig:
     # Mean wheel pulses since the exit began before a border may be seen. The side sensors
     # start 9.2 - 4.0 = 5.2 cm before the next border, so it must stay below about 5.
     min_pulses_between_borders: int = 2
+    # y_and_posts: same_frame (both posts in the dip's same reading) | within_dip (each post
+    # seen while y is below the threshold)
+    post_pairing: str = "within_dip"
 
 
 # --------------------------------------------------------------------------- backend

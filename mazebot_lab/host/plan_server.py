@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from mazebot_lab.config.schema import TargetChange
 from mazebot_lab.errors import InvalidPlanError, TaskError
-from mazebot_lab.geometry import Cell, Heading, Pose, nearest_cell
+from mazebot_lab.geometry import CELL_M, Cell, Heading, Pose, nearest_cell
 from mazebot_lab.host.route import Route, RoutePlanner
 from mazebot_lab.link.messages import NoChange, Plan, PlanRequest
 
@@ -28,6 +28,7 @@ class PlanServer:
     planner: RoutePlanner
     target: Cell
     target_changes: list[TargetChange] = field(default_factory=list)
+    cell_tolerance_m: float = 0.0  # seen this far short of the expected cell: still in it
     plans: list[PlanRecord] = field(default_factory=list)
     failure: str | None = None  # why no plan could be made (the run is then lost)
 
@@ -58,16 +59,29 @@ class PlanServer:
         heading = Heading.nearest(camera.theta_rad)
         plan = self.current
         cells = plan.route.cells
-        expected = cells[request.action_index] if request.action_index < len(cells) else None
+        i = request.action_index
+        expected = cells[i] if i < len(cells) else None
         if request.plan_id != plan.plan_id:
             reason = f"robot runs plan {request.plan_id}, host expects {plan.plan_id}"
         elif cells[-1] != self.target:
             reason = f"target changed to {list(self.target)}"
-        elif expected != cell:
+        elif expected is None or not (
+            cell == expected or (i > 0 and cell == cells[i - 1] and self._near(camera, expected))
+        ):
             reason = f"robot seen in {list(cell)}, plan expects {list(expected or ())}"
         else:
             return NoChange(plan.plan_id)
         return self._replan(cell, heading, reason)
+
+    def _near(self, camera: Pose, cell: Cell) -> bool:
+        """Is the camera's position within the tolerance of the cell's square?
+
+        The robot asks just after its middle crossed into the expected cell, so a lagging or
+        noisy frame may still show it in the cell it left, a little short of the border.
+        """
+        dx = max(cell[0] * CELL_M - camera.x_m, 0.0, camera.x_m - (cell[0] + 1) * CELL_M)
+        dy = max(cell[1] * CELL_M - camera.y_m, 0.0, camera.y_m - (cell[1] + 1) * CELL_M)
+        return dx * dx + dy * dy <= self.cell_tolerance_m**2
 
     def restart(self, camera: Pose, why: str) -> Plan | None:
         """A new plan for a robot that stopped short of the target."""

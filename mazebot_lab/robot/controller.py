@@ -48,7 +48,9 @@ def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
     """Pulses past the border until more than ``body_fraction`` of the body is in the new cell.
 
     At detection the body part inside is L/2 - x_det; after d more it is L/2 - x_det + d.
-    The request goes out at the first whole pulse where that exceeds body_fraction * L.
+    The encoders are reset at the border wherever the discs stand, so the first pulse comes
+    after anywhere between none and one pulse of travel: n counted pulses guarantee only
+    n - 1 pulses of travel. The request goes out at the first count that guarantees it.
     """
     length_m = robot.body_length_m
     x_det_m = detection_x_m(robot)
@@ -60,7 +62,7 @@ def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
     still_needed_m = body_fraction * length_m - (length_m / 2 - x_det_m)
     if still_needed_m < 0:
         return 0
-    return math.floor(still_needed_m / pulse_length_m(robot)) + 1
+    return math.floor(still_needed_m / pulse_length_m(robot)) + 2
 
 
 class OnboardController:
@@ -81,6 +83,7 @@ class OnboardController:
             BorderDetector.from_config(tables.border, localization),
             entrance_pulses=tables.entrance_pulses,
             plan_request_pulses=request_pulses,
+            turn_settle_ticks=tables.turn_settle_ticks,
         )
 
     def step(self, frame: SensorFrame, inbox: Sequence[HostMessage]) -> TickOutput:

@@ -31,6 +31,11 @@ class Executive:
         """Table 2 for ``action`` given the pulses since the reset; (command, both done)."""
         return spot_turn_command(self._tables.spot_turns[action], left_pulses, right_pulses)
 
+    def turn_pulses(self, action: int) -> tuple[int, int]:
+        """Table 2's ne (left, right) for ``action``."""
+        pulses = self._tables.spot_turns[action].pulses
+        return (pulses[0], pulses[1])
+
     def linear(self, frame: SensorFrame) -> tuple[MotorCommand, Decision]:
         """Tables 4 and 5 on the side sensors: the command and the decision behind it."""
         decision = self._tables.lookup(frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT])

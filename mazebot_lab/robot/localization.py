@@ -3,7 +3,13 @@
 Two strategies, chosen by name (``localization.strategy``):
 
 - ``y_and_posts`` (this paper): the magnetometer's y axis below the threshold while both
-  side sensors see the border's posts (near-zero td) at the same time.
+  side sensors see the border's posts (near-zero td). ``post_pairing`` says how strictly
+  "simultaneous" is read: ``same_frame``, both posts and the dip in one 20 Hz reading; or
+  ``within_dip`` (default), each post seen while y is below the threshold, not
+  necessarily in the same reading as the other one. A robot that crosses the border at a
+  yaw psi passes its two posts w sin(psi) apart (w = 94 mm: 1.6 cm at 10 degrees), and a
+  post glints for only about 3 cm of travel, so ``same_frame`` misses borders that the
+  dip (about 4 cm long) still brackets.
 - ``y_and_z`` (Skrabanek and Vodicka 2016): the y and z axes together, either one
   confirming a landmark. The z axis also picks up the maze's metal parts far from any
   landmark, which is why the paper dropped it.
@@ -36,22 +42,41 @@ class BorderSignal:
     post_right_us: tuple[int, int]
 
 
-def y_and_posts(frame: SensorFrame, signal: BorderSignal) -> bool:
-    """This paper: y below the threshold while both side sensors see posts."""
+# Which posts a y_and_posts detector has seen during the current dip (bit 0 left, 1 right).
+POST_LEFT, POST_RIGHT = 1, 2
+BOTH_POSTS = POST_LEFT | POST_RIGHT
+POST_PAIRINGS = ("same_frame", "within_dip")
+
+
+def posts_in_frame(frame: SensorFrame, signal: BorderSignal) -> int:
+    """The posts the side sensors see in this reading, as POST_LEFT | POST_RIGHT bits."""
     td_left, td_right = frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT]
-    return (
-        frame.mag_uT[_Y] < signal.y_threshold_uT
-        and signal.post_left_us[0] <= td_left <= signal.post_left_us[1]
-        and signal.post_right_us[0] <= td_right <= signal.post_right_us[1]
-    )
+    seen = 0
+    if signal.post_left_us[0] <= td_left <= signal.post_left_us[1]:
+        seen |= POST_LEFT
+    if signal.post_right_us[0] <= td_right <= signal.post_right_us[1]:
+        seen |= POST_RIGHT
+    return seen
 
 
-def y_and_z(frame: SensorFrame, signal: BorderSignal) -> bool:
+def y_and_posts(frame: SensorFrame, signal: BorderSignal, seen: int) -> tuple[bool, int]:
+    """This paper: y below the threshold while the side sensors see both posts.
+
+    ``seen`` is what was seen earlier in the current dip (0 with same_frame pairing).
+    """
+    if frame.mag_uT[_Y] >= signal.y_threshold_uT:
+        return False, 0
+    seen |= posts_in_frame(frame, signal)
+    return seen == BOTH_POSTS, seen
+
+
+def y_and_z(frame: SensorFrame, signal: BorderSignal, seen: int) -> tuple[bool, int]:
     """The 2016 system: either magnetometer axis confirms a landmark; no reflective sensors."""
-    return frame.mag_uT[_Y] < signal.y_threshold_uT or frame.mag_uT[_Z] > signal.z_threshold_uT
+    hit = frame.mag_uT[_Y] < signal.y_threshold_uT or frame.mag_uT[_Z] > signal.z_threshold_uT
+    return hit, 0
 
 
-STRATEGIES: dict[str, Callable[[SensorFrame, BorderSignal], bool]] = {
+STRATEGIES: dict[str, Callable[[SensorFrame, BorderSignal, int], tuple[bool, int]]] = {
     "y_and_posts": y_and_posts,
     "y_and_z": y_and_z,
 }
@@ -61,9 +86,10 @@ STRATEGIES: dict[str, Callable[[SensorFrame, BorderSignal], bool]] = {
 class BorderDetector:
     """A strategy, its thresholds and the debounce, ready for the per-tick check."""
 
-    strategy: Callable[[SensorFrame, BorderSignal], bool]
+    strategy: Callable[[SensorFrame, BorderSignal, int], tuple[bool, int]]
     signal: BorderSignal
     min_pulses: int  # mean wheel pulses since the exit began before a border may be seen
+    within_dip: bool = True  # y_and_posts: the two posts may be seen in different readings
 
     @classmethod
     def from_config(
@@ -92,9 +118,27 @@ class BorderDetector:
             post_left_us=border.post_left_us,
             post_right_us=border.post_right_us,
         )
-        return cls(strategy=strategy, signal=signal, min_pulses=min_pulses)
+        if localization.post_pairing not in POST_PAIRINGS:
+            raise ConfigError(
+                f"localization.post_pairing {localization.post_pairing!r} is not one of "
+                f"{', '.join(POST_PAIRINGS)}"
+            )
+        return cls(
+            strategy=strategy,
+            signal=signal,
+            min_pulses=min_pulses,
+            within_dip=localization.post_pairing == "within_dip",
+        )
 
-    def detect(self, frame: SensorFrame, pulse_sum_since_exit: int) -> bool:
-        """Whether ``frame`` shows a border; ``pulse_sum_since_exit`` is left + right pulses."""
+    def detect(
+        self, frame: SensorFrame, pulse_sum_since_exit: int, seen: int = 0
+    ) -> tuple[bool, int]:
+        """Whether ``frame`` shows a border, and the posts seen so far in this dip.
+
+        ``pulse_sum_since_exit`` is left + right pulses; ``seen`` the value this returned
+        for the previous reading (0 when the exit began).
+        """
         # Compare sums, not means: integer arithmetic, as the firmware will do it.
-        return pulse_sum_since_exit >= 2 * self.min_pulses and self.strategy(frame, self.signal)
+        if pulse_sum_since_exit < 2 * self.min_pulses:
+            return False, 0
+        return self.strategy(frame, self.signal, seen if self.within_dip else 0)

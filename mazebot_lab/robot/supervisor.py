@@ -70,9 +70,13 @@ class ControllerState:
     # plan replaced the rest mid-turn or during the exit: that plan starts in the next cell.
     action_index: int = 0
     turn_action: int = 0  # the action 'change orientation' is executing
+    turn_seen: tuple[int, int] = (0, 0)  # pulses since the reset at the previous tick
+    settle_ticks: int = 0  # ticks waited for the wheels to stop, before or after the turn
+    turn_started: bool = False  # the spot turn itself has begun (the robot stood still)
     reset_left: int = 0  # encoder totals at the last reset
     reset_right: int = 0
     exit_start_sum: int = 0  # left + right pulses since the reset when the exit began
+    posts_seen: int = 0  # border detection: posts seen during the current y dip (bits)
     plan_requested: bool = False  # a plan request went out for the cell being entered
     resume_operation: Operation = Operation.IDLE  # what a Resume returns to after a front stop
 
@@ -104,11 +108,13 @@ class Supervisor:
         detector: BorderDetector,
         entrance_pulses: int,
         plan_request_pulses: int,
+        turn_settle_ticks: int = 0,
     ) -> None:
         self._executive = executive
         self._detector = detector
         self._entrance_sum = 2 * entrance_pulses
         self._request_sum = 2 * plan_request_pulses
+        self._settle_ticks = turn_settle_ticks
         self._state = ControllerState()
         self._events: list[ControllerEvent] = []
         self._outbox: list[RobotMessage] = []
@@ -188,9 +194,22 @@ class Supervisor:
         left = frame.enc_left - s.reset_left
         right = frame.enc_right - s.reset_right
         if s.operation is Operation.CHANGE_ORIENTATION:
+            # The motions run separately: before and after a spot turn the robot stands
+            # until a tick brings no new pulse (its wheels stopped coasting).
+            moving, s.turn_seen = (left, right) != s.turn_seen, (left, right)
+            if not s.turn_started:
+                if moving and s.settle_ticks < self._settle_ticks:
+                    s.settle_ticks += 1
+                    return STOP, None
+                self._reset(frame)  # the turn counts its pulses from standstill
+                left = right = 0
+                s.turn_seen, s.settle_ticks, s.turn_started = (0, 0), 0, True
             command, done = self._executive.spot_turn(s.turn_action, left, right)
             if not done:
                 return command, None
+            if moving and s.settle_ticks < self._settle_ticks:
+                s.settle_ticks += 1
+                return STOP, None
             # At -1 a new plan replaced the rest of the old one and starts in the next cell.
             if s.action_index >= 0 and s.turn_action == STOP_ACTION:
                 return self._finish("stop")
@@ -198,6 +217,7 @@ class Supervisor:
                 return self._finish("actions_ran_out")
             s.operation = Operation.EXIT_CELL
             s.exit_start_sum = left + right
+            s.posts_seen = 0
         if s.operation in _LINEAR and self._executive.front_blocked(frame):
             s.resume_operation, s.operation = s.operation, Operation.STOPPED
             self._outbox.append(Stopped("front_stop"))
@@ -205,9 +225,7 @@ class Supervisor:
                 ControllerEvent("front_stop", f"front td {frame.td_us[0]}, {frame.td_us[1]} us")
             )
             return STOP, None
-        if s.operation is Operation.EXIT_CELL and self._detector.detect(
-            frame, left + right - s.exit_start_sum
-        ):
+        if s.operation is Operation.EXIT_CELL and self._border(frame, left + right):
             self._reset(frame)
             left = right = 0
             s.action_index += 1
@@ -237,10 +255,20 @@ class Supervisor:
             return self._executive.linear(frame)
         return STOP, None  # idle or stopped
 
+    def _border(self, frame: SensorFrame, pulse_sum: int) -> bool:
+        s = self._state
+        found, s.posts_seen = self._detector.detect(
+            frame, pulse_sum - s.exit_start_sum, s.posts_seen
+        )
+        return found
+
     def _begin_change_orientation(self, frame: SensorFrame) -> None:
         s = self._state
         self._reset(frame)
         s.turn_action = s.actions[s.action_index]
+        # A turn waits for the robot to stand (-1: at least one tick); keep and stop do not.
+        turning = any(self._executive.turn_pulses(s.turn_action))
+        s.turn_seen, s.settle_ticks, s.turn_started = (-1, -1), 0, not turning
         s.operation = Operation.CHANGE_ORIENTATION
 
     def _reset(self, frame: SensorFrame) -> None:

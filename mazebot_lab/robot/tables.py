@@ -67,6 +67,7 @@ class ControlTables:
     entrance_pulses: int  # ne of 'entrance to adjacent cell'
     plan_request_body_fraction: float  # ask for updates once this much body is in the new cell
     border: BorderThresholds
+    turn_settle_ticks: int  # after a spot turn, wait up to this many ticks for the wheels to stop
 
     @classmethod
     def from_config(cls, controller: ControllerConfig) -> ControlTables:
@@ -101,6 +102,9 @@ class ControlTables:
             entrance_pulses=entrance_pulses,
             plan_request_body_fraction=float(fraction),
             border=_border(controller.border),
+            turn_settle_ticks=_int_in(
+                "controller.turn_settle_ticks", controller.turn_settle_ticks, 0, None
+            ),
         )
 
     def lookup(self, td_left_us: int, td_right_us: int) -> Decision:

@@ -18,7 +18,7 @@ import numpy.typing as npt
 import pymunk
 
 from mazebot_lab.geometry import CELL_M
-from mazebot_lab.sim.world import MATERIALS
+from mazebot_lab.sim.world import MATERIALS, POST
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -128,6 +128,14 @@ class MazeBoxes:
             )
             self._blocks[key] = found
         return found
+
+    def posts_near(self, x_m: float, y_m: float) -> tuple[FloatArray, FloatArray]:
+        """The posts (lower-left and upper-right corners, m) within a cell of (x, y)."""
+        block = self._block(x_m, y_m, 1)
+        post = block.material == POST
+        lo = np.stack([block.lo_x[post], block.lo_y[post]], axis=1)
+        hi = np.stack([block.hi_x[post], block.hi_y[post]], axis=1)
+        return lo, hi
 
     def trace(
         self, x_m: FloatArray, y_m: FloatArray, angle_rad: FloatArray, max_range_m: float

@@ -32,7 +32,6 @@ from mazebot_lab.geometry import Pose
 from mazebot_lab.sim import rays
 from mazebot_lab.sim.lighting import ambient_td_us
 from mazebot_lab.sim.rays import FloatArray
-from mazebot_lab.sim.world import POST
 
 Td4 = tuple[float, float, float, float]
 MODES = ("on", "on_and_off")
@@ -133,15 +132,66 @@ class ReflectanceArray:
         diffuse = np.where(met, cos_incidence / td_us, 0.0)
         diffuse_current: FloatArray = (diffuse * self._weights).sum(axis=1) / self._norm
         glint_td_us = cfg.post_mean_us * np.exp(self._glint_sigma * rng.standard_normal(4))
-        post = traced.material.reshape(4, n) == POST
-        if not post.any():
-            return diffuse_current
-        incidence = np.arccos(np.clip(cos_incidence, 0.0, 1.0))
-        lobe = np.exp(-0.5 * (incidence / cfg.post_specular_width_rad) ** 2)
-        fade = (cfg.post_glint_range_m / np.maximum(dist, 1e-3)) ** 3
-        glint = (np.where(post, lobe * fade, 0.0) * self._weights).sum(axis=1)
+        glint = self.glint_weight(space, x, y, beam)
         current: FloatArray = diffuse_current + glint / glint_td_us
         return current
+
+    def glint_weight(
+        self, space: pymunk.Space, x: FloatArray, y: FloatArray, beam: FloatArray
+    ) -> FloatArray:
+        """How much of each emitter's light a post mirrors back into its detector.
+
+        A flat aluminium face returns light from the point whose normal passes (nearly)
+        through the sensor, so the glint is seen while that point lies on the face: while
+        the sensor is abeam of the 12 mm face, give or take the roughness of the surface,
+        whatever the robot's heading, as long as the point is inside the beam. Per face:
+        specular lobe (angle from the face normal) x beam profile x 1/l^3 fade, counted
+        only when no wall stands in between.
+        """
+        cfg = self.cfg
+        boxes = rays.boxes_of(space)
+        lo, hi = boxes.posts_near(float(x[0]), float(y[0]))
+        if len(lo) == 0:
+            return np.zeros(4)
+        sx, sy = x[:, None], y[:, None]
+        candidates = []
+        for axis in (0, 1):  # faces whose normal is along x (axis 0) or y (axis 1)
+            s_n, s_t = (sx, sy) if axis == 0 else (sy, sx)
+            lo_n, hi_n = lo[None, :, axis], hi[None, :, axis]
+            lo_t, hi_t = lo[None, :, 1 - axis], hi[None, :, 1 - axis]
+            beyond = s_n > hi_n
+            before = s_n < lo_n
+            d = np.where(beyond, s_n - hi_n, lo_n - s_n)  # > 0 on the visible side
+            face_n = np.where(beyond, hi_n, lo_n)
+            t = np.clip(s_t, lo_t, hi_t)  # the face point nearest the normal's foot
+            u = np.abs(s_t - t)
+            gx, gy = (face_n, t) if axis == 0 else (t, face_n)
+            shape = d.shape  # (sensors, posts): face_n broadcasts over the sensors
+            candidates.append(
+                (beyond | before, d, u, np.broadcast_to(gx, shape), np.broadcast_to(gy, shape))
+            )
+        visible = np.concatenate([c[0] for c in candidates], axis=1)
+        d = np.concatenate([c[1] for c in candidates], axis=1)
+        u = np.concatenate([c[2] for c in candidates], axis=1)
+        gx = np.concatenate([c[3] for c in candidates], axis=1)
+        gy = np.concatenate([c[4] for c in candidates], axis=1)
+        dist = np.hypot(d, u)
+        aim = np.arctan2(gy - sy, gx - sx)
+        off_axis = np.angle(np.exp(1j * (aim - beam[:, None])))
+        half = cfg.beam_half_angle_rad
+        profile = np.where(
+            np.abs(off_axis) <= half, np.exp(-0.5 * (off_axis / max(half / 2, 1e-9)) ** 2), 0.0
+        )
+        lobe = np.exp(-0.5 * (np.arctan2(u, d) / cfg.post_specular_width_rad) ** 2)
+        fade = (cfg.post_glint_range_m / np.maximum(dist, 1e-3)) ** 3
+        weight = np.where(visible & (dist <= cfg.max_range_m), lobe * profile * fade, 0.0)
+        rows, cols = np.nonzero(weight > 1e-4)
+        if len(rows):  # a wall between the sensor and the glint point blocks it
+            traced = boxes.trace(x[rows], y[rows], aim[rows, cols], cfg.max_range_m)
+            blocked = traced.distance_m < dist[rows, cols] - 1e-3
+            weight[rows[blocked], cols[blocked]] = 0.0
+        result: FloatArray = weight.sum(axis=1)
+        return result
 
     def _digitise(self, td_us: FloatArray, rng: np.random.Generator) -> FloatArray:
         """Noise, then the timer: td counted in whole ticks from a random tick phase (so the
