@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from test_tables import paper_tables
 
@@ -85,3 +87,20 @@ def test_a_front_reading_of_59_us_stops_the_robot_60_does_not(
     executive: Executive, front: tuple[int, int], blocked: bool
 ) -> None:
     assert executive.front_blocked(frame(front=front)) is blocked
+
+
+def landmark_frame(side: tuple[int, int], y_uT: float) -> SensorFrame:
+    return SensorFrame(
+        t_s=0.0, td_us=(500, 500, *side), mag_uT=(0.0, y_uT, -45.0), enc_left=0, enc_right=0
+    )
+
+
+def test_passing_a_post_with_a_landmark_below_keeps_direction() -> None:
+    # The leading side sensor glints on its post (0-39 us) while the other sees open space:
+    # Table 4 reads "close to the right, turn left"; over a landmark the robot keeps direction.
+    holding = Executive(paper_tables())
+    literal = Executive(dataclasses.replace(paper_tables(), hold_at_borders=False))
+    assert holding.linear(landmark_frame((300, 10), -400.0))[1] is Decision.KD
+    assert literal.linear(landmark_frame((300, 10), -400.0))[1] is Decision.TL
+    # away from a landmark the same readings steer as Table 4 says
+    assert holding.linear(landmark_frame((300, 10), 20.0))[1] is Decision.TL

@@ -40,7 +40,8 @@ def small_sweep(tmp: Path, name: str, *overrides: str) -> Path:
 
 
 def test_every_notebook_is_a_percent_script_with_a_parameters_cell(tmp_path: Path) -> None:
-    assert sorted(p.stem for p in notebooks_dir().glob("*.py")) == sorted(ALL_NOTEBOOKS)
+    found = [p.stem for p in notebooks_dir().glob("*.py") if p.name != "__init__.py"]
+    assert sorted(found) == sorted(ALL_NOTEBOOKS)
     for name in ALL_NOTEBOOKS:
         nb = jupytext.read(notebooks_dir() / f"{name}.py")
         tags = [c.metadata.get("tags", []) for c in nb.cells]

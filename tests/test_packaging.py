@@ -20,7 +20,7 @@ def test_every_package_is_listed_in_pyproject() -> None:
     found = {
         ".".join(p.parent.relative_to(ROOT).parts)
         for p in (ROOT / "mazebot_lab").rglob("__init__.py")
-    } | {"mazebot_lab.conf"}
+    } | {"mazebot_lab.conf", "mazebot_lab.notebooks"}
     assert found == listed
 
 

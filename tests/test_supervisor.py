@@ -73,11 +73,15 @@ class Corridor:
         self.tick += 1
 
 
-def controller(strategy: str = "y_and_posts", settle_ticks: int = 0) -> OnboardController:
+def controller(
+    strategy: str = "y_and_posts", settle_ticks: int = 0, quiet_ticks: int = 1
+) -> OnboardController:
     """The paper's controller; by default with the loop's operations back to back (no wait
     for the wheels to stop around a spot turn), so tick counts read off the tables."""
     localization = dataclasses.replace(paper_run_config().localization, strategy=strategy)
-    tables = dataclasses.replace(paper_tables(), turn_settle_ticks=settle_ticks)
+    tables = dataclasses.replace(
+        paper_tables(), turn_settle_ticks=settle_ticks, turn_settle_quiet_ticks=quiet_ticks
+    )
     return OnboardController(tables, localization, ROBOT)
 
 
@@ -380,3 +384,14 @@ def test_settling_gives_up_after_its_tick_limit() -> None:
     outputs = run(controller(settle_ticks=3), Coasting(), 6, {0: [Plan(1, (1, 0, 4))]})
     assert [out.command for out in outputs[:3]] == [STOP] * 3
     assert outputs[3].command != STOP  # the turn starts after three ticks regardless
+
+
+def test_settling_waits_for_several_quiet_ticks_when_asked() -> None:
+    outputs = run(
+        controller(settle_ticks=20, quiet_ticks=3), Corridor(), 16, {0: [Plan(1, (1, 0, 4))]}
+    )
+    commands = [out.command for out in outputs]
+    assert commands[:3] == [STOP] * 3  # three ticks without a pulse before the turn
+    turn = [i for i, c in enumerate(commands) if c == MotorCommand(90, 90, 0, 1)]
+    assert turn == list(range(3, 9))
+    assert commands[9:12] == [STOP] * 3 and outputs[12].operation == "exit_cell"

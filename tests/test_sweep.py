@@ -81,3 +81,11 @@ def test_job_directory_names_have_no_separators() -> None:
         "maze=file,maze.path=__shared_mazes_a_b.txt"
     )
     assert "/" not in path_safe("x=/" * 100) and len(path_safe("x" * 500)) == 120
+
+
+def test_override_values_keep_words_that_yaml_1_1_reads_as_booleans() -> None:
+    from mazebot_lab.sweep.aggregate import _value
+
+    assert _value("on") == "on" and _value("off") == "off" and _value("yes") == "yes"
+    assert _value("true") is True and _value("False") is False
+    assert _value("3") == 3 and _value("[1,2]") == [1, 2] and _value("lab3") == "lab3"

@@ -35,10 +35,19 @@ forward_dir: [1, 1]          # linear displacement only forward
 front_stop_us: 60            # either front sensor below this: full stop, wait for a human
 entrance_pulses: 15          # ne for 'entrance to adjacent cell'
 plan_request_body_fraction: 0.5  # ask for plan updates once more than half the body is in
-# "The motions are always run separately" (section 4): after a spot turn the robot stands
-# until a tick brings no new encoder pulse (the wheels have stopped coasting), at most this
-# many ticks (20 = 1 s), before the linear displacement starts. 0: no wait.
+# "The motions are always run separately" (section 4): before and after a spot turn the
+# robot stands until turn_settle_quiet_ticks ticks in a row bring no new encoder pulse (the
+# wheels have stopped coasting; one pulse is 13 degrees of a spot turn, so one quiet tick
+# is not enough), at most turn_settle_ticks ticks (20 = 1 s). turn_settle_ticks 0: no wait.
 turn_settle_ticks: 20
+turn_settle_quiet_ticks: 3
+# While the magnetometer's y is below border.y_threshold_uT the robot is between a border's
+# posts, and a near-zero side reading is a post's glint, not a partition 1 cm away: keep
+# direction (KD) instead of Table 4's TL/TR. false: Table 4 throughout, as the paper words
+# it. In simulation the literal reading is unstable: a yawed robot passes one post before the
+# other, the first glint reads "close to that side", the turn away grows the yaw, the posts
+# stop coinciding and the border is missed (see the README's results).
+hold_at_borders: true
 
 border:                      # section 6.3
   y_threshold_uT: -300

@@ -14,6 +14,5 @@ hydra:
   sweeper:
     params:
       lighting: dark,standard,office,sunlight
-      # 'on' quoted: unquoted, YAML 1.1 readers of the job's overrides.yaml take it for true
-      sensors.reflectance.mode: "'on',on_and_off"
+      sensors.reflectance.mode: on,on_and_off
       seed: range(10)

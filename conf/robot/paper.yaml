@@ -9,6 +9,11 @@ name: paper
 body_length_m: 0.110
 body_width_m: 0.094
 body_height_m: 0.083
+# Assumed: the body is "approximately a block" (section 2.4) with rounded corners. A sharp
+# 110 x 94 mm block sweeps a circle of 72 mm radius in a spot turn, leaving 14 mm to the
+# partitions of a 172 mm corridor, less than the 18 mm off-centre that Table 3 still calls
+# "middle" (both gaps >= 2.5 cm): with 15 mm corners it sweeps 66 mm.
+body_corner_radius_m: 0.015
 mass_kg: 0.45                # assumed
 wheel_diameter_m: 0.061
 # Assumed, from Table 2: a turn back takes 13 pulses a wheel, a quarter turn 6, so the 7

@@ -91,6 +91,7 @@ class RobotConfig:
     body_length_m: float = 0.110
     body_width_m: float = 0.094
     body_height_m: float = 0.083
+    body_corner_radius_m: float = 0.0  # the body's plan is a rectangle with these rounded corners
     mass_kg: float = 0.45
     wheel_diameter_m: float = 0.061
     wheel_track_m: float = 0.090  # from Table 2 (conf/robot/paper.yaml)
@@ -280,6 +281,9 @@ class ControllerConfig:
     # "The motions are always run separately" (section 4): after a spot turn the robot stands
     # until a tick brings no new pulse (the wheels stopped), at most this many ticks.
     turn_settle_ticks: int = 20
+    turn_settle_quiet_ticks: int = 3  # stopped: this many ticks in a row without a pulse
+    # Keep direction while y shows a landmark: the side sensors see the border's posts then.
+    hold_at_borders: bool = True
     border: BorderConfig = field(default_factory=BorderConfig)
 
 

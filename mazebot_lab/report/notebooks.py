@@ -8,6 +8,7 @@ overrides where). Each reads its input from a ``parameters``-tagged cell that ta
 
 from __future__ import annotations
 
+import importlib.resources
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,8 +39,11 @@ ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, *SWEEP_NOTEBOOKS)
 
 
 def notebooks_dir() -> Path:
+    """The notebooks: $MAZEBOT_NOTEBOOKS_DIR, else the copy installed with the package."""
     configured = os.environ.get(NOTEBOOKS_ENV)
-    return Path(configured) if configured else Path(__file__).resolve().parents[2] / "notebooks"
+    if configured:
+        return Path(configured)
+    return Path(str(importlib.resources.files("mazebot_lab.notebooks")))
 
 
 def is_run_dir(path: Path) -> bool:

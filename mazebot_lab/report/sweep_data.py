@@ -11,9 +11,6 @@ import pandas as pd
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.sweep.aggregate import RESULTS_CSV, RESULTS_PARQUET, aggregate
 
-# Read back from overrides.yaml as YAML 1.1, an unquoted `mode=on` arrives as True.
-_MODE = "sensors.reflectance.mode"
-
 
 def load_results(sweep_dir: Path) -> pd.DataFrame:
     """The sweep's results table (results.parquet, else results.csv, else built now)."""
@@ -25,8 +22,6 @@ def load_results(sweep_dir: Path) -> pd.DataFrame:
         table = pd.read_csv(sweep_dir / RESULTS_CSV)
     else:
         table = aggregate(sweep_dir)
-    if _MODE in table:
-        table[_MODE] = table[_MODE].map(lambda v: {True: "on", False: "off"}.get(v, v))
     return table
 
 

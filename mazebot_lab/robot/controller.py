@@ -84,6 +84,7 @@ class OnboardController:
             entrance_pulses=tables.entrance_pulses,
             plan_request_pulses=request_pulses,
             turn_settle_ticks=tables.turn_settle_ticks,
+            turn_settle_quiet_ticks=tables.turn_settle_quiet_ticks,
         )
 
     def step(self, frame: SensorFrame, inbox: Sequence[HostMessage]) -> TickOutput:

@@ -3,7 +3,9 @@
 Strategy 1, change of orientation: each wheel driven at its Table 2 duty and direction
 until it has counted its ne pulses since the reset, then that wheel stops.
 Strategy 2, linear displacement: Table 4 on the side sensors picks KD/TL/TR, Table 5 gives
-the duties, both wheels forward.
+the duties, both wheels forward. With ``hold_at_borders`` the robot keeps direction while
+the magnetometer shows a landmark (y below the border threshold): it is passing a border's
+posts then, and a near-zero side reading is a post's glint, not a partition close by.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from mazebot_lab.robot.tables import ControlTables, Decision, SpotTurnSetting
 from mazebot_lab.sim.frames import MotorCommand, SensorFrame
 
 _FRONT_LEFT, _FRONT_RIGHT, _SIDE_LEFT, _SIDE_RIGHT = 0, 1, 2, 3  # SensorFrame.td_us
+_Y = 1  # SensorFrame.mag_uT
 
 
 class Executive:
@@ -38,7 +41,10 @@ class Executive:
 
     def linear(self, frame: SensorFrame) -> tuple[MotorCommand, Decision]:
         """Tables 4 and 5 on the side sensors: the command and the decision behind it."""
-        decision = self._tables.lookup(frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT])
+        tables = self._tables
+        if tables.hold_at_borders and frame.mag_uT[_Y] < tables.border.y_threshold_uT:
+            return self._linear[Decision.KD], Decision.KD
+        decision = tables.lookup(frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT])
         return self._linear[decision], decision
 
     def front_blocked(self, frame: SensorFrame) -> bool:

@@ -72,6 +72,7 @@ class ControllerState:
     turn_action: int = 0  # the action 'change orientation' is executing
     turn_seen: tuple[int, int] = (0, 0)  # pulses since the reset at the previous tick
     settle_ticks: int = 0  # ticks waited for the wheels to stop, before or after the turn
+    quiet_ticks: int = 0  # consecutive ticks without a new pulse
     turn_started: bool = False  # the spot turn itself has begun (the robot stood still)
     reset_left: int = 0  # encoder totals at the last reset
     reset_right: int = 0
@@ -109,12 +110,14 @@ class Supervisor:
         entrance_pulses: int,
         plan_request_pulses: int,
         turn_settle_ticks: int = 0,
+        turn_settle_quiet_ticks: int = 1,
     ) -> None:
         self._executive = executive
         self._detector = detector
         self._entrance_sum = 2 * entrance_pulses
         self._request_sum = 2 * plan_request_pulses
         self._settle_ticks = turn_settle_ticks
+        self._quiet_ticks = turn_settle_quiet_ticks
         self._state = ControllerState()
         self._events: list[ControllerEvent] = []
         self._outbox: list[RobotMessage] = []
@@ -197,18 +200,18 @@ class Supervisor:
             # The motions run separately: before and after a spot turn the robot stands
             # until a tick brings no new pulse (its wheels stopped coasting).
             moving, s.turn_seen = (left, right) != s.turn_seen, (left, right)
+            s.quiet_ticks = 0 if moving else s.quiet_ticks + 1
             if not s.turn_started:
-                if moving and s.settle_ticks < self._settle_ticks:
-                    s.settle_ticks += 1
+                if self._settling():
                     return STOP, None
                 self._reset(frame)  # the turn counts its pulses from standstill
                 left = right = 0
-                s.turn_seen, s.settle_ticks, s.turn_started = (0, 0), 0, True
+                s.turn_seen, s.settle_ticks, s.quiet_ticks = (0, 0), 0, 0
+                s.turn_started = True
             command, done = self._executive.spot_turn(s.turn_action, left, right)
             if not done:
                 return command, None
-            if moving and s.settle_ticks < self._settle_ticks:
-                s.settle_ticks += 1
+            if self._settling():
                 return STOP, None
             # At -1 a new plan replaced the rest of the old one and starts in the next cell.
             if s.action_index >= 0 and s.turn_action == STOP_ACTION:
@@ -255,6 +258,15 @@ class Supervisor:
             return self._executive.linear(frame)
         return STOP, None  # idle or stopped
 
+    def _settling(self) -> bool:
+        """Stand while the wheels may still turn: until enough ticks brought no new pulse
+        (one pulse is 13 degrees of a spot turn), at most the settle limit."""
+        s = self._state
+        if s.quiet_ticks >= self._quiet_ticks or s.settle_ticks >= self._settle_ticks:
+            return False
+        s.settle_ticks += 1
+        return True
+
     def _border(self, frame: SensorFrame, pulse_sum: int) -> bool:
         s = self._state
         found, s.posts_seen = self._detector.detect(
@@ -268,7 +280,8 @@ class Supervisor:
         s.turn_action = s.actions[s.action_index]
         # A turn waits for the robot to stand (-1: at least one tick); keep and stop do not.
         turning = any(self._executive.turn_pulses(s.turn_action))
-        s.turn_seen, s.settle_ticks, s.turn_started = (-1, -1), 0, not turning
+        s.turn_seen, s.settle_ticks, s.quiet_ticks = (-1, -1), 0, 0
+        s.turn_started = not turning
         s.operation = Operation.CHANGE_ORIENTATION
 
     def _reset(self, frame: SensorFrame) -> None:

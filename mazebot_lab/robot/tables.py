@@ -67,7 +67,9 @@ class ControlTables:
     entrance_pulses: int  # ne of 'entrance to adjacent cell'
     plan_request_body_fraction: float  # ask for updates once this much body is in the new cell
     border: BorderThresholds
-    turn_settle_ticks: int  # after a spot turn, wait up to this many ticks for the wheels to stop
+    turn_settle_ticks: int  # around a spot turn, wait up to this many ticks for the wheels to stop
+    turn_settle_quiet_ticks: int  # ... taken as stopped after this many ticks without a pulse
+    hold_at_borders: bool  # keep direction while y shows a landmark (the side sensors see posts)
 
     @classmethod
     def from_config(cls, controller: ControllerConfig) -> ControlTables:
@@ -105,6 +107,10 @@ class ControlTables:
             turn_settle_ticks=_int_in(
                 "controller.turn_settle_ticks", controller.turn_settle_ticks, 0, None
             ),
+            turn_settle_quiet_ticks=_int_in(
+                "controller.turn_settle_quiet_ticks", controller.turn_settle_quiet_ticks, 1, None
+            ),
+            hold_at_borders=bool(controller.hold_at_borders),
         )
 
     def lookup(self, td_left_us: int, td_right_us: int) -> Decision:

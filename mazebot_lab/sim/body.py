@@ -52,8 +52,12 @@ class RobotBody:
         self.collisions: list[Collision] = []
 
         size = (cfg.body_length_m, cfg.body_width_m)
+        r = cfg.body_corner_radius_m
+        if not 0 <= r < min(size) / 2:
+            raise ConfigError(f"robot.body_corner_radius_m {r} must be in [0, {min(size) / 2})")
         self.body = pymunk.Body(cfg.mass_kg, pymunk.moment_for_box(cfg.mass_kg, size))
-        self.shape = pymunk.Poly.create_box(self.body, size)
+        # A box with rounded corners: pymunk's radius grows the polygon by r on every side.
+        self.shape = pymunk.Poly.create_box(self.body, (size[0] - 2 * r, size[1] - 2 * r), r)
         self.shape.collision_type = ROBOT
         self.shape.friction = 0.3
         self.shape.elasticity = 0.0

@@ -29,11 +29,20 @@ def read_overrides(job_dir: Path) -> dict[str, Any]:
         key = key.lstrip("+~")
         if key.startswith("hydra"):
             continue
-        try:
-            out[key] = yaml.safe_load(value)
-        except yaml.YAMLError:
-            out[key] = value
+        out[key] = _value(value)
     return out
+
+
+def _value(text: str) -> Any:
+    """An override's value as Hydra reads it: YAML, but only true/false are booleans
+    (YAML 1.1 would turn sensors.reflectance.mode=on into True)."""
+    try:
+        parsed = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    if isinstance(parsed, bool) and text.strip().lower() not in ("true", "false"):
+        return text
+    return parsed
 
 
 def job_row(job_dir: Path) -> dict[str, Any]:
