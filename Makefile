@@ -14,9 +14,9 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)
 
-## Set up and run the main job on the built-in default maze (lab3).
+## Set up and run the main job: the simulated robot drives the default maze (lab3).
 run: $(STAMP)
-	$(BIN)/python -m mazebot_lab dry_run=true
+	$(BIN)/python -m mazebot_lab
 
 ## Set up and run the checks: lint, types, tests.
 test: $(STAMP)

@@ -76,6 +76,7 @@ def test_each_experiment_composes_as_a_parallel_sweep(name: str) -> None:
 def test_the_studies_sweep_what_they_study() -> None:
     assert EXPERIMENTS == [
         "calibration",
+        "competition_mazes",
         "lighting_study",
         "localization_study",
         "paper_results",
@@ -92,6 +93,9 @@ def test_the_studies_sweep_what_they_study() -> None:
     assert paper.hydra.sweeper.params == {"maze": "lab1,lab2,lab3,lab4,lab5", "seed": "range(20)"}
     assert paper.lighting.name == "standard"
     assert composed("+experiment=planner_grading").planner.name == "student"
+    competition = composed("+experiment=competition_mazes")
+    assert competition.maze.name == "file"
+    assert len(competition.hydra.sweeper.params["maze.path"].split(",")) == 22
 
 
 # A tiny version of each study: one value per swept key but one, one seed, a short run.
@@ -106,12 +110,18 @@ TINY = {
     "planner_grading": ["maze=lab1,lab2", "planner.entry=mazebot_lab.planning.builtin:bfs"],
     "calibration": ["maze=lab1", "seed=0,1"],
     "paper_results": ["maze=lab1", "seed=0,1"],
+    "competition_mazes": [
+        "maze.path=../shared/mazes/apec2017.txt,../shared/mazes/japan2018.txt",
+        "seed=0",
+    ],
 }
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_a_tiny_version_of_each_experiment_runs(tmp_path: Path, name: str) -> None:
+    if name == "competition_mazes" and not (ROOT.parent / "shared" / "mazes").is_dir():
+        pytest.skip("the shared competition mazes are not beside the project (../shared/mazes)")
     proc = sweep(
         ROOT,
         f"+experiment={name}",

@@ -19,23 +19,26 @@ wheel_diameter_m: 0.061
 # Assumed, from Table 2: a turn back takes 13 pulses a wheel, a quarter turn 6, so the 7
 # extra pulses (7 cm of travel, c = pi * 6.1 cm / 19 a pulse) turn the robot pi / 2:
 # track = 2 * 7 c / (pi / 2) = 0.090 m. The rest of a quarter turn's travel is the
-# robot's coasting after D = 0 and the 50 ms until the loop sees the last pulse.
-wheel_track_m: 0.090
+# robot's coasting after D = 0 and the 50 ms until the loop sees the last pulse. Trimmed to
+# 0.0875 m so that a quarter turn with the controller's settling averages 90 degrees in the
+# simulator (measured over 12 seeds: -1.2 +- 3.8 deg; a turn back then comes out 2.5 deg long).
+wheel_track_m: 0.0875
 axle_x_m: 0.0
 # About 1 cm of wheel travel per pulse (see DESIGN: pi * 6.1 cm / 19).
 encoder_counts_per_rev: 19
 # Reflective sensors, robot frame (x forward, y left, origin at the body centre), m and rad.
-# Assumed: the front sensors sit 25 mm behind the body's face. At a cell centre facing a
+# Assumed: the front sensors sit 30 mm behind the body's face. At a cell centre facing a
 # partition the face is 31 mm from it, which would read below the 60 us stop threshold,
-# yet the paper's robot turns in such cells; from 56 mm it reads about 85 us.
+# yet the paper's robot turns in such cells; from 61 mm it reads about 93 us, and a robot
+# that stops up to 2 cm past the centre (coasting) still reads above 60 us.
 # The side sensors sit on the body's sides (their distance to a partition is the gap
 # Table 3 talks about), at the front face: the paper's border signal means "the front
 # of the robot is just crossing a border" (section 6.3), and from there ne = 15 pulses
-# (15.1 cm) bring the body centre to the next cell's centre (9.2 cm + 5.2 cm, section 6.2).
+# (15.1 cm) bring the body centre to the next cell's centre (9.2 cm + 5.5 cm, section 6.2).
 # height_m matters for sunlight shadows.
 sensors:
-  - {name: front_left, x_m: 0.030, y_m: 0.030, angle_rad: 0.0, height_m: 0.02}
-  - {name: front_right, x_m: 0.030, y_m: -0.030, angle_rad: 0.0, height_m: 0.02}
+  - {name: front_left, x_m: 0.025, y_m: 0.030, angle_rad: 0.0, height_m: 0.02}
+  - {name: front_right, x_m: 0.025, y_m: -0.030, angle_rad: 0.0, height_m: 0.02}
   - {name: side_left, x_m: 0.055, y_m: 0.047, angle_rad: 1.5707963, height_m: 0.02}
   - {name: side_right, x_m: 0.055, y_m: -0.047, angle_rad: -1.5707963, height_m: 0.02}
 # Assumed: the magnetometer sits 24 mm behind the side sensors, 30 mm above the floor.
