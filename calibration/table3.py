@@ -25,32 +25,11 @@ from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.config.store import register
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Pose
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.report.table3 import CORRIDOR_M, POSITIONS, TABLE3
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
 
 HERE = Path(__file__).resolve().parent
-CORRIDOR_M = CELL_M - PARTITION_THICKNESS_M  # between partition faces: 172 mm
-
-# Table 3: (pL, pR) -> position -> (tdL interval, tdR interval), us.
-TABLE3: dict[tuple[int, int], dict[str, tuple[tuple[int, int], tuple[int, int]]]] = {
-    (0, 0): {
-        "RL": ((151, 2000), (141, 2000)),
-        "RC": ((151, 2000), (141, 2000)),
-        "RR": ((151, 2000), (141, 2000)),
-    },
-    (0, 1): {
-        "RL": ((151, 2000), (81, 140)),
-        "RC": ((151, 2000), (40, 80)),
-        "RR": ((151, 2000), (0, 39)),
-    },
-    (1, 0): {
-        "RL": ((0, 38), (141, 2000)),
-        "RC": ((39, 80), (141, 2000)),
-        "RR": ((81, 150), (141, 2000)),
-    },
-    (1, 1): {"RL": ((0, 38), (81, 140)), "RC": ((39, 80), (40, 80)), "RR": ((81, 150), (0, 39))},
-}
-POSITIONS = ("RL", "RC", "RR")
 FRONT_STOP_US = 60.0
 
 

@@ -30,6 +30,11 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
     ``show_maze`` prints the maze with the planned path (single runs; a sweep stays terse).
     """
     wall_start = time.perf_counter()
+    if cfg.backend.name == "replay":  # the log holds the maze, the task and the plan
+        summary = replay(cfg, run_dir)
+        summary.wall_time_s = time.perf_counter() - wall_start
+        summary.write(run_dir)
+        return summary
     maze = load_maze(cfg.maze, base_dir)
     ControlTables.from_config(cfg.controller)  # inconsistent tables fail before anything runs
     task = resolve_task(maze, cfg.maze, cfg.task)
@@ -72,27 +77,35 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
     return summary
 
 
+def replay(cfg: RunConfig, run_dir: Path) -> Summary:
+    """The recorded run, replayed through a controller built from the log's own config."""
+    from mazebot_lab.backends.replay import replay_log
+    from mazebot_lab.replay import describe, plot_replay
+
+    if not cfg.backend.log:
+        raise BadInputError("backend=replay needs the log to replay: backend.log=RUN.mcap")
+    report = replay_log(cfg.backend.log)
+    print(describe(report))
+    summary = Summary(
+        outcome=report.recorded_outcome,
+        reached_target=report.recorded_outcome == "reached_target",
+        sim_time_s=round(report.end_t_s, 6),
+        frames=report.ticks,
+        maze=report.config.maze.name,
+        seed=report.config.seed,
+        planner=report.config.planner.name,
+        backend="replay",
+    )
+    summary.extra["replay"] = report.summary_dict()
+    run_dir.mkdir(parents=True, exist_ok=True)
+    plot_replay(report, run_dir / "trajectory.png")
+    return summary
+
+
 def drive(
     cfg: RunConfig, maze: Maze, task: Task, planner: RoutePlanner, summary: Summary, run_dir: Path
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
-    if cfg.backend.name == "replay":
-        # The recorded run, replayed through a controller built from the log's own config.
-        from mazebot_lab.backends.replay import replay_log
-        from mazebot_lab.replay import describe, plot_replay
-
-        if not cfg.backend.log:
-            raise BadInputError("backend=replay needs the log to replay: backend.log=RUN.mcap")
-        report = replay_log(cfg.backend.log)
-        print(describe(report))
-        summary.outcome = report.recorded_outcome
-        summary.reached_target = report.recorded_outcome == "reached_target"
-        summary.sim_time_s = round(report.end_t_s, 6)
-        summary.frames = report.ticks
-        summary.extra["replay"] = report.summary_dict()
-        run_dir.mkdir(parents=True, exist_ok=True)
-        plot_replay(report, run_dir / "trajectory.png")
-        return
     if cfg.backend.name != "sim":
         raise BadInputError(
             f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "

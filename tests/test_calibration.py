@@ -4,26 +4,10 @@ open space, and every border crossing gives the detector at least 2 readings."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-from types import ModuleType
+from calibration_scripts import load
 
-CALIBRATION = Path(__file__).resolve().parents[1] / "calibration"
-
-
-def _load(name: str) -> ModuleType:
-    if str(CALIBRATION) not in sys.path:
-        sys.path.insert(0, str(CALIBRATION))  # border.py imports table3 as a sibling
-    spec = importlib.util.spec_from_file_location(name, CALIBRATION / f"{name}.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-table3 = _load("table3")
-border = _load("border")
+table3 = load("table3")
+border = load("border")
 
 
 def test_table3_holds_for_at_least_95_percent_of_readings_at_each_position() -> None:

@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from dataclasses import replace
-from pathlib import Path
-from types import ModuleType
 from typing import Any
 
 import numpy as np
 import pytest
+from calibration_scripts import load
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
@@ -19,19 +17,10 @@ from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim.landmarks import landmark_dipoles
 from mazebot_lab.sim.magnetometer import Magnetometer, axes_matrix
 
-CALIBRATION = Path(__file__).resolve().parents[1] / "calibration"
 LENGTH_CELLS = 4
 
 
-def _load(name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(name, CALIBRATION / f"{name}.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-table3 = _load("table3")
+table3 = load("table3")
 
 
 @pytest.fixture(scope="module")

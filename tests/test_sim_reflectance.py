@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
-from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 import pytest
+from calibration_scripts import load
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Pose
@@ -19,20 +17,11 @@ from mazebot_lab.sim.lighting import ambient_td_us, in_wall_shadow
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import PARTITION, POST, build_space
 
-CALIBRATION = Path(__file__).resolve().parents[1] / "calibration"
 FL, FR, SL, SR = 0, 1, 2, 3
 WEST_FACE_M = CELL_M + PARTITION_THICKNESS_M / 2  # cell (1, 1)'s west partition, east face
 
 
-def _load(name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(name, CALIBRATION / f"{name}.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-table3 = _load("table3")
+table3 = load("table3")
 
 
 @pytest.fixture(scope="module")
