@@ -123,6 +123,9 @@ class ReflectanceConfig:
     """
 
     mode: str = "on"  # on | on_and_off (emitters-off reading compensated, the QTR OnAndOff idea)
+    # on_and_off: emitter-on/emitter-off pairs read per 20 Hz sample, their ambient-free
+    # currents averaged (each pair takes about 2 timeouts, 4 ms; 4 pairs fit the 50 ms loop)
+    on_and_off_pairs: int = 4
     rate_hz: float = 20.0
     timeout_us: float = 2000.0
     resolution_us: float = 4.0  # micros() ticks on a 16 MHz AVR

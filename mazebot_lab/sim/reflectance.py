@@ -231,11 +231,29 @@ class ReflectanceArray:
         on_td = self._digitise(1.0 / (reflected + 1.0 / self._ambient_td_us(pose, t_s, space)), rng)
         if self.cfg.mode == "on":
             return ReflectanceReading(_td4(on_td))
-        off_td = self._digitise(self._ambient_td_us(pose, t_s + _OFF_READ_DELAY_S, space), rng)
-        compensated = [
-            self.compensate(float(a), float(b)) for a, b in zip(on_td, off_td, strict=True)
-        ]
-        return ReflectanceReading(_td4(np.array(compensated)), _td4(off_td))
+        # on_and_off: pairs of readings a few ms apart (the robot moves < 1 mm meanwhile);
+        # the ambient-free currents 1/td_on - 1/td_off are averaged, then read as a td.
+        floor_us = 0.5 * self.cfg.resolution_us
+        pairs = max(1, self.cfg.on_and_off_pairs)
+        current = np.zeros(4)
+        for k in range(pairs):
+            t_k = t_s + 2 * k * _OFF_READ_DELAY_S
+            if k:
+                ambient = 1.0 / self._ambient_td_us(pose, t_k, space)
+                on_td = self._digitise(1.0 / (reflected + ambient), rng)
+            off_td = self._digitise(self._ambient_td_us(pose, t_k + _OFF_READ_DELAY_S, space), rng)
+            current += np.array(
+                [
+                    1.0 / self.compensate(float(a), float(b))
+                    for a, b in zip(on_td, off_td, strict=True)
+                ]
+            )
+        timeout = self.cfg.timeout_us
+        mean = current / pairs
+        compensated = np.where(
+            mean <= 1.0 / timeout, timeout, 1.0 / np.minimum(mean, 1.0 / floor_us)
+        )
+        return ReflectanceReading(_td4(np.minimum(compensated, timeout)), _td4(off_td))
 
     def compensate(self, on_td_us: float, off_td_us: float) -> float:
         """Subtract the ambient current: 1/td = 1/td_on - 1/td_off, clipped to the timeout.
