@@ -36,7 +36,7 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
         summary.write(run_dir)
         return summary
     maze = load_maze(cfg.maze, base_dir)
-    ControlTables.from_config(cfg.controller)  # inconsistent tables fail before anything runs
+    tables = ControlTables.from_config(cfg.controller)  # bad tables fail before anything runs
     task = resolve_task(maze, cfg.maze, cfg.task)
     planner = RoutePlanner(maze, cfg.planner, base_dir)
     summary = Summary(
@@ -71,7 +71,7 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
                 )
             )
         if not cfg.dry_run:
-            drive(cfg, maze, task, planner, summary, run_dir)
+            drive(cfg, maze, task, planner, tables, summary, run_dir)
     summary.wall_time_s = time.perf_counter() - wall_start
     summary.write(run_dir)
     return summary
@@ -103,7 +103,13 @@ def replay(cfg: RunConfig, run_dir: Path) -> Summary:
 
 
 def drive(
-    cfg: RunConfig, maze: Maze, task: Task, planner: RoutePlanner, summary: Summary, run_dir: Path
+    cfg: RunConfig,
+    maze: Maze,
+    task: Task,
+    planner: RoutePlanner,
+    tables: ControlTables,
+    summary: Summary,
+    run_dir: Path,
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
     if cfg.backend.name != "sim":
@@ -113,7 +119,6 @@ def drive(
         )
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
 
-    tables = ControlTables.from_config(cfg.controller)
     rng = np.random.default_rng(cfg.seed)
     run_dir.mkdir(parents=True, exist_ok=True)
     recorder = None

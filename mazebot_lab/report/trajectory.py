@@ -25,7 +25,7 @@ def plot_trajectory(
     import matplotlib.pyplot as plt
 
     size = max(4.0, min(10.0, 0.6 * max(maze.width, maze.height)))
-    fig, ax = plt.subplots(figsize=(size, size))
+    fig, ax = plt.subplots(figsize=(size + 2.5, size))  # room for the legend beside it
     try:
         draw_maze(ax, maze)
         for i, cells in enumerate(plans):
