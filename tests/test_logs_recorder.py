@@ -35,6 +35,7 @@ from mazebot_lab.logs.topics import (
     REFLECTANCE,
     SCENE_MAZE,
     SCENE_ROBOT,
+    SCENE_TRAIL,
     TF,
     TOPICS,
     TRUTH_POSE,
@@ -140,6 +141,7 @@ def record_sample_run(path: Path, n: int) -> Maze:
         rec.write_link(0, "host_to_robot", "plan", {"actions": [0, 1, 4]})
         rec.write_link(1, "robot_to_host", "raw", "P?")
         rec.write_event(2, "border_detected", "cell (0, 1)")
+        rec.write_trail(3, [Pose(0.09, 0.09, 0.0), Pose(0.10, 0.09, 0.0)], 1)
     return maze
 
 
@@ -167,6 +169,7 @@ def test_every_message_validates_against_the_schema_in_the_log(tmp_path: Path) -
 def test_foxglove_topics_carry_the_well_known_schema_names() -> None:
     assert TOPICS[SCENE_MAZE].schema_name == "foxglove.SceneUpdate"
     assert TOPICS[SCENE_ROBOT].schema_name == "foxglove.SceneUpdate"
+    assert TOPICS[SCENE_TRAIL].schema_name == "foxglove.SceneUpdate"
     assert TOPICS[TF].schema_name == "foxglove.FrameTransform"
 
 

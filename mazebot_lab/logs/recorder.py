@@ -42,6 +42,7 @@ from mazebot_lab.logs.topics import (
     REFLECTANCE,
     SCENE_MAZE,
     SCENE_ROBOT,
+    SCENE_TRAIL,
     SCHEMA_ENCODING,
     TF,
     TOPICS,
@@ -332,6 +333,11 @@ class Recorder:
         }
         self.write(MAZE, log_time_ns, layout)
         self.write(SCENE_MAZE, log_time_ns, scene.maze_scene(maze, log_time_ns))
+
+    def write_trail(self, log_time_ns: int, points: list[Pose], index: int) -> None:
+        """A piece of the robot's true path on ``/scene/trail`` (Foxglove draws them all)."""
+        if len(points) >= 2:
+            self.write(SCENE_TRAIL, log_time_ns, scene.trail_scene(points, index, log_time_ns))
 
     def write_robot_model(
         self, body_size_m: tuple[float, float, float], log_time_ns: int = 0

@@ -21,6 +21,9 @@ PARTITION_RGBA: Rgba = (0.95, 0.95, 0.95, 1.0)  # white, one uniform shade
 POST_RGBA: Rgba = (0.70, 0.72, 0.76, 1.0)  # bare aluminium
 FLOOR_RGBA: Rgba = (0.25, 0.25, 0.27, 1.0)
 ROBOT_RGBA: Rgba = (0.15, 0.45, 0.85, 0.9)
+TRAIL_RGBA: Rgba = (0.85, 0.15, 0.15, 1.0)
+TRAIL_THICKNESS_M = 0.004
+LINE_STRIP = 0  # foxglove.LinePrimitive type
 FLOOR_THICKNESS_M = 0.002
 # A partition spans the gap between two posts (the 170 mm board sits in the posts' slots).
 PARTITION_SPAN_M = CELL_M - POST_M
@@ -51,9 +54,14 @@ def cube(
 
 
 def entity(
-    log_time_ns: int, frame_id: str, entity_id: str, cubes: list[Json], frame_locked: bool = False
+    log_time_ns: int,
+    frame_id: str,
+    entity_id: str,
+    cubes: list[Json],
+    frame_locked: bool = False,
+    lines: list[Json] | None = None,
 ) -> Json:
-    """A SceneEntity that lives for ever (lifetime 0) and holds only cubes."""
+    """A SceneEntity that lives for ever (lifetime 0) and holds cubes (and lines)."""
     # Foxglove's SceneEntity has one list per primitive; the unused ones are sent empty.
     return {
         "timestamp": timestamp(log_time_ns),
@@ -66,7 +74,7 @@ def entity(
         "cubes": cubes,
         "spheres": [],
         "cylinders": [],
-        "lines": [],
+        "lines": lines or [],
         "triangles": [],
         "texts": [],
         "models": [],
@@ -113,6 +121,25 @@ def robot_scene(body_size_m: tuple[float, float, float], log_time_ns: int = 0) -
     """The robot body (length along x, width, height), drawn in the robot frame."""
     body = cube((0.0, 0.0, body_size_m[2] / 2), body_size_m, ROBOT_RGBA)
     return scene_update([entity(log_time_ns, ROBOT_FRAME, "robot/body", [body], frame_locked=True)])
+
+
+def trail_scene(points: list[Pose], index: int, log_time_ns: int) -> Json:
+    """One piece of the robot's trail as a line strip in the maze frame. Each piece is an
+    entity of its own (``trail/<index>``), so Foxglove keeps them all and draws the path."""
+    line = {
+        "type": LINE_STRIP,
+        "pose": {
+            "position": {"x": 0.0, "y": 0.0, "z": 0.0},
+            "orientation": yaw_quaternion(0.0),
+        },
+        "thickness": TRAIL_THICKNESS_M,
+        "scale_invariant": False,
+        "points": [{"x": p.x_m, "y": p.y_m, "z": 0.001} for p in points],
+        "color": {"r": TRAIL_RGBA[0], "g": TRAIL_RGBA[1], "b": TRAIL_RGBA[2], "a": TRAIL_RGBA[3]},
+        "colors": [],
+        "indices": [],
+    }
+    return scene_update([entity(log_time_ns, MAZE_FRAME, f"trail/{index}", [], lines=[line])])
 
 
 def frame_transform(log_time_ns: int, pose: Pose) -> Json:

@@ -34,6 +34,7 @@ MAZE = "/maze"
 TF = "/tf"
 SCENE_MAZE = "/scene/maze"
 SCENE_ROBOT = "/scene/robot"
+SCENE_TRAIL = "/scene/trail"  # the robot's true path, one line strip per second of it
 
 # Foxglove's frame names: poses are in the maze frame, the robot model is drawn in its own.
 MAZE_FRAME = "maze"
@@ -81,6 +82,7 @@ TOPICS: dict[str, Topic] = {
         _topic(TF, "foxglove_frame_transform.json"),
         _topic(SCENE_MAZE, "foxglove_scene_update.json"),
         _topic(SCENE_ROBOT, "foxglove_scene_update.json"),
+        _topic(SCENE_TRAIL, "foxglove_scene_update.json"),
     )
 }
 
