@@ -20,12 +20,12 @@ run: $(STAMP)
 
 ## Set up and run the checks: lint, types, tests.
 test: $(STAMP)
-	$(BIN)/ruff check mazebot_lab tests benchmarks calibration notebooks
+	$(BIN)/ruff check mazebot_lab hydra_plugins tests benchmarks calibration notebooks
 	$(BIN)/mypy
 	$(BIN)/pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check mazebot_lab tests benchmarks calibration notebooks
+	$(BIN)/ruff check mazebot_lab hydra_plugins tests benchmarks calibration notebooks
 	$(BIN)/ruff format --check mazebot_lab tests benchmarks
 	$(BIN)/mypy
 

@@ -10,6 +10,8 @@ defaults:
   - planner: bfs
   - robot: paper
   - backend: sim
+  # sweeps: a job whose config does not compose is recorded (outcome error), not fatal
+  - override hydra/sweeper: mazebot_basic
   - _self_
 
 seed: 0

@@ -20,7 +20,7 @@ def test_every_package_is_listed_in_pyproject() -> None:
     found = {
         ".".join(p.parent.relative_to(ROOT).parts)
         for p in (ROOT / "mazebot_lab").rglob("__init__.py")
-    } | {"mazebot_lab.conf", "mazebot_lab.notebooks"}
+    } | {"mazebot_lab.conf", "mazebot_lab.notebooks", "hydra_plugins.mazebot_lab_launchers"}
     assert found == listed
 
 
@@ -71,3 +71,26 @@ def test_wheel_installs_into_a_fresh_venv_and_runs_from_anywhere(tmp_path: Path)
             check=True,
         ).stdout
         assert str(venv) in where
+    # a sweep: the installed sweeper plugin records a job whose config does not compose
+    sweep_dir = elsewhere / "sweep"
+    proc = subprocess.run(
+        [
+            str(py),
+            "-m",
+            "mazebot_lab",
+            "-m",
+            "maze=lab1",
+            "seed=1,x",
+            "dry_run=true",
+            f"hydra.sweep.dir={sweep_dir}",
+        ],
+        cwd=elsewhere,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    outcomes = sorted(
+        json.loads(p.read_text())["outcome"] for p in sweep_dir.glob("*/summary.json")
+    )
+    assert outcomes == ["error", "planned"]

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from mazebot_lab.config.store import path_safe
 
@@ -89,3 +90,17 @@ def test_override_values_keep_words_that_yaml_1_1_reads_as_booleans() -> None:
     assert _value("on") == "on" and _value("off") == "off" and _value("yes") == "yes"
     assert _value("true") is True and _value("False") is False
     assert _value("3") == 3 and _value("[1,2]") == [1, 2] and _value("lab3") == "lab3"
+
+
+@pytest.mark.parametrize("launcher", ["basic", "joblib"])
+def test_a_job_whose_config_does_not_compose_is_a_row_and_the_sweep_goes_on(
+    tmp_path: Path, launcher: str
+) -> None:
+    proc = sweep(
+        tmp_path, "maze=lab1", "seed=1,abc,2", "dry_run=true", f"hydra/launcher={launcher}"
+    )
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_parquet(tmp_path / "results.parquet").set_index("seed")
+    assert list(table.index) == ["1", "abc", "2"]
+    assert list(table["outcome"]) == ["planned", "error", "planned"]
+    assert "abc" in table.loc["abc", "error"] and "Integer" in table.loc["abc", "error"]

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeperConf
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
@@ -16,10 +18,21 @@ def path_safe(text: str, max_len: int = 120) -> str:
     return safe[:max_len] or "job"
 
 
+_PLUGINS = "hydra_plugins.mazebot_lab_launchers"
+
+
+@dataclass
+class RecordingSweeperConf(BasicSweeperConf):
+    """Hydra's basic sweeper; leaves jobs that do not compose to the recording launchers."""
+
+    _target_: str = f"{_PLUGINS}.MazebotBasicSweeper"
+
+
 def register() -> None:
     if not OmegaConf.has_resolver("path_safe"):
         OmegaConf.register_new_resolver("path_safe", path_safe)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
+    cs.store(group="hydra/sweeper", name="mazebot_basic", node=RecordingSweeperConf)
     for group, schema in GROUPS.items():
         cs.store(group=f"schema/{group}", name="base", node=schema)

@@ -71,6 +71,11 @@ def aggregate(sweep_dir: Path) -> pd.DataFrame:
     if not jobs:
         raise BadInputError(f"'{sweep_dir}' holds no sweep jobs (no */.hydra/overrides.yaml)")
     table = pd.DataFrame([job_row(j) for j in jobs])
+    for column in table.columns:
+        # A column that mixes words with numbers (seed=1,abc) is written as text.
+        kinds = {type(v) for v in table[column] if v is not None and v == v}
+        if str in kinds and len(kinds) > 1:
+            table[column] = table[column].map(lambda v: v if v is None or v != v else str(v))
     for column in table.columns:  # lists and dicts as JSON text: csv and parquet agree
         if table[column].map(lambda v: isinstance(v, (list, dict))).any():
             table[column] = table[column].map(

@@ -1,0 +1,86 @@
+"""The sweeper of mazebot_lab sweeps: Hydra's basic sweeper, except that a job whose config
+cannot be composed is recorded as a failed job (its directory, ``.hydra/overrides.yaml`` and
+a ``summary.json`` with outcome ``error``) and the sweep goes on, whatever the launcher.
+Hydra only instantiates plugins that live under ``hydra_plugins``."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from hydra.core.utils import JobReturn
+from hydra.plugins.launcher import Launcher
+from hydra.types import HydraContext, TaskFunction
+from omegaconf import DictConfig
+
+from mazebot_lab.config.build import config_errors, one_line
+from mazebot_lab.config.store import path_safe
+from mazebot_lab.summary import Summary
+
+
+class RecordingLauncher(Launcher):
+    """Wraps the configured launcher: checks each job's config first, launches the good jobs
+    in runs of consecutive ones (so every job keeps its number) and records the bad ones."""
+
+    def __init__(self, inner: Launcher, hydra_context: HydraContext, config: DictConfig) -> None:
+        self.inner = inner
+        self.hydra_context = hydra_context
+        self.config = config
+
+    def setup(self, **kwargs: Any) -> None:  # the inner launcher is set up already
+        return None
+
+    def launch(
+        self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int
+    ) -> Sequence[JobReturn]:
+        runs: list[JobReturn] = []
+        batch: list[Sequence[str]] = []
+        batch_start = initial_job_idx
+        for k, overrides in enumerate(job_overrides):
+            idx = initial_job_idx + k
+            error = self._composition_error(overrides)
+            if error is None:
+                if not batch:
+                    batch_start = idx
+                batch.append(overrides)
+                continue
+            if batch:
+                runs.extend(self.inner.launch(batch, batch_start))
+                batch = []
+            self._record(overrides, idx, error)
+        if batch:
+            runs.extend(self.inner.launch(batch, batch_start))
+        return runs
+
+    def _composition_error(self, overrides: Sequence[str]) -> str | None:
+        try:
+            self.hydra_context.config_loader.load_sweep_config(self.config, list(overrides))
+        except config_errors() as exc:
+            return one_line(exc)
+        return None
+
+    def _record(self, overrides: Sequence[str], idx: int, error: str) -> None:
+        # The directory Hydra would have given the job (hydra.sweep.subdir in conf/config.yaml).
+        sweep_dir = Path(str(self.config.hydra.sweep.dir))
+        job_dir = sweep_dir / f"{idx}_{path_safe(','.join(sorted(overrides)))}"
+        (job_dir / ".hydra").mkdir(parents=True, exist_ok=True)
+        (job_dir / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(list(overrides)))
+        Summary(outcome="error", error=error).write(job_dir)
+        print(f"job {idx}: error: {error} -> {job_dir}")
+
+
+class MazebotBasicSweeper(BasicSweeper):
+    """Hydra's basic sweeper, recording the jobs that do not compose instead of stopping."""
+
+    def setup(
+        self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig
+    ) -> None:
+        super().setup(hydra_context=hydra_context, task_function=task_function, config=config)
+        assert self.launcher is not None
+        self.launcher = RecordingLauncher(self.launcher, hydra_context, config)
+
+    def validate_batch_is_legal(self, batch: Sequence[Sequence[str]]) -> None:
+        return None  # the recording launcher checks each job and records the bad ones
