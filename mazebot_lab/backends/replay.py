@@ -40,6 +40,7 @@ from mazebot_lab.logs.topics import (
     META_CONFIG,
     META_GIT_COMMIT,
     REFLECTANCE,
+    TOPICS,
 )
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.supervisor import TickOutput
@@ -56,16 +57,7 @@ _SENSORS = ("front_left", "front_right", "side_left", "side_right")
 TD_COLUMNS = tuple(f"{n}_us" for n in _SENSORS)
 TD_OFF_COLUMNS = tuple(f"{n}_off_us" for n in _SENSORS)
 # What is compared each tick, in this order; the first that differs is the one reported.
-STATE_FIELDS = (
-    "operation",
-    "action_index",
-    "action_code",
-    "decision",
-    "duty_left",
-    "duty_right",
-    "dir_left",
-    "dir_right",
-)
+STATE_FIELDS = tuple(f for f in TOPICS[CONTROL_STATE].fields if f != "t_s")  # the schema's
 ENCODER_FIELDS = ("enc_left_since_reset", "enc_right_since_reset")  # /sensors/encoders left, right
 OUTBOX_FIELD = "outbox"  # the robot_to_host messages sent at the tick
 COMPARED_FIELDS = (*STATE_FIELDS, *ENCODER_FIELDS, OUTBOX_FIELD)
