@@ -10,9 +10,9 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.utils import JobReturn
 from hydra.plugins.launcher import Launcher
+from hydra.plugins.sweeper import Sweeper
 from hydra.types import HydraContext, TaskFunction
 from omegaconf import DictConfig
 
@@ -72,15 +72,32 @@ class RecordingLauncher(Launcher):
         print(f"job {idx}: error: {error} -> {job_dir}")
 
 
-class MazebotBasicSweeper(BasicSweeper):
-    """Hydra's basic sweeper, recording the jobs that do not compose instead of stopping."""
+class MazebotBasicSweeper(Sweeper):
+    """Hydra's basic sweeper, recording the jobs that do not compose instead of stopping.
+
+    It holds a basic sweeper rather than subclassing it, and imports it only when built:
+    Hydra's plugin scan executes its core plugin modules again, rebinding their classes, and
+    a class from before the scan no longer matches its own module.
+    """
+
+    def __init__(self, max_batch_size: int | None = None, params: Any = None) -> None:
+        from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+
+        self.inner = BasicSweeper(max_batch_size=max_batch_size, params=params)
 
     def setup(
         self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig
     ) -> None:
-        super().setup(hydra_context=hydra_context, task_function=task_function, config=config)
-        assert self.launcher is not None
-        self.launcher = RecordingLauncher(self.launcher, hydra_context, config)
+        inner = self.inner
+        inner.setup(hydra_context=hydra_context, task_function=task_function, config=config)
+        assert inner.launcher is not None
+        inner.launcher = RecordingLauncher(inner.launcher, hydra_context, config)
+        # the recording launcher checks each job and records the bad ones
+        inner.validate_batch_is_legal = _no_check  # type: ignore[method-assign]
 
-    def validate_batch_is_legal(self, batch: Sequence[Sequence[str]]) -> None:
-        return None  # the recording launcher checks each job and records the bad ones
+    def sweep(self, arguments: list[str]) -> Any:
+        return self.inner.sweep(arguments)
+
+
+def _no_check(batch: Sequence[Sequence[str]]) -> None:
+    return None

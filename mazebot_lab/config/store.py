@@ -34,5 +34,14 @@ def register() -> None:
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     cs.store(group="hydra/sweeper", name="mazebot_basic", node=RecordingSweeperConf)
+    # Hydra finds plugins by walking the hydra_plugins namespace, which an editable install's
+    # import hook does not list: register the sweeper by hand (imported here: it imports us).
+    from hydra.core.plugins import Plugins
+
+    from hydra_plugins.mazebot_lab_launchers import MazebotBasicSweeper
+
+    plugins = Plugins.instance()
+    if f"{_PLUGINS}.MazebotBasicSweeper" not in plugins.class_name_to_class:
+        plugins.register(MazebotBasicSweeper)
     for group, schema in GROUPS.items():
         cs.store(group=f"schema/{group}", name="base", node=schema)

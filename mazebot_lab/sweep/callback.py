@@ -16,7 +16,11 @@ from omegaconf import DictConfig, OmegaConf
 from mazebot_lab.sweep.aggregate import aggregate
 from mazebot_lab.sweep.progress import sweep_progress, write_total
 
-BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
+# Sweepers whose jobs are the product of the sweep lists (Hydra's basic one and ours).
+BASIC_SWEEPERS = (
+    "hydra._internal.core_plugins.basic_sweeper.BasicSweeper",
+    "hydra_plugins.mazebot_lab_launchers.MazebotBasicSweeper",
+)
 
 
 class AggregateResults(Callback):
@@ -58,7 +62,7 @@ class SweepProgress(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         hydra_cfg = config.hydra
         total = None
-        if hydra_cfg.sweeper.get("_target_") == BASIC_SWEEPER:
+        if hydra_cfg.sweeper.get("_target_") in BASIC_SWEEPERS:
             params_cfg = hydra_cfg.sweeper.get("params")
             params = {} if params_cfg is None else OmegaConf.to_container(params_cfg, resolve=True)
             assert isinstance(params, dict)
