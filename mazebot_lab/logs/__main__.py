@@ -36,6 +36,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BadInputError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (``... info RUN.mcap | head``): not an error
+        sys.stderr.close()
+        return 0
     except OSError as e:  # e.g. the disk filled up while writing the recovered file
         where = f"{e.filename}: " if e.filename else ""
         print(f"error: {where}{e.strerror or e}", file=sys.stderr)
