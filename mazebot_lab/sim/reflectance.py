@@ -233,7 +233,6 @@ class ReflectanceArray:
             return ReflectanceReading(_td4(on_td))
         # on_and_off: pairs of readings a few ms apart (the robot moves < 1 mm meanwhile);
         # the ambient-free currents 1/td_on - 1/td_off are averaged, then read as a td.
-        floor_us = 0.5 * self.cfg.resolution_us
         pairs = max(1, self.cfg.on_and_off_pairs)
         current = np.zeros(4)
         for k in range(pairs):
@@ -242,33 +241,29 @@ class ReflectanceArray:
                 ambient = 1.0 / self._ambient_td_us(pose, t_k, space)
                 on_td = self._digitise(1.0 / (reflected + ambient), rng)
             off_td = self._digitise(self._ambient_td_us(pose, t_k + _OFF_READ_DELAY_S, space), rng)
-            current += np.array(
-                [
-                    1.0 / self.compensate(float(a), float(b))
-                    for a, b in zip(on_td, off_td, strict=True)
-                ]
-            )
-        timeout = self.cfg.timeout_us
+            current += self.ambient_free_current(on_td, off_td)
         mean = current / pairs
+        timeout = self.cfg.timeout_us
+        floor_us = 0.5 * self.cfg.resolution_us
         compensated = np.where(
             mean <= 1.0 / timeout, timeout, 1.0 / np.minimum(mean, 1.0 / floor_us)
         )
-        return ReflectanceReading(_td4(np.minimum(compensated, timeout)), _td4(off_td))
+        return ReflectanceReading(_td4(compensated), _td4(off_td))
 
-    def compensate(self, on_td_us: float, off_td_us: float) -> float:
-        """Subtract the ambient current: 1/td = 1/td_on - 1/td_off, clipped to the timeout.
+    def ambient_free_current(self, on_td_us: FloatArray, off_td_us: FloatArray) -> FloatArray:
+        """Subtract the ambient current: 1/td_on - 1/td_off (1/us), at least 1/timeout.
 
-        An emitters-off reading at the timeout means less ambient light than the timer can
-        see: nothing is subtracted.
+        A reading at the timeout means less light than the timer can see: an emitters-on
+        one gives the timeout's current, an emitters-off one subtracts nothing.
         """
         timeout = self.cfg.timeout_us
-        if on_td_us >= timeout:
-            return timeout
         floor_us = 0.5 * self.cfg.resolution_us
-        on_current = 1.0 / max(on_td_us, floor_us)
-        off_current = 0.0 if off_td_us >= timeout else 1.0 / max(off_td_us, floor_us)
-        current = on_current - off_current
-        return timeout if current <= 1.0 / timeout else 1.0 / current
+        on_current = 1.0 / np.maximum(on_td_us, floor_us)
+        off_current = np.where(off_td_us >= timeout, 0.0, 1.0 / np.maximum(off_td_us, floor_us))
+        current: FloatArray = np.where(
+            on_td_us >= timeout, 1.0 / timeout, np.maximum(on_current - off_current, 1.0 / timeout)
+        )
+        return current
 
 
 def _td4(values: FloatArray) -> Td4:
