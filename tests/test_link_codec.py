@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -25,6 +27,8 @@ from mazebot_lab.link.messages import (
     PlanRequest,
     Resume,
     Stopped,
+    from_payload,
+    to_payload,
 )
 
 # The frames the firmware must produce and parse byte for byte.
@@ -179,3 +183,9 @@ def test_the_longest_plan_fits_the_frame_and_a_longer_one_is_refused() -> None:
 def test_messages_refuse_values_the_link_cannot_carry(build: object, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         build()  # type: ignore[operator]
+
+
+@given(st.lists(st.integers(0, 4), min_size=1, max_size=20), st.integers(0, 65535))
+def test_a_message_round_trips_through_its_log_payload(actions: list[int], plan_id: int) -> None:
+    plan = Plan(plan_id, tuple(actions))
+    assert from_payload(Plan, json.loads(json.dumps(to_payload(plan)))) == plan

@@ -28,6 +28,7 @@ from mazebot_lab.link.messages import (
     Resume,
     RobotMessage,
     Stopped,
+    from_payload,
 )
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, load_log, require_mazebot_log
@@ -306,10 +307,8 @@ def decode_message(where: str, kind: Any, payload: Any, types: dict[str, type[M]
     if cls is None:
         raise LogError(f"{where}: kind is not one of {', '.join(types)}")
     fields = payload if isinstance(payload, dict) else {}
-    if isinstance(fields.get("actions"), list):
-        fields = {**fields, "actions": tuple(fields["actions"])}
     try:
-        return cls(**fields)
+        return from_payload(cls, fields)
     except (TypeError, ValueError) as e:
         raise LogError(f"{where}: bad payload {json.dumps(payload)}: {e}") from None
 

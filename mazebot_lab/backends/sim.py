@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import dataclasses
 import sys
 import time
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -16,7 +14,14 @@ from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
 from mazebot_lab.link.channel import LinkChannel
-from mazebot_lab.link.messages import HostMessage, PlanFinished, PlanRequest, RobotMessage, Stopped
+from mazebot_lab.link.messages import (
+    HostMessage,
+    PlanFinished,
+    PlanRequest,
+    RobotMessage,
+    Stopped,
+    to_payload,
+)
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
@@ -46,11 +51,6 @@ class DriveResult:
 
 def _ns(t_s: float) -> int:
     return round(t_s * 1e9)
-
-
-def _payload(message: HostMessage | RobotMessage) -> dict[str, Any]:
-    data = dataclasses.asdict(message)
-    return {k: list(v) if isinstance(v, tuple) else v for k, v in data.items()}
 
 
 def drive_sim(
@@ -115,7 +115,7 @@ def drive_sim(
         inbox = to_robot.deliver(t_s)
         if recorder is not None:
             for received in inbox:
-                recorder.write_link(t_ns, "host_to_robot", received.kind, _payload(received))
+                recorder.write_link(t_ns, "host_to_robot", received.kind, to_payload(received))
         out = controller.step(frame, inbox)
         result.frames += 1
         result.trajectory.append(truth)
@@ -140,7 +140,7 @@ def drive_sim(
                 recorder.write_event(t_ns, event.type, event.detail)
         for message in out.outbox:
             if recorder is not None:
-                recorder.write_link(t_ns, "robot_to_host", message.kind, _payload(message))
+                recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
             if not to_host.send(message, t_s) and recorder is not None:
                 recorder.write_event(t_ns, "link_lost", f"robot_to_host {message.kind}")
 

@@ -7,8 +7,10 @@ end of a plan, a front stop. Each kind has a ``kind`` string for logs.
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal, TypeVar
 
 PLAN_ID_MAX = 65535  # a uint16 on the firmware
 ACTION_INDEX_MAX = 65535
@@ -105,3 +107,18 @@ class Stopped:
 HostMessage = Plan | NoChange | Resume
 RobotMessage = PlanRequest | PlanFinished | Stopped
 Message = HostMessage | RobotMessage
+
+
+M = TypeVar("M", bound=Message)
+
+
+def to_payload(message: Message) -> dict[str, Any]:
+    """The message's fields as JSON values (tuples as lists): the log's /link payload."""
+    fields = dataclasses.asdict(message)
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in fields.items()}
+
+
+def from_payload(cls: type[M], fields: Mapping[str, Any]) -> M:
+    """The inverse of ``to_payload``; TypeError or ValueError for fields that do not fit."""
+    values: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in fields.items()}
+    return cls(**values)
