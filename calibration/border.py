@@ -1,12 +1,14 @@
 """Evidence for section 6.3's border detection in the model: where the magnetometer's y
-axis dips below -300 uT, and how many 20 Hz readings per border crossing see the dip and
-both side sensors on the posts at the same time.
+axis dips below -300 uT (and below the controller's hold_below_uT), where the side sensors
+see a post's glint, and how many 20 Hz readings per border crossing the detector fires on
+(y below -300 uT with both posts seen during the dip, the controller's within_dip pairing)
+and how many of them see both posts in the same reading.
 
     python calibration/border.py [--passes N] [--seed S]
 
 prints the numbers and writes calibration/border.json. Positions are given as s, the side
-sensors' distance past the border (cm, along the direction of travel); the robot's front
-is 1.5 cm ahead of them.
+sensors' distance past the border (cm, along the direction of travel); they sit at the
+robot's front face.
 """
 
 from __future__ import annotations
@@ -22,6 +24,9 @@ from table3 import compose
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.localization import BOTH_POSTS, posts_in_frame
+from mazebot_lab.robot.tables import ControlTables
+from mazebot_lab.sim.frames import SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
@@ -29,7 +34,6 @@ from mazebot_lab.sim.world import build_space
 HERE = Path(__file__).resolve().parent
 LENGTH_CELLS = 6
 Y_THRESHOLD_UT = -300.0
-POST_LEFT_US, POST_RIGHT_US = 38.0, 39.0
 SPEED_MPS = 0.12
 LATERAL_CM = (-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0)
 
@@ -64,8 +68,10 @@ def crossings_m(cfg: RunConfig) -> np.ndarray:
     return np.arange(1, LENGTH_CELLS) * CELL_M - 0.5 * CELL_M - side_sensor_x_m(cfg)
 
 
-def dip_windows(cfg: RunConfig, seed: int) -> list[dict[str, object]]:
-    """Noise-free: the runs of y < -300 uT along the line, as s ranges around each border."""
+def dip_windows(
+    cfg: RunConfig, seed: int, threshold_uT: float = Y_THRESHOLD_UT
+) -> list[dict[str, object]]:
+    """Noise-free: the runs of y < threshold along the line, as s ranges around each border."""
     rng = np.random.default_rng(seed)
     mag = Magnetometer(corridor(True), cfg.landmarks, cfg.sensors.magnetometer, cfg.robot, rng)
     travel = np.arange(0.0, (LENGTH_CELLS - 1) * CELL_M, 0.0005)
@@ -77,18 +83,18 @@ def dip_windows(cfg: RunConfig, seed: int) -> list[dict[str, object]]:
             xy = np.array([[p.x_m, p.y_m] for p in poses])
             theta = np.array([p.theta_rad for p in poses])
             y = mag.field_uT(xy, theta)[:, 1]
-            below = y < Y_THRESHOLD_UT
-            edges = np.flatnonzero(np.diff(below.astype(np.int8)))
-            starts = [int(i) + 1 for i in edges if not below[i]]
-            ends = [int(i) for i in edges if below[i]]
-            runs = list(zip(starts, ends, strict=False))
+            below = y < threshold_uT
+            # Runs of True, a run cut by either end of the line included.
+            padded = np.concatenate([[False], below, [False]]).astype(np.int8)
+            edges = np.flatnonzero(np.diff(padded))
+            runs = list(zip(edges[0::2].tolist(), (edges[1::2] - 1).tolist(), strict=True))
             windows = []
             stray = 0
             for a, b in runs:
                 centre = 0.5 * (travel[a] + travel[b])
                 k = int(np.argmin(np.abs(borders - centre)))
                 s0, s1 = (travel[a] - borders[k]) * 100, (travel[b] - borders[k]) * 100
-                if abs(s0) > 4.0 or abs(s1) > 4.0:
+                if abs(s0) > 6.0 or abs(s1) > 6.0:
                     stray += 1
                 windows.append((round(float(s0), 2), round(float(s1), 2)))
             rows.append(
@@ -110,11 +116,12 @@ def dip_windows(cfg: RunConfig, seed: int) -> list[dict[str, object]]:
 
 
 def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]]:
-    """Readings per crossing at SPEED_MPS and 20 Hz where y < -300 and both sides on posts."""
+    """Drives along the corridor at SPEED_MPS and 20 Hz: per border crossing, the readings
+    the within_dip detector fires on and those seeing the dip and both posts at once; and
+    the s range over which a side sensor reads a post (td within Table 4's 0-38/0-39)."""
     rng = np.random.default_rng(seed)
+    signal = ControlTables.from_config(cfg.controller).border
     step_m = SPEED_MPS / cfg.sensors.reflectance.rate_hz
-    left_i = [m.name for m in cfg.robot.sensors].index("side_left")
-    right_i = [m.name for m in cfg.robot.sensors].index("side_right")
     borders = crossings_m(cfg)
     rows: list[dict[str, object]] = []
     for walled in (True, False):
@@ -122,7 +129,9 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
         space = build_space(maze)
         for north in (True, False):
             for lateral_range_cm in ((0.0, 1.0), (1.0, 2.0), (2.0, 3.0)):
-                counts: list[int] = []
+                fired: list[int] = []
+                same: list[int] = []
+                glint_s: list[float] = []
                 stray = 0
                 for _ in range(passes):
                     sensors = ReflectanceArray(
@@ -133,36 +142,54 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
                     )
                     lateral_m = rng.choice([-1, 1]) * rng.uniform(*lateral_range_cm) / 100
                     travel = np.arange(rng.uniform(0, step_m), borders[-1] + 0.05, step_m)
-                    per_border = np.zeros(len(borders), dtype=int)
+                    per_fired = np.zeros(len(borders), dtype=int)
+                    per_same = np.zeros(len(borders), dtype=int)
+                    seen = 0
                     for k, t in enumerate(travel):
                         pose = pose_at(float(t), lateral_m, north)
                         td = sensors.read(space, pose, k * 0.05, rng).td_us
-                        y = mag.read(pose, rng)[1]
-                        if (
-                            y < Y_THRESHOLD_UT
-                            and td[left_i] <= POST_LEFT_US
-                            and td[right_i] <= POST_RIGHT_US
-                        ):
-                            nearest = int(np.argmin(np.abs(borders - t)))
-                            if abs(t - borders[nearest]) <= 0.04:
-                                per_border[nearest] += 1
+                        mag_uT = mag.read(pose, rng)
+                        frame = SensorFrame(
+                            t_s=k * 0.05,
+                            td_us=(round(td[0]), round(td[1]), round(td[2]), round(td[3])),
+                            mag_uT=(float(mag_uT[0]), float(mag_uT[1]), float(mag_uT[2])),
+                            enc_left=0,
+                            enc_right=0,
+                        )
+                        posts = posts_in_frame(frame, signal)
+                        nearest = int(np.argmin(np.abs(borders - t)))
+                        s_cm = (t - borders[nearest]) * 100
+                        if posts and not walled:
+                            glint_s.append(float(s_cm))
+                        if mag_uT[1] >= signal.y_threshold_uT:
+                            seen = 0
+                            continue
+                        seen |= posts
+                        if seen == BOTH_POSTS:
+                            if abs(s_cm) <= 4.0:
+                                per_fired[nearest] += 1
+                                per_same[nearest] += posts == BOTH_POSTS
                             else:
                                 stray += 1
-                    counts += per_border.tolist()
-                c = np.array(counts)
-                rows.append(
-                    {
-                        "side_partitions": walled,
-                        "direction": "north" if north else "south",
-                        "lateral_cm": list(lateral_range_cm),
-                        "crossings": len(c),
-                        "readings_min": int(c.min()),
-                        "readings_mean": float(c.mean()),
-                        "at_least_1": float(np.mean(c >= 1)),
-                        "at_least_2": float(np.mean(c >= 2)),
-                        "stray_detections": stray,
-                    }
-                )
+                    fired += per_fired.tolist()
+                    same += per_same.tolist()
+                f, sf = np.array(fired), np.array(same)
+                row: dict[str, object] = {
+                    "side_partitions": walled,
+                    "direction": "north" if north else "south",
+                    "lateral_cm": list(lateral_range_cm),
+                    "crossings": len(f),
+                    "detected": float(np.mean(f >= 1)),
+                    "fired_readings_mean": float(f.mean()),
+                    "same_frame_detected": float(np.mean(sf >= 1)),
+                    "stray_detections": stray,
+                }
+                if glint_s:
+                    row["glint_s_cm"] = [
+                        round(float(np.min(glint_s)), 2),
+                        round(float(np.max(glint_s)), 2),
+                    ]
+                rows.append(row)
     return rows
 
 
@@ -172,7 +199,9 @@ def evidence(passes: int, seed: int) -> dict[str, object]:
         "speed_mps": SPEED_MPS,
         "magnetometer_x_m": cfg.robot.magnetometer_x_m,
         "side_sensor_x_m": side_sensor_x_m(cfg),
+        "hold_below_uT": cfg.controller.hold_below_uT,
         "dip_windows": dip_windows(cfg, seed),
+        "hold_windows": dip_windows(cfg, seed, cfg.controller.hold_below_uT),
         "detections": detections(cfg, passes, seed),
     }
 
@@ -186,6 +215,9 @@ def main() -> None:
     ev = evidence(args.passes, args.seed)
     print("y < -300 uT windows, s = side sensors past the border (cm):")
     for r in ev["dip_windows"]:  # type: ignore[attr-defined]
+        print(f"  {r}")
+    print(f"y < hold_below_uT ({ev['hold_below_uT']} uT) windows:")
+    for r in ev["hold_windows"]:  # type: ignore[attr-defined]
         print(f"  {r}")
     print(f"border detections per crossing at {SPEED_MPS} m/s, 20 Hz:")
     for r in ev["detections"]:  # type: ignore[attr-defined]

@@ -89,14 +89,16 @@ def test_no_border_before_the_debounce_pulses_since_the_exit_began() -> None:
 
 
 def test_the_shipped_debounce_does_not_suppress_a_real_border() -> None:
-    # From a cell centre the side sensors (x = 5.2 cm) are 9.2 - 5.2 = 4.0 cm from the border.
+    # From a cell centre the side sensors are 9.2 - 5.5 = 3.7 cm from the next border's posts,
+    # and a robot that stopped past the centre may be between them as its exit begins.
     config = paper_run_config()
     side_x_m = next(m.x_m for m in config.robot.sensors if m.name == "side_left")
     sensors_to_border_pulses = (0.092 - side_x_m) / pulse_length_m(config.robot)
-    assert config.localization.min_pulses_between_borders < sensors_to_border_pulses - 1
+    assert config.localization.min_pulses_between_borders < sensors_to_border_pulses - 3
     for strategy in ("y_and_posts", "y_and_z"):
         loaded = dataclasses.replace(config.localization, strategy=strategy)
-        assert BorderDetector.from_config(paper_tables().border, loaded).min_pulses == 2
+        shipped = BorderDetector.from_config(paper_tables().border, loaded)
+        assert sees_border(shipped, frame(-500.0, (8, 4)), pulse_sum=0)
 
 
 def test_an_unknown_strategy_is_refused_by_name() -> None:

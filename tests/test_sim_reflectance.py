@@ -10,7 +10,7 @@ import pytest
 from calibration_scripts import load
 
 from mazebot_lab.config.schema import RunConfig
-from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Pose
+from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, POST_M, Pose
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim import rays
 from mazebot_lab.sim.lighting import ambient_td_us, in_wall_shadow
@@ -61,7 +61,7 @@ def test_the_world_has_every_partition_and_post_as_a_static_box() -> None:
     assert len(posts) == len(maze.posts_m()) == 16
     assert len(partitions) == sum(b.wall for b in maze.borders())
     widths = sorted({round(s.bb.right - s.bb.left, 4) for s in partitions})
-    assert widths == [0.012, 0.172]
+    assert widths == [PARTITION_THICKNESS_M, round(CELL_M - POST_M, 4)]
 
 
 def test_a_partition_5_cm_away_reads_about_76_us(standard: RunConfig) -> None:
@@ -86,7 +86,7 @@ def test_td_is_about_linear_in_distance_from_2_to_30_cm(standard: RunConfig) -> 
         pose = Pose(3.5 * CELL_M + 0.030, north_face - d / 100 - 0.030, math.pi / 2)
         medians.append(np.median(readings(standard, maze, pose)[:, FL]))
     slope, intercept = np.polyfit(distances_cm, medians, 1)
-    assert slope == pytest.approx(15.2, rel=0.05)
+    assert slope == pytest.approx(standard.sensors.reflectance.partition_slope_us_per_cm, rel=0.05)
     assert np.max(np.abs(np.polyval([slope, intercept], distances_cm) - medians)) < 10
     beyond = np.median(readings(standard, maze, pose._replace(y_m=north_face - 0.40))[:, FL])
     assert beyond > medians[-1] + 60  # steeper beyond 32 cm
@@ -215,5 +215,5 @@ def test_a_ray_meeting_nothing_within_range_has_no_material() -> None:
     assert hit.material is None and math.isinf(hit.distance_m)
     hit = rays.cast(space, (0.276, 0.276), 0.0, 0.40, 0.0, 1)
     assert hit.material == PARTITION
-    assert hit.distance_m == pytest.approx(3 * CELL_M - 0.006 - 0.276)
+    assert hit.distance_m == pytest.approx(3 * CELL_M - PARTITION_THICKNESS_M / 2 - 0.276)
     assert hit.incidence_rad == pytest.approx(0.0)

@@ -29,7 +29,7 @@ from mazebot_lab.link.messages import (
 )
 from mazebot_lab.robot.controller import OnboardController, plan_request_pulses, pulse_length_m
 from mazebot_lab.robot.supervisor import Operation, TickOutput
-from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
+from mazebot_lab.sim.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
 
 ROBOT = paper_run_config().robot
 PULSE_M = pulse_length_m(ROBOT)
@@ -104,6 +104,13 @@ def run(
     return outputs
 
 
+def unlimited(command: MotorCommand) -> MotorCommand:
+    """The command's duties and directions, without its pulse limits."""
+    return dataclasses.replace(
+        command, stop_left_at=NO_LIMIT, stop_right_at=NO_LIMIT, stop_sum_at=NO_LIMIT
+    )
+
+
 def operations(outputs: Sequence[TickOutput]) -> list[str]:
     """The operations in order, repeats collapsed."""
     ops: list[str] = []
@@ -133,7 +140,25 @@ def test_the_loop_opens_with_change_orientation_after_an_encoder_reset() -> None
     out = run(controller(), Corridor(), 1, {0: [Plan(1, (1, 4))]})[0]
     assert (out.operation, out.action_index, out.action_code) == ("change_orientation", 0, 1)
     assert (out.enc_left_since_reset, out.enc_right_since_reset) == (0, 0)
-    assert out.command == MotorCommand(90, 90, 0, 1)  # turn left: left back, right forward
+    # turn left: left back, right forward
+    assert unlimited(out.command) == MotorCommand(90, 90, 0, 1)
+
+
+def test_turns_and_entrances_that_end_in_a_turn_carry_the_main_loops_pulse_limits() -> None:
+    corridor = Corridor()
+    corridor.enc_left, corridor.enc_right = 100, 200  # totals since power-on
+    outputs = run(controller(), corridor, 60, {0: [Plan(1, (1, 0, 2, 4))]})
+    turn = outputs[0].command  # Table 2's ne counted from the reset, as totals
+    assert (turn.stop_left_at, turn.stop_right_at, turn.stop_sum_at) == (106, 206, NO_LIMIT)
+    entrances = [out for out in outputs if out.operation == "enter_cell"]
+    into_keep = [out.command for out in entrances if out.action_code == 0]
+    into_turn = [out.command for out in entrances if out.action_code == 2]
+    assert into_keep and all(not c.has_limits for c in into_keep)  # drives on through
+    # One target for the whole entrance: the totals at the border plus 2 x ne = 15 pulses.
+    assert into_turn and len({c.stop_sum_at for c in into_turn}) == 1
+    assert into_turn[0].stop_sum_at >= 300 + 2 * 15
+    exits = [out.command for out in outputs if out.operation == "exit_cell"]
+    assert exits and all(not c.has_limits for c in exits)  # the border ends the exit
 
 
 def test_two_cells_straight_then_stop_runs_the_three_operations_per_cell() -> None:
@@ -200,7 +225,7 @@ def test_a_new_plan_replaces_the_rest_from_the_cell_being_entered() -> None:
     outputs = run(controller(), Corridor(), 80, {0: [Plan(1, (0, 0, 0, 4))]}, react=replan)
     turns = [out for out in outputs if out.operation == "change_orientation"]
     assert [(out.action_index, out.action_code) for out in turns] == [(0, 3)] * 13
-    assert turns[0].command == MotorCommand(90, 90, 0, 1)
+    assert unlimited(turns[0].command) == MotorCommand(90, 90, 0, 1)
     # One more cell (the corridor does not model the heading), and the new plan's 4 ends it.
     assert messages(outputs)[-1] == PlanFinished(2, 1, "stop")
     assert len(events(outputs, "border_detected")) == 2
@@ -368,7 +393,7 @@ def test_with_settling_the_robot_stands_before_and_after_a_spot_turn() -> None:
     commands = [out.command for out in outputs]
     # it was moving (as far as it knows): one standing tick, then the turn from standstill
     assert outputs[0].operation == "change_orientation" and commands[0] == STOP
-    turn = [i for i, c in enumerate(commands) if c == MotorCommand(90, 90, 0, 1)]
+    turn = [i for i, c in enumerate(commands) if unlimited(c) == MotorCommand(90, 90, 0, 1)]
     assert turn == list(range(1, 7))  # six pulses per wheel, one a tick in the corridor
     # the last pulse came in the last tick: stand once more, then the exit
     assert outputs[7].operation == "change_orientation" and commands[7] == STOP
@@ -392,6 +417,6 @@ def test_settling_waits_for_several_quiet_ticks_when_asked() -> None:
     )
     commands = [out.command for out in outputs]
     assert commands[:3] == [STOP] * 3  # three ticks without a pulse before the turn
-    turn = [i for i, c in enumerate(commands) if c == MotorCommand(90, 90, 0, 1)]
+    turn = [i for i, c in enumerate(commands) if unlimited(c) == MotorCommand(90, 90, 0, 1)]
     assert turn == list(range(3, 9))
     assert commands[9:12] == [STOP] * 3 and outputs[12].operation == "exit_cell"

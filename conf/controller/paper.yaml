@@ -41,13 +41,17 @@ plan_request_body_fraction: 0.5  # ask for plan updates once more than half the 
 # is not enough), at most turn_settle_ticks ticks (20 = 1 s). turn_settle_ticks 0: no wait.
 turn_settle_ticks: 20
 turn_settle_quiet_ticks: 3
-# While the magnetometer's y is below border.y_threshold_uT the robot is between a border's
-# posts, and a near-zero side reading is a post's glint, not a partition 1 cm away: keep
-# direction (KD) instead of Table 4's TL/TR. false: Table 4 throughout, as the paper words
-# it. In simulation the literal reading is unstable: a yawed robot passes one post before the
-# other, the first glint reads "close to that side", the turn away grows the yaw, the posts
-# stop coinciding and the border is missed (see the README's results).
+# While the magnetometer's y is below hold_below_uT a landmark is near, the side sensors are
+# passing a border's posts, and a near-zero side reading is a post's glint, not a partition
+# 1 cm away: keep direction (KD) instead of Table 4's TL/TR. The hold starts before y reaches
+# the border threshold (-300) because the side sensors, 24 mm ahead of the magnetometer,
+# meet the posts first (calibration/border.py measures both windows). false: Table 4
+# throughout, as the paper words it. In simulation the literal reading is unstable: a yawed
+# robot passes one post before the other, the first glint reads "close to that side", the
+# turn away grows the yaw, the posts stop coinciding and the border is missed (see the
+# README's results).
 hold_at_borders: true
+hold_below_uT: -150
 
 border:                      # section 6.3
   y_threshold_uT: -300

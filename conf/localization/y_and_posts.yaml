@@ -6,11 +6,13 @@ defaults:
 
 strategy: y_and_posts
 z_threshold_uT: 150  # unused by this strategy
-# Mean wheel pulses since the exit began before a border may be seen: from a cell centre
-# the side sensors are 9.2 - 4.0 = 5.2 cm (about 5 pulses) from the next border.
-min_pulses_between_borders: 2
+# Mean wheel pulses since the exit began before a border may be seen. None: the border just
+# crossed is 15 pulses behind when the exit begins, while the side sensors at a cell centre
+# are only 9.2 - 5.5 = 3.7 cm from the next border's posts; a robot that stopped past the
+# centre, or turned with a lateral offset, may be between those posts as its exit begins.
+min_pulses_between_borders: 0
 # How "simultaneous" is read (mazebot_lab/robot/localization.py): within_dip, each post
 # seen while y is below the threshold; same_frame, both posts and the dip in one reading.
 # At a yaw psi the side sensors pass their posts 94 mm * sin(psi) apart (1.6 cm at 10 deg)
-# and a post glints over about 3 cm: same_frame misses borders after an imprecise turn.
+# and a post glints over about 2 cm: same_frame misses borders after an imprecise turn.
 post_pairing: within_dip

@@ -6,4 +6,4 @@ defaults:
 
 strategy: y_and_z
 z_threshold_uT: 150
-min_pulses_between_borders: 2  # see y_and_posts.yaml
+min_pulses_between_borders: 0  # see y_and_posts.yaml

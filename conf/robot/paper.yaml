@@ -10,19 +10,20 @@ body_length_m: 0.110
 body_width_m: 0.094
 body_height_m: 0.083
 # Assumed: the body is "approximately a block" (section 2.4) with rounded corners. A sharp
-# 110 x 94 mm block sweeps a circle of 72 mm radius in a spot turn, leaving 14 mm to the
-# partitions of a 172 mm corridor, less than the 18 mm off-centre that Table 3 still calls
-# "middle" (both gaps >= 2.5 cm): with 15 mm corners it sweeps 66 mm.
+# 110 x 94 mm block sweeps a circle of 72 mm radius in a spot turn, leaving 17 mm to the
+# partitions of the 178 mm corridor (mazebot_lab/geometry.py), about the 18 mm off-centre
+# that Table 3 still calls "middle" (both gaps >= 2.5 cm): with 15 mm corners it sweeps 66 mm.
 body_corner_radius_m: 0.015
 mass_kg: 0.45                # assumed
 wheel_diameter_m: 0.061
-# Assumed, from Table 2: a turn back takes 13 pulses a wheel, a quarter turn 6, so the 7
-# extra pulses (7 cm of travel, c = pi * 6.1 cm / 19 a pulse) turn the robot pi / 2:
-# track = 2 * 7 c / (pi / 2) = 0.090 m. The rest of a quarter turn's travel is the
-# robot's coasting after D = 0 and the 50 ms until the loop sees the last pulse. Trimmed to
-# 0.0875 m so that a quarter turn with the controller's settling averages 90 degrees in the
-# simulator (measured over 12 seeds: -1.2 +- 3.8 deg; a turn back then comes out 2.5 deg long).
-wheel_track_m: 0.0875
+# From Table 2: a turn back takes 13 pulses a wheel, a quarter turn 6, so the 7 extra
+# pulses (7 cm of travel, c = pi * 6.1 cm / 19 a pulse) turn the robot pi / 2:
+# track = 2 * 7 c / (pi / 2) = 0.090 m. A quarter turn then travels 7 pulses a wheel for
+# its 6 counted: the rest is the wheels' coasting after the main loop cuts them (see
+# motors below). Fitted together with the coasting so that both turns come out right in
+# closed loop (calibration/turns.py); 0.0905 m gives a quarter turn +0.3 +- 1.7 degrees and
+# a turn back -0.1 +- 1.7 degrees.
+wheel_track_m: 0.0905
 axle_x_m: 0.0
 # About 1 cm of wheel travel per pulse (see DESIGN: pi * 6.1 cm / 19).
 encoder_counts_per_rev: 19
@@ -53,8 +54,10 @@ magnetometer_height_m: 0.030
 # frame: a landmark shows on y), z up.
 magnetometer_axes: ["-y", "x", "z"]
 # Assumed (the paper gives no speed): 0.40 m/s at D = 255 and a dead zone of 25, so D = 90
-# drives about 0.11 m/s. The coasting time constant (0.10 s, about 1.1 cm of coasting from
-# D = 90) is what makes Table 2's 6 and 13 pulses turn 90 and 180 degrees with the track above.
+# drives about 0.11 m/s. The coasting time constant is what Table 2 implies: a turn back's
+# 13 pulses must travel twice a quarter turn's 6, so each motion overruns its count by the
+# same c = 1 + a pulses (a: the part of a pulse lost to the disc's phase at the start, about
+# half). 0.16 s, about 1.8 cm of coasting from D = 90, fits it with the track above.
 motors:
   max_wheel_speed_mps: 0.40
   dead_zone_duty: 25
@@ -62,7 +65,7 @@ motors:
   left_gain: 1.0
   right_gain: 1.0
   battery_level: 1.0
-  coast_time_constant_s: 0.10
+  coast_time_constant_s: 0.16
 # Assumed: the tyres' traction, about mu m g = 0.8 * 0.45 kg * 9.81 m/s^2, and that force at
 # half the track as the torque; a wall pushes back harder and stops the robot.
 max_force_n: 3.5

@@ -6,9 +6,9 @@ defaults:
 name: paper
 # Reflective sensors (QTR-RC): td is the RC decay time, inversely proportional to the
 # phototransistor's current; shorter = more light. Calibrated so that Table 3 holds at the
-# positions it names (calibration/table3.py): a centred 94 mm body in the 172 mm corridor
-# has 3.9 cm each side, the close/middle boundary is a 2.5 cm gap (td 38), the far side of
-# a robot close to one wall about 5.3 cm (td 80): about 15 us per cm.
+# positions it names (calibration/table3.py): a centred 94 mm body in the 178 mm corridor
+# has 4.2 cm each side, the close/middle boundary is a 2.5 cm gap (td 38), the far side of
+# a robot close to one wall about 5.9 cm (td 80): about 12.4 us per cm, 7.6 us at 0 cm.
 reflectance:
   mode: "on"                 # on | on_and_off (emitters-off reading compensated, QTR OnAndOff)
   # on_and_off: on/off pairs per sample, their ambient-free currents averaged. In direct sun
@@ -22,14 +22,17 @@ reflectance:
   max_range_m: 0.40          # m: no reflected light seen beyond
   beam_half_angle_rad: 0.26  # rad: the emitter's cone (15 degrees)
   n_rays: 5                  # rays across the cone
-  partition_intercept_us: 0  # us: td of a partition at 0 cm
-  partition_slope_us_per_cm: 15.2      # us/cm from 0 to partition_linear_max_cm
+  partition_intercept_us: 7.6  # us: td of a partition at 0 cm (the line extended)
+  partition_slope_us_per_cm: 12.35     # us/cm from 0 to partition_linear_max_cm
   partition_far_slope_us_per_cm: 190   # us/cm beyond: reaches the timeout near 40 cm
   partition_linear_max_cm: 32          # cm
   post_mean_us: 12           # us: median td of an aluminium post's glint (square on, within range)
   post_spread_us: 10         # us: its erratic spread (lognormal)
   post_glint_range_m: 0.08   # m: the glint saturates up to here, then fades as 1/l^3
-  post_specular_width_rad: 0.12  # rad: one-sigma width of the aluminium's specular lobe
+  # rad: one-sigma width of the bare (mill-finish) aluminium's specular lobe. A narrow lobe:
+  # the glint is seen while the sensor is abeam of the 12 mm face, give or take a few mm,
+  # so "the posts might be invisible for the robot" (section 3.1) from a few cm off it.
+  post_specular_width_rad: 0.06
 # Magnetometer HMC5883L, in the paper's units.
 magnetometer:
   rate_hz: 20                # Hz

@@ -134,8 +134,8 @@ class ReflectanceConfig:
     max_range_m: float = 0.40  # beyond this no reflected light is seen
     beam_half_angle_rad: float = 0.26  # the emitter's cone
     n_rays: int = 5  # rays across the cone
-    partition_intercept_us: float = 0.0
-    partition_slope_us_per_cm: float = 15.2
+    partition_intercept_us: float = 7.6
+    partition_slope_us_per_cm: float = 12.35
     partition_far_slope_us_per_cm: float = 190.0  # beyond partition_linear_max_cm
     partition_linear_max_cm: float = 32.0
     # Posts (bare aluminium) glint: a specular return that saturates the phototransistor
@@ -287,6 +287,7 @@ class ControllerConfig:
     turn_settle_quiet_ticks: int = 3  # stopped: this many ticks in a row without a pulse
     # Keep direction while y shows a landmark: the side sensors see the border's posts then.
     hold_at_borders: bool = True
+    hold_below_uT: float = -150.0  # ... while y is below this (a landmark is near)
     border: BorderConfig = field(default_factory=BorderConfig)
 
 

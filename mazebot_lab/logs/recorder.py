@@ -274,6 +274,9 @@ class Recorder:
                 "duty_right": command.duty_right,
                 "dir_left": command.dir_left,
                 "dir_right": command.dir_right,
+                "stop_left_at": command.stop_left_at,
+                "stop_right_at": command.stop_right_at,
+                "stop_sum_at": command.stop_sum_at,
             },
         )
 

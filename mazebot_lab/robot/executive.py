@@ -42,7 +42,7 @@ class Executive:
     def linear(self, frame: SensorFrame) -> tuple[MotorCommand, Decision]:
         """Tables 4 and 5 on the side sensors: the command and the decision behind it."""
         tables = self._tables
-        if tables.hold_at_borders and frame.mag_uT[_Y] < tables.border.y_threshold_uT:
+        if tables.hold_at_borders and frame.mag_uT[_Y] < tables.hold_below_uT:
             return self._linear[Decision.KD], Decision.KD
         decision = tables.lookup(frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT])
         return self._linear[decision], decision

@@ -35,8 +35,8 @@ from mazebot_lab.link.messages import (
 )
 from mazebot_lab.robot.executive import Executive
 from mazebot_lab.robot.localization import BorderDetector
-from mazebot_lab.robot.tables import STOP_ACTION, Decision
-from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
+from mazebot_lab.robot.tables import KEEP_DIRECTION, STOP_ACTION, Decision
+from mazebot_lab.sim.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
 
 
 class Operation(StrEnum):
@@ -210,7 +210,13 @@ class Supervisor:
                 s.turn_started = True
             command, done = self._executive.spot_turn(s.turn_action, left, right)
             if not done:
-                return command, None
+                # The main loop cuts each wheel at its ne, between ticks (Table 2).
+                ne_left, ne_right = self._executive.turn_pulses(s.turn_action)
+                return replace(
+                    command,
+                    stop_left_at=s.reset_left + ne_left if ne_left else NO_LIMIT,
+                    stop_right_at=s.reset_right + ne_right if ne_right else NO_LIMIT,
+                ), None
             if self._settling():
                 return STOP, None
             # At -1 a new plan replaced the rest of the old one and starts in the next cell.
@@ -254,7 +260,14 @@ class Supervisor:
                 # The new cell's turn starts this tick; a 'keep direction' falls through to
                 # the exit at once. At most one more level: the encoders were just reset.
                 return self._run(frame)
-        if s.operation in _LINEAR:
+        if s.operation is Operation.ENTER_CELL:
+            command, decision = self._executive.linear(frame)
+            if self._action_code() == KEEP_DIRECTION:
+                return command, decision  # drives on through the centre into the next exit
+            # The robot stops at the centre to turn: the main loop cuts both wheels at ne.
+            limit = s.reset_left + s.reset_right + self._entrance_sum
+            return replace(command, stop_sum_at=limit), decision
+        if s.operation is Operation.EXIT_CELL:
             return self._executive.linear(frame)
         return STOP, None  # idle or stopped
 

@@ -22,6 +22,7 @@ TD_MAX_US = 2000  # QTR RC timeout: the reflective sensors read 0..2000 us
 DUTY_MAX = 255  # 8-bit PWM on pins 9 and 10
 FLUX_RANGE_UT = 800.0  # HMC5883L range in the paper's units
 ACTION_CODES = (0, 1, 2, 3, 4)  # Table 1: keep, left, right, back, stop
+KEEP_DIRECTION = 0
 STOP_ACTION = 4
 IMPLEMENTATIONS = ("python", "firmware")
 
@@ -70,6 +71,7 @@ class ControlTables:
     turn_settle_ticks: int  # around a spot turn, wait up to this many ticks for the wheels to stop
     turn_settle_quiet_ticks: int  # ... taken as stopped after this many ticks without a pulse
     hold_at_borders: bool  # keep direction while y shows a landmark (the side sensors see posts)
+    hold_below_uT: float  # ... that is, while y is below this
 
     @classmethod
     def from_config(cls, controller: ControllerConfig) -> ControlTables:
@@ -111,6 +113,7 @@ class ControlTables:
                 "controller.turn_settle_quiet_ticks", controller.turn_settle_quiet_ticks, 1, None
             ),
             hold_at_borders=bool(controller.hold_at_borders),
+            hold_below_uT=_hold_threshold(controller.hold_below_uT),
         )
 
     def lookup(self, td_left_us: int, td_right_us: int) -> Decision:
@@ -299,3 +302,14 @@ def _border(border: BorderConfig) -> BorderThresholds:
         post_left_us=_td_interval("controller.border.post_left_us", border.post_left_us),
         post_right_us=_td_interval("controller.border.post_right_us", border.post_right_us),
     )
+
+
+def _hold_threshold(value: object) -> float:
+    """controller.hold_below_uT: a flux inside the magnetometer's range, below zero."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"controller.hold_below_uT {value!r} must be a number (uT)")
+    if not -FLUX_RANGE_UT < value < 0:
+        raise ConfigError(
+            f"controller.hold_below_uT {value} must be between -{FLUX_RANGE_UT:g} and 0 uT"
+        )
+    return float(value)

@@ -3,11 +3,19 @@
 A ``SensorFrame`` is what the robot senses at one control tick (20 Hz); a ``MotorCommand``
 is what the controller drives the L293D inputs with until the next tick. Pure data, the
 paper's units: td in us (QTR RC, 4 us timer resolution), flux in uT, encoder pulses.
+
+The encoders are counted by polling in the main loop (section 3.3), which runs far faster
+than the 20 Hz sensor reading. So a command may carry pulse limits: the main loop cuts a
+wheel's PWM to 0 the moment a count reaches its limit, between two control ticks, as a
+spot turn "counts pulses to ne" (Table 2). A limit is an encoder total (pulses since power
+on, as in ``SensorFrame``); ``NO_LIMIT`` means none.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+NO_LIMIT = -1  # a pulse limit that is not set
 
 
 @dataclass(frozen=True, slots=True)
@@ -18,6 +26,27 @@ class MotorCommand:
     duty_right: int  # 0..255, PWM on pin 10
     dir_left: int  # rd: 1 forward ("clockwise"), 0 backward; pin 12
     dir_right: int  # pin 13
+    stop_left_at: int = NO_LIMIT  # cut the left PWM once the left total reaches this
+    stop_right_at: int = NO_LIMIT  # cut the right PWM once the right total reaches this
+    stop_sum_at: int = NO_LIMIT  # cut both once left + right totals reach this
+
+    @property
+    def has_limits(self) -> bool:
+        return max(self.stop_left_at, self.stop_right_at, self.stop_sum_at) > NO_LIMIT
+
+    def cut(self, enc_left: int, enc_right: int) -> MotorCommand:
+        """The command the main loop applies at these encoder totals: limits reached cut
+        their wheels' duty to 0 (the limits stay, so a cut wheel stays cut)."""
+        cut_sum = NO_LIMIT < self.stop_sum_at <= enc_left + enc_right
+        cut_left = cut_sum or NO_LIMIT < self.stop_left_at <= enc_left
+        cut_right = cut_sum or NO_LIMIT < self.stop_right_at <= enc_right
+        if not (cut_left or cut_right):
+            return self
+        return replace(
+            self,
+            duty_left=0 if cut_left else self.duty_left,
+            duty_right=0 if cut_right else self.duty_right,
+        )
 
 
 STOP = MotorCommand(0, 0, 1, 1)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from mazebot_lab.config.schema import MotorConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.sim.frames import MotorCommand
+from mazebot_lab.sim.frames import NO_LIMIT, MotorCommand
 
 DUTY_MAX = 255
 
@@ -46,6 +46,14 @@ def check_command(cmd: MotorCommand) -> None:
     for name, rd in (("dir_left", cmd.dir_left), ("dir_right", cmd.dir_right)):
         if rd not in (0, 1):
             raise ValueError(f"{name} {rd} is not 0 or 1")
+    limits = (
+        ("stop_left_at", cmd.stop_left_at),
+        ("stop_right_at", cmd.stop_right_at),
+        ("stop_sum_at", cmd.stop_sum_at),
+    )
+    for name, limit in limits:
+        if limit < NO_LIMIT:
+            raise ValueError(f"{name} {limit} is neither a pulse count nor {NO_LIMIT} (none)")
 
 
 def target_speed_mps(duty: int, rd: int, gain: float, cfg: MotorConfig) -> float:

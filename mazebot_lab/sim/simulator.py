@@ -28,7 +28,7 @@ from mazebot_lab.sim.encoders import (
     pulse_m,
     segments_per_m,
 )
-from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+from mazebot_lab.sim.frames import NO_LIMIT, MotorCommand, SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
 from mazebot_lab.sim.motors import MotorState, check_command, check_motor_config, motor_steps
 from mazebot_lab.sim.reflectance import ReflectanceArray
@@ -76,6 +76,17 @@ class Simulator:
         # Substep times within a control period, and a scratch row for a wheel's travel.
         self._offsets_s = np.arange(self.substeps + 1) * self.dt_s
         self._path_m = np.zeros(self.substeps + 1)
+        # The most pulses a wheel can count in one control period (at full speed, plus one
+        # for the disc's phase): a limit farther away than this cannot be reached in it.
+        motors = cfg.robot.motors
+        top_mps = (
+            motors.max_wheel_speed_mps
+            * max(motors.battery_level, 1.0)
+            * max(motors.left_gain, motors.right_gain, 1.0)
+        )
+        self._max_pulses_per_period = (
+            math.ceil(top_mps * self.substeps * self.dt_s * self.segments_per_m) + 1
+        )
         self._body: RobotBody | None = None
         self._step_index = 0  # physics steps since reset
         self._motor = MotorState()
@@ -117,23 +128,46 @@ class Simulator:
         return self._sense()
 
     def step_control(self, cmd: MotorCommand) -> SensorFrame:
-        """Hold ``cmd`` for one control period; the frame sensed at its end."""
+        """Hold ``cmd`` for one control period; the frame sensed at its end.
+
+        A pulse limit the wheels can reach in this period is applied as the main loop does
+        it: the period runs one physics step at a time and a wheel's duty drops to 0 after
+        the step in which its count reached the limit (the loop polls far faster than
+        the physics steps, so the cut is at most one step late).
+        """
         check_command(cmd)
-        body = self.body
-        t0_s = self.t_s
-        left_mps, right_mps = motor_steps(
-            self._motor, cmd, self.dt_s, self.substeps, self.cfg.robot.motors
-        )
-        body.t_s = t0_s
-        ground_left, ground_right = body.drive(left_mps, right_mps, self.dt_s)
-        self._step_index += self.substeps
-        self._motor = MotorState(left_mps[-1], right_mps[-1])
-        self._poll_encoders(t0_s, ground_left, ground_right)
+        if cmd.has_limits and self._limit_in_reach(cmd):
+            for _ in range(self.substeps):
+                left, right = self._encoders[0].count, self._encoders[1].count
+                self._advance(cmd.cut(left, right), 1)
+        else:
+            self._advance(cmd, self.substeps)
         frames_due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
         if frames_due > self._camera_frames:
-            self._camera = observe(body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
+            self._camera = observe(self.body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
             self._camera_frames = frames_due
         return self._sense()
+
+    def _limit_in_reach(self, cmd: MotorCommand) -> bool:
+        """Whether a limit of ``cmd`` may be reached (or already is) within one period."""
+        left, right = self._encoders[0].count, self._encoders[1].count
+        reach = self._max_pulses_per_period
+        return (
+            NO_LIMIT < cmd.stop_left_at <= left + reach
+            or NO_LIMIT < cmd.stop_right_at <= right + reach
+            or NO_LIMIT < cmd.stop_sum_at <= left + right + 2 * reach
+        )
+
+    def _advance(self, cmd: MotorCommand, steps: int) -> None:
+        """Hold ``cmd`` for ``steps`` physics steps and poll the encoders over them."""
+        body = self.body
+        t0_s = self.t_s
+        left_mps, right_mps = motor_steps(self._motor, cmd, self.dt_s, steps, self.cfg.robot.motors)
+        body.t_s = t0_s
+        ground_left, ground_right = body.drive(left_mps, right_mps, self.dt_s)
+        self._step_index += steps
+        self._motor = MotorState(left_mps[-1], right_mps[-1])
+        self._poll_encoders(t0_s, ground_left, ground_right)
 
     def _poll_encoders(
         self, t0_s: float, ground_left: list[float], ground_right: list[float]
@@ -155,16 +189,16 @@ class Simulator:
                 # No segment edge passed: the pin held still (most periods).
                 travel_m[i] = end_m
                 continue
-            path_m = self._path_m  # the wheel's travel at the substep boundaries
+            steps = len(ground_mps)
+            path_m = self._path_m[: steps + 1]  # the wheel's travel at the step boundaries
             path_m[0] = 0.0
             path_m[1:] = ground_mps
             np.cumsum(path_m, out=path_m)
             path_m *= dt_s
             path_m += start_m
             polls_s = poll_times_s(t0_s, self.t_s, self.cfg.sensors.encoders.poll_rate_hz) - t0_s
-            states[i] = poll(
-                states[i], disc_pins(np.interp(polls_s, self._offsets_s, path_m), per_m)
-            )
+            offsets_s = self._offsets_s[: steps + 1]
+            states[i] = poll(states[i], disc_pins(np.interp(polls_s, offsets_s, path_m), per_m))
             travel_m[i] = float(path_m[-1])
         self._travel_m = (travel_m[0], travel_m[1])
         self._encoders = (states[0], states[1])
