@@ -136,3 +136,9 @@ def test_posts_seen_in_different_dips_do_not_pair() -> None:
 def test_an_unknown_post_pairing_is_refused_by_name() -> None:
     with pytest.raises(ConfigError, match="'together' is not one of same_frame, within_dip"):
         detector("y_and_posts", pairing="together")
+
+
+def test_an_unknown_border_reference_is_refused_by_name() -> None:
+    loaded = dataclasses.replace(paper_run_config().localization, border_at="first_post")
+    with pytest.raises(ConfigError, match="'first_post' is not one of detection, midpoint"):
+        BorderDetector.from_config(paper_tables().border, loaded)

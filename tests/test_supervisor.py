@@ -420,3 +420,34 @@ def test_settling_waits_for_several_quiet_ticks_when_asked() -> None:
     turn = [i for i, c in enumerate(commands) if unlimited(c) == MotorCommand(90, 90, 0, 1)]
     assert turn == list(range(3, 9))
     assert commands[9:12] == [STOP] * 3 and outputs[12].operation == "exit_cell"
+
+
+def crossing_frame(tick: int, y_uT: float, side: tuple[int, int]) -> SensorFrame:
+    """A robot driving a pulse a wheel each tick: its reading at ``tick``."""
+    return SensorFrame(
+        t_s=tick * 0.05,
+        td_us=(400, 400, side[0], side[1]),
+        mag_uT=(0.0, y_uT, -45.0),
+        enc_left=tick,
+        enc_right=tick,
+    )
+
+
+@pytest.mark.parametrize(("border_at", "reset_total"), [("midpoint", 4), ("detection", 5)])
+def test_the_entrance_counts_from_midway_between_a_yawed_robots_two_posts(
+    border_at: str, reset_total: int
+) -> None:
+    localization = dataclasses.replace(paper_run_config().localization, border_at=border_at)
+    tables = dataclasses.replace(paper_tables(), turn_settle_ticks=0)
+    robot = OnboardController(tables, localization, ROBOT)
+    # The right post at tick 3, the left one at tick 5, both inside one dip.
+    readings = {3: (-350.0, (300, 20)), 4: (-420.0, (300, 60)), 5: (-380.0, (10, 60))}
+    outputs = []
+    for tick in range(7):
+        y_uT, side = readings.get(tick, (40.0, (300, 300)))
+        inbox = [Plan(1, (0, 2, 4))] if tick == 0 else []
+        outputs.append(robot.step(crossing_frame(tick, y_uT, side), inbox))
+    assert [out.operation for out in outputs[4:7]] == ["exit_cell", "enter_cell", "enter_cell"]
+    # The entrance into a turning cell stops at 2 x 15 pulses past the border's totals.
+    assert outputs[5].command.stop_sum_at == 2 * reset_total + 2 * 15
+    assert outputs[5].enc_left_since_reset == 5 - reset_total

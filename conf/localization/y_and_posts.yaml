@@ -16,3 +16,8 @@ min_pulses_between_borders: 0
 # At a yaw psi the side sensors pass their posts 94 mm * sin(psi) apart (1.6 cm at 10 deg)
 # and a post glints over about 2 cm: same_frame misses borders after an imprecise turn.
 post_pairing: within_dip
+# Where the entrance's 15 pulses count from: detection, the reading that completes the
+# signal (for a yawed robot its second post, 1.6 cm late at 10 degrees, so it stops that
+# much past the centre); midpoint, halfway (in pulses) between the readings that saw the
+# first post and the second: where the middle of its front crossed the border.
+border_at: midpoint

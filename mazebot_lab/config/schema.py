@@ -298,11 +298,15 @@ class LocalizationConfig:
     strategy: str = "y_and_posts"  # y_and_posts | y_and_z
     z_threshold_uT: float = 150.0  # y_and_z: z above this confirms a landmark on its own
     # Mean wheel pulses since the exit began before a border may be seen. The side sensors
-    # start 9.2 - 4.0 = 5.2 cm before the next border, so it must stay below about 5.
-    min_pulses_between_borders: int = 2
+    # start 9.2 - 5.5 = 3.7 cm before the next border's posts.
+    min_pulses_between_borders: int = 0
     # y_and_posts: same_frame (both posts in the dip's same reading) | within_dip (each post
     # seen while y is below the threshold)
     post_pairing: str = "within_dip"
+    # Where the entrance's pulses count from: detection (the reading that completes the
+    # signal) | midpoint (within_dip: halfway between the readings that saw the first post
+    # and the second, where the middle of a yawed robot's front crossed the border)
+    border_at: str = "midpoint"
 
 
 # --------------------------------------------------------------------------- backend

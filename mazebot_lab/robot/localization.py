@@ -46,6 +46,7 @@ class BorderSignal:
 POST_LEFT, POST_RIGHT = 1, 2
 BOTH_POSTS = POST_LEFT | POST_RIGHT
 POST_PAIRINGS = ("same_frame", "within_dip")
+BORDER_AT = ("detection", "midpoint")
 
 
 def posts_in_frame(frame: SensorFrame, signal: BorderSignal) -> int:
@@ -90,6 +91,8 @@ class BorderDetector:
     signal: BorderSignal
     min_pulses: int  # mean wheel pulses since the exit began before a border may be seen
     within_dip: bool = True  # y_and_posts: the two posts may be seen in different readings
+    # The entrance counts from halfway between the first post's reading and the detection.
+    at_midpoint: bool = False
 
     @classmethod
     def from_config(
@@ -123,11 +126,20 @@ class BorderDetector:
                 f"localization.post_pairing {localization.post_pairing!r} is not one of "
                 f"{', '.join(POST_PAIRINGS)}"
             )
+        if localization.border_at not in BORDER_AT:
+            raise ConfigError(
+                f"localization.border_at {localization.border_at!r} is not one of "
+                f"{', '.join(BORDER_AT)}"
+            )
+        within_dip = localization.post_pairing == "within_dip"
         return cls(
             strategy=strategy,
             signal=signal,
             min_pulses=min_pulses,
-            within_dip=localization.post_pairing == "within_dip",
+            within_dip=within_dip,
+            at_midpoint=within_dip
+            and strategy is y_and_posts
+            and localization.border_at == "midpoint",
         )
 
     def detect(

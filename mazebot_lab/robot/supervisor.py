@@ -78,6 +78,8 @@ class ControllerState:
     reset_right: int = 0
     exit_start_sum: int = 0  # left + right pulses since the reset when the exit began
     posts_seen: int = 0  # border detection: posts seen during the current y dip (bits)
+    first_post_left: int = 0  # encoder totals at the reading that saw this dip's first post
+    first_post_right: int = 0
     plan_requested: bool = False  # a plan request went out for the cell being entered
     resume_operation: Operation = Operation.IDLE  # what a Resume returns to after a front stop
 
@@ -236,7 +238,12 @@ class Supervisor:
             return STOP, None
         if s.operation is Operation.EXIT_CELL and self._border(frame, left + right):
             self._reset(frame)
-            left = right = 0
+            if self._detector.at_midpoint:
+                # A yawed robot sees its two posts apart: the middle of its front crossed
+                # the border halfway between (integer halves, as the firmware counts).
+                s.reset_left = (s.first_post_left + frame.enc_left) // 2
+                s.reset_right = (s.first_post_right + frame.enc_right) // 2
+            left, right = frame.enc_left - s.reset_left, frame.enc_right - s.reset_right
             s.action_index += 1
             s.plan_requested = False
             s.operation = Operation.ENTER_CELL
@@ -282,9 +289,12 @@ class Supervisor:
 
     def _border(self, frame: SensorFrame, pulse_sum: int) -> bool:
         s = self._state
+        before = s.posts_seen
         found, s.posts_seen = self._detector.detect(
             frame, pulse_sum - s.exit_start_sum, s.posts_seen
         )
+        if not before and s.posts_seen:  # this dip's first post
+            s.first_post_left, s.first_post_right = frame.enc_left, frame.enc_right
         return found
 
     def _begin_change_orientation(self, frame: SensorFrame) -> None:
