@@ -13,6 +13,6 @@ hydra:
   sweeper:
     params:
       localization: y_and_posts,y_and_z
-      landmarks.clutter.sources_per_cell: 0,0.5,2   # mean stray sources per cell
-      landmarks.clutter.moment_Am2: 0.05,0.2        # A m^2: a screw, a steel fitting
+      landmarks.clutter.sources_per_cell: 0,1,2   # mean stray sources per cell
+      landmarks.clutter.moment_Am2: 0.1,0.3        # A m^2: a screw, a steel fitting
       seed: range(5)
