@@ -12,6 +12,7 @@ import numpy as np
 from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import BadInputError, InvalidPlanError
+from mazebot_lab.geometry import FALSE_BORDER_M, border_offset_m
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.logs.recorder import Recorder, install_signal_close
@@ -143,6 +144,11 @@ def drive(
     summary.frames = result.frames
     summary.reason = result.detail or None
     summary.extra["link_lost"] = result.link_lost
+    front_m = cfg.robot.body_length_m / 2
+    summary.border_detections = len(result.borders)
+    summary.false_borders = sum(
+        border_offset_m(pose, front_m) > FALSE_BORDER_M for pose in result.borders
+    )
     plot_trajectory(
         run_dir / "trajectory.png",
         maze,

@@ -116,3 +116,13 @@ def test_controller_holds_the_papers_tables() -> None:
     assert (c.front_stop_us, c.entrance_pulses, c.plan_request_body_fraction) == (60, 15, 0.5)
     assert c.border.y_threshold_uT == -300
     assert (c.border.post_left_us, c.border.post_right_us) == ([0, 38], [0, 39])
+
+
+def test_a_worker_processs_traceback_is_left_out_of_the_one_line_message() -> None:
+    remote = RuntimeError('\n"""\nTraceback (most recent call last):\n  File "x.py"\nKeyError\n"""')
+    try:
+        raise ValueError("In 'maze/lab3': Key 'colour' not in 'MazeConfig'") from remote
+    except ValueError as exc:
+        message = one_line(exc)
+    assert message.startswith("In 'maze/lab3': Key 'colour' not in 'MazeConfig'")
+    assert "Traceback" not in message and "x.py" not in message

@@ -80,6 +80,10 @@ def one_line(exc: BaseException) -> str:
     cause = exc.__cause__
     if cause is not None and str(cause) not in parts[0]:
         parts.append(str(cause))
+    # A worker process's traceback (joblib sends it as the cause) is not the message.
+    parts = [
+        part.split("Traceback (most recent call last)")[0].strip().strip('"') for part in parts
+    ]
     lines = [
         line.strip()
         for part in parts
