@@ -29,8 +29,8 @@ axle_x_m: 0.0
 encoder_counts_per_rev: 19
 # Reflective sensors, robot frame (x forward, y left, origin at the body centre), m and rad.
 # Assumed: the front sensors sit 30 mm behind the body's face. At a cell centre facing a
-# partition the face is 31 mm from it, which would read below the 60 us stop threshold,
-# yet the paper's robot turns in such cells; from 61 mm it reads about 93 us, and a robot
+# partition the face is 34 mm from it, which would read below the 60 us stop threshold,
+# yet the paper's robot turns in such cells; from 64 mm it reads about 87 us, and a robot
 # that stops up to 2 cm past the centre (coasting) still reads above 60 us.
 # The side sensors sit on the body's sides (their distance to a partition is the gap
 # Table 3 talks about), at the front face: the paper's border signal means "the front
