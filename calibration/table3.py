@@ -138,7 +138,9 @@ def front_at_cell_centre(cfg: RunConfig, samples: int, seed: int) -> dict[str, f
 def open_space_front(
     cfg: RunConfig, samples: int, seed: int, facing_rad: float
 ) -> dict[str, float]:
-    """Front sensors in the middle of a large empty maze, looking ``facing_rad``."""
+    """Front sensors in the middle of a large empty maze, looking ``facing_rad``: their
+    median and the share of readings in which either one is below the stop threshold (the
+    robot stops on either)."""
     rng = np.random.default_rng(seed)
     space = build_space(Maze.empty(7, 7))
     fl, fr = _sensor_index(cfg, "front_left"), _sensor_index(cfg, "front_right")
@@ -146,11 +148,11 @@ def open_space_front(
     for k in range(samples):
         sensors = ReflectanceArray(cfg.robot.sensors, cfg.sensors.reflectance, cfg.lighting, rng)
         r = sensors.read(space, Pose(3.5 * CELL_M, 3.5 * CELL_M, facing_rad), k * 0.05, rng)
-        readings += [r.td_us[fl], r.td_us[fr]]
+        readings.append([r.td_us[fl], r.td_us[fr]])
     td = np.array(readings)
     return {
         "front_median_us": float(np.median(td)),
-        "below_stop_fraction": float(np.mean(td < FRONT_STOP_US)),
+        "stop_fraction": float(np.mean(td.min(axis=1) < FRONT_STOP_US)),
     }
 
 
@@ -200,8 +202,8 @@ def evidence(samples: int, seed: int) -> dict[str, object]:
         "open_space_front_sunlight_facing_away": open_space_front(
             sunlight, samples, seed, window + math.pi
         ),
-        "open_space_front_sunlight_on_and_off_facing_away": open_space_front(
-            sunlight_comp, samples, seed, window + math.pi
+        "open_space_front_sunlight_on_and_off_facing_window": open_space_front(
+            sunlight_comp, samples, seed, window
         ),
         "side_rc_by_lighting": lighting_comparison(standard, samples, seed),
     }
@@ -222,7 +224,7 @@ def print_evidence(ev: dict[str, object]) -> None:
         "front_at_cell_centre_standard",
         "open_space_front_sunlight_facing_window",
         "open_space_front_sunlight_facing_away",
-        "open_space_front_sunlight_on_and_off_facing_away",
+        "open_space_front_sunlight_on_and_off_facing_window",
     ):
         print(f"{key}: {ev[key]}")
     print("side sensors at RC between two partitions (us):")

@@ -29,9 +29,10 @@ def test_front_sensors_at_a_cell_centre_read_above_the_60_us_stop() -> None:
 def test_sunlight_stops_the_robot_in_open_space_and_on_and_off_does_not() -> None:
     sun = table3.compose(["lighting=sunlight"])
     window = sun.lighting.window_azimuth_rad
-    assert table3.open_space_front(sun, 30, 1, window)["below_stop_fraction"] == 1.0
+    # Each draw is a robot (its sensors' gains and shares of the light): nearly all stop.
+    assert table3.open_space_front(sun, 30, 1, window)["stop_fraction"] >= 0.9
     comp = table3.compose(["lighting=sunlight", "sensors.reflectance.mode=on_and_off"])
-    assert table3.open_space_front(comp, 30, 1, window + 3.1416)["below_stop_fraction"] == 0.0
+    assert table3.open_space_front(comp, 30, 1, window)["stop_fraction"] == 0.0
 
 
 def test_y_dips_only_around_borders_and_the_detector_sees_every_crossing() -> None:

@@ -129,7 +129,9 @@ def test_under_sunlight_an_open_space_front_sensor_reads_below_60_us() -> None:
     centre = 3.5 * CELL_M
     toward = readings(sunlight, Maze.empty(7, 7), Pose(centre, centre, window))
     away = readings(sunlight, Maze.empty(7, 7), Pose(centre, centre, window + math.pi))
-    assert np.all(toward[:, [FL, FR]] < 60)
+    # The robot stops on either front sensor: in every reading one of them is below 60 us.
+    assert np.all(toward[:, [FL, FR]].min(axis=1) < 60)
+    assert np.median(toward[:, [FL, FR]]) < 45
     assert np.all(away[:, [FL, FR]] > 60)
 
 

@@ -13,9 +13,9 @@ sensor_spread: 0.2        # relative spread of the diffuse level between sensors
 window_azimuth_rad: 0.0   # rad, maze frame: the light comes from the east (+x)
 window_elevation_rad: 0.6 # rad: the sun 34 degrees above the horizon (shadows ~12 cm long)
 # us: emitter-off decay time of a sensor looking straight at the window. As much infrared
-# as its own emitter's reflection from a partition 4 cm away (td 57 us); with the diffuse
-# light such a sensor reads 43 us in open space, below the 60 us front stop.
-direct_td_us: 60
+# as its own emitter's reflection from a partition 3.4 cm away (td 50 us); with the diffuse
+# light such a sensor reads about 37 us in open space, below the 60 us front stop.
+direct_td_us: 50
 direct_half_power_rad: 0.5 # rad: 29 degrees off the window a sensor gets half the direct light
 wall_height_m: 0.100      # m: partitions and posts
 flicker_hz: 0
