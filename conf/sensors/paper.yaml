@@ -12,7 +12,7 @@ name: paper
 reflectance:
   mode: "on"                 # on | on_and_off (emitters-off reading compensated, QTR OnAndOff)
   # on_and_off: on/off pairs per sample, their ambient-free currents averaged. In direct sun
-  # the off reading is ~25 us and one pair's difference is mostly the 4 us timer's steps.
+  # the off reading is ~37 us, and one pair's difference carries the 4 us timer's steps.
   on_and_off_pairs: 4
   rate_hz: 20                # Hz
   timeout_us: 2000           # us: readings clip here (no light seen)
