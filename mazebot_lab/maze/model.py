@@ -46,6 +46,10 @@ class Maze:
     name: str = "unnamed"
     start: Cell | None = None
     goals: tuple[Cell, ...] = field(default_factory=tuple)
+    # Breadth-first distances already computed, by start cell (a maze does not change).
+    _distances: dict[Cell, npt.NDArray[np.int64]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         if self.width < 1 or self.height < 1:
@@ -217,14 +221,20 @@ class Maze:
         )
 
     def distances_from(self, cell: Cell) -> npt.NDArray[np.int64]:
-        """Breadth-first distances (in cells) from ``cell`` to every cell, -1 if unreachable."""
+        """Breadth-first distances (in cells) from ``cell`` to every cell, -1 if unreachable
+        (read-only; computed once per start cell)."""
+        known = self._distances.get(cell)
+        if known is not None:
+            return known
         from scipy.sparse import csgraph
 
         d = csgraph.shortest_path(
             self.adjacency_sparse(), unweighted=True, indices=self.vertex(cell)
         )
-        out = np.where(np.isinf(d), -1, d).astype(np.int64)
-        return out.reshape(self.height, self.width)
+        out = np.where(np.isinf(d), -1, d).astype(np.int64).reshape(self.height, self.width)
+        out.setflags(write=False)
+        self._distances[(cell[0], cell[1])] = out
+        return out
 
     def shortest_path_length(self, a: Cell, b: Cell) -> int | None:
         """Number of steps of a shortest path from a to b, or None if b is unreachable."""
