@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 from hydra import compose, initialize_config_module
+from test_sim_body import BOXED  # 3 x 3 cells, a partition north of the middle cell
 
 from mazebot_lab.config.build import build_run_config
 from mazebot_lab.config.schema import RunConfig
@@ -15,21 +16,10 @@ from mazebot_lab.config.store import register
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Heading, cell_centre_m
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.maze.text_format import parse_text
 from mazebot_lab.sim.body import CONTACT_SLOP_M
 from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
 from mazebot_lab.sim.simulator import Simulator
 
-# 3 x 3 cells, a partition north of the middle cell.
-BOXED = parse_text(
-    "o---o---o---o\n"
-    "|           |\n"
-    "o   o---o   o\n"
-    "|           |\n"
-    "o   o   o   o\n"
-    "|           |\n"
-    "o---o---o---o\n"
-)
 OPEN = Maze.empty(3, 3)
 MIDDLE = (1, 1)
 
