@@ -51,6 +51,19 @@ class Traced:
     cos_incidence: FloatArray
 
 
+@dataclass(frozen=True)
+class PostFaces:
+    """The posts' faces near a point, as pairs of parallel faces: first the pairs whose
+    normal is along x (one per post), then those along y. ``n_*`` are the pair's bounds
+    along its normal, ``t_*`` across it (m, maze frame)."""
+
+    normal_x: npt.NDArray[np.bool_]
+    n_lo: FloatArray
+    n_hi: FloatArray
+    t_lo: FloatArray
+    t_hi: FloatArray
+
+
 class _Nearby:
     """The boxes that touch a square block of grid cells."""
 
@@ -65,6 +78,24 @@ class _Nearby:
         self.lo_x, self.lo_y = lo[:, 0].copy(), lo[:, 1].copy()
         self.hi_x, self.hi_y = hi[:, 0].copy(), hi[:, 1].copy()
         self.material = mat
+        self._post_faces: PostFaces | None = None
+
+    @property
+    def post_faces(self) -> PostFaces:
+        """The block's post faces, built on first use."""
+        if self._post_faces is None:
+            post = self.material == POST
+            lo_x, lo_y = self.lo_x[post], self.lo_y[post]
+            hi_x, hi_y = self.hi_x[post], self.hi_y[post]
+            n = len(lo_x)
+            self._post_faces = PostFaces(
+                normal_x=np.concatenate([np.ones(n, bool), np.zeros(n, bool)]),
+                n_lo=np.concatenate([lo_x, lo_y]),
+                n_hi=np.concatenate([hi_x, hi_y]),
+                t_lo=np.concatenate([lo_y, lo_x]),
+                t_hi=np.concatenate([hi_y, hi_x]),
+            )
+        return self._post_faces
 
     def slab(
         self, px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray
@@ -129,13 +160,9 @@ class MazeBoxes:
             self._blocks[key] = found
         return found
 
-    def posts_near(self, x_m: float, y_m: float) -> tuple[FloatArray, FloatArray]:
-        """The posts (lower-left and upper-right corners, m) within a cell of (x, y)."""
-        block = self._block(x_m, y_m, 1)
-        post = block.material == POST
-        lo = np.stack([block.lo_x[post], block.lo_y[post]], axis=1)
-        hi = np.stack([block.hi_x[post], block.hi_y[post]], axis=1)
-        return lo, hi
+    def post_faces_near(self, x_m: float, y_m: float) -> PostFaces:
+        """The faces of the posts within a cell of (x, y)."""
+        return self._block(x_m, y_m, 1).post_faces
 
     def trace(
         self, x_m: FloatArray, y_m: FloatArray, angle_rad: FloatArray, max_range_m: float

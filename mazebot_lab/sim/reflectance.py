@@ -150,31 +150,23 @@ class ReflectanceArray:
         """
         cfg = self.cfg
         boxes = rays.boxes_of(space)
-        lo, hi = boxes.posts_near(float(x[0]), float(y[0]))
-        if len(lo) == 0:
+        faces = boxes.post_faces_near(float(x[0]), float(y[0]))
+        if len(faces.n_lo) == 0:
             return np.zeros(4)
+        # (sensors, face pairs): each pair's coordinates along and across its normal.
         sx, sy = x[:, None], y[:, None]
-        candidates = []
-        for axis in (0, 1):  # faces whose normal is along x (axis 0) or y (axis 1)
-            s_n, s_t = (sx, sy) if axis == 0 else (sy, sx)
-            lo_n, hi_n = lo[None, :, axis], hi[None, :, axis]
-            lo_t, hi_t = lo[None, :, 1 - axis], hi[None, :, 1 - axis]
-            beyond = s_n > hi_n
-            before = s_n < lo_n
-            d = np.where(beyond, s_n - hi_n, lo_n - s_n)  # > 0 on the visible side
-            face_n = np.where(beyond, hi_n, lo_n)
-            t = np.clip(s_t, lo_t, hi_t)  # the face point nearest the normal's foot
-            u = np.abs(s_t - t)
-            gx, gy = (face_n, t) if axis == 0 else (t, face_n)
-            shape = d.shape  # (sensors, posts): face_n broadcasts over the sensors
-            candidates.append(
-                (beyond | before, d, u, np.broadcast_to(gx, shape), np.broadcast_to(gy, shape))
-            )
-        visible = np.concatenate([c[0] for c in candidates], axis=1)
-        d = np.concatenate([c[1] for c in candidates], axis=1)
-        u = np.concatenate([c[2] for c in candidates], axis=1)
-        gx = np.concatenate([c[3] for c in candidates], axis=1)
-        gy = np.concatenate([c[4] for c in candidates], axis=1)
+        normal_x = faces.normal_x
+        s_n = np.where(normal_x, sx, sy)
+        s_t = np.where(normal_x, sy, sx)
+        beyond = s_n > faces.n_hi
+        before = s_n < faces.n_lo
+        d = np.where(beyond, s_n - faces.n_hi, faces.n_lo - s_n)  # > 0 on the visible side
+        face_n = np.where(beyond, faces.n_hi, faces.n_lo)
+        t = np.clip(s_t, faces.t_lo, faces.t_hi)  # the face point nearest the normal's foot
+        u = np.abs(s_t - t)
+        gx = np.where(normal_x, face_n, t)
+        gy = np.where(normal_x, t, face_n)
+        visible = beyond | before
         dist = np.hypot(d, u)
         aim = np.arctan2(gy - sy, gx - sx)
         off_axis = np.angle(np.exp(1j * (aim - beam[:, None])))
