@@ -13,6 +13,12 @@ displacement stops the robot until a human resumes it.
 Distances are the mean of both wheels' pulses, kept as the sum (left + right) compared with
 twice the target: integer arithmetic, no division. The mean is what the body centre
 travels; a single wheel over- or under-counts while Table 4 steers (50 against 120 duty).
+
+The counts that end a motion are enforced by the main loop, between ticks: a spot turn's
+command carries each wheel's ne as an encoder total, and an entrance that ends in a turn
+or a stop carries the sum (``MotorCommand.stop_*_at``). The tick then sees the count
+reached and moves on. With ``localization.border_at=midpoint`` the reset at a border is
+placed halfway between the readings that saw its first and its second post.
 """
 
 from __future__ import annotations
