@@ -22,8 +22,12 @@ from mazebot_lab.summary import Summary
 
 
 class RecordingLauncher(Launcher):
-    """Wraps the configured launcher: checks each job's config first, launches the good jobs
-    in runs of consecutive ones (so every job keeps its number) and records the bad ones."""
+    """Wraps the configured launcher. It first launches the whole batch as it is: composing a
+    job's config costs a few tenths of a second, and checking every job first (as Hydra's
+    own sweeper does) would do that twice per job, serially in this process. Only when a
+    job's config fails to compose does it check each job, launch the good ones in runs of
+    consecutive ones (so every job keeps its number, and a job already done is done again
+    the same way) and record the bad ones."""
 
     def __init__(self, inner: Launcher, hydra_context: HydraContext, config: DictConfig) -> None:
         self.inner = inner
@@ -34,6 +38,15 @@ class RecordingLauncher(Launcher):
         return None
 
     def launch(
+        self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int
+    ) -> Sequence[JobReturn]:
+        try:
+            return self.inner.launch(job_overrides, initial_job_idx)
+        except config_errors():
+            pass  # some job does not compose: find it, record it, launch the others
+        return self._launch_checked(job_overrides, initial_job_idx)
+
+    def _launch_checked(
         self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int
     ) -> Sequence[JobReturn]:
         runs: list[JobReturn] = []
