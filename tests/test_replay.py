@@ -5,14 +5,12 @@ are refused with one line."""
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from mcap.records import Channel
 from mcap.writer import Writer
+from subprocesses import python_m
 
 from mazebot_lab.backends.replay import COMPARED_FIELDS, replay_log
 from mazebot_lab.config.build import to_yaml
@@ -26,23 +24,7 @@ from mazebot_lab.logs.recover import recover
 from mazebot_lab.logs.topics import CONTROL_STATE, LINK, METADATA_NAME
 from mazebot_lab.replay import main
 
-ROOT = Path(__file__).resolve().parents[1]
 ALL_KD = "controller.linear.table=" + "[" + ",".join(["[KD,KD,KD,KD]"] * 4) + "]"
-
-
-def clean_env() -> dict[str, str]:
-    return {k: v for k, v in os.environ.items() if k not in ("HYDRA_FULL_ERROR", "MAZEBOT_DEBUG")}
-
-
-def python_m(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", *args],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        env=clean_env(),
-        timeout=120,
-    )
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +11,7 @@ import pandas as pd
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from subprocesses import python_m
 
 from mazebot_lab.geometry import CELL_M
 from mazebot_lab.report.crossings import match_detections, true_crossings
@@ -20,8 +19,6 @@ from mazebot_lab.report.grading import grade_jobs, grade_sheet, write_grades
 from mazebot_lab.report.notebooks import notebooks_for
 from mazebot_lab.report.stats import outcome_shares, rate_table, wilson_interval
 from mazebot_lab.report.table3 import TABLE3, rebuild_table3
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def pose_north(y_m: list[float], x_m: float = 0.5 * CELL_M) -> pd.DataFrame:
@@ -163,11 +160,6 @@ def test_the_report_picks_the_notebooks_whose_columns_are_present(tmp_path: Path
 
 
 def test_report_of_a_missing_directory_is_bad_input(tmp_path: Path) -> None:
-    proc = subprocess.run(
-        [sys.executable, "-m", "mazebot_lab.report", str(tmp_path / "nothing")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    proc = python_m("mazebot_lab.report", str(tmp_path / "nothing"))
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: ") and "nothing" in proc.stderr

@@ -2,29 +2,18 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from subprocesses import python_m
 
 from mazebot_lab.config.store import path_safe
 
-ROOT = Path(__file__).resolve().parents[1]
-
 
 def sweep(sweep_dir: Path, *overrides: str) -> subprocess.CompletedProcess[str]:
-    env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
-    return subprocess.run(
-        [sys.executable, "-m", "mazebot_lab", "-m", f"hydra.sweep.dir={sweep_dir}", *overrides],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        env=env,
-        timeout=300,
-    )
+    return python_m("mazebot_lab", "-m", f"hydra.sweep.dir={sweep_dir}", *overrides, timeout=300)
 
 
 def test_a_dry_run_sweep_leaves_one_table_with_overrides_and_summary_fields(
@@ -54,12 +43,7 @@ def test_aggregate_rebuilds_the_table_alone(tmp_path: Path) -> None:
     assert sweep(tmp_path, "maze=lab1,lab2", "dry_run=true").returncode == 0
     (tmp_path / "results.csv").unlink()
     (tmp_path / "results.parquet").unlink()
-    proc = subprocess.run(
-        [sys.executable, "-m", "mazebot_lab.aggregate", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    proc = python_m("mazebot_lab.aggregate", str(tmp_path))
     assert proc.returncode == 0, proc.stderr
     table = pd.read_parquet(tmp_path / "results.parquet")
     assert sorted(table["maze"]) == ["lab1", "lab2"]
@@ -67,12 +51,7 @@ def test_aggregate_rebuilds_the_table_alone(tmp_path: Path) -> None:
 
 
 def test_aggregate_of_a_directory_that_is_no_sweep(tmp_path: Path) -> None:
-    proc = subprocess.run(
-        [sys.executable, "-m", "mazebot_lab.aggregate", str(tmp_path / "none")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    proc = python_m("mazebot_lab.aggregate", str(tmp_path / "none"))
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: ") and "none" in proc.stderr
 
