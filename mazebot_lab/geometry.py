@@ -79,16 +79,3 @@ class Pose(NamedTuple):
     x_m: float
     y_m: float
     theta_rad: float
-
-
-# A detection with the robot's front farther than this from every cell border is false.
-FALSE_BORDER_M = 0.03
-
-
-def border_offset_m(pose: Pose, front_m: float) -> float:
-    """How far the robot's front (``front_m`` ahead of the body centre, along the nearest
-    compass heading) is from the nearest cell border across that heading, m."""
-    quarter = round(pose.theta_rad / (math.pi / 2)) * (math.pi / 2)
-    cos_q, sin_q = round(math.cos(quarter)), round(math.sin(quarter))
-    along = (pose.x_m + front_m * cos_q) * cos_q + (pose.y_m + front_m * sin_q) * sin_q
-    return abs(along - round(along / CELL_M) * CELL_M)

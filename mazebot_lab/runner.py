@@ -6,13 +6,14 @@ import time
 import traceback
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pandas as pd
 
 from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import BadInputError, InvalidPlanError
-from mazebot_lab.geometry import FALSE_BORDER_M, border_offset_m
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.logs.recorder import Recorder, install_signal_close
@@ -20,9 +21,13 @@ from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.render import render_text
+from mazebot_lab.report.crossings import DetectionMatch, match_detections, true_crossings
 from mazebot_lab.report.trajectory import plot_trajectory
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.summary import Summary
+
+if TYPE_CHECKING:
+    from mazebot_lab.backends.sim import DriveResult
 
 
 def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -> Summary:
@@ -144,11 +149,9 @@ def drive(
     summary.frames = result.frames
     summary.reason = result.detail or None
     summary.extra["link_lost"] = result.link_lost
-    front_m = cfg.robot.body_length_m / 2
-    summary.border_detections = len(result.borders)
-    summary.false_borders = sum(
-        border_offset_m(pose, front_m) > FALSE_BORDER_M for pose in result.borders
-    )
+    summary.border_detections = len(result.border_times_s)
+    match = match_to_truth(cfg, result)
+    summary.false_borders, summary.missed_borders = len(match.false_s), len(match.missed_s)
     plot_trajectory(
         run_dir / "trajectory.png",
         maze,
@@ -158,6 +161,20 @@ def drive(
         result.collision_points,
         title=f"{maze.name}, seed {cfg.seed}: {result.outcome}",
     )
+
+
+def match_to_truth(cfg: RunConfig, result: DriveResult) -> DetectionMatch:
+    """The run's border detections against its true crossings, as the run report matches
+    them: the crossings of the point between the side sensors, from the true trajectory."""
+    side_x_m = [m.x_m for m in cfg.robot.sensors if m.name.startswith("side_")]
+    lead_m = float(np.mean(side_x_m)) if side_x_m else cfg.robot.body_length_m / 2
+    pose = pd.DataFrame(
+        [(p.x_m, p.y_m, p.theta_rad) for p in result.trajectory],
+        columns=["x_m", "y_m", "theta_rad"],
+        index=np.arange(len(result.trajectory)) / cfg.controller.loop_rate_hz,
+    )
+    crossings = true_crossings(pose, lead_m)
+    return match_detections(result.border_times_s, list(crossings["t_s"]))
 
 
 def result_line(summary: Summary, run_dir: Path) -> str:

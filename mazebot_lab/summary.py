@@ -41,10 +41,11 @@ class Summary:
     planner: str = ""
     backend: str = ""
     shortest_path_cells: int | None = None
-    # simulation: border detections, and those with the robot's front more than 3 cm from
-    # any cell border (ground truth; a false border)
+    # simulation: border detections; those matching no true crossing (false) and the true
+    # crossings no detection matched (missed), as the run report matches them
     border_detections: int | None = None
     false_borders: int | None = None
+    missed_borders: int | None = None
     reason: str | None = None  # why a plan was invalid
     error: str | None = None  # bad input or internal fault in a sweep job
     extra: dict[str, Any] = field(default_factory=dict)

@@ -44,6 +44,7 @@ class DriveResult:
     detail: str = ""
     trajectory: list[Pose] = field(default_factory=list)
     borders: list[Pose] = field(default_factory=list)  # true pose at each detected border
+    border_times_s: list[float] = field(default_factory=list)  # and when it was detected
     collision_points: list[tuple[float, float]] = field(default_factory=list)
     plans: list[list[Cell]] = field(default_factory=list)
     link_lost: int = 0
@@ -136,6 +137,7 @@ def drive_sim(
         for event in out.events:
             if event.type == "border_detected":
                 result.borders.append(truth)
+                result.border_times_s.append(t_s)
             if recorder is not None:
                 recorder.write_event(t_ns, event.type, event.detail)
         for message in out.outbox:
