@@ -24,7 +24,7 @@ from table3 import compose
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.robot.localization import BOTH_POSTS, posts_in_frame
+from mazebot_lab.robot.localization import BOTH_POSTS, posts_in_frame, y_and_posts
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.sim.frames import SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
@@ -161,11 +161,8 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
                         s_cm = (t - borders[nearest]) * 100
                         if posts and not walled:
                             glint_s.append(float(s_cm))
-                        if mag_uT[1] >= signal.y_threshold_uT:
-                            seen = 0
-                            continue
-                        seen |= posts
-                        if seen == BOTH_POSTS:
+                        found, seen = y_and_posts(frame, signal, seen)  # within_dip pairing
+                        if found:
                             if abs(s_cm) <= 4.0:
                                 per_fired[nearest] += 1
                                 per_same[nearest] += posts == BOTH_POSTS
