@@ -5,8 +5,9 @@ defaults:
   - lighting: standard
   - sensors: paper
   - landmarks: type_a
-  - controller: paper
   - localization: y_and_posts
+  # after localization: controller=yaw_tolerant sets localization keys of its own
+  - controller: yaw_tolerant
   - planner: bfs
   - robot: paper
   - backend: sim

@@ -1,6 +1,9 @@
-# The paper's tables, run by the firmware's control core compiled for the host.
+# @package _global_
+# The default controller (yaw_tolerant) run by the firmware's control core built for the
+# host (controller.implementation=firmware).
 defaults:
-  - paper
+  - /controller/yaw_tolerant
   - _self_
 
-implementation: firmware
+controller:
+  implementation: firmware

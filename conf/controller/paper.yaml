@@ -1,4 +1,7 @@
-# The paper's onboard controller: Tables 2, 4 and 5 and its thresholds, verbatim.
+# The paper's onboard controller read literally: Tables 2, 4 and 5 and its thresholds as
+# printed, a border when y is below -300 uT in the same reading as both side sensors inside
+# their post intervals (localization.post_pairing=same_frame), the entrance's 15 pulses
+# counted from that reading (localization.border_at=detection), no hold and no settling.
 defaults:
   - /schema/controller/base@_here_
   - _self_
@@ -35,23 +38,12 @@ forward_dir: [1, 1]          # linear displacement only forward
 front_stop_us: 60            # either front sensor below this: full stop, wait for a human
 entrance_pulses: 15          # ne for 'entrance to adjacent cell'
 plan_request_body_fraction: 0.5  # ask for plan updates once more than half the body is in
-# "The motions are always run separately" (section 4): before and after a spot turn the
-# robot stands until turn_settle_quiet_ticks ticks in a row bring no new encoder pulse (the
-# wheels have stopped coasting; one pulse is 13 degrees of a spot turn, so one quiet tick
-# is not enough), at most turn_settle_ticks ticks (20 = 1 s). turn_settle_ticks 0: no wait.
-turn_settle_ticks: 20
-turn_settle_quiet_ticks: 3
-# While the magnetometer's y is below hold_below_uT a landmark is near, the side sensors are
-# passing a border's posts, and a near-zero side reading is a post's glint, not a partition
-# 1 cm away: keep direction (KD) instead of Table 4's TL/TR. The hold starts before y reaches
-# the border threshold (-300) because the side sensors, 24 mm ahead of the magnetometer,
-# meet the posts first (calibration/border.py measures both windows). false: Table 4
-# throughout, as the paper words it. In simulation the literal reading is unstable: a yawed
-# robot passes one post before the other, the first glint reads "close to that side", the
-# turn away grows the yaw, the posts stop coinciding and the border is missed (see the
-# README's results).
-hold_at_borders: true
-hold_below_uT: -150
+# The paper describes no wait around a spot turn and no hold at borders: Table 4 runs
+# throughout the linear displacement. (controller=yaw_tolerant adds both.)
+turn_settle_ticks: 0
+turn_settle_quiet_ticks: 1
+hold_at_borders: false
+hold_below_uT: -150  # unused while hold_at_borders is false
 
 border:                      # section 6.3
   y_threshold_uT: -300

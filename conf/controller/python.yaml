@@ -1,6 +1,8 @@
-# The paper's tables, run by the Python onboard controller.
+# @package _global_
+# The default controller (yaw_tolerant) run by the Python onboard controller.
 defaults:
-  - paper
+  - /controller/yaw_tolerant
   - _self_
 
-implementation: python
+controller:
+  implementation: python

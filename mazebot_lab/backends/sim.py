@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import Cell, Pose, nearest_cell
 from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.route import RoutePlanner
@@ -54,6 +55,17 @@ def _ns(t_s: float) -> int:
     return round(t_s * 1e9)
 
 
+def make_controller(cfg: RunConfig, tables: ControlTables) -> OnboardController:
+    """The onboard controller that ``controller.implementation`` names."""
+    if cfg.controller.implementation != "python":
+        raise BadInputError(
+            f"controller.implementation={cfg.controller.implementation}: the firmware's "
+            "control core is not built yet; controller.implementation=python runs the "
+            "same tables"
+        )
+    return OnboardController(tables, cfg.localization, cfg.robot)
+
+
 def drive_sim(
     maze: Maze,
     cfg: RunConfig,
@@ -66,7 +78,7 @@ def drive_sim(
     """Run until the target is reached, or stop, timeout, collision, front stop or lost."""
     sim = Simulator(maze, cfg, rng)
     frame = sim.reset(task.start, task.heading)
-    controller = OnboardController(tables, cfg.localization, cfg.robot)
+    controller = make_controller(cfg, tables)
     link = cfg.backend.link
     to_robot: LinkChannel[HostMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
     to_host: LinkChannel[RobotMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
