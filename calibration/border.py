@@ -121,7 +121,7 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
     the s range over which a side sensor reads a post (td within Table 4's 0-38/0-39)."""
     rng = np.random.default_rng(seed)
     signal = ControlTables.from_config(cfg.controller).border
-    step_m = SPEED_MPS / cfg.sensors.reflectance.rate_hz
+    step_m = SPEED_MPS / cfg.controller.loop_rate_hz
     borders = crossings_m(cfg)
     rows: list[dict[str, object]] = []
     for walled in (True, False):

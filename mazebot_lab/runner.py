@@ -21,7 +21,12 @@ from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.render import render_text
-from mazebot_lab.report.crossings import DetectionMatch, match_detections, true_crossings
+from mazebot_lab.report.crossings import (
+    DetectionMatch,
+    body_fraction_past_border,
+    match_detections,
+    true_crossings,
+)
 from mazebot_lab.report.trajectory import plot_trajectory
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.summary import Summary
@@ -54,6 +59,8 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
         seed=cfg.seed,
         planner=cfg.planner.name,
         backend=cfg.backend.name,
+        controller=cfg.controller.name,
+        implementation=cfg.controller.implementation,
         shortest_path_cells=maze.shortest_path_length(task.start, task.target),
     )
     try:
@@ -152,6 +159,12 @@ def drive(
     summary.border_detections = len(result.border_times_s)
     match = match_to_truth(cfg, result)
     summary.false_borders, summary.missed_borders = len(match.false_s), len(match.missed_s)
+    summary.plan_requests = len(result.plan_requests)
+    if result.plan_requests:
+        length_m, width_m = cfg.robot.body_length_m, cfg.robot.body_width_m
+        summary.plan_request_min_body_fraction = round(
+            min(body_fraction_past_border(p, length_m, width_m) for p in result.plan_requests), 4
+        )
     plot_trajectory(
         run_dir / "trajectory.png",
         maze,

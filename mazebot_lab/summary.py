@@ -40,12 +40,18 @@ class Summary:
     seed: int = 0
     planner: str = ""
     backend: str = ""
+    controller: str = ""  # controller.name, and the implementation that ran it
+    implementation: str = ""
     shortest_path_cells: int | None = None
     # simulation: border detections; those matching no true crossing (false) and the true
     # crossings no detection matched (missed), as the run report matches them
     border_detections: int | None = None
     false_borders: int | None = None
     missed_borders: int | None = None
+    # simulation: the plan requests sent, and the smallest share of the body that was in the
+    # new cell when one went out (ground truth; the paper: "more than 50 %")
+    plan_requests: int | None = None
+    plan_request_min_body_fraction: float | None = None
     reason: str | None = None  # why a plan was invalid
     error: str | None = None  # bad input or internal fault in a sweep job
     extra: dict[str, Any] = field(default_factory=dict)

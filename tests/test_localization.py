@@ -27,9 +27,14 @@ def frame(y_uT: float, side: tuple[int, int], z_uT: float = -45.0) -> SensorFram
     )
 
 
-def detector(strategy: str, min_pulses: int = 0, pairing: str = "within_dip") -> BorderDetector:
+def detector(
+    strategy: str, min_pulses: int = 0, pairing: str = "within_dip", combine: str = "either"
+) -> BorderDetector:
     localization = LocalizationConfig(
-        strategy=strategy, min_pulses_between_borders=min_pulses, post_pairing=pairing
+        strategy=strategy,
+        min_pulses_between_borders=min_pulses,
+        post_pairing=pairing,
+        combine=combine,
     )
     return BorderDetector.from_config(paper_tables().border, localization)
 
@@ -79,6 +84,18 @@ def test_y_and_z_fires_on_a_z_spike_alone() -> None:
 def test_y_and_z_fires_on_y_alone_and_not_without_either() -> None:
     assert sees_border(detector("y_and_z"), frame(-350.0, (2000, 2000)))
     assert not sees_border(detector("y_and_z"), frame(20.0, POSTS, z_uT=150.0))
+
+
+def test_y_and_z_with_combine_both_needs_both_axes_in_one_reading() -> None:
+    both = detector("y_and_z", combine="both")
+    assert not sees_border(both, frame(20.0, (2000, 2000), z_uT=400.0))  # z alone
+    assert not sees_border(both, frame(-350.0, (2000, 2000)))  # y alone
+    assert sees_border(both, frame(-350.0, (2000, 2000), z_uT=400.0))
+
+
+def test_an_unknown_combine_is_refused_by_name() -> None:
+    with pytest.raises(ConfigError, match=r"localization\.combine 'any'"):
+        detector("y_and_z", combine="any")
 
 
 def test_no_border_before_the_debounce_pulses_since_the_exit_began() -> None:

@@ -16,14 +16,13 @@ from mazebot_lab.sim.encoders import (
     poll,
     poll_times_s,
     pulse_m,
-    segments_per_m,
 )
 
 PULSE_M = pulse_m(0.061, 19)
 
 
 def count(travel_m: np.ndarray, cfg: EncoderConfig) -> int:
-    pins = disc_pins(travel_m, segments_per_m(PULSE_M, cfg))
+    pins = disc_pins(travel_m, 1.0 / PULSE_M)
     return poll(EncoderState(int(pins[0])), pins[1:]).count
 
 
@@ -58,14 +57,6 @@ def test_a_slow_poll_misses_pulses() -> None:
     assert slow < 0.8 * fast
 
 
-def test_slip_lowers_the_count() -> None:
-    travel = wheel_at(0.1, 2.0, 1000.0)
-    assert count(travel, EncoderConfig(slip=0.2)) < count(travel, EncoderConfig(slip=0.0))
-    assert count(travel, EncoderConfig(slip=0.2)) == pytest.approx(
-        0.8 * count(travel, EncoderConfig()), abs=1
-    )
-
-
 def test_polls_sit_on_one_grid_across_control_periods() -> None:
     first = poll_times_s(0.0, 0.05, 1000.0)
     second = poll_times_s(0.05, 0.10, 1000.0)
@@ -74,9 +65,26 @@ def test_polls_sit_on_one_grid_across_control_periods() -> None:
     assert second[0] == pytest.approx(0.051)
 
 
-def test_slip_outside_0_to_1_is_refused_by_value() -> None:
-    with pytest.raises(ValueError, match=r"slip 1\.5"):
-        segments_per_m(PULSE_M, EncoderConfig(slip=1.5))
+def test_polls_resume_when_the_sensor_reads_end() -> None:
+    # A tick's reads at t = 0.05 s block the loop for 2.8 ms: the next polls are at
+    # 52.8 ms, 53.8 ms, ..., none in between.
+    polls = poll_times_s(0.05, 0.06, 1000.0, resume_s=0.0528)
+    assert polls[0] == pytest.approx(0.0528)
+    assert np.diff(polls) == pytest.approx(np.full(len(polls) - 1, 0.001))
+    assert polls[-1] <= 0.06
+
+
+def test_an_edge_during_a_read_counts_when_the_loop_polls_again() -> None:
+    # The wheel crosses a segment edge at 10 ms, inside a read from 9 to 12 ms.
+    speed_mps = 0.1
+    edge_s = 0.010
+    start_m = PULSE_M - speed_mps * edge_s
+    polls = np.concatenate(
+        [poll_times_s(0.0, 0.009, 1000.0), poll_times_s(0.009, 0.02, 1000.0, 0.012)]
+    )
+    pins = disc_pins(start_m + speed_mps * polls, 1.0 / PULSE_M)
+    counted_at = polls[np.argmax(pins != pins[0])]
+    assert counted_at == pytest.approx(0.012)
 
 
 @given(
@@ -88,6 +96,6 @@ def test_polled_fast_enough_the_count_is_every_segment_edge_passed(
 ) -> None:
     # Under one segment between polls, each pin change is one edge, either way.
     travel = start_m + np.concatenate([[0.0], np.cumsum(steps_m)])
-    per_m = segments_per_m(PULSE_M, EncoderConfig())
+    per_m = 1.0 / PULSE_M
     edges = np.abs(np.diff(np.floor(travel * per_m))).sum()
     assert count(travel, EncoderConfig()) == edges

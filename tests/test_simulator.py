@@ -129,9 +129,36 @@ def test_driving_into_a_partition_is_stopped_by_it_and_counted_as_a_collision(
         frame = sim.step_control(MotorCommand(255, 255, 1, 1))
         assert sim.truth().y_m + front_m < wall_face_m + one_step_m + CONTACT_SLOP_M
     assert [c.hit for c in sim.collisions] == ["partition"]
-    # blocked, the wheels slip on the floor and the encoders see no travel
-    held = sim.step_control(MotorCommand(255, 255, 1, 1))
-    assert (held.enc_left, held.enc_right) == (frame.enc_left, frame.enc_right)
+    # Blocked, the wheels spin on the floor and their discs go on counting: 1 s at full
+    # speed is 40 cm of rim travel, about 40 pulses, while the body stands at the wall.
+    y_m = sim.truth().y_m
+    for _ in range(20):
+        held = sim.step_control(MotorCommand(255, 255, 1, 1))
+    assert sim.truth().y_m == pytest.approx(y_m, abs=0.002)
+    rim_pulses = cfg.robot.motors.max_wheel_speed_mps / sim.pulse_m
+    assert held.enc_left - frame.enc_left == pytest.approx(rim_pulses, abs=2)
+    assert held.enc_right - frame.enc_right == pytest.approx(rim_pulses, abs=2)
+
+
+def test_a_slipping_wheel_counts_more_than_the_ground_it_covers(cfg: RunConfig) -> None:
+    def drive_2_s(slip: float) -> tuple[float, int]:
+        slipping = dataclasses.replace(
+            cfg,
+            sensors=dataclasses.replace(
+                cfg.sensors, encoders=dataclasses.replace(cfg.sensors.encoders, slip=slip)
+            ),
+        )
+        sim = sim_in(Maze.empty(3, 3), slipping)
+        sim.reset((1, 0), Heading.N)
+        y0_m = sim.truth().y_m
+        for _ in range(40):
+            frame = sim.step_control(MotorCommand(90, 90, 1, 1))
+        return sim.truth().y_m - y0_m, frame.enc_left + frame.enc_right
+
+    dry_m, dry_pulses = drive_2_s(0.0)
+    wet_m, wet_pulses = drive_2_s(0.2)
+    assert wet_m == pytest.approx(0.8 * dry_m, rel=0.03)  # the body covers 80 % ...
+    assert abs(wet_pulses - dry_pulses) <= 2  # ... of the same count
 
 
 def scripted(i: int) -> MotorCommand:
@@ -201,3 +228,34 @@ def test_on_and_off_mode_adds_the_emitters_off_reading_to_the_frame(cfg: RunConf
     frame = sim_in(OPEN, on_and_off).step_control(STOP)
     assert frame.td_off_us is not None and all(isinstance(td, int) for td in frame.td_off_us)
     assert sim_in(OPEN, cfg).step_control(STOP).td_off_us is None
+
+
+def test_a_long_sensor_read_delays_a_pulse_limit_by_its_length_only(cfg: RunConfig) -> None:
+    # The main loop polls no encoder while it reads the sensors; an edge then counts when
+    # the read ends. A 20 ms read delays a 6-pulse cut by at most 20 ms (2.3 mm at D 90).
+    def rim_pulses_after_limit(read_time_us: float) -> float:
+        slow = dataclasses.replace(
+            cfg,
+            sensors=dataclasses.replace(
+                cfg.sensors,
+                magnetometer=dataclasses.replace(
+                    cfg.sensors.magnetometer, read_time_us=read_time_us
+                ),
+            ),
+        )
+        travelled = []
+        for seed in range(8):
+            sim = sim_in(OPEN, slow, seed)
+            frame = sim.step_control(STOP)
+            start_m = sim._travel_m[0]
+            limited = MotorCommand(
+                90, 90, 1, 1, stop_left_at=frame.enc_left + 6, stop_right_at=frame.enc_right + 6
+            )
+            for _ in range(30):
+                sim.step_control(limited)
+            travelled.append((sim._travel_m[0] - start_m) / sim.pulse_m)
+        return float(np.mean(travelled))
+
+    quick, slow_read = rim_pulses_after_limit(0.0), rim_pulses_after_limit(20000.0)
+    pulse_m = math.pi * cfg.robot.wheel_diameter_m / cfg.robot.encoder_counts_per_rev
+    assert 0.0 <= slow_read - quick < 0.02 * 0.113 / pulse_m + 0.1

@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_tables import paper_run_config, paper_tables
 
-from mazebot_lab.geometry import CELL_M
+from mazebot_lab.geometry import CELL_M, POST_M
 from mazebot_lab.link.messages import (
     HostMessage,
     NoChange,
@@ -191,12 +191,13 @@ def test_the_encoders_are_reset_before_the_change_of_orientation_and_at_the_bord
 
 
 def test_a_plan_request_is_sent_once_when_more_than_half_the_body_is_in_the_new_cell() -> None:
-    # Detection at the side sensors: L/2 - x = 0.3 cm of the body is in at the border.
+    # Detection at the side sensors (at the body's face), which may still be half a post
+    # (6 mm) short of the border line: L/2 - x - 0.6 = -0.6 cm of the body is in then.
     # After a reset at the border n counted pulses guarantee n - 1 pulses of travel:
-    # 7 counted guarantee 6.05 cm more, 6.35 cm > 5.5 cm; 6 counted only 5.35 cm.
+    # 8 counted guarantee 7.06 cm more, 6.46 cm > 5.5 cm; 7 counted only 5.45 cm.
     n = plan_request_pulses(ROBOT, 0.5)
-    assert n == 7
-    inside_m = BODY_M / 2 - SENSOR_X_M
+    assert n == 8
+    inside_m = BODY_M / 2 - SENSOR_X_M - POST_M / 2
     assert inside_m + (n - 2) * PULSE_M < BODY_M / 2 < inside_m + (n - 1) * PULSE_M
     outputs = run(controller(), Corridor(), 80, {0: [Plan(5, (0, 0, 4))]})
     requests = [m for m in messages(outputs) if isinstance(m, PlanRequest)]

@@ -6,6 +6,7 @@ defaults:
 
 strategy: y_and_posts
 z_threshold_uT: 150  # unused by this strategy
+combine: either      # unused by this strategy (y_and_z's)
 # Mean wheel pulses since the exit began before a border may be seen. None: the border just
 # crossed is 15 pulses behind when the exit begins, while the side sensors at a cell centre
 # are only 9.2 - 5.5 = 3.7 cm from the next border's posts; a robot that stopped past the

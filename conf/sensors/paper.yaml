@@ -14,8 +14,12 @@ reflectance:
   # on_and_off: on/off pairs per sample, their ambient-free currents averaged. In direct sun
   # the off reading is ~37 us, and one pair's difference carries the 4 us timer's steps.
   on_and_off_pairs: 4
-  rate_hz: 20                # Hz
+  # The sensors are read once per control tick (controller.loop_rate_hz, 20 Hz in the
+  # paper); each read blocks the main loop's encoder polling while it lasts.
   timeout_us: 2000           # us: readings clip here (no light seen)
+  # us: the QTR-RC read charges the lines first (Pololu's library: 10 us). Assumed from
+  # the library's default; range 5-20 us, no visible effect next to the decay times.
+  charge_time_us: 10
   resolution_us: 4           # us: micros() ticks on the 16 MHz AVR
   read_noise_us: 3           # us, one sigma per reading
   gain_spread: 0.03          # relative sensitivity spread between sensors, drawn once per run
@@ -35,16 +39,23 @@ reflectance:
   post_specular_width_rad: 0.06
 # Magnetometer HMC5883L, in the paper's units.
 magnetometer:
-  rate_hz: 20                # Hz
+  # us: one reading over I2C (Wire at 100 kHz: the register pointer written, 6 data bytes
+  # read, about 80 bits with addressing), blocking the main loop. Assumed: 400-1200 us.
+  read_time_us: 800
   noise_uT: 4                # uT, one sigma per axis
   range_uT: 800              # uT: readings clip to +-range_uT
 # Section 3.3: pulses are counted by polling the pins in the main loop. Assumed: the loop
-# polls about every millisecond between control ticks, so at these speeds (a pulse is about
-# 1 cm) no pulse is missed; a slower poll misses pulses when the wheel passes more than one
-# segment between polls.
+# polls about every millisecond between control ticks (range 200-10000 Hz: a bare loop
+# polls far faster, serial handling slows it), and not at all while it reads the sensors
+# (the QTR-RC reads, up to a 2000 us timeout each, and the magnetometer's I2C read). An
+# edge in that time counts when the loop polls again; at these speeds (a pulse is about
+# 1 cm, 90 ms at D = 90) none is lost, but a count may reach its limit a few ms late.
 encoders:
   poll_rate_hz: 1000
-  slip: 0.0                  # fraction of the wheel's ground travel the count loses
+  # The disc turns with the wheel: the count is the wheel's rotation. slip is the fraction
+  # of the rim's travel that the ground does not see (the body moves 1 - slip of it), so a
+  # slipping wheel over-counts. Assumed 0 on the maze's floor; range 0-0.05.
+  slip: 0.0
 # Assumed: the paper gives no rate or accuracy for the overhead camera (section 2.3).
 camera:
   rate_hz: 10

@@ -46,6 +46,7 @@ class DriveResult:
     trajectory: list[Pose] = field(default_factory=list)
     borders: list[Pose] = field(default_factory=list)  # true pose at each detected border
     border_times_s: list[float] = field(default_factory=list)  # and when it was detected
+    plan_requests: list[Pose] = field(default_factory=list)  # true pose at each plan request
     collision_points: list[tuple[float, float]] = field(default_factory=list)
     plans: list[list[Cell]] = field(default_factory=list)
     link_lost: int = 0
@@ -153,6 +154,8 @@ def drive_sim(
             if recorder is not None:
                 recorder.write_event(t_ns, event.type, event.detail)
         for message in out.outbox:
+            if isinstance(message, PlanRequest):
+                result.plan_requests.append(truth)
             if recorder is not None:
                 recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
             if not to_host.send(message, t_s) and recorder is not None:

@@ -24,6 +24,7 @@ CHOICES: dict[str, tuple[str, ...]] = {
     "backend.name": ("sim", "serial", "simavr", "replay"),
     "controller.implementation": ("python", "firmware"),
     "localization.strategy": ("y_and_posts", "y_and_z"),
+    "localization.combine": ("either", "both"),
     "sensors.reflectance.mode": ("on", "on_and_off"),
     "landmarks.orientation": ("along_border", "across_border", "vertical"),
     "landmarks.borders": ("all", "open"),

@@ -126,8 +126,8 @@ class ReflectanceConfig:
     # on_and_off: emitter-on/emitter-off pairs read per 20 Hz sample, their ambient-free
     # currents averaged (each pair takes about 2 timeouts, 4 ms; 4 pairs fit the 50 ms loop)
     on_and_off_pairs: int = 4
-    rate_hz: float = 20.0
     timeout_us: float = 2000.0
+    charge_time_us: float = 10.0  # the lines are charged this long before each read
     resolution_us: float = 4.0  # micros() ticks on a 16 MHz AVR
     read_noise_us: float = 3.0  # one sigma, per reading
     gain_spread: float = 0.03  # relative, per sensor, drawn once per run
@@ -150,9 +150,9 @@ class ReflectanceConfig:
 
 @dataclass
 class MagnetometerConfig:
-    """HMC5883L: three axes, read at rate_hz, in the paper's units (uT)."""
+    """HMC5883L: three axes, read every control tick, in the paper's units (uT)."""
 
-    rate_hz: float = 20.0
+    read_time_us: float = 800.0  # the I2C transfer of one reading blocks the main loop
     noise_uT: float = 4.0  # one sigma, per axis
     range_uT: float = 800.0  # readings clip to +-range_uT
 
@@ -160,7 +160,7 @@ class MagnetometerConfig:
 @dataclass
 class EncoderConfig:
     poll_rate_hz: float = 1000.0
-    slip: float = 0.0  # fraction of wheel travel lost
+    slip: float = 0.0  # fraction of the wheel's rim travel the ground does not see
 
 
 @dataclass
@@ -296,7 +296,8 @@ class LocalizationConfig:
     """Border detection (section 6.3); thresholds shared with the controller in its ``border``."""
 
     strategy: str = "y_and_posts"  # y_and_posts | y_and_z
-    z_threshold_uT: float = 150.0  # y_and_z: z above this confirms a landmark on its own
+    z_threshold_uT: float = 150.0  # y_and_z: z above this shows a landmark
+    combine: str = "either"  # y_and_z: either axis confirms a landmark | both together
     # Mean wheel pulses since the exit began before a border may be seen. The side sensors
     # start 9.2 - 5.5 = 3.7 cm before the next border's posts.
     min_pulses_between_borders: int = 0

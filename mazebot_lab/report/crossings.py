@@ -7,13 +7,14 @@ ahead of the body centre, passes from one cell into another.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from mazebot_lab.geometry import CELL_M
+from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.logs.topics import EVENTS, TRUTH_POSE
 
 BORDER_EVENT = "border_detected"
@@ -113,3 +114,23 @@ def run_detections(
     events = topics.get(EVENTS, pd.DataFrame())
     match = match_detections(detection_times_s(events), list(crossings["t_s"]), tolerance_s)
     return crossings, match
+
+
+def body_fraction_past_border(pose: Pose, length_m: float, width_m: float) -> float:
+    """The share of the body's plan (a length x width rectangle about the pose) that has
+    passed the cell border nearest to its centre, across the direction it faces.
+
+    The border is the grid line nearest the centre along the axis the robot mostly faces;
+    "past" is the side the robot faces. Sampled on a 40 x 40 grid of the rectangle (exact
+    to 1/40 of a share for a robot square to the border, better than 0.5 % here).
+    """
+    along = (np.arange(40) + 0.5) / 40 * length_m - length_m / 2
+    across = (np.arange(40) + 0.5) / 40 * width_m - width_m / 2
+    u, w = np.meshgrid(along, across)
+    cos_t, sin_t = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+    if abs(cos_t) >= abs(sin_t):  # facing east or west: the border is a line x = const
+        centre_m, facing, offsets = pose.x_m, math.copysign(1.0, cos_t), u * cos_t - w * sin_t
+    else:
+        centre_m, facing, offsets = pose.y_m, math.copysign(1.0, sin_t), u * sin_t + w * cos_t
+    border_m = round(centre_m / CELL_M) * CELL_M
+    return float(np.mean((centre_m + offsets - border_m) * facing > 0))

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 from mazebot_lab.config.schema import LocalizationConfig, RobotConfig
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.geometry import POST_M
 from mazebot_lab.link.messages import HostMessage
 from mazebot_lab.robot.executive import Executive
 from mazebot_lab.robot.localization import BorderDetector
@@ -47,10 +48,12 @@ def detection_x_m(robot: RobotConfig) -> float:
 def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
     """Pulses past the border until more than ``body_fraction`` of the body is in the new cell.
 
-    At detection the body part inside is L/2 - x_det; after d more it is L/2 - x_det + d.
-    The encoders are reset at the border wherever the discs stand, so the first pulse comes
-    after anywhere between none and one pulse of travel: n counted pulses guarantee only
-    n - 1 pulses of travel. The request goes out at the first count that guarantees it.
+    A side sensor sees a post while it is abeam of the post's 12 mm face, so at detection
+    the side sensors may still be up to half a post short of the border line: the body part
+    inside is then L/2 - x_det - POST_M/2, and after d more it is that plus d. The encoders
+    are reset at the border wherever the discs stand, so the first pulse comes after
+    anywhere between none and one pulse of travel: n counted pulses guarantee only n - 1
+    pulses of travel. The request goes out at the first count that guarantees it.
     """
     length_m = robot.body_length_m
     x_det_m = detection_x_m(robot)
@@ -59,7 +62,7 @@ def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
             f"robot.body_length_m {length_m} must be > 0 and hold the side sensors "
             f"(x = {x_det_m} m from the centre)"
         )
-    still_needed_m = body_fraction * length_m - (length_m / 2 - x_det_m)
+    still_needed_m = body_fraction * length_m - (length_m / 2 - x_det_m - POST_M / 2)
     if still_needed_m < 0:
         return 0
     return math.floor(still_needed_m / pulse_length_m(robot)) + 2

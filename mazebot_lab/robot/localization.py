@@ -10,9 +10,14 @@ Two strategies, chosen by name (``localization.strategy``):
   yaw psi passes its two posts w sin(psi) apart (w = 94 mm: 1.6 cm at 10 degrees), and a
   post glints for only about 3 cm of travel, so ``same_frame`` misses borders that the
   dip (about 4 cm long) still brackets.
-- ``y_and_z`` (Skrabanek and Vodicka 2016): the y and z axes together, either one
-  confirming a landmark. The z axis also picks up the maze's metal parts far from any
-  landmark, which is why the paper dropped it.
+- ``y_and_z`` (Skrabanek and Vodicka 2016): the y and z axes, no reflective sensors.
+  ``combine`` says how the two axes are read together: ``either`` (default), one axis
+  past its threshold confirms a landmark; ``both``, the two in the same reading. This paper
+  says only that the earlier system used them "simultaneously" and that the z axis showed
+  signals "in a large distance from the landmarks"; such signals can only cause false
+  borders if z alone suffices, so ``either`` is the reading that shows the reported
+  failure, and ``both`` the stricter alternative. The z axis picks up the maze's metal
+  parts far from any landmark, which is why the paper dropped it.
 
 A debounce ignores any detection until the robot has driven ``min_pulses_between_borders``
 (the mean of both wheels) since the exit began, so a border just crossed is not seen twice.
@@ -71,23 +76,35 @@ def y_and_posts(frame: SensorFrame, signal: BorderSignal, seen: int) -> tuple[bo
     return seen == BOTH_POSTS, seen
 
 
-def y_and_z(frame: SensorFrame, signal: BorderSignal, seen: int) -> tuple[bool, int]:
-    """The 2016 system: either magnetometer axis confirms a landmark; no reflective sensors."""
+def y_or_z(frame: SensorFrame, signal: BorderSignal, seen: int) -> tuple[bool, int]:
+    """The 2016 system, combine=either: one magnetometer axis confirms a landmark."""
     hit = frame.mag_uT[_Y] < signal.y_threshold_uT or frame.mag_uT[_Z] > signal.z_threshold_uT
     return hit, 0
 
 
-STRATEGIES: dict[str, Callable[[SensorFrame, BorderSignal, int], tuple[bool, int]]] = {
-    "y_and_posts": y_and_posts,
-    "y_and_z": y_and_z,
+def y_and_z(frame: SensorFrame, signal: BorderSignal, seen: int) -> tuple[bool, int]:
+    """The 2016 system, combine=both: both magnetometer axes in the same reading."""
+    hit = frame.mag_uT[_Y] < signal.y_threshold_uT and frame.mag_uT[_Z] > signal.z_threshold_uT
+    return hit, 0
+
+
+Strategy = Callable[[SensorFrame, BorderSignal, int], tuple[bool, int]]
+# (localization.strategy, localization.combine) -> the per-reading check; combine is read
+# by y_and_z only
+STRATEGIES: dict[tuple[str, str], Strategy] = {
+    ("y_and_posts", "either"): y_and_posts,
+    ("y_and_posts", "both"): y_and_posts,
+    ("y_and_z", "either"): y_or_z,
+    ("y_and_z", "both"): y_and_z,
 }
+COMBINE = ("either", "both")
 
 
 @dataclass(frozen=True, slots=True)
 class BorderDetector:
     """A strategy, its thresholds and the debounce, ready for the per-tick check."""
 
-    strategy: Callable[[SensorFrame, BorderSignal, int], tuple[bool, int]]
+    strategy: Strategy
     signal: BorderSignal
     min_pulses: int  # mean wheel pulses since the exit began before a border may be seen
     within_dip: bool = True  # y_and_posts: the two posts may be seen in different readings
@@ -98,11 +115,15 @@ class BorderDetector:
     def from_config(
         cls, border: BorderThresholds, localization: LocalizationConfig
     ) -> BorderDetector:
-        strategy = STRATEGIES.get(localization.strategy)
-        if strategy is None:
+        if localization.combine not in COMBINE:
             raise ConfigError(
-                f"localization.strategy {localization.strategy!r} is not one of "
-                f"{', '.join(STRATEGIES)}"
+                f"localization.combine {localization.combine!r} is not one of {', '.join(COMBINE)}"
+            )
+        strategy = STRATEGIES.get((localization.strategy, localization.combine))
+        if strategy is None:
+            names = sorted({name for name, _ in STRATEGIES})
+            raise ConfigError(
+                f"localization.strategy {localization.strategy!r} is not one of {', '.join(names)}"
             )
         z = localization.z_threshold_uT
         if not -FLUX_RANGE_UT < z < FLUX_RANGE_UT:

@@ -50,6 +50,9 @@ class ReflectanceReading:
 
     td_us: Td4
     off_td_us: Td4 | None = None
+    # How long the reads blocked the main loop, us: each QTR-RC read charges the lines, then
+    # waits until every sensor has decayed or timed out (all four are timed together).
+    read_time_us: float = 0.0
 
 
 def partition_td_us(distance_m: FloatArray, cfg: ReflectanceConfig) -> FloatArray:
@@ -222,11 +225,12 @@ class ReflectanceArray:
         reflected = self.gains * self.reflected_current(space, pose, rng)
         on_td = self._digitise(1.0 / (reflected + 1.0 / self._ambient_td_us(pose, t_s, space)), rng)
         if self.cfg.mode == "on":
-            return ReflectanceReading(_td4(on_td))
+            return ReflectanceReading(_td4(on_td), None, self._read_time_us(on_td))
         # on_and_off: pairs of readings a few ms apart (the robot moves < 1 mm meanwhile);
         # the ambient-free currents 1/td_on - 1/td_off are averaged, then read as a td.
         pairs = max(1, self.cfg.on_and_off_pairs)
         current = np.zeros(4)
+        read_time_us = 0.0
         for k in range(pairs):
             t_k = t_s + 2 * k * _OFF_READ_DELAY_S
             if k:
@@ -234,13 +238,18 @@ class ReflectanceArray:
                 on_td = self._digitise(1.0 / (reflected + ambient), rng)
             off_td = self._digitise(self._ambient_td_us(pose, t_k + _OFF_READ_DELAY_S, space), rng)
             current += self.ambient_free_current(on_td, off_td)
+            read_time_us += self._read_time_us(on_td) + self._read_time_us(off_td)
         mean = current / pairs
         timeout = self.cfg.timeout_us
         floor_us = 0.5 * self.cfg.resolution_us
         compensated = np.where(
             mean <= 1.0 / timeout, timeout, 1.0 / np.minimum(mean, 1.0 / floor_us)
         )
-        return ReflectanceReading(_td4(compensated), _td4(off_td))
+        return ReflectanceReading(_td4(compensated), _td4(off_td), read_time_us)
+
+    def _read_time_us(self, td_us: FloatArray) -> float:
+        """One QTR-RC read's duration: the charge, then the slowest sensor or the timeout."""
+        return self.cfg.charge_time_us + min(float(td_us.max()), self.cfg.timeout_us)
 
     def ambient_free_current(self, on_td_us: FloatArray, off_td_us: FloatArray) -> FloatArray:
         """Subtract the ambient current: 1/td_on - 1/td_off (1/us), at least 1/timeout.

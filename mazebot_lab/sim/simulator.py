@@ -2,8 +2,9 @@
 
 Each ``step_control`` holds a motor command for one control period (1 / loop_rate_hz),
 advances the physics in ``physics_rate_hz`` substeps, polls the encoders on the main loop's
-grid, and reads the reflective sensors and the magnetometer once, at the period's end:
-that reading is the ``SensorFrame`` the controller sees next. Sensor rays are cast only
+schedule, and reads the reflective sensors and the magnetometer once, at the period's end:
+that reading is the ``SensorFrame`` the controller sees next. The reads block the main
+loop: the encoders are next polled when they are done. Sensor rays are cast only
 then, never per substep. All randomness comes from the generator passed in, in a fixed
 order, so one seed gives bit-identical frames.
 """
@@ -26,7 +27,6 @@ from mazebot_lab.sim.encoders import (
     poll,
     poll_times_s,
     pulse_m,
-    segments_per_m,
 )
 from mazebot_lab.sim.frames import NO_LIMIT, MotorCommand, SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
@@ -66,7 +66,11 @@ class Simulator:
             raise ConfigError(f"sensors.camera.rate_hz {camera_hz} must be positive")
         # A camera frame is taken at the first control tick at or after it falls due.
         self.pulse_m = pulse_m(cfg.robot.wheel_diameter_m, cfg.robot.encoder_counts_per_rev)
-        self.segments_per_m = segments_per_m(self.pulse_m, cfg.sensors.encoders)
+        self.segments_per_m = 1.0 / self.pulse_m  # disc segments per metre of rim travel
+        slip = cfg.sensors.encoders.slip
+        if not 0.0 <= slip < 1.0:
+            raise ConfigError(f"sensors.encoders.slip {slip} must be in [0, 1)")
+        self._ground_share = 1.0 - slip  # of the rim's travel, what the body moves
         self.reflectance = ReflectanceArray(
             cfg.robot.sensors, cfg.sensors.reflectance, cfg.lighting, rng
         )
@@ -90,7 +94,8 @@ class Simulator:
         self._body: RobotBody | None = None
         self._step_index = 0  # physics steps since reset
         self._motor = MotorState()
-        self._travel_m = (0.0, 0.0)  # each wheel's signed travel, disc phase included
+        self._travel_m = (0.0, 0.0)  # each wheel's signed rim travel, disc phase included
+        self._polls_resume_s = 0.0  # when the main loop came back from the last sensor read
         self._encoders = (EncoderState(0), EncoderState(0))
         self._camera: CameraReading | None = None
         self._camera_frames = 0
@@ -164,39 +169,52 @@ class Simulator:
         t0_s = self.t_s
         left_mps, right_mps = motor_steps(self._motor, cmd, self.dt_s, steps, self.cfg.robot.motors)
         body.t_s = t0_s
-        ground_left, ground_right = body.drive(left_mps, right_mps, self.dt_s)
+        share = self._ground_share
+        if share == 1.0:
+            body.drive(left_mps, right_mps, self.dt_s)
+        else:
+            body.drive([v * share for v in left_mps], [v * share for v in right_mps], self.dt_s)
         self._step_index += steps
         self._motor = MotorState(left_mps[-1], right_mps[-1])
-        self._poll_encoders(t0_s, ground_left, ground_right)
+        self._poll_encoders(t0_s, left_mps, right_mps)
 
-    def _poll_encoders(
-        self, t0_s: float, ground_left: list[float], ground_right: list[float]
-    ) -> None:
-        """Poll both encoders over the period just run (ground speeds per substep, m/s)."""
+    def _poll_encoders(self, t0_s: float, rim_left: list[float], rim_right: list[float]) -> None:
+        """Poll both encoders over the period just run (rim speeds per substep, m/s)."""
         dt_s = self.dt_s
         per_m = self.segments_per_m
         travel_m = list(self._travel_m)
         states = list(self._encoders)
-        for i, ground_mps in enumerate((ground_left, ground_right)):
+        for i, rim_mps in enumerate((rim_left, rim_right)):
             start_m = travel_m[i]
-            end_m = start_m + sum(ground_mps) * dt_s
-            if min(ground_mps) >= 0.0 or max(ground_mps) <= 0.0:
+            end_m = start_m + sum(rim_mps) * dt_s
+            if min(rim_mps) >= 0.0 or max(rim_mps) <= 0.0:
                 low_m, high_m = min(start_m, end_m), max(start_m, end_m)  # one way
             else:
-                reach_m = sum(map(abs, ground_mps)) * dt_s
+                reach_m = sum(map(abs, rim_mps)) * dt_s
                 low_m, high_m = start_m - reach_m, start_m + reach_m
-            if math.floor(low_m * per_m) == math.floor(high_m * per_m):
-                # No segment edge passed: the pin held still (most periods).
+            segment = math.floor(low_m * per_m)
+            if segment == math.floor(high_m * per_m) and (segment & 1) == states[i].pin:
+                # No segment edge passed, and the last poll saw the pin as it is: nothing
+                # to count (most periods). An edge just after the last poll of the period
+                # before is counted by this period's polls.
                 travel_m[i] = end_m
                 continue
-            steps = len(ground_mps)
+            steps = len(rim_mps)
             path_m = self._path_m[: steps + 1]  # the wheel's travel at the step boundaries
             path_m[0] = 0.0
-            path_m[1:] = ground_mps
+            path_m[1:] = rim_mps
             np.cumsum(path_m, out=path_m)
             path_m *= dt_s
             path_m += start_m
-            polls_s = poll_times_s(t0_s, self.t_s, self.cfg.sensors.encoders.poll_rate_hz) - t0_s
+            polls_s = (
+                poll_times_s(
+                    t0_s,
+                    self.t_s,
+                    self.cfg.sensors.encoders.poll_rate_hz,
+                    self._polls_resume_s,
+                )
+                - t0_s
+            )
             offsets_s = self._offsets_s[: steps + 1]
             states[i] = poll(states[i], disc_pins(np.interp(polls_s, offsets_s, path_m), per_m))
             travel_m[i] = float(path_m[-1])
@@ -209,6 +227,9 @@ class Simulator:
         reflectance = self.reflectance.read(self.body.space, pose, t_s, self.rng)
         x_uT, y_uT, z_uT = self.magnetometer.read(pose, self.rng)
         off = reflectance.off_td_us
+        # The main loop polls the encoders again once these reads are done.
+        read_us = reflectance.read_time_us + self.cfg.sensors.magnetometer.read_time_us
+        self._polls_resume_s = t_s + read_us * 1e-6
         return SensorFrame(
             t_s=t_s,
             td_us=_quantise(reflectance.td_us),
