@@ -29,9 +29,17 @@ ALL_KD = "controller.linear.table=" + "[" + ",".join(["[KD,KD,KD,KD]"] * 4) + "]
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real closed-loop run of lab1 (whatever its outcome)."""
+    """A real closed-loop run of lab1 (whatever its outcome), steered by Table 4 alone (no
+    heading correction), so that every TL and TR in it is Table 4's: the tests below replace
+    Table 4. (tests/test_kill_run.py replays a run of the default controller.)"""
     out = tmp_path_factory.mktemp("replay") / "lab1"
-    proc = python_m("mazebot_lab", "maze=lab1", "backend.max_sim_time_s=30", f"hydra.run.dir={out}")
+    proc = python_m(
+        "mazebot_lab",
+        "maze=lab1",
+        "backend.max_sim_time_s=30",
+        "controller.heading_from_posts=false",
+        f"hydra.run.dir={out}",
+    )
     assert proc.returncode == 0, proc.stderr
     return out
 

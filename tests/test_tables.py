@@ -24,7 +24,7 @@ def _paper_run_config() -> RunConfig:
 
 
 def paper_run_config() -> RunConfig:
-    """The default run's config (controller=paper, localization=y_and_posts, robot=paper)."""
+    """The default run's config (controller=yaw_tolerant, localization=y_and_posts, robot=paper)."""
     return copy.deepcopy(_paper_run_config())
 
 

@@ -44,6 +44,10 @@ turn_settle_ticks: 0
 turn_settle_quiet_ticks: 1
 hold_at_borders: false
 hold_below_uT: -150  # unused while hold_at_borders is false
+# Nor does it correct the heading from the posts (controller=yaw_tolerant does).
+heading_from_posts: false
+correction_deg_per_tick: 3.9  # unused while heading_from_posts is false
+max_correction_ticks: 3       # unused while heading_from_posts is false
 
 border:                      # section 6.3
   y_threshold_uT: -300

@@ -22,6 +22,21 @@ controller:
   # the magnetometer, meet the posts first (calibration/border.py measures both windows).
   hold_at_borders: true
   hold_below_uT: -150
+  # Heading from the posts. Table 4 corrects only near partitions; in open areas nothing
+  # does, and a robot leaves a correction or a turn at up to 10 degrees of yaw. At every
+  # border the side sensors, 94 mm apart, see their posts (one at every cell corner) one
+  # after the other: a gap of g mean pulses between the two readings is a yaw of
+  # atan(g * 1.0 cm / 9.4 cm), 6 degrees a pulse. After the detection the robot drives
+  # that yaw back as TL or TR ticks (Table 5's duties). With localization=y_and_posts only
+  # (y_and_z reads no posts); it needs localization.post_pairing=within_dip.
+  heading_from_posts: true
+  # degrees: one tick of TL or TR (duties 50 against 120 for 50 ms) turns the robot about
+  # 3.9 degrees in the model (rim speeds 0.044 and 0.165 m/s on a 0.0905 m track, less the
+  # motors' lag). Assumed; on the real robot measure it (range 2.5 to 5.5).
+  correction_deg_per_tick: 3.9
+  # at most this many ticks per border (12 degrees): a reading further apart than that is
+  # more likely a late glint than a yaw
+  max_correction_ticks: 3
 
 localization:
   # the two posts of a yawed robot, seen in different readings of one y dip

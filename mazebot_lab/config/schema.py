@@ -288,6 +288,11 @@ class ControllerConfig:
     # Keep direction while y shows a landmark: the side sensors see the border's posts then.
     hold_at_borders: bool = True
     hold_below_uT: float = -150.0  # ... while y is below this (a landmark is near)
+    # Heading from the posts: at a border the two side sensors see their posts apart by the
+    # yaw; after the detection the robot turns back by TL/TR ticks (Table 5's duties).
+    heading_from_posts: bool = False
+    correction_deg_per_tick: float = 3.9  # the heading one TL or TR tick turns the robot
+    max_correction_ticks: int = 3
     border: BorderConfig = field(default_factory=BorderConfig)
 
 

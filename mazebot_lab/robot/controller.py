@@ -68,6 +68,31 @@ def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
     return math.floor(still_needed_m / pulse_length_m(robot)) + 2
 
 
+def correction_q8(
+    tables: ControlTables, localization: LocalizationConfig, robot: RobotConfig
+) -> int:
+    """Heading from the posts: TL/TR ticks per unit of pulse-sum gap, in 1/256 (0: off).
+
+    A gap of g in the left + right pulse sums is g/2 pulses of travel between the two
+    posts' readings; the side sensors w apart then lead each other by yaw = atan(g/2 *
+    pulse / w), and one tick of TL or TR turns ``correction_deg_per_tick``.
+    """
+    if not tables.heading_from_posts or localization.strategy != "y_and_posts":
+        return 0  # y_and_z reads no posts
+    if localization.post_pairing != "within_dip":
+        raise ConfigError(
+            "controller.heading_from_posts needs each post's own reading: "
+            "localization.post_pairing=within_dip, not "
+            f"{localization.post_pairing}"
+        )
+    ys = [s.y_m for s in robot.sensors if s.name in SIDE_SENSORS]
+    spacing_m = abs(ys[0] - ys[1])
+    if not spacing_m > 0:
+        raise ConfigError("robot.sensors: the side sensors must sit apart across the body")
+    yaw_deg = math.degrees(math.atan(pulse_length_m(robot) / 2 / spacing_m))
+    return round(256 * yaw_deg / tables.correction_deg_per_tick)
+
+
 class OnboardController:
     """The robot's control logic for one run; build a new one for each run."""
 
@@ -88,6 +113,8 @@ class OnboardController:
             plan_request_pulses=request_pulses,
             turn_settle_ticks=tables.turn_settle_ticks,
             turn_settle_quiet_ticks=tables.turn_settle_quiet_ticks,
+            correction_q8=correction_q8(tables, localization, robot),
+            max_correction_ticks=tables.max_correction_ticks,
         )
 
     def step(self, frame: SensorFrame, inbox: Sequence[HostMessage]) -> TickOutput:

@@ -47,6 +47,10 @@ class Executive:
         decision = tables.lookup(frame.td_us[_SIDE_LEFT], frame.td_us[_SIDE_RIGHT])
         return self._linear[decision], decision
 
+    def steer(self, decision: Decision) -> MotorCommand:
+        """Table 5's command for ``decision``, whatever the sensors read."""
+        return self._linear[decision]
+
     def front_blocked(self, frame: SensorFrame) -> bool:
         """Either front sensor below ``front_stop_us`` (too close to an obstacle)."""
         limit = self._tables.front_stop_us

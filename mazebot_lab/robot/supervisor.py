@@ -40,7 +40,7 @@ from mazebot_lab.link.messages import (
     Stopped,
 )
 from mazebot_lab.robot.executive import Executive
-from mazebot_lab.robot.localization import BorderDetector
+from mazebot_lab.robot.localization import BOTH_POSTS, POST_LEFT, POST_RIGHT, BorderDetector
 from mazebot_lab.robot.tables import KEEP_DIRECTION, STOP_ACTION, Decision
 from mazebot_lab.sim.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
 
@@ -86,6 +86,9 @@ class ControllerState:
     posts_seen: int = 0  # border detection: posts seen during the current y dip (bits)
     first_post_left: int = 0  # encoder totals at the reading that saw this dip's first post
     first_post_right: int = 0
+    left_post_sum: int = 0  # left + right totals at the reading that first saw the left post
+    right_post_sum: int = 0  # ... the right post (both valid while posts_seen has its bit)
+    correction_ticks: int = 0  # heading correction still to drive: > 0 TL ticks, < 0 TR
     plan_requested: bool = False  # a plan request went out for the cell being entered
     resume_operation: Operation = Operation.IDLE  # what a Resume returns to after a front stop
 
@@ -119,6 +122,8 @@ class Supervisor:
         plan_request_pulses: int,
         turn_settle_ticks: int = 0,
         turn_settle_quiet_ticks: int = 1,
+        correction_q8: int = 0,
+        max_correction_ticks: int = 0,
     ) -> None:
         self._executive = executive
         self._detector = detector
@@ -126,6 +131,10 @@ class Supervisor:
         self._request_sum = 2 * plan_request_pulses
         self._settle_ticks = turn_settle_ticks
         self._quiet_ticks = turn_settle_quiet_ticks
+        # Heading from the posts: correction ticks per unit of the pulse-sum gap between the
+        # two posts' readings, in 1/256 (0: off), and the most ticks one border may ask for.
+        self._correction_q8 = correction_q8
+        self._max_correction = max_correction_ticks
         self._state = ControllerState()
         self._events: list[ControllerEvent] = []
         self._outbox: list[RobotMessage] = []
@@ -253,6 +262,7 @@ class Supervisor:
             s.action_index += 1
             s.plan_requested = False
             s.operation = Operation.ENTER_CELL
+            self._heading_from_posts()
             _, _, td_left, td_right = frame.td_us
             self._events.append(
                 ControllerEvent(
@@ -274,15 +284,45 @@ class Supervisor:
                 # the exit at once. At most one more level: the encoders were just reset.
                 return self._run(frame)
         if s.operation is Operation.ENTER_CELL:
-            command, decision = self._executive.linear(frame)
+            command, decision = self._linear(frame)
             if self._action_code() == KEEP_DIRECTION:
                 return command, decision  # drives on through the centre into the next exit
             # The robot stops at the centre to turn: the main loop cuts both wheels at ne.
             limit = s.reset_left + s.reset_right + self._entrance_sum
             return replace(command, stop_sum_at=limit), decision
         if s.operation is Operation.EXIT_CELL:
-            return self._executive.linear(frame)
+            return self._linear(frame)
         return STOP, None  # idle or stopped
+
+    def _linear(self, frame: SensorFrame) -> tuple[MotorCommand, Decision]:
+        """Linear displacement: a pending heading correction first, else Tables 4 and 5."""
+        s = self._state
+        if s.correction_ticks:
+            decision = Decision.TL if s.correction_ticks > 0 else Decision.TR
+            s.correction_ticks -= 1 if s.correction_ticks > 0 else -1
+            return self._executive.steer(decision), decision
+        return self._executive.linear(frame)
+
+    def _heading_from_posts(self) -> None:
+        """At a border: the yaw the two posts' readings show, as TL/TR ticks to drive.
+
+        A robot yawed to the right reaches its left post first: the left sensor leads by
+        the gap (in mean pulses) between the two posts' readings, w * sin(yaw) for side
+        sensors w apart. It turns left to square up, by the ticks that yaw takes.
+        """
+        s = self._state
+        if not self._correction_q8 or s.posts_seen != BOTH_POSTS:
+            return
+        gap = s.right_post_sum - s.left_post_sum  # > 0: the left post came first
+        ticks = min((abs(gap) * self._correction_q8 + 128) >> 8, self._max_correction)
+        if ticks:
+            s.correction_ticks = ticks if gap > 0 else -ticks
+            self._events.append(
+                ControllerEvent(
+                    "heading_correction",
+                    f"posts {gap / 2:+.1f} pulses apart: {ticks} {'TL' if gap > 0 else 'TR'}",
+                )
+            )
 
     def _settling(self) -> bool:
         """Stand while the wheels may still turn: until enough ticks brought no new pulse
@@ -301,12 +341,18 @@ class Supervisor:
         )
         if not before and s.posts_seen:  # this dip's first post
             s.first_post_left, s.first_post_right = frame.enc_left, frame.enc_right
+        new_posts = s.posts_seen & ~before
+        if new_posts & POST_LEFT:
+            s.left_post_sum = frame.enc_left + frame.enc_right
+        if new_posts & POST_RIGHT:
+            s.right_post_sum = frame.enc_left + frame.enc_right
         return found
 
     def _begin_change_orientation(self, frame: SensorFrame) -> None:
         s = self._state
         self._reset(frame)
         s.turn_action = s.actions[s.action_index]
+        s.correction_ticks = 0  # the turn ahead squares the robot to a new corridor
         # A turn waits for the robot to stand (-1: at least one tick); keep and stop do not.
         turning = any(self._executive.turn_pulses(s.turn_action))
         s.turn_seen, s.settle_ticks, s.quiet_ticks = (-1, -1), 0, 0

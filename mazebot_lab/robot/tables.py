@@ -72,6 +72,9 @@ class ControlTables:
     turn_settle_quiet_ticks: int  # ... taken as stopped after this many ticks without a pulse
     hold_at_borders: bool  # keep direction while y shows a landmark (the side sensors see posts)
     hold_below_uT: float  # ... that is, while y is below this
+    heading_from_posts: bool  # turn back by the yaw the two posts' readings show at a border
+    correction_deg_per_tick: float  # the heading one TL or TR tick turns the robot
+    max_correction_ticks: int
 
     @classmethod
     def from_config(cls, controller: ControllerConfig) -> ControlTables:
@@ -114,6 +117,13 @@ class ControlTables:
             ),
             hold_at_borders=bool(controller.hold_at_borders),
             hold_below_uT=_hold_threshold(controller.hold_below_uT),
+            heading_from_posts=bool(controller.heading_from_posts),
+            correction_deg_per_tick=_positive(
+                "controller.correction_deg_per_tick", controller.correction_deg_per_tick
+            ),
+            max_correction_ticks=_int_in(
+                "controller.max_correction_ticks", controller.max_correction_ticks, 0, None
+            ),
         )
 
     def lookup(self, td_left_us: int, td_right_us: int) -> Decision:
@@ -161,6 +171,12 @@ def _int_in(name: str, value: object, low: int, high: int | None) -> int:
         bounds = f"{low}..{'' if high is None else high}"
         raise ConfigError(f"{name} {number} is out of range {bounds}")
     return number
+
+
+def _positive(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        raise ConfigError(f"{name} {value!r} must be a number > 0")
+    return float(value)
 
 
 def _pair(name: str, value: object) -> tuple[object, object]:
