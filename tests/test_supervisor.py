@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_tables import paper_run_config, paper_tables
 
-from mazebot_lab.geometry import CELL_M, POST_M
+from mazebot_lab.geometry import CELL_M
 from mazebot_lab.link.messages import (
     HostMessage,
     NoChange,
@@ -33,6 +33,7 @@ from mazebot_lab.sim.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
 
 ROBOT = paper_run_config().robot
 PULSE_M = pulse_length_m(ROBOT)
+CFG_TABLES = paper_tables()
 SENSOR_X_M = next(s.x_m for s in ROBOT.sensors if s.name == "side_left")
 BODY_M = ROBOT.body_length_m
 
@@ -191,13 +192,14 @@ def test_the_encoders_are_reset_before_the_change_of_orientation_and_at_the_bord
 
 
 def test_a_plan_request_is_sent_once_when_more_than_half_the_body_is_in_the_new_cell() -> None:
-    # Detection at the side sensors (at the body's face), which may still be half a post
-    # (6 mm) short of the border line: L/2 - x - 0.6 = -0.6 cm of the body is in then.
-    # After a reset at the border n counted pulses guarantee n - 1 pulses of travel:
-    # 8 counted guarantee 7.06 cm more, 6.46 cm > 5.5 cm; 7 counted only 5.45 cm.
-    n = plan_request_pulses(ROBOT, 0.5)
-    assert n == 8
-    inside_m = BODY_M / 2 - SENSOR_X_M - POST_M / 2
+    # Detection at the side sensors (at the body's face), which may still be 1.6 cm
+    # (controller.detection_lead_m) short of the border line: L/2 - x - 1.6 = -1.6 cm of the
+    # body is in then. After a reset at the border n counted pulses guarantee n - 1 pulses
+    # of travel: 9 counted guarantee 8.07 cm more, 6.47 cm > 5.5 cm; 8 counted only 5.46 cm.
+    lead_m = CFG_TABLES.detection_lead_m
+    n = plan_request_pulses(ROBOT, 0.5, lead_m)
+    assert n == 9
+    inside_m = BODY_M / 2 - SENSOR_X_M - lead_m
     assert inside_m + (n - 2) * PULSE_M < BODY_M / 2 < inside_m + (n - 1) * PULSE_M
     outputs = run(controller(), Corridor(), 80, {0: [Plan(5, (0, 0, 4))]})
     requests = [m for m in messages(outputs) if isinstance(m, PlanRequest)]

@@ -38,6 +38,14 @@ forward_dir: [1, 1]          # linear displacement only forward
 front_stop_us: 60            # either front sensor below this: full stop, wait for a human
 entrance_pulses: 15          # ne for 'entrance to adjacent cell'
 plan_request_body_fraction: 0.5  # ask for plan updates once more than half the body is in
+# m: how far short of the border line the side sensors may still be when the border shows;
+# the request waits for the body to be in even then. Not in the paper (it says only "more
+# than 50 % of the robot body"). A post glints while a sensor is abeam of its 12 mm face
+# (6 mm), and a close partition read as a post within the y dip fires the rule earlier
+# still: measured over the 2741 plan requests of 200 lab runs (both controllers, seeds
+# 0-19), a 6 mm lead let 2 requests go out at 48.8 and 49.6 % of the body; 16 mm (one
+# pulse more) at no less than 59 %. Range 6-25 mm.
+detection_lead_m: 0.016
 # The paper describes no wait around a spot turn and no hold at borders: Table 4 runs
 # throughout the linear displacement. (controller=yaw_tolerant adds both.)
 turn_settle_ticks: 0

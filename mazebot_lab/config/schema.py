@@ -281,6 +281,7 @@ class ControllerConfig:
     front_stop_us: int = 60
     entrance_pulses: int = 15
     plan_request_body_fraction: float = 0.5
+    detection_lead_m: float = 0.016  # the side sensors at most this short of the border line
     # "The motions are always run separately" (section 4): after a spot turn the robot stands
     # until a tick brings no new pulse (the wheels stopped), at most this many ticks.
     turn_settle_ticks: int = 20

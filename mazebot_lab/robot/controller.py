@@ -12,7 +12,6 @@ from collections.abc import Sequence
 
 from mazebot_lab.config.schema import LocalizationConfig, RobotConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.geometry import POST_M
 from mazebot_lab.link.messages import HostMessage
 from mazebot_lab.robot.executive import Executive
 from mazebot_lab.robot.localization import BorderDetector
@@ -45,15 +44,15 @@ def detection_x_m(robot: RobotConfig) -> float:
     return sum(xs) / len(xs)
 
 
-def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
+def plan_request_pulses(robot: RobotConfig, body_fraction: float, lead_m: float) -> int:
     """Pulses past the border until more than ``body_fraction`` of the body is in the new cell.
 
-    A side sensor sees a post while it is abeam of the post's 12 mm face, so at detection
-    the side sensors may still be up to half a post short of the border line: the body part
-    inside is then L/2 - x_det - POST_M/2, and after d more it is that plus d. The encoders
-    are reset at the border wherever the discs stand, so the first pulse comes after
-    anywhere between none and one pulse of travel: n counted pulses guarantee only n - 1
-    pulses of travel. The request goes out at the first count that guarantees it.
+    The border shows when the side sensors are at most ``lead_m`` short of the border line
+    (``controller.detection_lead_m``): the body part inside is then L/2 - x_det - lead, and
+    after d more it is that plus d. The encoders are reset at the border wherever the discs
+    stand, so the first pulse comes after anywhere between none and one pulse of travel: n
+    counted pulses guarantee only n - 1 pulses of travel. The request goes out at the first
+    count that guarantees it.
     """
     length_m = robot.body_length_m
     x_det_m = detection_x_m(robot)
@@ -62,7 +61,9 @@ def plan_request_pulses(robot: RobotConfig, body_fraction: float) -> int:
             f"robot.body_length_m {length_m} must be > 0 and hold the side sensors "
             f"(x = {x_det_m} m from the centre)"
         )
-    still_needed_m = body_fraction * length_m - (length_m / 2 - x_det_m - POST_M / 2)
+    if not lead_m >= 0:
+        raise ConfigError(f"controller.detection_lead_m {lead_m} must be >= 0")
+    still_needed_m = body_fraction * length_m - (length_m / 2 - x_det_m - lead_m)
     if still_needed_m < 0:
         return 0
     return math.floor(still_needed_m / pulse_length_m(robot)) + 2
@@ -99,7 +100,9 @@ class OnboardController:
     def __init__(
         self, tables: ControlTables, localization: LocalizationConfig, robot: RobotConfig
     ) -> None:
-        request_pulses = plan_request_pulses(robot, tables.plan_request_body_fraction)
+        request_pulses = plan_request_pulses(
+            robot, tables.plan_request_body_fraction, tables.detection_lead_m
+        )
         if request_pulses > tables.entrance_pulses:
             raise ConfigError(
                 f"a plan request after {request_pulses} pulses past the border would come "

@@ -67,6 +67,7 @@ class ControlTables:
     front_stop_us: int  # either front td below this: full stop
     entrance_pulses: int  # ne of 'entrance to adjacent cell'
     plan_request_body_fraction: float  # ask for updates once this much body is in the new cell
+    detection_lead_m: float  # at detection the side sensors are at most this short of the border
     border: BorderThresholds
     turn_settle_ticks: int  # around a spot turn, wait up to this many ticks for the wheels to stop
     turn_settle_quiet_ticks: int  # ... taken as stopped after this many ticks without a pulse
@@ -108,6 +109,7 @@ class ControlTables:
             front_stop_us=front_stop_us,
             entrance_pulses=entrance_pulses,
             plan_request_body_fraction=float(fraction),
+            detection_lead_m=float(controller.detection_lead_m),
             border=_border(controller.border),
             turn_settle_ticks=_int_in(
                 "controller.turn_settle_ticks", controller.turn_settle_ticks, 0, None
