@@ -27,13 +27,20 @@ from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.summary import Summary
 
 if TYPE_CHECKING:
-    from mazebot_lab.backends.sim import DriveResult
+    from mazebot_lab.backends.sim import DriveResult, Observer
 
 
-def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -> Summary:
+def run(
+    cfg: RunConfig,
+    run_dir: Path,
+    base_dir: Path,
+    show_maze: bool = True,
+    observer: Observer | None = None,
+) -> Summary:
     """Carry out one run and write its summary.json into run_dir. Bad input raises.
 
-    ``show_maze`` prints the maze with the planned path (single runs; a sweep stays terse).
+    ``show_maze`` prints the maze with the planned path (single runs; a sweep stays terse);
+    ``observer`` watches each control tick of a simulated run (the lab console).
     """
     wall_start = time.perf_counter()
     if cfg.backend.name == "replay":  # the log holds the maze, the task and the plan
@@ -77,7 +84,7 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
                 )
             )
         if not cfg.dry_run:
-            drive(cfg, maze, task, planner, tables, summary, run_dir)
+            drive(cfg, maze, task, planner, tables, summary, run_dir, observer)
     summary.wall_time_s = time.perf_counter() - wall_start
     summary.write(run_dir)
     return summary
@@ -116,6 +123,7 @@ def drive(
     tables: ControlTables,
     summary: Summary,
     run_dir: Path,
+    observer: Observer | None = None,
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
     if cfg.backend.name != "sim":
@@ -133,10 +141,10 @@ def drive(
         recorder = Recorder(run_dir / "run.mcap", metadata)
     try:
         if recorder is None:
-            result = drive_sim(maze, cfg, task, planner, tables, rng, None)
+            result = drive_sim(maze, cfg, task, planner, tables, rng, None, observer)
         else:
             with install_signal_close(recorder):
-                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder)
+                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
     finally:
         if recorder is not None:
             recorder.close()

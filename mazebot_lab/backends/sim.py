@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.geometry import Cell, Pose, nearest_cell
-from mazebot_lab.host.plan_server import PlanServer
+from mazebot_lab.host.plan_server import PlanRecord, PlanServer
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
 from mazebot_lab.link.channel import LinkChannel
@@ -26,7 +27,9 @@ from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.controller import OnboardController
+from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
+from mazebot_lab.sim.frames import SensorFrame
 from mazebot_lab.sim.simulator import Simulator
 
 PROGRESS_EVERY_S = 5.0  # wall-clock seconds between progress lines on long runs
@@ -50,6 +53,24 @@ class DriveResult:
     link_lost: int = 0
 
 
+@dataclass(frozen=True)
+class TickView:
+    """One control tick as a watcher (the lab console) sees it: true pose, readings, plan."""
+
+    t_s: float
+    pose: Pose
+    cell: Cell
+    frame: SensorFrame
+    output: TickOutput
+    plan: PlanRecord
+    target: Cell
+    collisions: int
+
+
+# Called once per control tick; returns a target the user picked meanwhile, or None.
+Observer = Callable[[TickView], Cell | None]
+
+
 def _ns(t_s: float) -> int:
     return round(t_s * 1e9)
 
@@ -62,6 +83,7 @@ def drive_sim(
     tables: ControlTables,
     rng: np.random.Generator,
     recorder: Recorder | None,
+    observer: Observer | None = None,
 ) -> DriveResult:
     """Run until the target is reached, or stop, timeout, collision, front stop or lost."""
     sim = Simulator(maze, cfg, rng)
@@ -184,6 +206,15 @@ def drive_sim(
                 first = sim.collisions[0]
                 outcome = "collision"
                 result.detail = f"hit a {first.hit} at ({first.x_m:.3f}, {first.y_m:.3f}) m"
+        if observer is not None:
+            view = TickView(
+                t_s, truth, true_cell, frame, out, server.current, server.target, n_collisions
+            )
+            picked = observer(view)
+            if picked is not None and picked != server.target:
+                server.change_target(picked)
+                if recorder is not None:
+                    recorder.write_event(t_ns, "target_changed", str(list(picked)))
         if outcome is not None:
             break
         frame = sim.step_control(out.command)

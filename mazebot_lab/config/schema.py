@@ -330,6 +330,19 @@ class BackendConfig:
     record: bool = True
 
 
+# --------------------------------------------------------------------------- console
+
+
+@dataclass
+class ConsoleConfig:
+    """The lab console (``python -m mazebot_lab.console``): where it listens, what it offers."""
+
+    host: str = "127.0.0.1"
+    port: int = 8765  # 0 picks a free port
+    planners: list[str] = field(default_factory=lambda: ["bfs", "dijkstra", "astar"])
+    runs_dir: str = "outputs/console"  # each run started from the page gets a directory here
+
+
 # --------------------------------------------------------------------------- root
 
 
@@ -345,6 +358,7 @@ class RunConfig:
     robot: RobotConfig = field(default_factory=RobotConfig)
     backend: BackendConfig = field(default_factory=BackendConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
+    console: ConsoleConfig = field(default_factory=ConsoleConfig)
     seed: int = 0
     dry_run: bool = False
 
@@ -359,4 +373,5 @@ GROUPS: dict[str, type] = {
     "planner": PlannerConfig,
     "robot": RobotConfig,
     "backend": BackendConfig,
+    "console": ConsoleConfig,
 }

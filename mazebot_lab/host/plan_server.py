@@ -51,7 +51,11 @@ class PlanServer:
             due_cell = change.at_cell is not None and tuple(change.at_cell) == true_cell
             if due_time or due_cell:
                 self.target_changes.remove(change)
-                self.target = (int(change.target[0]), int(change.target[1]))
+                self.change_target((int(change.target[0]), int(change.target[1])))
+
+    def change_target(self, target: Cell) -> None:
+        """The user picked a new target: the next plan request (or stop) replans to it."""
+        self.target = target
 
     def answer(self, request: PlanRequest, camera: Pose) -> Plan | NoChange | None:
         """Reply to a plan request; None when no plan can be made (see ``failure``)."""
@@ -61,14 +65,18 @@ class PlanServer:
         cells = plan.route.cells
         i = request.action_index
         expected = cells[i] if i < len(cells) else None
+        on_plan = expected is not None and (
+            cell == expected or (i > 0 and cell == cells[i - 1] and self._near(camera, expected))
+        )
         if request.plan_id != plan.plan_id:
             reason = f"robot runs plan {request.plan_id}, host expects {plan.plan_id}"
-        elif cells[-1] != self.target:
-            reason = f"target changed to {list(self.target)}"
-        elif expected is None or not (
-            cell == expected or (i > 0 and cell == cells[i - 1] and self._near(camera, expected))
-        ):
+        elif not on_plan or expected is None:
             reason = f"robot seen in {list(cell)}, plan expects {list(expected or ())}"
+        elif cells[-1] != self.target:
+            # The new plan starts in the cell being entered (its rest replaces the old plan's),
+            # even when the camera still sees the robot short of that cell's border.
+            cell = expected
+            reason = f"target changed to {list(self.target)}"
         else:
             return NoChange(plan.plan_id)
         return self._replan(cell, heading, reason)
