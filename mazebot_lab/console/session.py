@@ -187,9 +187,8 @@ class LabSession:
             summary = run(cfg, record.run_dir, self.base_dir, show_maze=False, observer=watcher)
             record.outcome, record.reason = summary.outcome, summary.reason
             print(result_line(summary, record.run_dir), flush=True)
-        except RunStopped:
+        except RunStopped:  # as a run stopped by a signal: its log closed, no summary
             record.outcome, record.reason = "interrupted", "the console shut down"
-            Summary(outcome="interrupted", reason=record.reason).write(record.run_dir)
         except BAD_INPUT as exc:
             record.outcome, record.reason = "error", one_line(exc)
             Summary(outcome="error", error=record.reason).write(record.run_dir)
