@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import socket
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -213,6 +214,7 @@ def test_files_outside_the_static_folder_and_foreign_hosts_are_refused(
         (["console.prot=1"], "prot"),
         (["-m"], "unknown option '-m'"),
         (["planner=student"], "planner.entry"),
+        (["backend=replay"], "backend=replay replays a recorded log"),
     ],
 )
 def test_bad_overrides_exit_2_with_one_error_line(
@@ -221,3 +223,11 @@ def test_bad_overrides_exit_2_with_one_error_line(
     assert main(overrides) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and message in err and err.count("\n") == 1
+
+
+def test_a_port_in_use_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    with socket.create_server(("127.0.0.1", 0)) as taken:
+        port = taken.getsockname()[1]
+        assert main(["maze=lab1", f"console.port={port}"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: cannot listen on 127.0.0.1:{port}: ") and err.count("\n") == 1

@@ -55,3 +55,17 @@ def test_a_target_picked_mid_run_is_reached_and_logged(tmp_path: Path) -> None:
     changed = events[events["type"] == "target_changed"]
     assert list(changed["detail"]) == ["[1, 0]"] and list(changed.index) == [2.35]
     assert "target changed to [1, 0]" in list(events["detail"])
+
+
+def test_watching_a_run_does_not_change_it(tmp_path: Path) -> None:
+    cfg = compose_config(["maze=lab1", "seed=3"])
+    watched = run(cfg, tmp_path / "watched", ROOT, show_maze=False, observer=lambda view: None)
+    plain = run(cfg, tmp_path / "plain", ROOT, show_maze=False)
+    assert (watched.outcome, watched.frames, watched.sim_time_s) == (
+        plain.outcome,
+        plain.frames,
+        plain.sim_time_s,
+    )
+    logs = [load_log(tmp_path / name / "run.mcap") for name in ("watched", "plain")]
+    for topic in ("/truth/pose", "/sensors/reflectance", "/events"):
+        assert logs[0][topic].equals(logs[1][topic]), topic

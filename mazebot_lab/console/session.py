@@ -81,6 +81,11 @@ class LabSession:
     """One console: its config, the page's target, the planners, and at most one run going."""
 
     def __init__(self, cfg: RunConfig, base_dir: Path, hub: Hub) -> None:
+        if cfg.backend.name == "replay":
+            raise ConfigError(
+                "backend=replay replays a recorded log and takes no target: "
+                "python -m mazebot_lab.replay RUN.mcap"
+            )
         self.cfg = cfg
         self.base_dir = base_dir
         self.hub = hub
