@@ -173,6 +173,15 @@ def test_click_a_target_start_and_reach_it(browser: Any, console: Console) -> No
     assert (summary["run_dir"] / "trajectory.png").is_file()
     report = browser.find_element("css selector", "#runs li a")
     assert report.text == "report" and report.get_attribute("href").endswith("/runs/1/report")
+    # the last tick's readings, and the Table 4 cell the side readings fall in
+    side_left_us = int(text_of(browser, "td-sl").removesuffix(" us"))
+    assert 0 <= side_left_us <= 2000
+    assert len(browser.find_elements("css selector", "#table4 td.active")) == 1
+    # everything the page loaded came from the console itself
+    loaded = browser.execute_script(
+        "return performance.getEntriesByType('resource').map((e) => e.name)"
+    )
+    assert loaded and all(url.startswith(console.url) for url in loaded), loaded
 
 
 def test_a_target_changed_during_the_run_is_where_the_robot_ends(
