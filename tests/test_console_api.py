@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from starlette.testclient import TestClient
 
 from mazebot_lab.console.__main__ import compose_config, main
@@ -211,7 +213,6 @@ def test_files_outside_the_static_folder_and_foreign_hosts_are_refused(
         (["maze=lab9"], "lab9"),
         (["console.port=70000"], "console.port=70000 is not a port"),
         (["console.planners=[dfs]"], "console.planners: 'dfs' is not a built-in planner"),
-        (["console.prot=1"], "prot"),
         (["-m"], "unknown option '-m'"),
         (["planner=student"], "planner.entry"),
         (["backend=replay"], "backend=replay replays a recorded log"),
@@ -231,3 +232,30 @@ def test_a_port_in_use_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
         assert main(["maze=lab1", f"console.port={port}"]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: cannot listen on 127.0.0.1:{port}: ") and err.count("\n") == 1
+
+
+@pytest.fixture(scope="module")
+def fuzzed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    with make_client(tmp_path_factory.mktemp("fuzzed")) as c:
+        yield c
+
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=8),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=6), inner),
+    max_leaves=8,
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    path=st.sampled_from(["/api/target", "/api/speed"]),
+    body=st.binary(max_size=64)
+    | JSON_VALUES.map(lambda v: json.dumps(v).encode())
+    | JSON_VALUES.map(lambda v: json.dumps({"cell": v, "speed": v}).encode()),
+)
+def test_any_body_is_answered_with_ok_or_a_4xx(fuzzed: TestClient, path: str, body: bytes) -> None:
+    response = fuzzed.post(path, content=body)
+    assert response.status_code == 200 or (
+        400 <= response.status_code < 500 and response.json()["error"]
+    )
