@@ -3,6 +3,8 @@ every request checked, every run an ordinary run, the stream at the control rate
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import itertools
 import json
 import socket
@@ -16,6 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from starlette.testclient import TestClient
 
+from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.console.__main__ import compose_config, main
 from mazebot_lab.console.hub import Hub
 from mazebot_lab.console.server import build_app
@@ -35,8 +38,17 @@ o---o---o
 """
 
 
+@functools.cache
+def lab1() -> RunConfig:
+    return compose_config(["maze=lab1"])
+
+
 def make_client(tmp_path: Path, *overrides: str) -> TestClient:
-    cfg = compose_config(["maze=lab1", f"console.runs_dir={tmp_path}", *overrides])
+    """A console on lab1 (composed once: a session never changes its config) or on overrides."""
+    base = compose_config(["maze=lab1", *overrides]) if overrides else lab1()
+    cfg = dataclasses.replace(
+        base, console=dataclasses.replace(base.console, runs_dir=str(tmp_path))
+    )
     hub = Hub()
     return TestClient(build_app(LabSession(cfg, ROOT, hub), hub), base_url=LOCAL)
 
