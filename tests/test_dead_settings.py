@@ -33,6 +33,13 @@ SCENARIOS = {
         "backend.max_sim_time_s=6",
     ],
     "y_and_z": [*BASE, "localization=y_and_z", "backend.max_sim_time_s=8"],
+    # both axes in one reading: z's threshold times the detection
+    "y_and_z_both": [
+        *BASE,
+        "localization=y_and_z",
+        "localization.combine=both",
+        "backend.max_sim_time_s=8",
+    ],
     # a weaker left motor: the robot yaws, and its heading correction acts
     "asymmetric": [*BASE, "robot.motors.left_gain=0.85"],
 }
@@ -108,9 +115,22 @@ INERT: dict[str, tuple[str, str | None]] = {
         "with both posts needed, the posts time the detection, not the depth of the dip",
         "y_and_z",
     ),
-    "controller.linear.td_left_bins_us[1][1]": ("few readings fall near 80 us", "asymmetric"),
     "controller.linear.td_right_bins_us[1][1]": ("few readings fall near 80 us", "asymmetric"),
-    "localization.z_threshold_uT": ("read by y_and_z only", "y_and_z"),
+    **{
+        key: (
+            "moving the edge by 40 us changes a decision only for readings in the band it "
+            "moves together with the other side's reading in a column (row) whose decisions "
+            "differ there; no reading of these runs falls there (a partition 12 to 15 cm from "
+            "a sensor, which the 184 mm grid seldom puts beside one)",
+            None,
+        )
+        for key in (
+            "controller.linear.td_left_bins_us[1][1]",
+            "controller.linear.td_left_bins_us[2][1]",
+            "controller.linear.td_right_bins_us[2][1]",
+        )
+    },
+    "localization.z_threshold_uT": ("read by y_and_z only", "y_and_z_both"),
     "localization.min_pulses_between_borders": (
         "0 to 1 pulse: no border shows within a pulse of the exit's start",
         None,
@@ -135,6 +155,8 @@ PERTURB: dict[str, float | int] = {
     "controller.max_correction_ticks": 1,
     "controller.border.post_right_us[1]": 100,  # a partition within 7 cm reads as a post
     "localization.z_threshold_uT": 50.0,
+    "lighting.direct_half_power_rad": 1.0,  # sensors further off the window's axis get its light
+    "lighting.wall_height_m": 0.05,  # half-height walls shade less of the floor
 }
 
 # Keys no value but the shipped one composes, with the rule that fixes them.
@@ -172,8 +194,8 @@ def perturbed(cfg: RunConfig, key: str, value: float | int) -> Iterator[RunConfi
         i, j = (int(part.rstrip("]")) for part in key.split("[")[1:])
         if j == 0 or i == 3:
             return  # a range end (fixed), or an inner start moved with the bin before
-        changed = with_value(cfg, key, int(value) + 20)
-        yield with_value(changed, key.replace(f"[{i}][1]", f"[{i + 1}][0]"), int(value) + 21)
+        changed = with_value(cfg, key, int(value) + 40)
+        yield with_value(changed, key.replace(f"[{i}][1]", f"[{i + 1}][0]"), int(value) + 41)
         return
     for candidate in candidates(key, value):
         yield with_value(cfg, key, candidate)
