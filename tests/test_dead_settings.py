@@ -120,8 +120,9 @@ INERT: dict[str, tuple[str, str | None]] = {
         key: (
             "moving the edge by 40 us changes a decision only for readings in the band it "
             "moves together with the other side's reading in a column (row) whose decisions "
-            "differ there; no reading of these runs falls there (a partition 12 to 15 cm from "
-            "a sensor, which the 184 mm grid seldom puts beside one)",
+            "differ there (left 81-120 us with the right below 40 or above 140; left 151-190 us "
+            "with the right above 80; right 141-180 us with the left above 150), and no "
+            "reading of these runs does",
             None,
         )
         for key in (
