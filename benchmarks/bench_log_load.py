@@ -23,7 +23,7 @@ from mazebot_lab.logs.loader import load_log, load_topic, read_info
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.recover import recover
 from mazebot_lab.logs.topics import CONTROL_STATE, ENCODERS, MAGNETOMETER, REFLECTANCE
-from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 
 RESULTS = Path(__file__).parent / "results" / "log_load.json"
 PERIOD_NS = 50_000_000  # 20 Hz

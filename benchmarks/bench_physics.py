@@ -31,8 +31,8 @@ from mazebot_lab.config.store import register
 from mazebot_lab.geometry import Heading, Pose, cell_centre_m
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.frames import STOP, MotorCommand
 from mazebot_lab.sim.body import RobotBody
-from mazebot_lab.sim.frames import STOP, MotorCommand
 from mazebot_lab.sim.motors import target_speed_mps
 from mazebot_lab.sim.simulator import Simulator
 from mazebot_lab.sim.world import build_space

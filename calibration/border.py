@@ -22,11 +22,11 @@ import numpy as np
 from table3 import compose
 
 from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.frames import ControlFrame, whole_uT
 from mazebot_lab.robot.localization import BOTH_POSTS, posts_in_frame, y_and_posts
-from mazebot_lab.robot.tables import ControlTables
-from mazebot_lab.sim.frames import SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
@@ -120,7 +120,7 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
     the within_dip detector fires on and those seeing the dip and both posts at once; and
     the s range over which a side sensor reads a post (td within Table 4's 0-38/0-39)."""
     rng = np.random.default_rng(seed)
-    signal = ControlTables.from_config(cfg.controller).border
+    params = params_from_config(cfg)
     step_m = SPEED_MPS / cfg.sensors.reflectance.rate_hz
     borders = crossings_m(cfg)
     rows: list[dict[str, object]] = []
@@ -149,19 +149,18 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
                         pose = pose_at(float(t), lateral_m, north)
                         td = sensors.read(space, pose, k * 0.05, rng).td_us
                         mag_uT = mag.read(pose, rng)
-                        frame = SensorFrame(
-                            t_s=k * 0.05,
+                        frame = ControlFrame(
                             td_us=(round(td[0]), round(td[1]), round(td[2]), round(td[3])),
-                            mag_uT=(float(mag_uT[0]), float(mag_uT[1]), float(mag_uT[2])),
+                            mag_uT=(whole_uT(mag_uT[0]), whole_uT(mag_uT[1]), whole_uT(mag_uT[2])),
                             enc_left=0,
                             enc_right=0,
                         )
-                        posts = posts_in_frame(frame, signal)
+                        posts = posts_in_frame(frame, params)
                         nearest = int(np.argmin(np.abs(borders - t)))
                         s_cm = (t - borders[nearest]) * 100
                         if posts and not walled:
                             glint_s.append(float(s_cm))
-                        found, seen = y_and_posts(frame, signal, seen)  # within_dip pairing
+                        found, seen = y_and_posts(frame, params, seen)  # within_dip pairing
                         if found:
                             if abs(s_cm) <= 4.0:
                                 per_fired[nearest] += 1

@@ -25,11 +25,11 @@ import numpy as np
 from table3 import compose
 
 from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.geometry import CELL_M, Heading
 from mazebot_lab.link.messages import Plan
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.controller import OnboardController
-from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.sim.simulator import Simulator
 
 HERE = Path(__file__).resolve().parent
@@ -43,9 +43,7 @@ def one_turn(cfg: RunConfig, action: int, seed: int) -> tuple[float, float] | No
     maze = Maze.empty(3, 4)
     sim = Simulator(maze, cfg, np.random.default_rng(seed))
     frame = sim.reset((1, 0), Heading.N)
-    controller = OnboardController(
-        ControlTables.from_config(cfg.controller), cfg.localization, cfg.robot
-    )
+    controller = OnboardController(params_from_config(cfg))
     inbox = [Plan(1, (0, action, 4))]
     start: tuple[float, float] | None = None
     for _ in range(MAX_TICKS):

@@ -10,12 +10,12 @@ from hypothesis import strategies as st
 
 from mazebot_lab.geometry import Cell, Heading, step
 from mazebot_lab.planning.actions import (
-    Action,
     actions_to_cells,
     heading_after,
     heading_towards,
     path_to_actions,
 )
+from mazebot_lab.robot.actions import Action
 
 
 def test_table_1_codes_and_angles() -> None:

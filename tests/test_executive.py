@@ -6,18 +6,24 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from test_tables import paper_tables
+from test_tables import paper_run_config, paper_tables
 
+from mazebot_lab.firmware.params import controller_params
+from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.executive import Executive
-from mazebot_lab.robot.tables import Decision
-from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+from mazebot_lab.robot.frames import ControlFrame, MotorCommand
+from mazebot_lab.robot.tables import ControlTables
 
 
-def frame(front: tuple[int, int] = (500, 500), side: tuple[int, int] = (60, 60)) -> SensorFrame:
-    return SensorFrame(
-        t_s=0.0,
+def built(tables: ControlTables) -> Executive:
+    config = paper_run_config()
+    return Executive(controller_params(tables, config.localization, config.robot))
+
+
+def frame(front: tuple[int, int] = (500, 500), side: tuple[int, int] = (60, 60)) -> ControlFrame:
+    return ControlFrame(
         td_us=(front[0], front[1], side[0], side[1]),
-        mag_uT=(0.0, 20.0, -45.0),
+        mag_uT=(0, 20, -45),
         enc_left=0,
         enc_right=0,
     )
@@ -25,7 +31,7 @@ def frame(front: tuple[int, int] = (500, 500), side: tuple[int, int] = (60, 60))
 
 @pytest.fixture(scope="module")
 def executive() -> Executive:
-    return Executive(paper_tables())
+    return built(paper_tables())
 
 
 def test_turn_left_drives_the_left_wheel_back_and_the_right_forward_at_90_until_6_pulses(
@@ -89,18 +95,16 @@ def test_a_front_reading_of_59_us_stops_the_robot_60_does_not(
     assert executive.front_blocked(frame(front=front)) is blocked
 
 
-def landmark_frame(side: tuple[int, int], y_uT: float) -> SensorFrame:
-    return SensorFrame(
-        t_s=0.0, td_us=(500, 500, *side), mag_uT=(0.0, y_uT, -45.0), enc_left=0, enc_right=0
-    )
+def landmark_frame(side: tuple[int, int], y_uT: int) -> ControlFrame:
+    return ControlFrame(td_us=(500, 500, *side), mag_uT=(0, y_uT, -45), enc_left=0, enc_right=0)
 
 
 def test_passing_a_post_with_a_landmark_below_keeps_direction() -> None:
     # The leading side sensor glints on its post (0-39 us) while the other sees open space:
     # Table 4 reads "close to the right, turn left"; over a landmark the robot keeps direction.
-    holding = Executive(paper_tables())
-    literal = Executive(dataclasses.replace(paper_tables(), hold_at_borders=False))
-    assert holding.linear(landmark_frame((300, 10), -400.0))[1] is Decision.KD
-    assert literal.linear(landmark_frame((300, 10), -400.0))[1] is Decision.TL
+    holding = built(paper_tables())
+    literal = built(dataclasses.replace(paper_tables(), hold_at_borders=False))
+    assert holding.linear(landmark_frame((300, 10), -400))[1] is Decision.KD
+    assert literal.linear(landmark_frame((300, 10), -400))[1] is Decision.TL
     # away from a landmark the same readings steer as Table 4 says
-    assert holding.linear(landmark_frame((300, 10), 20.0))[1] is Decision.TL
+    assert holding.linear(landmark_frame((300, 10), 20))[1] is Decision.TL

@@ -9,36 +9,38 @@ from test_tables import paper_run_config, paper_tables
 
 from mazebot_lab.config.schema import LocalizationConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.robot.controller import pulse_length_m
+from mazebot_lab.firmware.params import controller_params, pulse_length_m
+from mazebot_lab.robot.frames import ControlFrame, SensorFrame
 from mazebot_lab.robot.localization import BorderDetector
-from mazebot_lab.sim.frames import SensorFrame
 
 POSTS = (10, 12)  # both side sensors between the border's posts
 MIDDLE = (60, 60)  # side partitions at the middle of a cell
+ROBOT = paper_run_config().robot
 
 
-def frame(y_uT: float, side: tuple[int, int], z_uT: float = -45.0) -> SensorFrame:
-    return SensorFrame(
+def frame(y_uT: float, side: tuple[int, int], z_uT: float = -45.0) -> ControlFrame:
+    sensed = SensorFrame(
         t_s=0.0,
         td_us=(500, 500, side[0], side[1]),
         mag_uT=(0.0, y_uT, z_uT),
         enc_left=0,
         enc_right=0,
     )
+    return ControlFrame.of(sensed)
 
 
 def detector(strategy: str, min_pulses: int = 0, pairing: str = "within_dip") -> BorderDetector:
     localization = LocalizationConfig(
         strategy=strategy, min_pulses_between_borders=min_pulses, post_pairing=pairing
     )
-    return BorderDetector.from_config(paper_tables().border, localization)
+    return BorderDetector(controller_params(paper_tables(), localization, ROBOT))
 
 
-def sees_border(d: BorderDetector, f: SensorFrame, pulse_sum: int = 10) -> bool:
+def sees_border(d: BorderDetector, f: ControlFrame, pulse_sum: int = 10) -> bool:
     return d.detect(f, pulse_sum)[0]
 
 
-def first_border(d: BorderDetector, frames: list[SensorFrame]) -> int | None:
+def first_border(d: BorderDetector, frames: list[ControlFrame]) -> int | None:
     """The reading at which a run of frames shows the border (the state carried along)."""
     seen = 0
     for i, f in enumerate(frames):
@@ -97,7 +99,7 @@ def test_the_shipped_debounce_does_not_suppress_a_real_border() -> None:
     assert config.localization.min_pulses_between_borders < sensors_to_border_pulses - 3
     for strategy in ("y_and_posts", "y_and_z"):
         loaded = dataclasses.replace(config.localization, strategy=strategy)
-        shipped = BorderDetector.from_config(paper_tables().border, loaded)
+        shipped = BorderDetector(controller_params(paper_tables(), loaded, ROBOT))
         assert sees_border(shipped, frame(-500.0, (8, 4)), pulse_sum=0)
 
 
@@ -141,4 +143,4 @@ def test_an_unknown_post_pairing_is_refused_by_name() -> None:
 def test_an_unknown_border_reference_is_refused_by_name() -> None:
     loaded = dataclasses.replace(paper_run_config().localization, border_at="first_post")
     with pytest.raises(ConfigError, match="'first_post' is not one of detection, midpoint"):
-        BorderDetector.from_config(paper_tables().border, loaded)
+        BorderDetector(controller_params(paper_tables(), loaded, ROBOT))

@@ -41,7 +41,7 @@ from mazebot_lab.logs.topics import (
     TRUTH_POSE,
 )
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 
 META = {"config": "maze:\n  name: lab3\nseed: 7\n", "seed": "7"}
 

@@ -8,7 +8,7 @@ import pytest
 
 from mazebot_lab.config.schema import MotorConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.sim.frames import STOP, MotorCommand
+from mazebot_lab.robot.frames import STOP, MotorCommand
 from mazebot_lab.sim.motors import (
     MotorState,
     check_command,

@@ -16,8 +16,8 @@ from mazebot_lab.config.store import register
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Heading, cell_centre_m
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.frames import STOP, MotorCommand, SensorFrame
 from mazebot_lab.sim.body import CONTACT_SLOP_M
-from mazebot_lab.sim.frames import STOP, MotorCommand, SensorFrame
 from mazebot_lab.sim.simulator import Simulator
 
 OPEN = Maze.empty(3, 3)

@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_tables import paper_run_config, paper_tables
 
+from mazebot_lab.firmware.params import controller_params, plan_request_pulses, pulse_length_m
 from mazebot_lab.geometry import CELL_M
 from mazebot_lab.link.messages import (
     HostMessage,
@@ -27,9 +28,10 @@ from mazebot_lab.link.messages import (
     Resume,
     Stopped,
 )
-from mazebot_lab.robot.controller import OnboardController, plan_request_pulses, pulse_length_m
-from mazebot_lab.robot.supervisor import Operation, TickOutput
-from mazebot_lab.sim.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
+from mazebot_lab.robot.controller import OnboardController
+from mazebot_lab.robot.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
+from mazebot_lab.robot.operation import Operation
+from mazebot_lab.robot.supervisor import TickOutput
 
 ROBOT = paper_run_config().robot
 PULSE_M = pulse_length_m(ROBOT)
@@ -82,7 +84,7 @@ def controller(
     tables = dataclasses.replace(
         paper_tables(), turn_settle_ticks=settle_ticks, turn_settle_quiet_ticks=quiet_ticks
     )
-    return OnboardController(tables, localization, ROBOT)
+    return OnboardController(controller_params(tables, localization, ROBOT))
 
 
 def run(
@@ -324,7 +326,7 @@ def test_same_inputs_give_the_same_outputs() -> None:
 def test_the_state_is_a_copy_to_inspect() -> None:
     robot = controller()
     run(robot, Corridor(), 1, {0: [Plan(1, (1, 4))]})
-    state = robot.snapshot()
+    state = robot.state
     assert state.operation is Operation.CHANGE_ORIENTATION
     assert (state.reset_left, state.reset_right) == (100, 200)
     state.operation = Operation.IDLE
@@ -385,7 +387,7 @@ def test_any_frames_and_messages_keep_the_state_machine_consistent(
         requests_since_border += sum(isinstance(m, PlanRequest) for m in out.outbox)
         assert requests_since_border <= 1
         state = robot.state
-        assert -1 <= state.action_index < max(len(state.actions), 1)
+        assert -1 <= state.action_index < max(len(state.plan), 1)
 
 
 def test_with_settling_the_robot_stands_before_and_after_a_spot_turn() -> None:
@@ -439,7 +441,7 @@ def test_the_entrance_counts_from_midway_between_a_yawed_robots_two_posts(
 ) -> None:
     localization = dataclasses.replace(paper_run_config().localization, border_at=border_at)
     tables = dataclasses.replace(paper_tables(), turn_settle_ticks=0)
-    robot = OnboardController(tables, localization, ROBOT)
+    robot = OnboardController(controller_params(tables, localization, ROBOT))
     # The right post at tick 3, the left one at tick 5, both inside one dip.
     readings = {3: (-350.0, (300, 20)), 4: (-420.0, (300, 60)), 5: (-380.0, (10, 60))}
     outputs = []

@@ -13,7 +13,8 @@ from mazebot_lab.config.build import build_run_config
 from mazebot_lab.config.schema import ControllerConfig, RunConfig
 from mazebot_lab.config.store import register
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.robot.tables import ControlTables, Decision
+from mazebot_lab.robot.actions import Decision
+from mazebot_lab.robot.tables import ControlTables
 
 
 @cache

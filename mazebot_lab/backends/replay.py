@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from mazebot_lab.config.from_log import run_config_from_yaml
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.link.messages import (
     HostMessage,
     NoChange,
@@ -44,9 +45,8 @@ from mazebot_lab.logs.topics import (
     TOPICS,
 )
 from mazebot_lab.robot.controller import OnboardController
+from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
-from mazebot_lab.robot.tables import ControlTables
-from mazebot_lab.sim.frames import SensorFrame
 from mazebot_lab.summary import OUTCOMES
 
 if TYPE_CHECKING:
@@ -153,9 +153,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         raise LogError(f"the config in {str(path)!r} does not fit this version: {e}") from None
     if overrides:
         cfg = run_config_from_yaml(config_yaml, overrides)
-    controller = OnboardController(
-        ControlTables.from_config(cfg.controller), cfg.localization, cfg.robot
-    )
+    controller = OnboardController(params_from_config(cfg))
     truncated = _is_truncated(path)
     topics = load_log(path, (*REQUIRED_TOPICS, LINK, EVENTS))
     missing = [t for t in REQUIRED_TOPICS if t not in topics]

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.firmware.params import controller_params
 from mazebot_lab.geometry import Cell, Pose, nearest_cell
 from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.route import RoutePlanner
@@ -66,7 +67,7 @@ def drive_sim(
     """Run until the target is reached, or stop, timeout, collision, front stop or lost."""
     sim = Simulator(maze, cfg, rng)
     frame = sim.reset(task.start, task.heading)
-    controller = OnboardController(tables, cfg.localization, cfg.robot)
+    controller = OnboardController(controller_params(tables, cfg.localization, cfg.robot))
     link = cfg.backend.link
     to_robot: LinkChannel[HostMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
     to_host: LinkChannel[RobotMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)

@@ -12,9 +12,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal, TypeVar
 
+from mazebot_lab.robot.actions import ACTION_CODES
+
 PLAN_ID_MAX = 65535  # a uint16 on the firmware
 ACTION_INDEX_MAX = 65535
-ACTION_CODES = frozenset({0, 1, 2, 3, 4})  # Table 1
 
 FinishReason = Literal["stop", "actions_ran_out"]
 StopReason = Literal["front_stop"]

@@ -49,7 +49,7 @@ from mazebot_lab.logs.topics import (
     TRUTH_POSE,
 )
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.sim.frames import MotorCommand, SensorFrame
+from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 
 LIBRARY = f"mazebot_lab/{__version__}"
 _SENSOR_NAMES = ("front_left", "front_right", "side_left", "side_right")

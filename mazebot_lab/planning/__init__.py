@@ -1,7 +1,6 @@
 """Planning: the paper's planner interface, built-in planners, student routines, Table 1."""
 
 from mazebot_lab.planning.actions import (
-    Action,
     actions_to_cells,
     heading_after,
     heading_towards,
@@ -12,6 +11,7 @@ from mazebot_lab.planning.builtin import bfs, dijkstra, make_astar
 from mazebot_lab.planning.select import PLANNER_NAMES, get_planner
 from mazebot_lab.planning.student import load_entry
 from mazebot_lab.planning.validate import call_planner, check_reachable, validate_plan
+from mazebot_lab.robot.actions import Action
 
 __all__ = [
     "PLANNER_NAMES",

@@ -1,36 +1,14 @@
-"""Table 1: one action code per cell of a path, and back from codes to cells."""
+"""Table 1: one action code per cell of a path, and back from codes to cells.
+
+The codes themselves are the robot's (``mazebot_lab.robot.actions.Action``).
+"""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator, Sequence
-from enum import IntEnum
 
 from mazebot_lab.geometry import Cell, Heading, step
-
-
-class Action(IntEnum):
-    """The paper's action codes (Table 1)."""
-
-    KEEP = 0
-    LEFT = 1
-    RIGHT = 2
-    BACK = 3
-    STOP = 4
-
-    @property
-    def quarter_turns_clockwise(self) -> int:
-        return (0, -1, 1, 2, 0)[self]
-
-    @property
-    def theta_r_rad(self) -> float:
-        """The turn angle thetaR as Table 1 gives it.
-
-        The paper's sign: turn left is -pi/2, so its thetaR is clockwise-positive, unlike the
-        maze frame's counter-clockwise theta. Kept as published.
-        """
-        return self.quarter_turns_clockwise * (math.pi / 2)
-
+from mazebot_lab.robot.actions import Action
 
 # A turn of k quarter turns clockwise (mod 4) -> the action that makes it.
 _TURN_ACTION = {0: Action.KEEP, 1: Action.RIGHT, 2: Action.BACK, 3: Action.LEFT}

@@ -1,16 +1,5 @@
-"""The robot's onboard control logic: supervisor, executive, border detection, tables."""
+"""The robot's onboard control logic: frames, supervisor, executive, border detection, tables.
 
-from mazebot_lab.robot.controller import OnboardController, plan_request_pulses
-from mazebot_lab.robot.supervisor import ControllerEvent, ControllerState, Operation, TickOutput
-from mazebot_lab.robot.tables import ControlTables, Decision
-
-__all__ = [
-    "ControlTables",
-    "ControllerEvent",
-    "ControllerState",
-    "Decision",
-    "OnboardController",
-    "Operation",
-    "TickOutput",
-    "plan_request_pulses",
-]
+The package imports nothing itself, so the link's messages can take Table 1's codes from
+``robot.actions`` while the supervisor takes the messages from ``link``.
+"""

@@ -19,16 +19,19 @@ command carries each wheel's ne as an encoder total, and an entrance that ends i
 or a stop carries the sum (``MotorCommand.stop_*_at``). The tick then sees the count
 reached and moves on. With ``localization.border_at=midpoint`` the reset at a border is
 placed halfway between the readings that saw its first and its second post.
+
+Everything here is integers and fixed-size: the state is ``mb_state_t`` of the firmware's
+control core (``firmware/core/mb_supervisor.c``), which follows this module line by line;
+the events are codes with integer arguments (``robot.events``), at most MAX_EVENTS a tick.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
-from enum import StrEnum
-from typing import NamedTuple
+from dataclasses import dataclass, field, replace
 
 from mazebot_lab.link.messages import (
+    FINISH_REASONS,
     FinishReason,
     HostMessage,
     NoChange,
@@ -39,39 +42,33 @@ from mazebot_lab.link.messages import (
     RobotMessage,
     Stopped,
 )
+from mazebot_lab.robot.actions import Action, Decision
+from mazebot_lab.robot.events import (
+    IN_CELL_ENTERED,
+    IN_NEXT_CELL,
+    IN_THIS_CELL,
+    STARTS_HERE,
+    ControllerEvent,
+    EventCode,
+)
 from mazebot_lab.robot.executive import Executive
+from mazebot_lab.robot.frames import NO_LIMIT, STOP, ControlFrame, MotorCommand
 from mazebot_lab.robot.localization import BorderDetector
-from mazebot_lab.robot.tables import KEEP_DIRECTION, STOP_ACTION, Decision
-from mazebot_lab.sim.frames import NO_LIMIT, STOP, MotorCommand, SensorFrame
+from mazebot_lab.robot.operation import Operation
+from mazebot_lab.robot.params import ControllerParams
+from mazebot_lab.robot.plan import PLAN_CAPACITY, PlanBuffer
 
-
-class Operation(StrEnum):
-    """The supervising level's operations, as the log's /control/state ``operation``."""
-
-    CHANGE_ORIENTATION = "change_orientation"
-    EXIT_CELL = "exit_cell"
-    ENTER_CELL = "enter_cell"
-    IDLE = "idle"
-    STOPPED = "stopped"
-
-
-class ControllerEvent(NamedTuple):
-    """Something worth a line in the log's /events: ``type`` and a short ``detail``.
-
-    Types: border_detected, front_stop, plan_request, plan_finished, plan_received, resumed.
-    """
-
-    type: str
-    detail: str
+MAX_EVENTS = 8  # events kept per tick (mb_output_t.events); more are dropped
+MAX_OUTBOX = 4  # messages sent per tick (mb_output_t.outbox); a tick sends at most 3
 
 
 @dataclass(slots=True)
 class ControllerState:
-    """All the controller remembers between ticks (a fixed, small struct on the firmware)."""
+    """All the controller remembers between ticks (``mb_state_t``: a fixed, small struct)."""
 
     operation: Operation = Operation.IDLE
     plan_id: int = 0
-    actions: tuple[int, ...] = ()
+    plan: PlanBuffer = field(default_factory=PlanBuffer)
     # The plan's cell the robot is in (from the border on: the cell being entered). -1 after a
     # plan replaced the rest mid-turn or during the exit: that plan starts in the next cell.
     action_index: int = 0
@@ -88,6 +85,9 @@ class ControllerState:
     first_post_right: int = 0
     plan_requested: bool = False  # a plan request went out for the cell being entered
     resume_operation: Operation = Operation.IDLE  # what a Resume returns to after a front stop
+
+    def copy(self) -> ControllerState:
+        return replace(self, plan=self.plan.copy())
 
 
 @dataclass(frozen=True, slots=True)
@@ -111,21 +111,13 @@ _LINEAR = (Operation.EXIT_CELL, Operation.ENTER_CELL)
 class Supervisor:
     """The state machine; deterministic: the same frames and messages give the same outputs."""
 
-    def __init__(
-        self,
-        executive: Executive,
-        detector: BorderDetector,
-        entrance_pulses: int,
-        plan_request_pulses: int,
-        turn_settle_ticks: int = 0,
-        turn_settle_quiet_ticks: int = 1,
-    ) -> None:
-        self._executive = executive
-        self._detector = detector
-        self._entrance_sum = 2 * entrance_pulses
-        self._request_sum = 2 * plan_request_pulses
-        self._settle_ticks = turn_settle_ticks
-        self._quiet_ticks = turn_settle_quiet_ticks
+    def __init__(self, params: ControllerParams) -> None:
+        self._executive = Executive(params)
+        self._detector = BorderDetector(params)
+        self._entrance_sum = 2 * params.entrance_pulses
+        self._request_sum = 2 * params.plan_request_pulses
+        self._settle_ticks = params.turn_settle_ticks
+        self._quiet_ticks = params.turn_settle_quiet_ticks
         self._state = ControllerState()
         self._events: list[ControllerEvent] = []
         self._outbox: list[RobotMessage] = []
@@ -133,9 +125,9 @@ class Supervisor:
     @property
     def state(self) -> ControllerState:
         """A copy of the current state."""
-        return replace(self._state)
+        return self._state.copy()
 
-    def step(self, frame: SensorFrame, inbox: Sequence[HostMessage]) -> TickOutput:
+    def step(self, frame: ControlFrame, inbox: Sequence[HostMessage]) -> TickOutput:
         """One control tick: messages first, then the current operation on ``frame``."""
         self._events.clear()
         self._outbox.clear()
@@ -155,28 +147,37 @@ class Supervisor:
             events=tuple(self._events),
         )
 
+    def _emit(self, code: EventCode, *args: int) -> None:
+        if len(self._events) < MAX_EVENTS:
+            self._events.append(ControllerEvent(code, args))
+
+    def _send(self, message: RobotMessage) -> None:
+        if len(self._outbox) < MAX_OUTBOX:
+            self._outbox.append(message)
+
     # ------------------------------------------------------------------ link messages
 
-    def _receive(self, message: HostMessage, frame: SensorFrame) -> None:
+    def _receive(self, message: HostMessage, frame: ControlFrame) -> None:
         s = self._state
         if isinstance(message, Plan):
             self._adopt(message, frame)
         elif isinstance(message, Resume):
             if s.operation is Operation.STOPPED:
                 s.operation = s.resume_operation
-                self._events.append(ControllerEvent("resumed", s.operation.value))
+                self._emit(EventCode.RESUMED, s.operation.code)
         elif isinstance(message, NoChange):
             pass  # the plan stands; nothing to do
 
-    def _adopt(self, plan: Plan, frame: SensorFrame) -> None:
+    def _adopt(self, plan: Plan, frame: ControlFrame) -> None:
         s = self._state
-        s.plan_id, s.actions = plan.plan_id, plan.actions
+        if not s.plan.load(plan.actions):
+            self._emit(EventCode.PLAN_REJECTED, plan.plan_id, len(plan.actions), PLAN_CAPACITY)
+            return
+        s.plan_id = plan.plan_id
         if s.operation in (Operation.IDLE, Operation.STOPPED):
             # A reactivation by the host: the loop opens here with 'change orientation'.
             s.action_index = 0
-            self._events.append(
-                ControllerEvent("plan_received", f"plan {plan.plan_id} starts here")
-            )
+            self._emit(EventCode.PLAN_RECEIVED, plan.plan_id, STARTS_HERE)
             self._begin_change_orientation(frame)
             return
         turn_not_started = s.operation is Operation.CHANGE_ORIENTATION and (
@@ -185,22 +186,20 @@ class Supervisor:
         if turn_not_started:
             # No wheel has counted a pulse of this cell's turn: the new plan's turn replaces it.
             s.action_index = 0
-            s.turn_action = plan.actions[0]
-            where = "in this cell"
+            s.turn_action = s.plan[0]
+            where = IN_THIS_CELL
         elif s.operation is Operation.ENTER_CELL:
             s.action_index = 0
-            where = "in the cell being entered"
+            where = IN_CELL_ENTERED
         else:
             # Mid-turn or leaving the cell: this cell's action goes on, the plan starts next.
             s.action_index = -1
-            where = "in the next cell"
-        self._events.append(
-            ControllerEvent("plan_received", f"plan {plan.plan_id} replaces the rest {where}")
-        )
+            where = IN_NEXT_CELL
+        self._emit(EventCode.PLAN_RECEIVED, plan.plan_id, where)
 
     # ------------------------------------------------------------------ operations
 
-    def _run(self, frame: SensorFrame) -> tuple[MotorCommand, Decision | None]:
+    def _run(self, frame: ControlFrame) -> tuple[MotorCommand, Decision | None]:
         s = self._state
         left = frame.enc_left - s.reset_left
         right = frame.enc_right - s.reset_right
@@ -228,19 +227,17 @@ class Supervisor:
             if self._settling():
                 return STOP, None
             # At -1 a new plan replaced the rest of the old one and starts in the next cell.
-            if s.action_index >= 0 and s.turn_action == STOP_ACTION:
+            if s.action_index >= 0 and s.turn_action == Action.STOP:
                 return self._finish("stop")
-            if s.action_index >= 0 and s.action_index + 1 >= len(s.actions):
+            if s.action_index >= 0 and s.action_index + 1 >= len(s.plan):
                 return self._finish("actions_ran_out")
             s.operation = Operation.EXIT_CELL
             s.exit_start_sum = left + right
             s.posts_seen = 0
         if s.operation in _LINEAR and self._executive.front_blocked(frame):
             s.resume_operation, s.operation = s.operation, Operation.STOPPED
-            self._outbox.append(Stopped("front_stop"))
-            self._events.append(
-                ControllerEvent("front_stop", f"front td {frame.td_us[0]}, {frame.td_us[1]} us")
-            )
+            self._send(Stopped("front_stop"))
+            self._emit(EventCode.FRONT_STOP, frame.td_us[0], frame.td_us[1])
             return STOP, None
         if s.operation is Operation.EXIT_CELL and self._border(frame, left + right):
             self._reset(frame)
@@ -253,21 +250,14 @@ class Supervisor:
             s.action_index += 1
             s.plan_requested = False
             s.operation = Operation.ENTER_CELL
+            _, y_uT, z_uT = frame.mag_uT
             _, _, td_left, td_right = frame.td_us
-            self._events.append(
-                ControllerEvent(
-                    "border_detected",
-                    f"entering plan cell {s.action_index}: y {frame.mag_uT[1]:.0f} uT, "
-                    f"z {frame.mag_uT[2]:.0f} uT, tdL {td_left} us, tdR {td_right} us",
-                )
-            )
+            self._emit(EventCode.BORDER_DETECTED, s.action_index, y_uT, z_uT, td_left, td_right)
         if s.operation is Operation.ENTER_CELL:
             if not s.plan_requested and left + right >= self._request_sum:
                 s.plan_requested = True
-                self._outbox.append(PlanRequest(s.plan_id, s.action_index))
-                self._events.append(
-                    ControllerEvent("plan_request", f"plan {s.plan_id} cell {s.action_index}")
-                )
+                self._send(PlanRequest(s.plan_id, s.action_index))
+                self._emit(EventCode.PLAN_REQUEST, s.plan_id, s.action_index)
             if left + right >= self._entrance_sum:
                 self._begin_change_orientation(frame)
                 # The new cell's turn starts this tick; a 'keep direction' falls through to
@@ -275,7 +265,7 @@ class Supervisor:
                 return self._run(frame)
         if s.operation is Operation.ENTER_CELL:
             command, decision = self._executive.linear(frame)
-            if self._action_code() == KEEP_DIRECTION:
+            if self._action_code() == Action.KEEP:
                 return command, decision  # drives on through the centre into the next exit
             # The robot stops at the centre to turn: the main loop cuts both wheels at ne.
             limit = s.reset_left + s.reset_right + self._entrance_sum
@@ -293,7 +283,7 @@ class Supervisor:
         s.settle_ticks += 1
         return True
 
-    def _border(self, frame: SensorFrame, pulse_sum: int) -> bool:
+    def _border(self, frame: ControlFrame, pulse_sum: int) -> bool:
         s = self._state
         before = s.posts_seen
         found, s.posts_seen = self._detector.detect(
@@ -303,33 +293,31 @@ class Supervisor:
             s.first_post_left, s.first_post_right = frame.enc_left, frame.enc_right
         return found
 
-    def _begin_change_orientation(self, frame: SensorFrame) -> None:
+    def _begin_change_orientation(self, frame: ControlFrame) -> None:
         s = self._state
         self._reset(frame)
-        s.turn_action = s.actions[s.action_index]
+        s.turn_action = s.plan[s.action_index]
         # A turn waits for the robot to stand (-1: at least one tick); keep and stop do not.
         turning = any(self._executive.turn_pulses(s.turn_action))
         s.turn_seen, s.settle_ticks, s.quiet_ticks = (-1, -1), 0, 0
         s.turn_started = not turning
         s.operation = Operation.CHANGE_ORIENTATION
 
-    def _reset(self, frame: SensorFrame) -> None:
+    def _reset(self, frame: ControlFrame) -> None:
         self._state.reset_left = frame.enc_left
         self._state.reset_right = frame.enc_right
 
     def _finish(self, reason: FinishReason) -> tuple[MotorCommand, None]:
         s = self._state
         s.operation = Operation.IDLE
-        self._outbox.append(PlanFinished(s.plan_id, s.action_index, reason))
-        self._events.append(
-            ControllerEvent("plan_finished", f"plan {s.plan_id} cell {s.action_index}: {reason}")
-        )
+        self._send(PlanFinished(s.plan_id, s.action_index, reason))
+        self._emit(EventCode.PLAN_FINISHED, s.plan_id, s.action_index, FINISH_REASONS.index(reason))
         return STOP, None
 
     def _action_code(self) -> int | None:
         s = self._state
         if s.operation is Operation.CHANGE_ORIENTATION:
             return s.turn_action
-        if 0 <= s.action_index < len(s.actions):
-            return s.actions[s.action_index]
+        if 0 <= s.action_index < len(s.plan):
+            return s.plan[s.action_index]
         return None

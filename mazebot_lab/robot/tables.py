@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from enum import StrEnum
 from types import MappingProxyType
 from typing import Any, TypeGuard
 
@@ -17,22 +16,12 @@ import numpy.typing as npt
 
 from mazebot_lab.config.schema import BorderConfig, ControllerConfig
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.robot.actions import ACTION_CODES, Action, Decision
 
 TD_MAX_US = 2000  # QTR RC timeout: the reflective sensors read 0..2000 us
 DUTY_MAX = 255  # 8-bit PWM on pins 9 and 10
 FLUX_RANGE_UT = 800.0  # HMC5883L range in the paper's units
-ACTION_CODES = (0, 1, 2, 3, 4)  # Table 1: keep, left, right, back, stop
-KEEP_DIRECTION = 0
-STOP_ACTION = 4
 IMPLEMENTATIONS = ("python", "firmware")
-
-
-class Decision(StrEnum):
-    """Table 4's control actions for linear displacement."""
-
-    KD = "KD"  # keep direction (robot in the middle, or position unknown)
-    TL = "TL"  # turn left (close to the right border)
-    TR = "TR"  # turn right (close to the left border)
 
 
 @dataclass(frozen=True, slots=True)
@@ -210,9 +199,9 @@ def _spot_turns(controller: ControllerConfig) -> tuple[SpotTurnSetting, ...]:
     missing = [code for code in ACTION_CODES if code not in by_action]
     if missing:
         raise ConfigError(f"controller.spot_turns has no entry for action {missing} (Table 2)")
-    if by_action[STOP_ACTION].pulses != (0, 0):
+    if by_action[Action.STOP].pulses != (0, 0):
         raise ConfigError(
-            f"controller.spot_turns action 4 (stop) pulses {list(by_action[STOP_ACTION].pulses)} "
+            f"controller.spot_turns action 4 (stop) pulses {list(by_action[Action.STOP].pulses)} "
             "must be [0, 0]: the robot does not turn on 'stop'"
         )
     return tuple(by_action[code] for code in ACTION_CODES)

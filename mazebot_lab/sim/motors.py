@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from mazebot_lab.config.schema import MotorConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.sim.frames import NO_LIMIT, MotorCommand
+from mazebot_lab.robot.frames import NO_LIMIT, MotorCommand
 
 DUTY_MAX = 255
 

@@ -18,6 +18,7 @@ from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Cell, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.frames import NO_LIMIT, MotorCommand, SensorFrame
 from mazebot_lab.sim.body import Collision, RobotBody
 from mazebot_lab.sim.camera import CameraReading, observe
 from mazebot_lab.sim.encoders import (
@@ -28,7 +29,6 @@ from mazebot_lab.sim.encoders import (
     pulse_m,
     segments_per_m,
 )
-from mazebot_lab.sim.frames import NO_LIMIT, MotorCommand, SensorFrame
 from mazebot_lab.sim.magnetometer import Magnetometer
 from mazebot_lab.sim.motors import MotorState, check_command, check_motor_config, motor_steps
 from mazebot_lab.sim.reflectance import ReflectanceArray

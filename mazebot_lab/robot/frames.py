@@ -1,7 +1,8 @@
 """What crosses the boundary between the onboard controller and the robot's hardware.
 
 A ``SensorFrame`` is what the robot senses at one control tick (20 Hz); a ``MotorCommand``
-is what the controller drives the L293D inputs with until the next tick. Pure data, the
+is what the controller drives the L293D inputs with until the next tick; a ``ControlFrame``
+is the frame in integers, as the control core (Python or C) reads it. Pure data, the
 paper's units: td in us (QTR RC, 4 us timer resolution), flux in uT, encoder pulses.
 
 The encoders are counted by polling in the main loop (section 3.3), which runs far faster
@@ -13,6 +14,7 @@ on, as in ``SensorFrame``); ``NO_LIMIT`` means none.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 NO_LIMIT = -1  # a pulse limit that is not set
@@ -62,3 +64,29 @@ class SensorFrame:
     enc_left: int  # pulses counted since power-on, single channel (no direction)
     enc_right: int
     td_off_us: tuple[int, int, int, int] | None = None  # emitters-off reading (on_and_off)
+
+
+INT16_MAX = 32767
+
+
+def whole_uT(flux_uT: float) -> int:
+    """A flux to the nearest whole uT, within int16 (the core's unit; the HMC5883L's
+    resolution at its 8.1 Ga range is 0.44 uT, so a whole uT loses nothing it resolves)."""
+    return max(-INT16_MAX, min(INT16_MAX, math.floor(flux_uT + 0.5)))
+
+
+@dataclass(frozen=True, slots=True)
+class ControlFrame:
+    """A ``SensorFrame`` as the control core reads it, integers only (``mb_frame_t``)."""
+
+    td_us: tuple[int, int, int, int]  # front_left, front_right, side_left, side_right
+    mag_uT: tuple[int, int, int]  # whole uT
+    enc_left: int  # encoder totals
+    enc_right: int
+
+    @classmethod
+    def of(cls, frame: SensorFrame) -> ControlFrame:
+        x, y, z = frame.mag_uT
+        return cls(
+            frame.td_us, (whole_uT(x), whole_uT(y), whole_uT(z)), frame.enc_left, frame.enc_right
+        )
