@@ -3,8 +3,9 @@
 The log's frames and received link messages go to a controller built from the log's own
 config, changed by ``--set KEY=VALUE`` (say another Table 4). Exit status 0 when every tick
 agrees, 1 when some differ (the first is shown), 2 for a bad file or argument (one
-``error: ...`` line). ``--plot OUT.png`` draws the recorded trajectory with the differing
-ticks marked.
+``error: ...`` line). ``--controller python|firmware`` replays through that implementation
+(the firmware's control core built for the host), whichever the log ran. ``--plot
+OUT.png`` draws the recorded trajectory with the differing ticks marked.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from mazebot_lab.logs.loader import load_log
 from mazebot_lab.logs.recorder import git_commit
 from mazebot_lab.logs.topics import CAMERA_POSE, MAZE, TRUTH_POSE
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.tables import IMPLEMENTATIONS
 
 EXIT_AGREED, EXIT_DIVERGED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -34,7 +36,8 @@ def describe(report: ReplayReport) -> str:
     changed = f" with {' '.join(report.overrides)}" if report.overrides else ""
     part = " (truncated log: its whole ticks)" if report.truncated else ""
     head = (
-        f"{report.path}: replayed {report.ticks} ticks{part}{changed}; "
+        f"{report.path}: replayed {report.ticks} ticks{part}{changed} through the "
+        f"{report.implementation} controller; "
         f"recorded outcome {report.recorded_outcome}"
     )
     first = report.first_divergence
@@ -133,6 +136,11 @@ def _parser() -> argparse.ArgumentParser:
         help="change the logged config for the replay, e.g. "
         "'controller.linear.table=[[KD,KD,KD,KD],[KD,KD,KD,KD],[KD,KD,KD,KD],[KD,KD,KD,KD]]'",
     )
+    parser.add_argument(
+        "--controller",
+        choices=IMPLEMENTATIONS,
+        help="the implementation to replay through (default: the one the log ran)",
+    )
     parser.add_argument("--plot", type=Path, metavar="OUT.png", help="draw the trajectory")
     return parser
 
@@ -140,7 +148,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        report = replay_log(args.log, args.overrides)
+        report = replay_log(args.log, args.overrides, args.controller)
         if args.plot is not None:
             plot_replay(report, args.plot)
     except BadInputError as e:

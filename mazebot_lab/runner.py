@@ -14,6 +14,7 @@ import pandas as pd
 from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import BadInputError, InvalidPlanError
+from mazebot_lab.firmware.select import controller_metadata
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.logs.recorder import Recorder, install_signal_close
@@ -130,6 +131,7 @@ def drive(
     recorder = None
     if cfg.backend.record:
         metadata = {META_CONFIG: to_yaml(cfg), META_SEED: str(cfg.seed)}
+        metadata.update(controller_metadata(cfg.controller.implementation))
         recorder = Recorder(run_dir / "run.mcap", metadata)
     try:
         if recorder is None:

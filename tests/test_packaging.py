@@ -20,7 +20,12 @@ def test_every_package_is_listed_in_pyproject() -> None:
     found = {
         ".".join(p.parent.relative_to(ROOT).parts)
         for p in (ROOT / "mazebot_lab").rglob("__init__.py")
-    } | {"mazebot_lab.conf", "mazebot_lab.notebooks", "hydra_plugins.mazebot_lab_launchers"}
+    } | {
+        "mazebot_lab.conf",
+        "mazebot_lab.firmware.core",
+        "mazebot_lab.notebooks",
+        "hydra_plugins.mazebot_lab_launchers",
+    }
     assert found == listed
 
 

@@ -20,6 +20,7 @@ from mazebot_lab.config.from_log import run_config_from_yaml
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware.params import params_from_config
+from mazebot_lab.firmware.select import build_controller
 from mazebot_lab.link.messages import (
     HostMessage,
     NoChange,
@@ -44,7 +45,6 @@ from mazebot_lab.logs.topics import (
     REFLECTANCE,
     TOPICS,
 )
-from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.summary import OUTCOMES
@@ -99,6 +99,7 @@ class ReplayReport:
     overrides: tuple[str, ...]
     recorded_outcome: str  # the recorded run's outcome (summary.OUTCOMES)
     recorded_commit: str | None  # the git commit the log was recorded at, when known
+    implementation: str  # the controller replayed: python | firmware
     config: RunConfig = field(repr=False)
 
     @property
@@ -138,9 +139,12 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
+def replay_log(
+    path: Path | str, overrides: Sequence[str] = (), implementation: str | None = None
+) -> ReplayReport:
     """Replay the log at ``path`` through a controller built from its config with
-    ``overrides`` (``KEY=VALUE``) applied. LogError for a file that is not a mazebot_lab log
+    ``overrides`` (``KEY=VALUE``) applied, as ``implementation`` (python | firmware; by
+    default the one the log ran). LogError for a file that is not a mazebot_lab log
     or lacks a topic; ConfigError for a bad override."""
     path = Path(path)
     metadata = require_mazebot_log(path)
@@ -153,7 +157,9 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         raise LogError(f"the config in {str(path)!r} does not fit this version: {e}") from None
     if overrides:
         cfg = run_config_from_yaml(config_yaml, overrides)
-    controller = OnboardController(params_from_config(cfg))
+    controller = build_controller(
+        params_from_config(cfg), implementation or cfg.controller.implementation
+    )
     truncated = _is_truncated(path)
     topics = load_log(path, (*REQUIRED_TOPICS, LINK, EVENTS))
     missing = [t for t in REQUIRED_TOPICS if t not in topics]
@@ -187,6 +193,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         overrides=tuple(overrides),
         recorded_outcome=recorded_outcome(path, topics.get(EVENTS)),
         recorded_commit=metadata.get(META_GIT_COMMIT),
+        implementation=controller.implementation,
         config=cfg,
     )
 

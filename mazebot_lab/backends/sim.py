@@ -10,6 +10,7 @@ import numpy as np
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.firmware.params import controller_params
+from mazebot_lab.firmware.select import build_controller
 from mazebot_lab.geometry import Cell, Pose, nearest_cell
 from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.route import RoutePlanner
@@ -26,7 +27,6 @@ from mazebot_lab.link.messages import (
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.sim.simulator import Simulator
 
@@ -67,7 +67,8 @@ def drive_sim(
     """Run until the target is reached, or stop, timeout, collision, front stop or lost."""
     sim = Simulator(maze, cfg, rng)
     frame = sim.reset(task.start, task.heading)
-    controller = OnboardController(controller_params(tables, cfg.localization, cfg.robot))
+    params = controller_params(tables, cfg.localization, cfg.robot)
+    controller = build_controller(params, cfg.controller.implementation)
     link = cfg.backend.link
     to_robot: LinkChannel[HostMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
     to_host: LinkChannel[RobotMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)

@@ -27,6 +27,17 @@ class EventCode(IntEnum):
     PLAN_REJECTED = 6  # plan_id, actions, the plan buffer's capacity
 
 
+# How many arguments each code carries.
+ARITY = {
+    EventCode.BORDER_DETECTED: 5,
+    EventCode.FRONT_STOP: 2,
+    EventCode.PLAN_REQUEST: 2,
+    EventCode.PLAN_FINISHED: 3,
+    EventCode.PLAN_RECEIVED: 2,
+    EventCode.RESUMED: 1,
+    EventCode.PLAN_REJECTED: 3,
+}
+
 # Where a received plan takes over (PLAN_RECEIVED's second argument).
 PLAN_STARTS = ("starts here", "in this cell", "in the cell being entered", "in the next cell")
 STARTS_HERE, IN_THIS_CELL, IN_CELL_ENTERED, IN_NEXT_CELL = range(len(PLAN_STARTS))

@@ -1,0 +1,242 @@
+"""The control core's structs in ctypes (``firmware/core/mb_types.h``) and its functions.
+
+The layouts are checked against the library's own ``sizeof`` at load, so a struct changed
+on one side only fails there with a clear message, not with garbage decisions.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from ctypes import (
+    POINTER,
+    Structure,
+    c_int16,
+    c_int32,
+    c_size_t,
+    c_uint8,
+    c_uint16,
+    c_uint32,
+)
+from pathlib import Path
+
+from mazebot_lab.robot.params import MAX_BINS, N_ACTIONS, N_DECISIONS, ControllerParams
+
+MAX_FRAME_BYTES = 300
+PLAN_CAPACITY = MAX_FRAME_BYTES - 14
+MAX_EVENTS = 8
+MAX_OUTBOX = 4
+EVENT_ARGS = 5
+N_DROPS = 5
+
+Pair8 = c_uint8 * 2
+Pair16 = c_uint16 * 2
+
+
+class MbParams(Structure):
+    _fields_ = [
+        ("turn_duty", Pair8 * N_ACTIONS),
+        ("turn_dir", Pair8 * N_ACTIONS),
+        ("turn_pulses", Pair16 * N_ACTIONS),
+        ("n_left_bins", c_uint8),
+        ("n_right_bins", c_uint8),
+        ("left_bin_high_us", c_uint16 * MAX_BINS),
+        ("right_bin_high_us", c_uint16 * MAX_BINS),
+        ("decision", (c_uint8 * MAX_BINS) * MAX_BINS),
+        ("linear_duty", Pair8 * N_DECISIONS),
+        ("forward_dir", Pair8),
+        ("front_stop_us", c_uint16),
+        ("entrance_pulses", c_uint16),
+        ("plan_request_pulses", c_uint16),
+        ("y_below_uT", c_int16),
+        ("post_left_us", Pair16),
+        ("post_right_us", Pair16),
+        ("strategy", c_uint8),
+        ("within_dip", c_uint8),
+        ("at_midpoint", c_uint8),
+        ("z_above_uT", c_int16),
+        ("min_pulses_between_borders", c_uint16),
+        ("turn_settle_ticks", c_uint16),
+        ("turn_settle_quiet_ticks", c_uint16),
+        ("hold_at_borders", c_uint8),
+        ("hold_below_uT", c_int16),
+    ]
+
+
+class MbFrame(Structure):
+    _fields_ = [
+        ("td_us", c_uint16 * 4),
+        ("mag_uT", c_int16 * 3),
+        ("enc_left", c_int32),
+        ("enc_right", c_int32),
+    ]
+
+
+class MbCommand(Structure):
+    _fields_ = [
+        ("duty_left", c_uint8),
+        ("duty_right", c_uint8),
+        ("dir_left", c_uint8),
+        ("dir_right", c_uint8),
+        ("stop_left_at", c_int32),
+        ("stop_right_at", c_int32),
+        ("stop_sum_at", c_int32),
+    ]
+
+
+class MbMessage(Structure):
+    _fields_ = [
+        ("kind", c_uint8),
+        ("reason", c_uint8),
+        ("plan_id", c_uint16),
+        ("action_index", c_uint16),
+        ("n_actions", c_uint16),
+        ("actions", POINTER(c_uint8)),
+    ]
+
+
+class MbEvent(Structure):
+    _fields_ = [("code", c_uint8), ("args", c_int32 * EVENT_ARGS)]
+
+
+class MbState(Structure):
+    _fields_ = [
+        ("operation", c_uint8),
+        ("resume_operation", c_uint8),
+        ("turn_action", c_uint8),
+        ("turn_started", c_uint8),
+        ("plan_requested", c_uint8),
+        ("posts_seen", c_uint8),
+        ("plan_id", c_uint16),
+        ("plan_length", c_uint16),
+        ("settle_ticks", c_uint16),
+        ("quiet_ticks", c_uint16),
+        ("action_index", c_int32),
+        ("turn_seen_left", c_int32),
+        ("turn_seen_right", c_int32),
+        ("reset_left", c_int32),
+        ("reset_right", c_int32),
+        ("exit_start_sum", c_int32),
+        ("first_post_left", c_int32),
+        ("first_post_right", c_int32),
+        ("plan", c_uint8 * PLAN_CAPACITY),
+    ]
+
+
+class MbOutput(Structure):
+    _fields_ = [
+        ("command", MbCommand),
+        ("operation", c_uint8),
+        ("decision", c_uint8),
+        ("action_code", c_int16),
+        ("action_index", c_int32),
+        ("enc_left_since_reset", c_int32),
+        ("enc_right_since_reset", c_int32),
+        ("n_events", c_uint8),
+        ("n_outbox", c_uint8),
+        ("events", MbEvent * MAX_EVENTS),
+        ("outbox", MbMessage * MAX_OUTBOX),
+    ]
+
+
+class MbDecoder(Structure):
+    _fields_ = [
+        ("line", c_uint8 * MAX_FRAME_BYTES),
+        ("length", c_uint16),
+        ("in_frame", c_uint8),
+        ("dropped", c_uint16 * N_DROPS),
+        ("skipped_bytes", c_uint32),
+    ]
+
+
+STRUCTS: dict[str, type[Structure]] = {
+    "params": MbParams,
+    "frame": MbFrame,
+    "command": MbCommand,
+    "message": MbMessage,
+    "event": MbEvent,
+    "state": MbState,
+    "output": MbOutput,
+    "decoder": MbDecoder,
+}
+
+
+class CoreLibrary:
+    """The loaded library with its functions typed."""
+
+    def __init__(self, path: Path) -> None:
+        lib = ctypes.CDLL(str(path))
+        self.path = path
+        for name, struct in STRUCTS.items():
+            size = getattr(lib, f"mb_sizeof_{name}")
+            size.restype, size.argtypes = c_size_t, []
+            if size() != ctypes.sizeof(struct):
+                raise RuntimeError(
+                    f"{path}: mb_{name}_t is {size()} bytes in C and {ctypes.sizeof(struct)} "
+                    "in mazebot_lab/firmware/structs.py: the two layouts differ"
+                )
+        self.init = lib.mb_init
+        self.init.argtypes, self.init.restype = [POINTER(MbState)], None
+        self.tick_begin = lib.mb_tick_begin
+        self.tick_begin.argtypes, self.tick_begin.restype = [POINTER(MbOutput)], None
+        self.receive = lib.mb_receive
+        self.receive.argtypes = [
+            POINTER(MbState),
+            POINTER(MbParams),
+            POINTER(MbFrame),
+            POINTER(MbMessage),
+            POINTER(MbOutput),
+        ]
+        self.receive.restype = None
+        self.run = lib.mb_run
+        self.run.argtypes = [
+            POINTER(MbState),
+            POINTER(MbParams),
+            POINTER(MbFrame),
+            POINTER(MbOutput),
+        ]
+        self.run.restype = None
+        self.decoder_init = lib.mb_decoder_init
+        self.decoder_init.argtypes, self.decoder_init.restype = [POINTER(MbDecoder)], None
+        self.decoder_feed = lib.mb_decoder_feed
+        self.decoder_feed.argtypes = [POINTER(MbDecoder), c_uint8, POINTER(MbMessage)]
+        self.decoder_feed.restype = c_uint8
+        self.encode = lib.mb_encode
+        self.encode.argtypes = [POINTER(MbMessage), POINTER(c_uint8), c_size_t]
+        self.encode.restype = c_size_t
+
+
+def to_struct(params: ControllerParams) -> MbParams:
+    """The params as the C struct (Table 4 padded to MAX_BINS x MAX_BINS)."""
+    s = MbParams()
+    for i in range(N_ACTIONS):
+        s.turn_duty[i][:] = params.turn_duty[i]
+        s.turn_dir[i][:] = params.turn_dir[i]
+        s.turn_pulses[i][:] = params.turn_pulses[i]
+    s.n_left_bins = len(params.left_bin_high_us)
+    s.n_right_bins = len(params.right_bin_high_us)
+    s.left_bin_high_us[: s.n_left_bins] = params.left_bin_high_us
+    s.right_bin_high_us[: s.n_right_bins] = params.right_bin_high_us
+    for row, codes in enumerate(params.decision):
+        s.decision[row][: len(codes)] = codes
+    for i in range(N_DECISIONS):
+        s.linear_duty[i][:] = params.linear_duty[i]
+    s.forward_dir[:] = params.forward_dir
+    for name in (
+        "front_stop_us",
+        "entrance_pulses",
+        "plan_request_pulses",
+        "y_below_uT",
+        "strategy",
+        "within_dip",
+        "at_midpoint",
+        "z_above_uT",
+        "min_pulses_between_borders",
+        "turn_settle_ticks",
+        "turn_settle_quiet_ticks",
+        "hold_at_borders",
+        "hold_below_uT",
+    ):
+        setattr(s, name, getattr(params, name))
+    s.post_left_us[:] = params.post_left_us
+    s.post_right_us[:] = params.post_right_us
+    return s
