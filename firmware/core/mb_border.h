@@ -5,6 +5,10 @@
 
 #include "mb_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MB_POST_LEFT 1u
 #define MB_POST_RIGHT 2u
 #define MB_BOTH_POSTS 3u
@@ -13,5 +17,9 @@
  * the exit began). ``pulse_sum_since_exit`` is left + right pulses. */
 uint8_t mb_detect_border(const mb_params_t *p, const mb_frame_t *f, int32_t pulse_sum_since_exit,
                          uint8_t *seen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 
 #include "mb_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Why a frame was dropped: indices of mb_decoder_t.dropped (codec.py's reasons). */
 enum mb_drop {
     MB_DROP_OVERSIZE = 0,
@@ -36,5 +40,9 @@ uint8_t mb_decoder_feed(mb_decoder_t *d, uint8_t byte, mb_message_t *m);
 /* The frame of ``m`` into ``out``; its length, or 0 when it does not fit ``capacity`` or
  * ``m`` is not a valid message. */
 size_t mb_encode(const mb_message_t *m, uint8_t *out, size_t capacity);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

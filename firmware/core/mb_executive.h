@@ -5,6 +5,10 @@
 
 #include "mb_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 extern const mb_command_t MB_STOP_COMMAND; /* both duties 0, forward, no limits */
 
 /* Table 2 for ``action`` at these pulses since the reset; returns 1 when both wheels have
@@ -15,5 +19,9 @@ uint8_t mb_spot_turn(const mb_params_t *p, uint8_t action, int32_t left, int32_t
 uint8_t mb_linear(const mb_params_t *p, const mb_frame_t *f, mb_command_t *command);
 uint8_t mb_lookup(const mb_params_t *p, uint16_t td_left_us, uint16_t td_right_us);
 uint8_t mb_front_blocked(const mb_params_t *p, const mb_frame_t *f);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

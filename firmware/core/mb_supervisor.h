@@ -8,6 +8,10 @@
 
 #include "mb_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 void mb_init(mb_state_t *s);
 void mb_tick_begin(mb_output_t *out);
 void mb_receive(mb_state_t *s, const mb_params_t *p, const mb_frame_t *f, const mb_message_t *m,
@@ -15,5 +19,9 @@ void mb_receive(mb_state_t *s, const mb_params_t *p, const mb_frame_t *f, const 
 void mb_run(mb_state_t *s, const mb_params_t *p, const mb_frame_t *f, mb_output_t *out);
 void mb_step(mb_state_t *s, const mb_params_t *p, const mb_frame_t *f, const mb_message_t *inbox,
              uint8_t n_inbox, mb_output_t *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
