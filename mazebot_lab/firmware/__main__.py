@@ -22,6 +22,7 @@ from mazebot_lab.firmware.params import params_from_config
 
 DEFAULT_OUTPUT = Path("firmware/generated/tables.h")
 EXIT_OK, EXIT_STALE, EXIT_BAD_INPUT = 0, 1, 2
+BAD_INPUT: tuple[type[BaseException], ...] = (BadInputError, *config_errors())
 
 
 def compose(overrides: Sequence[str]) -> RunConfig:
@@ -54,7 +55,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         text = header_text(args.overrides)
-    except (BadInputError, *config_errors()) as e:
+    except BAD_INPUT as e:
         print(f"error: {one_line(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     path: Path = args.output
