@@ -198,6 +198,17 @@ def replay_log(
     )
 
 
+def recorded_ticks(path: Path | str) -> list[Tick]:
+    """(frame, inbox, recorded values) of each whole tick of the log at ``path``."""
+    path = Path(path)
+    require_mazebot_log(path)
+    topics = load_log(path, (*REQUIRED_TOPICS, LINK))
+    missing = [t for t in REQUIRED_TOPICS if t not in topics]
+    if missing:
+        raise LogError(f"log {str(path)!r} has no {', '.join(missing)} to replay")
+    return _ticks(path, topics, _is_truncated(path))
+
+
 def _is_truncated(path: Path) -> bool:
     reader = LogReader(path)
     for _ in reader.records(decode_chunks=False):

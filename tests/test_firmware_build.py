@@ -1,0 +1,68 @@
+"""The firmware's generated header and its AVR build (make -C firmware)."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from subprocesses import ROOT, python_m
+
+from mazebot_lab.firmware.__main__ import header_text
+
+HEADER = ROOT / "firmware" / "generated" / "tables.h"
+ARDUINO_CORE = Path("/usr/share/arduino/hardware/arduino/avr/cores/arduino")
+
+
+def test_the_committed_header_is_the_default_configs() -> None:
+    assert HEADER.read_text() == header_text([]), (
+        "firmware/generated/tables.h is stale: run python -m mazebot_lab.firmware header"
+    )
+
+
+def test_the_header_carries_the_tables_and_follows_an_override() -> None:
+    default = header_text([])
+    assert ".turn_pulses = {{0, 0}, {6, 6}, {6, 6}, {13, 13}, {0, 0}}" in default  # Table 2
+    assert ".linear_duty = {{90, 90}, {50, 120}, {120, 50}}" in default  # Table 5
+    assert ".y_below_uT = -300" in default
+    changed = header_text(["controller.front_stop_us=70", "localization=y_and_z"])
+    assert ".front_stop_us = 70" in changed and ".strategy = 1" in changed
+    assert "controller.front_stop_us=70 localization=y_and_z" in changed
+
+
+def test_check_reports_a_stale_header_and_a_bad_override(tmp_path: Path) -> None:
+    stale = tmp_path / "tables.h"
+    stale.write_text("/* old */\n")
+    assert python_m("mazebot_lab.firmware", "header", "--check", "-o", str(stale)).returncode == 1
+    done = python_m(
+        "mazebot_lab.firmware", "header", "-o", str(stale), "controller.front_stop_us=x"
+    )
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: ") and len(done.stderr.strip().splitlines()) == 1
+    assert "front_stop_us" in done.stderr
+
+
+@pytest.mark.skipif(
+    shutil.which("avr-gcc") is None or not ARDUINO_CORE.is_dir(),
+    reason="needs gcc-avr, avr-libc and arduino-core-avr (apt install gcc-avr avr-libc "
+    "arduino-core-avr)",
+)
+def test_make_builds_the_elf_and_hex_within_the_flash_and_ram_gates(tmp_path: Path) -> None:
+    build = tmp_path / "build"
+    done = subprocess.run(
+        ["make", "-C", str(ROOT / "firmware"), f"BUILD={build}", f"PYTHON={sys.executable}"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    sizes = re.search(r"flash (\d+) of 32256 bytes, static RAM (\d+) of 1536 bytes", done.stdout)
+    assert sizes is not None, done.stdout[-500:]
+    assert int(sizes[1]) <= 32256 and int(sizes[2]) <= 1536
+    assert (build / "mazebot.elf").stat().st_size > 0
+    hex_lines = (build / "mazebot.hex").read_text().splitlines()
+    assert hex_lines[-1] == ":00000001FF"  # Intel HEX end-of-file record
+    assert HEADER.read_text() == header_text([])  # the build step left the header as it was

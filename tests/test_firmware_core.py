@@ -1,0 +1,237 @@
+"""The firmware's control core (C) and the Python controller held to the same golden
+vectors, and both link decoders fuzzed against each other."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from firmware_vectors import (
+    control_scenarios,
+    link_cases,
+    needs_compiler,
+    scenario_params,
+)
+from test_tables import paper_run_config
+
+from mazebot_lab.firmware import build
+from mazebot_lab.firmware.build import FirmwareBuildError
+from mazebot_lab.firmware.controller import FirmwareController
+from mazebot_lab.firmware.link import CoreDecoder, core_encode
+from mazebot_lab.firmware.params import params_from_config
+from mazebot_lab.firmware.select import Controller, build_controller
+from mazebot_lab.link.codec import MAX_FRAME_BYTES, Decoder, encode
+from mazebot_lab.link.messages import (
+    Message,
+    NoChange,
+    Plan,
+    PlanFinished,
+    PlanRequest,
+    Resume,
+    Stopped,
+    from_payload,
+)
+from mazebot_lab.robot.actions import Decision
+from mazebot_lab.robot.controller import OnboardController
+from mazebot_lab.robot.frames import SensorFrame
+from mazebot_lab.robot.operation import Operation
+from mazebot_lab.robot.params import ControllerParams
+from mazebot_lab.robot.plan import PLAN_CAPACITY
+from mazebot_lab.robot.supervisor import TickOutput
+
+KINDS = {cls.kind: cls for cls in (Plan, NoChange, Resume, PlanRequest, PlanFinished, Stopped)}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _compiler() -> None:
+    needs_compiler()
+
+
+def decoded(frames: list[str]) -> list[Message]:
+    decoder = Decoder()
+    return [m for f in frames for m in decoder.feed(f.encode())]
+
+
+def tick_values(out: TickOutput) -> dict[str, Any]:
+    c = out.command
+    return {
+        "out": [
+            c.duty_left,
+            c.duty_right,
+            c.dir_left,
+            c.dir_right,
+            c.stop_left_at,
+            c.stop_right_at,
+            c.stop_sum_at,
+            Operation(out.operation).code,
+            out.action_index,
+            -1 if out.action_code is None else out.action_code,
+            255 if out.decision is None else Decision(out.decision).code,
+            out.enc_left_since_reset,
+            out.enc_right_since_reset,
+        ],
+        "outbox": [encode(m).decode() for m in out.outbox],
+        "events": [[int(e.code), *e.args] for e in out.events],
+    }
+
+
+MAKERS: dict[str, Callable[[ControllerParams], Controller]] = {
+    "python": OnboardController,
+    "firmware": FirmwareController,
+}
+
+
+@pytest.mark.parametrize("implementation", MAKERS)
+@pytest.mark.parametrize("scenario", control_scenarios(), ids=lambda s: s["name"])
+def test_each_controller_makes_the_golden_decisions_on_every_tick(
+    implementation: str, scenario: dict[str, Any]
+) -> None:
+    controller = MAKERS[implementation](scenario_params(scenario))
+    for i, tick in enumerate(scenario["ticks"]):
+        td, mag, enc = tick["frame"][:4], tick["frame"][4:7], tick["frame"][7:]
+        frame = SensorFrame(0.0, tuple(td), tuple(float(v) for v in mag), enc[0], enc[1])  # type: ignore[arg-type]
+        expected = {k: tick[k] for k in ("out", "outbox", "events")}
+        got = tick_values(controller.step(frame, decoded(tick["inbox"])))  # type: ignore[arg-type]
+        assert got == expected, f"{scenario['name']} tick {i}"
+
+
+def test_the_golden_scenarios_cover_every_operation_and_both_strategies() -> None:
+    scenarios = control_scenarios()
+    operations = {t["out"][7] for s in scenarios for t in s["ticks"]}
+    events = {e[0] for s in scenarios for t in s["ticks"] for e in t["events"]}
+    strategies = {s["params"]["strategy"] for s in scenarios}
+    assert operations == {op.code for op in Operation}
+    assert {0, 1, 2, 3, 4, 5} <= events  # all but a rejected plan
+    assert strategies == {0, 1}
+
+
+def test_a_plan_longer_than_the_buffer_is_rejected_by_both_alike() -> None:
+    params = params_from_config(paper_run_config())
+    frame = SensorFrame(0.0, (500, 500, 60, 60), (0.0, 20.0, -45.0), 0, 0)
+    too_long = Plan(1, (0,) * (PLAN_CAPACITY + 1))
+    outs = [build_controller(params, i).step(frame, [too_long]) for i in MAKERS]
+    assert outs[0] == outs[1]
+    assert [e.type for e in outs[0].events] == ["plan_rejected"]
+    assert outs[0].operation == "idle"
+
+
+@pytest.mark.parametrize("case", link_cases(), ids=lambda c: c["bytes_hex"][:24])
+@pytest.mark.parametrize("decoder_class", [Decoder, CoreDecoder])
+def test_each_decoder_reads_the_golden_frames(
+    case: dict[str, Any], decoder_class: type[Decoder] | type[CoreDecoder]
+) -> None:
+    decoder = decoder_class()
+    messages = decoder.feed(bytes.fromhex(case["bytes_hex"]))
+    expected = [
+        from_payload(KINDS[m["kind"]], {k: v for k, v in m.items() if k != "kind"})
+        for m in case["messages"]
+    ]
+    assert messages == expected
+    assert dict(decoder.dropped) == case["dropped"]
+    assert decoder.skipped_bytes == case["skipped_bytes"]
+
+
+@pytest.mark.parametrize(
+    "message",
+    [
+        Plan(7, (0, 1, 2, 0, 3, 0, 4)),
+        Plan(65535, (4,) * PLAN_CAPACITY),
+        NoChange(0),
+        Resume(),
+        PlanRequest(65535, 0),
+        PlanFinished(1, 2, "stop"),
+        PlanFinished(1, 2, "actions_ran_out"),
+        Stopped("front_stop"),
+    ],
+)
+def test_the_c_encoder_writes_the_python_encoders_bytes(message: Message) -> None:
+    assert core_encode(message) == encode(message)
+
+
+ALPHABET = b"$*,\r\n0123456789ABCDEFPNRQFXSE"
+
+
+def fuzz_bytes(rng: np.random.Generator) -> bytes:
+    """Valid frames with a few bytes changed, frames of random fields, and raw noise."""
+    valid = [
+        encode(Plan(7, (0, 1, 2, 0, 3, 0, 4))),
+        encode(Plan(3, (1,) * PLAN_CAPACITY)),
+        encode(NoChange(65535)),
+        encode(Resume()),
+        encode(PlanRequest(3, 0)),
+        encode(PlanFinished(1, 2, "actions_ran_out")),
+        encode(Stopped("front_stop")),
+    ]
+    parts = []
+    for _ in range(30):
+        r = rng.random()
+        if r < 0.4:
+            frame = bytearray(valid[rng.integers(len(valid))])
+            for _ in range(rng.integers(0, 3)):
+                frame[rng.integers(len(frame))] = ALPHABET[rng.integers(len(ALPHABET))]
+            parts.append(bytes(frame))
+        elif r < 0.7:
+            body = bytes(ALPHABET[i] for i in rng.integers(5, len(ALPHABET), rng.integers(0, 14)))
+            parts.append(b"$" + body + b"*" + f"{_xor(body):02X}".encode() + b"\n")
+        else:
+            parts.append(rng.integers(0, 256, rng.integers(0, 400)).astype(np.uint8).tobytes())
+    return b"".join(parts)
+
+
+def _xor(body: bytes) -> int:
+    value = 0
+    for byte in body:
+        value ^= byte
+    return value
+
+
+def test_both_decoders_agree_on_random_and_mutated_bytes_in_bounded_memory() -> None:
+    rng = np.random.default_rng(2026)
+    messages = 0
+    for _ in range(150):
+        data = fuzz_bytes(rng)
+        python, core = Decoder(), CoreDecoder()
+        # Fed in random pieces: a frame split across reads decodes the same.
+        cuts = sorted(rng.integers(0, len(data), 4).tolist())
+        for a, b in zip([0, *cuts], [*cuts, len(data)], strict=True):
+            got = python.feed(data[a:b])
+            assert core.feed(data[a:b]) == got
+            messages += len(got)
+            assert core.buffered < MAX_FRAME_BYTES
+        assert core.dropped == python.dropped
+        assert core.skipped_bytes == python.skipped_bytes
+    assert messages > 500  # the mutations leave many frames whole
+
+
+def test_the_build_hash_follows_the_sources(monkeypatch: pytest.MonkeyPatch) -> None:
+    sources = build.core_sources()
+    cc = build.compiler()
+    changed = dict(sources, **{"mb_border.c": sources["mb_border.c"] + b"\n"})
+    assert build.build_hash(sources, cc) == build.build_hash(dict(sources), cc)
+    assert build.build_hash(changed, cc) != build.build_hash(sources, cc)
+
+
+def test_no_c_compiler_is_one_clear_error(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    monkeypatch.delenv("CC", raising=False)
+    monkeypatch.setenv("PATH", str(tmp_path))
+    with pytest.raises(
+        FirmwareBuildError, match=r"needs a C compiler .* controller.implementation=python"
+    ):
+        build.compiler()
+    monkeypatch.setenv("CC", "no-such-cc")
+    with pytest.raises(FirmwareBuildError, match=r"CC 'no-such-cc' is not an executable"):
+        build.compiler()
+
+
+def test_a_source_that_does_not_compile_names_the_compiler_error(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    broken = dict(build.core_sources(), **{"mb_border.c": b"this is not C\n"})
+    monkeypatch.setattr(build, "core_sources", lambda: broken)
+    monkeypatch.setenv(build.CACHE_ENV, str(tmp_path))
+    with pytest.raises(FirmwareBuildError, match=r"did not compile with .*error"):
+        build.build_library()
+    assert not list(tmp_path.iterdir())  # nothing half-built is left to be loaded
