@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 import shutil
 import subprocess
@@ -66,3 +67,38 @@ def test_make_builds_the_elf_and_hex_within_the_flash_and_ram_gates(tmp_path: Pa
     hex_lines = (build / "mazebot.hex").read_text().splitlines()
     assert hex_lines[-1] == ":00000001FF"  # Intel HEX end-of-file record
     assert HEADER.read_text() == header_text([])  # the build step left the header as it was
+
+
+SIMAVR = Path("/usr/include/simavr/sim_avr.h")
+
+
+@pytest.mark.skipif(
+    shutil.which("avr-gcc") is None or not SIMAVR.exists(),
+    reason="needs gcc-avr, avr-libc, simavr and libsimavr-dev (apt install gcc-avr avr-libc "
+    "simavr libsimavr-dev)",
+)
+def test_the_core_on_the_emulated_avr_makes_the_golden_decisions(tmp_path: Path) -> None:
+    # Every scenario's first ticks, and a copy with one expected duty changed.
+    scenarios = json.loads((ROOT / "tests/data/golden/control_steps.json").read_text())
+    short = [dict(s, ticks=s["ticks"][:150]) for s in scenarios[:2]]
+    tampered = json.loads(json.dumps(short[:1]))
+    tampered[0]["name"] = "tampered"
+    tampered[0]["ticks"][40]["out"][0] += 1
+    golden = tmp_path / "golden.json"
+    golden.write_text(json.dumps(short + tampered))
+    out = tmp_path / "cycles.json"
+    script = ROOT / "firmware" / "simavr" / "run_vectors.py"
+    done = subprocess.run(
+        [sys.executable, str(script), str(golden), "--json", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    results = {r["scenario"]: r for r in json.loads(out.read_text())}
+    assert done.returncode == 1, done.stdout + done.stderr  # the tampered copy fails
+    for s in short:
+        assert results[s["name"]]["ticks"] == 150
+        assert results[s["name"]]["mismatches"] == 0
+        assert 0 < results[s["name"]]["max_cycles"] < 16_000_000 * 0.05  # within the period
+    assert results["tampered"]["mismatches"] == 1
+    assert results["tampered"]["first_mismatch"] == 40

@@ -28,7 +28,8 @@ def _c_value(value: object) -> str:
     raise TypeError(f"a parameter value {value!r} is not an integer or a tuple of them")
 
 
-def _initializer(params: ControllerParams) -> list[str]:
+def params_initializer(params: ControllerParams) -> list[str]:
+    """The designated initializer of mb_params_t, a field a line."""
     lines = []
     for f in fields(params):
         value = getattr(params, f.name)
@@ -62,7 +63,7 @@ def render_header(params: ControllerParams, cfg: RunConfig, overrides: Sequence[
             f"{cfg.sensors.reflectance.mode} */",
             "",
             "#define MB_PARAMS_INIT { \\",
-            *(line + " \\" for line in _initializer(params)),
+            *(line + " \\" for line in params_initializer(params)),
             "}",
             "",
             f"#endif /* {GUARD} */",
