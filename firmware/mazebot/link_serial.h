@@ -1,4 +1,5 @@
-/* The HC-05 on the hardware serial port (pins 0 and 1): link frames in and out.
+/* The HC-05 on the hardware serial port (pins 0 and 1, USART0 and its interrupts, owned
+ * by the Arduino core's Serial): link frames in and out.
  *
  * link_poll moves received bytes into the decoder until a whole host message is waiting;
  * then it stops reading (the UART's 64-byte buffer holds what comes meanwhile, about 48
