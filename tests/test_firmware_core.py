@@ -3,6 +3,7 @@ vectors, and both link decoders fuzzed against each other."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,8 @@ from firmware_vectors import (
     needs_compiler,
     scenario_params,
 )
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from test_tables import paper_run_config
 
 from mazebot_lab.firmware import build
@@ -25,6 +28,7 @@ from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.firmware.select import Controller, build_controller
 from mazebot_lab.link.codec import MAX_FRAME_BYTES, Decoder, encode
 from mazebot_lab.link.messages import (
+    HostMessage,
     Message,
     NoChange,
     Plan,
@@ -235,3 +239,54 @@ def test_a_source_that_does_not_compile_names_the_compiler_error(
     with pytest.raises(FirmwareBuildError, match=r"did not compile with .*error"):
         build.build_library()
     assert not list(tmp_path.iterdir())  # nothing half-built is left to be loaded
+
+
+TD_NEAR_THRESHOLDS = st.sampled_from([0, 20, 38, 39, 40, 59, 60, 80, 81, 140, 141, 150, 151, 2000])
+FLUX_NEAR_THRESHOLDS = st.sampled_from(
+    [-800.0, -300.6, -300.4, -299.5, -150.2, -149.5, 20.0, 150.4, 150.6]
+)
+tick_inputs = st.tuples(
+    st.tuples(*[TD_NEAR_THRESHOLDS] * 4),
+    st.tuples(st.just(0.0), FLUX_NEAR_THRESHOLDS, FLUX_NEAR_THRESHOLDS),
+    st.tuples(st.integers(0, 3), st.integers(0, 3)),
+    st.lists(
+        st.one_of(
+            st.builds(
+                Plan,
+                st.integers(0, 9),
+                st.lists(st.integers(0, 4), min_size=1, max_size=8).map(tuple),
+            ),
+            st.builds(NoChange, st.integers(0, 9)),
+            st.just(Resume()),
+        ),
+        max_size=2,
+    ),
+)
+switches = st.fixed_dictionaries(
+    {
+        "strategy": st.integers(0, 1),
+        "within_dip": st.integers(0, 1),
+        "at_midpoint": st.integers(0, 1),
+        "hold_at_borders": st.integers(0, 1),
+        "turn_settle_ticks": st.integers(0, 4),
+        "turn_settle_quiet_ticks": st.integers(1, 3),
+        "min_pulses_between_borders": st.integers(0, 3),
+    }
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(switches, st.lists(tick_inputs, max_size=150))
+def test_both_controllers_decide_alike_on_any_inputs_and_switches(
+    changes: dict[str, Any],
+    script: list[tuple[tuple[int, ...], tuple[float, ...], tuple[int, int], list[HostMessage]]],
+) -> None:
+    params = dataclasses.replace(params_from_config(paper_run_config()), **changes)
+    python, core = OnboardController(params), FirmwareController(params)
+    enc_left = enc_right = 0
+    for td, mag, (step_left, step_right), inbox in script:
+        enc_left, enc_right = enc_left + step_left, enc_right + step_right
+        frame = SensorFrame(
+            0.0, (td[0], td[1], td[2], td[3]), (mag[0], mag[1], mag[2]), enc_left, enc_right
+        )
+        assert core.step(frame, inbox) == python.step(frame, inbox)
