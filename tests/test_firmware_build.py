@@ -10,9 +10,10 @@ import sys
 from pathlib import Path
 
 import pytest
-from subprocesses import ROOT, python_m
+from subprocesses import ROOT
 
 from mazebot_lab.firmware.__main__ import header_text
+from mazebot_lab.firmware.__main__ import main as firmware_main
 
 HEADER = ROOT / "firmware" / "generated" / "tables.h"
 ARDUINO_CORE = Path("/usr/share/arduino/hardware/arduino/avr/cores/arduino")
@@ -34,16 +35,20 @@ def test_the_header_carries_the_tables_and_follows_an_override() -> None:
     assert "controller.front_stop_us=70 localization=y_and_z" in changed
 
 
-def test_check_reports_a_stale_header_and_a_bad_override(tmp_path: Path) -> None:
+def test_check_reports_a_stale_header_and_a_bad_override(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     stale = tmp_path / "tables.h"
     stale.write_text("/* old */\n")
-    assert python_m("mazebot_lab.firmware", "header", "--check", "-o", str(stale)).returncode == 1
-    done = python_m(
-        "mazebot_lab.firmware", "header", "-o", str(stale), "controller.front_stop_us=x"
-    )
-    assert done.returncode == 2
-    assert done.stderr.startswith("error: ") and len(done.stderr.strip().splitlines()) == 1
-    assert "front_stop_us" in done.stderr
+    assert firmware_main(["header", "--check", "-o", str(stale)]) == 1
+    assert stale.read_text() == "/* old */\n"
+    assert firmware_main(["header", "-o", str(stale)]) == 0
+    assert firmware_main(["header", "--check", "-o", str(stale)]) == 0
+    capsys.readouterr()
+    assert firmware_main(["header", "-o", str(stale), "controller.front_stop_us=x"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and len(err.strip().splitlines()) == 1
+    assert "front_stop_us" in err
 
 
 @pytest.mark.skipif(
