@@ -9,7 +9,6 @@ from typing import Any
 import pytest
 
 from mazebot_lab.firmware.build import FirmwareBuildError, compiler
-from mazebot_lab.robot.params import ControllerParams
 
 GOLDEN = Path(__file__).resolve().parent / "data" / "golden"
 
@@ -22,17 +21,9 @@ def needs_compiler() -> None:
         pytest.skip(str(e))
 
 
-def _tuples(value: Any) -> Any:
-    return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
-
-
 def control_scenarios() -> list[dict[str, Any]]:
     scenarios: list[dict[str, Any]] = json.loads((GOLDEN / "control_steps.json").read_text())
     return scenarios
-
-
-def scenario_params(scenario: dict[str, Any]) -> ControllerParams:
-    return ControllerParams(**{k: _tuples(v) for k, v in scenario["params"].items()})
 
 
 def link_cases() -> list[dict[str, Any]]:

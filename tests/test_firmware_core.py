@@ -14,7 +14,6 @@ from firmware_vectors import (
     control_scenarios,
     link_cases,
     needs_compiler,
-    scenario_params,
 )
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -26,6 +25,7 @@ from mazebot_lab.firmware.controller import FirmwareController
 from mazebot_lab.firmware.link import CoreDecoder, core_encode
 from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.firmware.select import Controller, build_controller
+from mazebot_lab.firmware.vectors import output_record, params_from_fields, sensor_frame
 from mazebot_lab.link.codec import MAX_FRAME_BYTES, Decoder, encode
 from mazebot_lab.link.messages import (
     HostMessage,
@@ -38,13 +38,11 @@ from mazebot_lab.link.messages import (
     Stopped,
     from_payload,
 )
-from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.operation import Operation
 from mazebot_lab.robot.params import ControllerParams
 from mazebot_lab.robot.plan import PLAN_CAPACITY
-from mazebot_lab.robot.supervisor import TickOutput
 
 KINDS = {cls.kind: cls for cls in (Plan, NoChange, Resume, PlanRequest, PlanFinished, Stopped)}
 
@@ -59,29 +57,6 @@ def decoded(frames: list[str]) -> list[Message]:
     return [m for f in frames for m in decoder.feed(f.encode())]
 
 
-def tick_values(out: TickOutput) -> dict[str, Any]:
-    c = out.command
-    return {
-        "out": [
-            c.duty_left,
-            c.duty_right,
-            c.dir_left,
-            c.dir_right,
-            c.stop_left_at,
-            c.stop_right_at,
-            c.stop_sum_at,
-            Operation(out.operation).code,
-            out.action_index,
-            -1 if out.action_code is None else out.action_code,
-            255 if out.decision is None else Decision(out.decision).code,
-            out.enc_left_since_reset,
-            out.enc_right_since_reset,
-        ],
-        "outbox": [encode(m).decode() for m in out.outbox],
-        "events": [[int(e.code), *e.args] for e in out.events],
-    }
-
-
 MAKERS: dict[str, Callable[[ControllerParams], Controller]] = {
     "python": OnboardController,
     "firmware": FirmwareController,
@@ -93,13 +68,12 @@ MAKERS: dict[str, Callable[[ControllerParams], Controller]] = {
 def test_each_controller_makes_the_golden_decisions_on_every_tick(
     implementation: str, scenario: dict[str, Any]
 ) -> None:
-    controller = MAKERS[implementation](scenario_params(scenario))
+    controller = MAKERS[implementation](params_from_fields(scenario["params"]))
     for i, tick in enumerate(scenario["ticks"]):
-        td, mag, enc = tick["frame"][:4], tick["frame"][4:7], tick["frame"][7:]
-        frame = SensorFrame(0.0, tuple(td), tuple(float(v) for v in mag), enc[0], enc[1])  # type: ignore[arg-type]
+        inbox = [m for m in decoded(tick["inbox"]) if isinstance(m, Plan | NoChange | Resume)]
+        out = controller.step(sensor_frame(tick["frame"]), inbox)
         expected = {k: tick[k] for k in ("out", "outbox", "events")}
-        got = tick_values(controller.step(frame, decoded(tick["inbox"])))  # type: ignore[arg-type]
-        assert got == expected, f"{scenario['name']} tick {i}"
+        assert output_record(out) == expected, f"{scenario['name']} tick {i}"
 
 
 def test_the_golden_scenarios_cover_every_operation_and_both_strategies() -> None:

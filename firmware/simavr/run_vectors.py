@@ -13,10 +13,8 @@ tick of every scenario matched. Needs gcc-avr, avr-libc, simavr and libsimavr-de
 from __future__ import annotations
 
 import argparse
-import binascii
 import json
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
@@ -24,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from mazebot_lab.firmware.header import params_initializer
-from mazebot_lab.robot.params import ControllerParams
+from mazebot_lab.firmware.vectors import params_from_fields, tick_crc
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -32,7 +30,6 @@ CORE = ROOT / "firmware" / "core"
 GOLDEN = ROOT / "tests" / "data" / "golden" / "control_steps.json"
 F_CPU_HZ = 16_000_000
 PERIOD_S = 0.050
-EVENT_ARGS = 5
 AVR_FLAGS = (
     "-mmcu=atmega328p",
     f"-DF_CPU={F_CPU_HZ}UL",
@@ -44,21 +41,8 @@ AVR_FLAGS = (
 )
 
 
-def tick_crc(tick: dict[str, Any]) -> int:
-    """CRC-16 (CCITT, init 0xFFFF) of a tick's outputs, serialized as vectors_main.c does."""
-    data = b"".join(struct.pack("<i", v) for v in tick["out"])
-    data += b"".join(frame.encode() for frame in tick["outbox"])
-    for code, *args in tick["events"]:
-        data += struct.pack(f"<{1 + EVENT_ARGS}i", code, *args, *[0] * (EVENT_ARGS - len(args)))
-    return binascii.crc_hqx(data, 0xFFFF)
-
-
-def _tuples(value: Any) -> Any:
-    return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
-
-
 def vectors_header(scenario: dict[str, Any]) -> str:
-    params = ControllerParams(**{k: _tuples(v) for k, v in scenario["params"].items()})
+    params = params_from_fields(scenario["params"])
     inbox = bytearray()
     rows = []
     for tick in scenario["ticks"]:

@@ -24,6 +24,7 @@ from mazebot_lab.backends.replay import recorded_ticks
 from mazebot_lab.config.from_log import run_config_from_yaml
 from mazebot_lab.firmware.conformance import CLUTTER, LITERAL, record
 from mazebot_lab.firmware.params import params_from_config
+from mazebot_lab.firmware.vectors import frame_values, params_from_fields, sensor_frame, tick_record
 from mazebot_lab.link.codec import Decoder, checksum, encode
 from mazebot_lab.link.messages import (
     HostMessage,
@@ -37,12 +38,9 @@ from mazebot_lab.link.messages import (
 )
 from mazebot_lab.logs.loader import require_mazebot_log
 from mazebot_lab.logs.topics import META_CONFIG
-from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.controller import OnboardController
-from mazebot_lab.robot.frames import ControlFrame, SensorFrame
-from mazebot_lab.robot.operation import Operation
+from mazebot_lab.robot.frames import ControlFrame
 from mazebot_lab.robot.params import ControllerParams
-from mazebot_lab.robot.supervisor import TickOutput
 
 HERE = Path(__file__).resolve().parent
 TICKS_PER_RUN = 400
@@ -117,39 +115,13 @@ def link_frames() -> list[dict[str, Any]]:
     return cases
 
 
-def tick_record(frame: ControlFrame, inbox: list[HostMessage], out: TickOutput) -> dict[str, Any]:
-    c = out.command
-    return {
-        "frame": [*frame.td_us, *frame.mag_uT, frame.enc_left, frame.enc_right],
-        "inbox": [encode(m).decode() for m in inbox],
-        "out": [
-            c.duty_left,
-            c.duty_right,
-            c.dir_left,
-            c.dir_right,
-            c.stop_left_at,
-            c.stop_right_at,
-            c.stop_sum_at,
-            Operation(out.operation).code,
-            out.action_index,
-            -1 if out.action_code is None else out.action_code,
-            255 if out.decision is None else Decision(out.decision).code,
-            out.enc_left_since_reset,
-            out.enc_right_since_reset,
-        ],
-        "outbox": [encode(m).decode() for m in out.outbox],
-        "events": [[int(e.code), *e.args] for e in out.events],
-    }
-
-
 def scenario(
     name: str, params: ControllerParams, ticks: list[tuple[ControlFrame, list[HostMessage]]]
 ) -> dict[str, Any]:
     controller = OnboardController(params)
     records = []
     for frame, inbox in ticks:
-        x, y, z = frame.mag_uT
-        sensed = SensorFrame(0.0, frame.td_us, (x, y, z), frame.enc_left, frame.enc_right)
+        sensed = sensor_frame(frame_values(frame))
         records.append(tick_record(frame, inbox, controller.step(sensed, inbox)))
     return {"name": name, "params": dataclasses.asdict(params), "ticks": records}
 
@@ -200,7 +172,7 @@ def main() -> None:
     (HERE / "link_frames.json").write_text(json.dumps(link_frames(), indent=1) + "\n")
     with tempfile.TemporaryDirectory() as tmp:
         scenarios = [recorded(name, overrides, Path(tmp)) for name, overrides in RUNS.items()]
-    base = ControllerParams(**scenarios[0]["params"])
+    base = params_from_fields(scenarios[0]["params"])
     variants = {
         "random_default": base,
         "random_y_and_z_no_hold": dataclasses.replace(base, strategy=1, hold_at_borders=0),
@@ -209,13 +181,8 @@ def main() -> None:
         ),
     }
     for i, (name, params) in enumerate(variants.items()):
-        params = ControllerParams(**{k: _tuples(v) for k, v in dataclasses.asdict(params).items()})
         scenarios.append(scenario(name, params, random_inputs(params, i, 600)))
     (HERE / "control_steps.json").write_text(json.dumps(scenarios, separators=(",", ":")) + "\n")
-
-
-def _tuples(value: Any) -> Any:
-    return tuple(_tuples(v) for v in value) if isinstance(value, list | tuple) else value
 
 
 if __name__ == "__main__":

@@ -1,0 +1,87 @@
+"""The golden vectors' format (tests/data/golden/control_steps.json), shared by the
+generator, the Python and C tests and the AVR run (firmware/simavr/run_vectors.py).
+
+A scenario is ``{"name", "params": ControllerParams fields, "ticks": [...]}``; a tick is
+``{"frame": [td x4, flux x3 (whole uT), enc_left, enc_right], "inbox": [host frames],
+"out": [13 values], "outbox": [robot frames], "events": [[code, args...]]}``.
+"""
+
+from __future__ import annotations
+
+import binascii
+import struct
+from collections.abc import Mapping
+from typing import Any
+
+from mazebot_lab.link.codec import encode
+from mazebot_lab.link.messages import HostMessage
+from mazebot_lab.robot.actions import Decision
+from mazebot_lab.robot.events import MAX_ARGS
+from mazebot_lab.robot.frames import ControlFrame, SensorFrame
+from mazebot_lab.robot.operation import Operation
+from mazebot_lab.robot.params import ControllerParams
+from mazebot_lab.robot.supervisor import TickOutput
+
+NO_DECISION = 255
+
+
+def _tuples(value: Any) -> Any:
+    return tuple(_tuples(v) for v in value) if isinstance(value, list | tuple) else value
+
+
+def params_from_fields(fields: Mapping[str, Any]) -> ControllerParams:
+    """ControllerParams from its fields as JSON gives them (lists for tuples)."""
+    return ControllerParams(**{k: _tuples(v) for k, v in fields.items()})
+
+
+def sensor_frame(values: list[int]) -> SensorFrame:
+    """A tick's ``frame`` as the SensorFrame the controllers step on."""
+    td, mag, enc = values[:4], values[4:7], values[7:]
+    return SensorFrame(0.0, (td[0], td[1], td[2], td[3]), (mag[0], mag[1], mag[2]), enc[0], enc[1])
+
+
+def frame_values(frame: ControlFrame) -> list[int]:
+    return [*frame.td_us, *frame.mag_uT, frame.enc_left, frame.enc_right]
+
+
+def output_record(out: TickOutput) -> dict[str, Any]:
+    """A tick's outputs: ``out``, ``outbox`` and ``events``."""
+    c = out.command
+    return {
+        "out": [
+            c.duty_left,
+            c.duty_right,
+            c.dir_left,
+            c.dir_right,
+            c.stop_left_at,
+            c.stop_right_at,
+            c.stop_sum_at,
+            Operation(out.operation).code,
+            out.action_index,
+            -1 if out.action_code is None else out.action_code,
+            NO_DECISION if out.decision is None else Decision(out.decision).code,
+            out.enc_left_since_reset,
+            out.enc_right_since_reset,
+        ],
+        "outbox": [encode(m).decode() for m in out.outbox],
+        "events": [[int(e.code), *e.args] for e in out.events],
+    }
+
+
+def tick_record(frame: ControlFrame, inbox: list[HostMessage], out: TickOutput) -> dict[str, Any]:
+    return {
+        "frame": frame_values(frame),
+        "inbox": [encode(m).decode() for m in inbox],
+        **output_record(out),
+    }
+
+
+def tick_crc(tick: Mapping[str, Any]) -> int:
+    """CRC-16 (CCITT, init 0xFFFF) of a tick's outputs: the 13 values as little-endian
+    int32, the sent frames' bytes, each event's code and MAX_ARGS arguments (zero-padded)
+    as int32, as firmware/simavr/vectors_main.c serializes ``mb_output_t``."""
+    data = b"".join(struct.pack("<i", v) for v in tick["out"])
+    data += b"".join(frame.encode() for frame in tick["outbox"])
+    for code, *args in tick["events"]:
+        data += struct.pack(f"<{1 + MAX_ARGS}i", code, *args, *[0] * (MAX_ARGS - len(args)))
+    return binascii.crc_hqx(data, 0xFFFF)
