@@ -215,9 +215,12 @@ def test_a_source_that_does_not_compile_names_the_compiler_error(
     assert not list(tmp_path.iterdir())  # nothing half-built is left to be loaded
 
 
-TD_NEAR_THRESHOLDS = st.sampled_from([0, 20, 38, 39, 40, 59, 60, 80, 81, 140, 141, 150, 151, 2000])
+# Readings at the thresholds' edges, and a few no sensor gives (a malformed log may).
+TD_NEAR_THRESHOLDS = st.sampled_from(
+    [-3, 0, 20, 38, 39, 40, 59, 60, 80, 81, 140, 141, 150, 151, 2000, 70000]
+)
 FLUX_NEAR_THRESHOLDS = st.sampled_from(
-    [-800.0, -300.6, -300.4, -299.5, -150.2, -149.5, 20.0, 150.4, 150.6]
+    [-1e9, -800.0, -300.6, -300.4, -299.5, -150.2, -149.5, 20.0, 150.4, 150.6, float("nan")]
 )
 tick_inputs = st.tuples(
     st.tuples(*[TD_NEAR_THRESHOLDS] * 4),

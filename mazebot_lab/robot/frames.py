@@ -67,12 +67,22 @@ class SensorFrame:
 
 
 INT16_MAX = 32767
+UINT16_MAX = 65535
 
 
 def whole_uT(flux_uT: float) -> int:
     """A flux to the nearest whole uT, within int16 (the core's unit; the HMC5883L's
-    resolution at its 8.1 Ga range is 0.44 uT, so a whole uT loses nothing it resolves)."""
+    resolution at its 8.1 Ga range is 0.44 uT, so a whole uT loses nothing it resolves).
+    A NaN (no reading) is 0."""
+    if math.isnan(flux_uT):
+        return 0
+    if math.isinf(flux_uT):
+        return INT16_MAX if flux_uT > 0 else -INT16_MAX
     return max(-INT16_MAX, min(INT16_MAX, math.floor(flux_uT + 0.5)))
+
+
+def _uint16(td_us: int) -> int:
+    return max(0, min(UINT16_MAX, td_us))
 
 
 @dataclass(frozen=True, slots=True)
@@ -86,7 +96,12 @@ class ControlFrame:
 
     @classmethod
     def of(cls, frame: SensorFrame) -> ControlFrame:
+        """The frame in the core's types: td as a uint16, flux in whole uT."""
+        a, b, c, d = frame.td_us
         x, y, z = frame.mag_uT
         return cls(
-            frame.td_us, (whole_uT(x), whole_uT(y), whole_uT(z)), frame.enc_left, frame.enc_right
+            (_uint16(a), _uint16(b), _uint16(c), _uint16(d)),
+            (whole_uT(x), whole_uT(y), whole_uT(z)),
+            frame.enc_left,
+            frame.enc_right,
         )
