@@ -17,13 +17,14 @@ from firmware_vectors import (
 )
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_tables import paper_run_config
+from test_tables import paper_run_config, paper_tables
 
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware import build
 from mazebot_lab.firmware.build import FirmwareBuildError
 from mazebot_lab.firmware.controller import FirmwareController
 from mazebot_lab.firmware.link import CoreDecoder, core_encode
-from mazebot_lab.firmware.params import params_from_config
+from mazebot_lab.firmware.params import controller_params, params_from_config
 from mazebot_lab.firmware.select import Controller, build_controller
 from mazebot_lab.firmware.vectors import output_record, params_from_fields, sensor_frame
 from mazebot_lab.link.codec import MAX_FRAME_BYTES, Decoder, encode
@@ -38,6 +39,7 @@ from mazebot_lab.link.messages import (
     Stopped,
     from_payload,
 )
+from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.operation import Operation
@@ -267,3 +269,16 @@ def test_both_controllers_decide_alike_on_any_inputs_and_switches(
             0.0, (td[0], td[1], td[2], td[3]), (mag[0], mag[1], mag[2]), enc_left, enc_right
         )
         assert core.step(frame, inbox) == python.step(frame, inbox)
+
+
+def test_holding_direction_needs_a_kd_duty() -> None:
+    config = paper_run_config()
+    tables = paper_tables()
+    without_kd: dict[Decision, tuple[int, int]] = {
+        d: duty for d, duty in tables.duty.items() if d is not Decision.KD
+    }
+    changed = dataclasses.replace(tables, duty=without_kd)
+    with pytest.raises(ConfigError, match=r"hold_at_borders .* has no KD"):
+        controller_params(changed, config.localization, config.robot)
+    literal = dataclasses.replace(changed, hold_at_borders=False)
+    assert controller_params(literal, config.localization, config.robot).linear_duty[0] == (0, 0)

@@ -11,7 +11,7 @@ import math
 
 from mazebot_lab.config.schema import LocalizationConfig, RobotConfig, RunConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.robot.actions import DECISIONS
+from mazebot_lab.robot.actions import DECISIONS, Decision
 from mazebot_lab.robot.params import MAX_BINS, ControllerParams, Strategy
 from mazebot_lab.robot.tables import FLUX_RANGE_UT, ControlTables
 
@@ -114,6 +114,11 @@ def controller_params(
     for turn in tables.spot_turns:
         for side, ne in zip(("left", "right"), turn.pulses, strict=True):
             _uint16(f"controller.spot_turns action {turn.action} pulses {side}", ne)
+    if tables.hold_at_borders and Decision.KD not in tables.duty:
+        raise ConfigError(
+            "controller.hold_at_borders keeps direction (KD) over a landmark, but "
+            "controller.linear.duty has no KD"
+        )
     strategy = STRATEGIES[strategy_name]
     within_dip = pairing == "within_dip"
     border = tables.border
@@ -124,6 +129,7 @@ def controller_params(
         left_bin_high_us=tuple(high for _, high in tables.td_left_bins_us),
         right_bin_high_us=tuple(high for _, high in tables.td_right_bins_us),
         decision=tuple(tuple(d.code for d in row) for row in tables.decisions),
+        # A decision Table 4 never names may be absent from Table 5: it is never driven.
         linear_duty=tuple(tables.duty.get(d, (0, 0)) for d in DECISIONS),
         forward_dir=tables.forward_dir,
         front_stop_us=tables.front_stop_us,
