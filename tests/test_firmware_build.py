@@ -107,3 +107,11 @@ def test_the_core_on_the_emulated_avr_makes_the_golden_decisions(tmp_path: Path)
         assert 0 < results[s["name"]]["max_cycles"] < 16_000_000 * 0.05  # within the period
     assert results["tampered"]["mismatches"] == 1
     assert results["tampered"]["first_mismatch"] == 40
+
+
+@pytest.mark.parametrize(
+    "controller", sorted(p.stem for p in (ROOT / "conf" / "controller").glob("*.yaml"))
+)
+def test_every_shipped_controller_makes_a_header(controller: str) -> None:
+    text = header_text([f"controller={controller}"])
+    assert f"controller={controller}" in text and "#define MB_PARAMS_INIT {" in text
