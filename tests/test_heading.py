@@ -10,21 +10,24 @@ import pytest
 from test_tables import paper_run_config, paper_tables
 
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.firmware.params import controller_params, correction_q8, pulse_length_m
+from mazebot_lab.firmware.select import build_controller
 from mazebot_lab.link.messages import Plan
-from mazebot_lab.robot.controller import OnboardController, correction_q8, pulse_length_m
+from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
-from mazebot_lab.sim.frames import SensorFrame
 
 CFG = paper_run_config()
 OPEN_US = 1000  # no partition in sight: Table 4 keeps direction
 POST_US = 10
 
 
-def drive_past_posts(left_first_by: int, heading_from_posts: bool = True) -> list[TickOutput]:
+def drive_past_posts(
+    left_first_by: int, heading_from_posts: bool = True, implementation: str = "python"
+) -> list[TickOutput]:
     """Exit a cell, cross a border whose posts the sensors see ``left_first_by`` ticks
     apart (negative: the right post first), and enter the next cell."""
     tables = dataclasses.replace(paper_tables(), heading_from_posts=heading_from_posts)
-    robot = OnboardController(tables, CFG.localization, CFG.robot)
+    robot = build_controller(controller_params(tables, CFG.localization, CFG.robot), implementation)
     outputs = []
     enc = 0
     for tick in range(40):
@@ -63,14 +66,20 @@ def test_the_gain_is_the_yaw_of_a_pulse_gap_over_one_ticks_turn() -> None:
     )
 
 
-def test_a_robot_that_meets_its_left_post_first_turns_left_after_the_border() -> None:
+@pytest.mark.parametrize("implementation", ["python", "firmware"])
+def test_a_robot_that_meets_its_left_post_first_turns_left_after_the_border(
+    implementation: str,
+) -> None:
     # 2 ticks apart: 4 in the pulse sum, 2 pulses, 12 degrees: 3 ticks of TL (the cap).
-    assert decisions_after_border(drive_past_posts(2)) == ["TL", "TL", "TL", "KD", "KD", "KD"]
+    decisions = decisions_after_border(drive_past_posts(2, implementation=implementation))
+    assert decisions == ["TL", "TL", "TL", "KD", "KD", "KD"]
 
 
-def test_a_robot_that_meets_its_right_post_first_turns_right() -> None:
+@pytest.mark.parametrize("implementation", ["python", "firmware"])
+def test_a_robot_that_meets_its_right_post_first_turns_right(implementation: str) -> None:
     # 1 tick apart: 2 in the sum, 1 pulse, 6 degrees: 2 ticks of TR.
-    assert decisions_after_border(drive_past_posts(-1)) == ["TR", "TR", "KD", "KD", "KD", "KD"]
+    decisions = decisions_after_border(drive_past_posts(-1, implementation=implementation))
+    assert decisions == ["TR", "TR", "KD", "KD", "KD", "KD"]
 
 
 def test_posts_seen_together_mean_no_yaw_and_no_correction() -> None:
@@ -85,4 +94,4 @@ def test_the_switch_off_is_the_papers_table_4_alone() -> None:
 def test_heading_from_posts_with_same_frame_pairing_is_refused_by_name() -> None:
     same_frame = dataclasses.replace(CFG.localization, post_pairing="same_frame")
     with pytest.raises(ConfigError, match="post_pairing=within_dip, not same_frame"):
-        OnboardController(paper_tables(), same_frame, CFG.robot)
+        controller_params(paper_tables(), same_frame, CFG.robot)

@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mazebot_lab.config.schema import RunConfig
-from mazebot_lab.errors import BadInputError
+from mazebot_lab.firmware.params import controller_params
+from mazebot_lab.firmware.select import build_controller
 from mazebot_lab.geometry import Cell, Pose, nearest_cell
 from mazebot_lab.host.plan_server import PlanRecord, PlanServer
 from mazebot_lab.host.route import RoutePlanner
@@ -27,10 +28,9 @@ from mazebot_lab.link.messages import (
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.robot.controller import OnboardController
+from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
-from mazebot_lab.sim.frames import SensorFrame
 from mazebot_lab.sim.simulator import Simulator
 
 PROGRESS_EVERY_S = 5.0  # wall-clock seconds between progress lines on long runs
@@ -77,17 +77,6 @@ def _ns(t_s: float) -> int:
     return round(t_s * 1e9)
 
 
-def make_controller(cfg: RunConfig, tables: ControlTables) -> OnboardController:
-    """The onboard controller that ``controller.implementation`` names."""
-    if cfg.controller.implementation != "python":
-        raise BadInputError(
-            f"controller.implementation={cfg.controller.implementation}: the firmware's "
-            "control core is not built yet; controller.implementation=python runs the "
-            "same tables"
-        )
-    return OnboardController(tables, cfg.localization, cfg.robot)
-
-
 def drive_sim(
     maze: Maze,
     cfg: RunConfig,
@@ -101,7 +90,8 @@ def drive_sim(
     """Run until the target is reached, or stop, timeout, collision, front stop or lost."""
     sim = Simulator(maze, cfg, rng)
     frame = sim.reset(task.start, task.heading)
-    controller = make_controller(cfg, tables)
+    params = controller_params(tables, cfg.localization, cfg.robot)
+    controller = build_controller(params, cfg.controller.implementation)
     link = cfg.backend.link
     to_robot: LinkChannel[HostMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
     to_host: LinkChannel[RobotMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)

@@ -1,7 +1,8 @@
 """What crosses the boundary between the onboard controller and the robot's hardware.
 
 A ``SensorFrame`` is what the robot senses at one control tick (20 Hz); a ``MotorCommand``
-is what the controller drives the L293D inputs with until the next tick. Pure data, the
+is what the controller drives the L293D inputs with until the next tick; a ``ControlFrame``
+is the frame in integers, as the control core (Python or C) reads it. Pure data, the
 paper's units: td in us (QTR RC, 4 us timer resolution), flux in uT, encoder pulses.
 
 The encoders are counted by polling in the main loop (section 3.3), which runs far faster
@@ -13,6 +14,7 @@ on, as in ``SensorFrame``); ``NO_LIMIT`` means none.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 NO_LIMIT = -1  # a pulse limit that is not set
@@ -62,3 +64,44 @@ class SensorFrame:
     enc_left: int  # pulses counted since power-on, single channel (no direction)
     enc_right: int
     td_off_us: tuple[int, int, int, int] | None = None  # emitters-off reading (on_and_off)
+
+
+INT16_MAX = 32767
+UINT16_MAX = 65535
+
+
+def whole_uT(flux_uT: float) -> int:
+    """A flux to the nearest whole uT, within int16 (the core's unit; the HMC5883L's
+    resolution at its 8.1 Ga range is 0.44 uT, so a whole uT loses nothing it resolves).
+    A NaN (no reading) is 0."""
+    if math.isnan(flux_uT):
+        return 0
+    if math.isinf(flux_uT):
+        return INT16_MAX if flux_uT > 0 else -INT16_MAX
+    return max(-INT16_MAX, min(INT16_MAX, math.floor(flux_uT + 0.5)))
+
+
+def _uint16(td_us: int) -> int:
+    return max(0, min(UINT16_MAX, td_us))
+
+
+@dataclass(frozen=True, slots=True)
+class ControlFrame:
+    """A ``SensorFrame`` as the control core reads it, integers only (``mb_frame_t``)."""
+
+    td_us: tuple[int, int, int, int]  # front_left, front_right, side_left, side_right
+    mag_uT: tuple[int, int, int]  # whole uT
+    enc_left: int  # encoder totals
+    enc_right: int
+
+    @classmethod
+    def of(cls, frame: SensorFrame) -> ControlFrame:
+        """The frame in the core's types: td as a uint16, flux in whole uT."""
+        a, b, c, d = frame.td_us
+        x, y, z = frame.mag_uT
+        return cls(
+            (_uint16(a), _uint16(b), _uint16(c), _uint16(d)),
+            (whole_uT(x), whole_uT(y), whole_uT(z)),
+            frame.enc_left,
+            frame.enc_right,
+        )
