@@ -156,6 +156,7 @@ PERTURB: dict[str, float | int] = {
     "controller.max_correction_ticks": 1,
     "controller.border.post_right_us[1]": 100,  # a partition within 7 cm reads as a post
     "localization.z_threshold_uT": 50.0,
+    "controller.detection_lead_m": 0.03,  # 16 to 19 mm is still 9 pulses; 30 mm is 10
     "lighting.direct_half_power_rad": 1.0,  # sensors further off the window's axis get its light
     "lighting.wall_height_m": 0.05,  # half-height walls shade less of the floor
 }

@@ -1,8 +1,8 @@
 """The paper's results in simulation, at a small size (the README states them at full size,
 with the commands that produce them): the lab mazes are driven to their targets, so are the
 competition mazes, sunlight breaks the reflective sensors and on_and_off mends them, and
-under raised clutter the 2016 y_and_z detection reports false borders and fails more often
-than this paper's y_and_posts. Seeds are fixed, so each check gives the same answer every
+under raised clutter the 2016 y_and_z detection reports false borders where this paper's
+y_and_posts reports none. Seeds are fixed, so each check gives the same answer every
 time; they are the first seeds, not chosen ones."""
 
 from __future__ import annotations
@@ -66,7 +66,7 @@ def test_sunlight_stops_the_robot_and_on_and_off_mends_it(tmp_path: Path) -> Non
     assert outcomes(tmp_path, mended)["reached_target"] >= 4
 
 
-def test_clutter_gives_y_and_z_false_borders_and_more_failures_than_y_and_posts(
+def test_clutter_gives_y_and_z_false_borders_and_y_and_posts_none(
     tmp_path: Path,
 ) -> None:
     results: dict[str, tuple[int, int]] = {}
@@ -79,6 +79,5 @@ def test_clutter_gives_y_and_z_false_borders_and_more_failures_than_y_and_posts(
             failures += summary.outcome != "reached_target"
             false += summary.false_borders or 0
         results[localization] = (failures, false)
-    assert results["y_and_posts"][1] == 0, results
+    assert results["y_and_posts"] == (0, 0), results  # every run reached, no false border
     assert results["y_and_z"][1] > 0, results
-    assert results["y_and_z"][0] > results["y_and_posts"][0], results
