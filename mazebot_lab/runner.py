@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import time
 import traceback
 from collections.abc import Callable
@@ -16,7 +17,8 @@ from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import BadInputError, InvalidPlanError
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
-from mazebot_lab.logs.recorder import Recorder, install_signal_close
+from mazebot_lab.logs.live import LiveServer
+from mazebot_lab.logs.recorder import Recorder, epoch_ns, install_signal_close
 from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
@@ -28,6 +30,8 @@ from mazebot_lab.summary import Summary
 
 if TYPE_CHECKING:
     from mazebot_lab.backends.sim import DriveResult
+
+log = logging.getLogger(__name__)
 
 
 def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -> Summary:
@@ -127,10 +131,16 @@ def drive(
 
     rng = np.random.default_rng(cfg.seed)
     run_dir.mkdir(parents=True, exist_ok=True)
-    recorder = None
+    recorder = live = None
+    if cfg.live and not cfg.backend.record:
+        raise BadInputError("live=true serves what is recorded: it needs backend.record=true")
     if cfg.backend.record:
         metadata = {META_CONFIG: to_yaml(cfg), META_SEED: str(cfg.seed)}
-        recorder = Recorder(run_dir / "run.mcap", metadata)
+        epoch = epoch_ns(cfg.backend.log_epoch)
+        if cfg.live:
+            live = LiveServer(cfg.backend.live_port, cfg.backend.live_speed)
+            log.info("live: %s (in Foxglove: Open connection, Foxglove WebSocket)", live.url)
+        recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
     try:
         if recorder is None:
             result = drive_sim(maze, cfg, task, planner, tables, rng, None)
@@ -140,6 +150,8 @@ def drive(
     finally:
         if recorder is not None:
             recorder.close()
+        if live is not None:
+            live.close()
     summary.outcome = result.outcome
     summary.reached_target = result.outcome == "reached_target"
     summary.collisions = result.collisions

@@ -10,7 +10,7 @@ import pytest
 from mcap.writer import Writer
 
 from mazebot_lab.logs.__main__ import main
-from mazebot_lab.logs.recorder import Recorder
+from mazebot_lab.logs.recorder import Recorder, epoch_ns
 from mazebot_lab.logs.topics import ENCODERS, EVENTS
 from mazebot_lab.maze.model import Maze
 
@@ -35,13 +35,28 @@ def test_info_lists_topics_counts_times_and_config(
     assert main(["info", str(run_log)]) == 0
     out = capsys.readouterr().out
     assert "mazebot_lab log, version 0.1.0" in out and "seed 12" in out
-    assert "start 0.000 s, end 100.950 s, duration 100.950 s, 2003 messages" in out
+    assert "start 0.000 s, end 100.950 s, duration 100.950 s, 2004 messages" in out
     lines = {line.split()[0]: line.split()[1:] for line in out.splitlines() if "/" in line[:4]}
     assert lines[ENCODERS] == ["2000", "mazebot_lab.Encoders"]
     assert lines[EVENTS] == ["1", "mazebot_lab.Event"]
     assert lines["/scene/maze"] == ["1", "foxglove.SceneUpdate"]
-    assert "  config:\n    maze:\n      name: lab3\n" in out
+    assert "  config: maze lab3, lighting office (--config for all of it)" in out
+    assert "name: lab3" not in out
     assert "truncated" not in out
+    assert main(["info", "--config", str(run_log)]) == 0
+    assert "  config:\n    maze:\n      name: lab3\n" in capsys.readouterr().out
+
+
+def test_info_gives_sim_time_and_the_epoch(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "run.mcap"
+    with Recorder(path, {"config": CONFIG}, epoch_ns=epoch_ns("2026-01-01T00:00:00Z")) as rec:
+        rec.write_event(2_000_000_000, "collision", "post")
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "start 2.000 s, end 2.000 s" in out
+    assert "the epoch 2026-01-01T00:00:00Z" in out
 
 
 def test_recover_prints_one_line(

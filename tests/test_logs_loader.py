@@ -197,11 +197,11 @@ def test_another_programs_mcap_loads_but_is_not_a_mazebot_log(tmp_path: Path) ->
     path = tmp_path / "foreign.mcap"
     write_foreign_log(path)
     log = load_log(path)
-    assert list(log) == ["/thing"]  # protobuf cannot be loaded into pandas: left out
+    assert list(log) == ["/thing"]  # its protobuf schema is no descriptor set: left out
     assert log["/thing"]["n"].tolist() == [0, 1, 2, 3, 4]
     assert read_metadata(path) == {"theirs": {"k": "v"}}
     with pytest.raises(LogError, match=r"foreign\.mcap' is not a mazebot_lab log"):
         require_mazebot_log(path)
-    with pytest.raises(LogError, match=r"'/binary'.*'protobuf'"):
+    with pytest.raises(LogError, match=r"'/binary'.*schema 'pkg.Msg' does not load"):
         load_topic(path, "/binary")
     assert read_info(path).mazebot is None

@@ -17,16 +17,19 @@ import pytest
 from conftest import closed_mazes
 from hypothesis import given, settings
 from mcap.records import Channel, Schema
+from mcap_protobuf.decoder import DecoderFactory
 
 from mazebot_lab import __version__
 from mazebot_lab.geometry import CELL_M, POST_M, Pose
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, RawMessage, load_log, read_metadata
-from mazebot_lab.logs.recorder import Recorder, git_commit, install_signal_close
+from mazebot_lab.logs.recorder import Recorder, epoch_ns, git_commit, install_signal_close
 from mazebot_lab.logs.topics import (
     CAMERA_POSE,
+    CAMERA_POSE_IN_FRAME,
     CONTROL_STATE,
     ENCODERS,
+    EVENT_LOG,
     EVENTS,
     LINK,
     MAGNETOMETER,
@@ -40,10 +43,12 @@ from mazebot_lab.logs.topics import (
     TOPICS,
     TRUTH_POSE,
 )
+from mazebot_lab.logs.trail import Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim.frames import MotorCommand, SensorFrame
 
 META = {"config": "maze:\n  name: lab3\nseed: 7\n", "seed": "7"}
+TOPICS_BY_SCHEMA = {t.schema_name: t.schema_encoding for t in TOPICS.values()}
 
 # --------------------------------------------------------------------------- a tiny validator
 
@@ -141,7 +146,6 @@ def record_sample_run(path: Path, n: int) -> Maze:
         rec.write_link(0, "host_to_robot", "plan", {"actions": [0, 1, 4]})
         rec.write_link(1, "robot_to_host", "raw", "P?")
         rec.write_event(2, "border_detected", "cell (0, 1)")
-        rec.write_trail(3, [Pose(0.09, 0.09, 0.0), Pose(0.10, 0.09, 0.0)], 1)
     return maze
 
 
@@ -151,26 +155,113 @@ def test_every_message_validates_against_the_schema_in_the_log(tmp_path: Path) -
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     seen: set[str] = set()
+    decoders = DecoderFactory()
     for record in LogReader(path).records():
         if isinstance(record, RawMessage):
             channel = channels[record.channel_id]
-            schema = json.loads(schemas[channel.schema_id].data)
-            assert violations(json.loads(record.data), schema, channel.topic) == []
+            schema = schemas[channel.schema_id]
+            if schema.encoding == "protobuf":  # Foxglove's: it must decode with its schema
+                decode = decoders.decoder_for("protobuf", schema)
+                assert decode is not None
+                assert decode(record.data).ByteSize() == len(record.data)
+            else:
+                message = json.loads(record.data)
+                assert violations(message, json.loads(schema.data), channel.topic) == []
             seen.add(channel.topic)
         elif isinstance(record, Schema):
-            assert record.encoding == "jsonschema"
+            assert record.encoding == TOPICS_BY_SCHEMA[record.name]
             schemas[record.id] = record
         elif isinstance(record, Channel):
-            assert record.message_encoding == "json"
+            assert record.message_encoding == TOPICS[record.topic].message_encoding
             channels[record.id] = record
     assert seen == set(TOPICS)
 
 
-def test_foxglove_topics_carry_the_well_known_schema_names() -> None:
-    assert TOPICS[SCENE_MAZE].schema_name == "foxglove.SceneUpdate"
-    assert TOPICS[SCENE_ROBOT].schema_name == "foxglove.SceneUpdate"
-    assert TOPICS[SCENE_TRAIL].schema_name == "foxglove.SceneUpdate"
-    assert TOPICS[TF].schema_name == "foxglove.FrameTransform"
+def test_foxglove_topics_carry_the_well_known_schemas_in_protobuf() -> None:
+    expected = {
+        SCENE_MAZE: "foxglove.SceneUpdate",
+        SCENE_ROBOT: "foxglove.SceneUpdate",
+        SCENE_TRAIL: "foxglove.SceneUpdate",
+        TF: "foxglove.FrameTransform",
+        EVENT_LOG: "foxglove.Log",
+        CAMERA_POSE_IN_FRAME: "foxglove.PoseInFrame",
+    }
+    for topic, name in expected.items():
+        assert TOPICS[topic].schema_name == name
+        assert TOPICS[topic].schema_encoding == TOPICS[topic].message_encoding == "protobuf"
+    # the official descriptor set, not a hand-written subset: it names every entity field
+    descriptor = TOPICS[SCENE_MAZE].schema_bytes
+    for field in (b"arrows", b"cubes", b"spheres", b"cylinders", b"lines", b"triangles", b"texts"):
+        assert field in descriptor
+
+
+def test_events_are_also_foxglove_logs_and_camera_poses_poses_in_frame(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    record_sample_run(path, 3)
+    log = load_log(path)
+    events = log[EVENT_LOG]
+    assert events[["level", "name", "message"]].values.tolist() == [
+        ["INFO", "border_detected", "cell (0, 1)"]
+    ]
+    assert log[EVENTS].index.tolist() == events.index.tolist()
+    camera = log[CAMERA_POSE]
+    in_frame = log[CAMERA_POSE_IN_FRAME]
+    np.testing.assert_allclose(in_frame["x_m"], camera["x_m"])
+    np.testing.assert_allclose(in_frame["theta_rad"], camera["theta_rad"])
+    assert set(in_frame["frame_id"]) == {"maze"}
+
+
+def test_log_time_is_the_epoch_plus_sim_time_and_loads_as_sim_time(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    epoch = epoch_ns("2026-01-01T00:00:00Z")
+    assert epoch == 1_767_225_600 * 10**9
+    with Recorder(path, META, epoch_ns=epoch) as rec:
+        rec.write_event(2_500_000_000, "collision", "post")
+    times = [r.log_time_ns for r in LogReader(path).records() if isinstance(r, RawMessage)]
+    assert times == [epoch + 2_500_000_000] * 2
+    assert load_log(path)[EVENTS].index.tolist() == [2.5]
+    assert load_log(path)[EVENT_LOG]["level"].tolist() == ["WARNING"]
+    assert read_metadata(path)[METADATA_NAME]["log_epoch_ns"] == str(epoch)
+    for bad in ("2026-01-01", "yesterday", "1969-12-31T00:00:00Z"):
+        with pytest.raises(LogError, match=r"backend\.log_epoch"):
+            epoch_ns(bad)
+
+
+def test_each_trail_message_holds_the_whole_path_so_far(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    with Recorder(path, META) as rec:
+        for i in range(101):  # 5 s at 20 Hz, 1.2 cm a tick along x
+            rec.write_pose(i * 50_000_000, Pose(0.1 + i * 0.012, 0.092, 0.0), (0, 0))
+    decode = None
+    trail_channel = None
+    paths = []
+    for record in LogReader(path).records():
+        if isinstance(record, Schema) and record.name == "foxglove.SceneUpdate":
+            decode = DecoderFactory().decoder_for("protobuf", record)
+        if isinstance(record, Channel) and record.topic == SCENE_TRAIL:
+            trail_channel = record.id
+        if isinstance(record, RawMessage) and record.channel_id == trail_channel:
+            assert decode is not None
+            update = decode(record.data)
+            (line,) = update.entities[0].lines
+            paths.append((record.log_time_ns / 1e9, [(p.x, p.y) for p in line.points]))
+    # once a second of sim time (from two points on); each from the start to the robot
+    assert [t for t, _ in paths] == [1.0, 2.0, 3.0, 4.0, 5.0]
+    for t_s, points in paths:
+        assert points[0] == pytest.approx((0.1, 0.092))
+        assert points[-1] == pytest.approx((0.1 + t_s / 0.05 * 0.012, 0.092))
+        assert len(points) == round(t_s / 0.05) + 1
+
+
+def test_a_long_trail_stays_bounded_and_keeps_its_start() -> None:
+    trail = Trail(spacing_m=0.01, max_points=100)
+    for i in range(10_000):
+        trail.add(i * 0.005, 0.0)
+    points = trail.points_m
+    assert len(points) <= 101
+    assert points[0] == (0.0, 0.0) and points[-1] == (9999 * 0.005, 0.0)
+    steps = np.diff([x for x, _ in points[:-1]])
+    assert steps.min() >= trail.spacing_m / 2 - 1e-9  # evenly thinned, no clumps
 
 
 def test_topics_have_the_fields_of_design_section_3() -> None:
@@ -195,6 +286,7 @@ def test_topics_have_the_fields_of_design_section_3() -> None:
         MAZE: {"width", "height", "h_walls", "v_walls", "cell_m"},
     }
     for topic, fields in design.items():
+        assert TOPICS[topic].message_encoding == "json", topic
         assert fields <= set(TOPICS[topic].required), topic
         assert "t_s" in TOPICS[topic].fields  # every message may carry its time, readable
     off = {f"{n}_off_us" for n in ("front_left", "front_right", "side_left", "side_right")}
@@ -262,14 +354,15 @@ def test_the_scene_draws_one_cube_per_partition_and_per_post(tmp_path: Path) -> 
     maze = Maze.empty(3, 2)
     with Recorder(path, META) as rec:
         rec.write_maze(maze)
-    entities = {e["id"]: e for e in load_log(path, [SCENE_MAZE])[SCENE_MAZE]["entities"].iloc[0]}
-    partitions = entities["maze/partitions"]["cubes"]
+    cubes = load_log(path, [SCENE_MAZE])[SCENE_MAZE]
+    assert set(cubes["primitive"]) == {"cube"} and set(cubes["frame_id"]) == {"maze"}
+    partitions = cubes[cubes["entity_id"] == "maze/partitions"]
     assert len(partitions) == sum(b.wall for b in maze.borders()) == 10
-    assert len(entities["maze/posts"]["cubes"]) == 4 * 3
-    south_west = partitions[0]["pose"]["position"]  # south border of cell (0, 0)
-    assert (south_west["x"], south_west["y"]) == pytest.approx((CELL_M / 2, 0.0))
-    assert partitions[0]["size"]["x"] == pytest.approx(CELL_M - POST_M)
-    assert all(e["frame_id"] == "maze" for e in entities.values())
+    assert (cubes["entity_id"] == "maze/posts").sum() == 4 * 3
+    south_west = partitions.iloc[0]  # south border of cell (0, 0)
+    assert (south_west["x_m"], south_west["y_m"]) == pytest.approx((CELL_M / 2, 0.0))
+    assert south_west["size_x_m"] == pytest.approx(CELL_M - POST_M)
+    assert not any(cubes[c].dtype == object for c in cubes if c.endswith("_m"))
 
 
 def test_numpy_values_are_written_as_plain_json(tmp_path: Path) -> None:
@@ -360,7 +453,7 @@ def test_sigterm_and_sigint_close_the_log_and_restore_the_handlers(
     assert rec.closed
     assert signal.getsignal(signum) is before
     reader = LogReader(path)
-    assert sum(isinstance(r, RawMessage) for r in reader.records()) == 1
+    assert sum(isinstance(r, RawMessage) for r in reader.records()) == 2  # /events, /events/log
     assert reader.truncated is False  # finished: summary and footer written
 
 
@@ -380,3 +473,13 @@ def test_a_signal_inside_a_write_waits_for_the_record_to_be_whole(tmp_path: Path
     assert rec.closed
     events = load_log(path)[EVENTS]
     assert events["type"].tolist() == ["interrupted"]
+
+
+def test_the_last_poses_are_drawn_when_the_log_closes(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    with Recorder(path, META) as rec:
+        for i in range(30):  # 1.45 s: one trail at 1 s, the rest at the close
+            rec.write_pose(i * 50_000_000, Pose(0.1 + i * 0.012, 0.092, 0.0), (0, 0))
+    trail = load_log(path, [SCENE_TRAIL])[SCENE_TRAIL]
+    assert trail.index.tolist() == [1.0, 1.45]
+    assert trail["points"].tolist() == [21, 30]

@@ -66,7 +66,9 @@ def test_a_cut_log_recovers_into_an_indexed_file(run_log: Path, tmp_path: Path) 
         MAGNETOMETER: "mazebot_lab.Magnetometer",
         TRUTH_POSE: "mazebot_lab.Pose",
         "/tf": "foxglove.FrameTransform",
+        "/scene/trail": "foxglove.SceneUpdate",
         EVENTS: "mazebot_lab.Event",
+        "/events/log": "foxglove.Log",
     }
     assert metadata[METADATA_NAME]["seed"] == "4"
     assert metadata[METADATA_NAME]["config"] == META["config"]

@@ -21,7 +21,7 @@ from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, RawMessage, load_log, read_metadata
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.recover import recover
-from mazebot_lab.logs.topics import CONTROL_STATE, LINK, METADATA_NAME
+from mazebot_lab.logs.topics import CONTROL_STATE, LINK, METADATA_NAME, TOPICS
 from mazebot_lab.replay import main
 
 ALL_KD = "controller.linear.table=" + "[" + ",".join(["[KD,KD,KD,KD]"] * 4) + "]"
@@ -161,12 +161,14 @@ def copy_without(log: Path, out: Path, dropped: str) -> None:
     """The log rewritten by the recorder with one topic left out."""
     metadata = read_metadata(log)[METADATA_NAME]
     topics: dict[int, str] = {}
-    with Recorder(out, {"config": metadata["config"], "seed": metadata["seed"]}) as rec:
+    epoch = int(metadata["log_epoch_ns"])
+    meta = {"config": metadata["config"], "seed": metadata["seed"]}
+    with Recorder(out, meta, epoch_ns=epoch) as rec:
         for record in LogReader(log).records():
             if isinstance(record, RawMessage):
                 topic = topics[record.channel_id]
-                if topic != dropped:
-                    rec.write(topic, record.log_time_ns, json.loads(record.data))
+                if topic != dropped and TOPICS[topic].message_encoding == "json":
+                    rec.write(topic, record.log_time_ns - epoch, json.loads(record.data))
             elif isinstance(record, Channel):
                 topics[record.id] = record.topic
 

@@ -30,7 +30,6 @@ from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.sim.simulator import Simulator
 
 PROGRESS_EVERY_S = 5.0  # wall-clock seconds between progress lines on long runs
-TRAIL_EVERY_TICKS = 20  # a piece of the Foxglove trail per second of sim time (20 Hz)
 
 
 @dataclass
@@ -120,9 +119,6 @@ def drive_sim(
         out = controller.step(frame, inbox)
         result.frames += 1
         result.trajectory.append(truth)
-        if recorder is not None and result.frames % TRAIL_EVERY_TICKS == 0:
-            piece = result.trajectory[-TRAIL_EVERY_TICKS - 1 :]  # joined to the last piece
-            recorder.write_trail(t_ns, piece, result.frames // TRAIL_EVERY_TICKS)
         if recorder is not None:
             recorder.write_frame(t_ns, frame, (out.enc_left_since_reset, out.enc_right_since_reset))
             recorder.write_control_state(
@@ -195,10 +191,6 @@ def drive_sim(
             )
 
     truth = sim.truth()
-    if recorder is not None:  # the last, partial second of the trail
-        tail = result.frames % TRAIL_EVERY_TICKS
-        piece = result.trajectory[-tail - 1 :] if tail else []
-        recorder.write_trail(_ns(sim.t_s), piece, result.frames // TRAIL_EVERY_TICKS + 1)
     result.outcome = outcome or "timeout"
     result.sim_time_s = sim.t_s
     result.final_cell = nearest_cell(truth.x_m, truth.y_m)

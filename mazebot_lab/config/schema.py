@@ -328,6 +328,10 @@ class BackendConfig:
     baudrate: int = 9600
     log: str | None = None
     record: bool = True
+    # Log time = this date + sim time (Foxglove shows a date; the same seed, the same log).
+    log_epoch: str = "2026-01-01T00:00:00Z"
+    live_port: int = 8765  # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)
+    live_speed: float = 1.0  # live=true: sim seconds per wall second (0: as fast as it runs)
 
 
 # --------------------------------------------------------------------------- root
@@ -347,6 +351,7 @@ class RunConfig:
     task: TaskConfig = field(default_factory=TaskConfig)
     seed: int = 0
     dry_run: bool = False
+    live: bool = False  # serve the run to Foxglove as it happens (backend.live_port)
 
 
 GROUPS: dict[str, type] = {

@@ -21,8 +21,9 @@ def _parser() -> argparse.ArgumentParser:
     rec = commands.add_parser("recover", help="write a valid, indexed log from a truncated one")
     rec.add_argument("input", type=Path, metavar="IN.mcap")
     rec.add_argument("output", type=Path, metavar="OUT.mcap")
-    info = commands.add_parser("info", help="topics, message counts, time span and config")
+    info = commands.add_parser("info", help="topics, message counts, time span and options")
     info.add_argument("log", type=Path, metavar="RUN.mcap")
+    info.add_argument("--config", action="store_true", help="print the whole composed config")
     return parser
 
 
@@ -32,7 +33,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "recover":
             print(recover(args.input, args.output).summary_line())
         else:
-            print(describe(read_info(args.log)))
+            print(describe(read_info(args.log), whole_config=args.config))
     except BadInputError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -2,7 +2,8 @@
 
 A log cut short (the process was killed) reads up to its last whole chunk and never
 raises; anything that is not an MCAP file raises ``LogError`` naming the file. Loading
-is fast because a topic's JSON payloads are joined into one array and parsed once.
+is fast because a topic's JSON payloads are joined into one array and parsed once;
+Foxglove's protobuf topics are decoded with their schemas and flattened (``flatten.py``).
 """
 
 from __future__ import annotations
@@ -12,12 +13,14 @@ import struct
 import zlib
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from datetime import UTC, datetime
 from io import BytesIO
 from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
 
 import lz4.frame  # type: ignore[import-untyped]  # no stubs; mcap depends on it
 import numpy as np
+import yaml
 import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import McapError
@@ -25,13 +28,16 @@ from mcap.opcode import Opcode
 from mcap.records import Attachment, Channel, Chunk, Header, Metadata, Schema
 
 from mazebot_lab.logs.errors import LogError
+from mazebot_lab.logs.flatten import protobuf_rows
 from mazebot_lab.logs.topics import (
     MESSAGE_ENCODING,
     META_CONFIG,
     META_GIT_COMMIT,
+    META_LOG_EPOCH_NS,
     META_SEED,
     META_VERSION,
     METADATA_NAME,
+    PROTOBUF,
     SCHEMA_ENCODING,
     xy_fields,
 )
@@ -184,8 +190,20 @@ class _TopicMessages:
     payloads: list[bytes] = field(default_factory=list)
 
 
-def _read_topics(path: Path | str, wanted: Iterable[str] | None) -> dict[str, _TopicMessages]:
+def _epoch_ns(metadata: Metadata) -> int:
+    """The log epoch of a mazebot_lab metadata record (0 for logs older than epochs)."""
+    try:
+        return int(metadata.metadata.get(META_LOG_EPOCH_NS, "0"))
+    except ValueError:
+        return 0
+
+
+def _read_topics(
+    path: Path | str, wanted: Iterable[str] | None
+) -> tuple[dict[str, _TopicMessages], int]:
+    """The messages of each topic, and the log's epoch (ns)."""
     reader = LogReader(path)
+    epoch = 0
     wanted_set = None if wanted is None else set(wanted)
     schemas: dict[int, Schema] = {}
     by_channel: dict[int, _TopicMessages | None] = {}  # None: a topic not asked for
@@ -198,6 +216,8 @@ def _read_topics(path: Path | str, wanted: Iterable[str] | None) -> dict[str, _T
                 messages.payloads.append(record.data)
         elif isinstance(record, Schema):
             schemas[record.id] = record
+        elif isinstance(record, Metadata) and record.name == METADATA_NAME:
+            epoch = _epoch_ns(record)
         elif isinstance(record, Channel):
             if wanted_set is not None and record.topic not in wanted_set:
                 by_channel[record.id] = None
@@ -208,24 +228,32 @@ def _read_topics(path: Path | str, wanted: Iterable[str] | None) -> dict[str, _T
                 messages = _TopicMessages(record.message_encoding, schemas.get(record.schema_id))
                 topics[record.topic] = messages
             by_channel[record.id] = messages
-    return topics
+    return topics, epoch
 
 
-def _frame(path: Path | str, topic: str, messages: _TopicMessages) -> pd.DataFrame:
+LOADABLE = (MESSAGE_ENCODING, PROTOBUF)
+
+
+def _frame(path: Path | str, topic: str, messages: _TopicMessages, epoch_ns: int) -> pd.DataFrame:
     # Imported here: pandas takes about 0.3 s to import, and a run that only records
     # (it imports this package for the recorder) never needs it.
     import pandas as pd
 
+    times_s = (np.asarray(messages.log_times_ns, dtype=np.int64) - epoch_ns) / 1e9
+    if messages.message_encoding == PROTOBUF:
+        times, rows = protobuf_rows(path, topic, messages.schema, times_s, messages.payloads)
+        df = pd.DataFrame.from_records(rows, index=pd.Index(times, name="t_s"))
+        return df if df.index.is_monotonic_increasing else df.sort_index(kind="stable")
     if messages.message_encoding != MESSAGE_ENCODING:
         raise LogError(
             f"topic {topic!r} in {str(path)!r} has message encoding "
-            f"{messages.message_encoding!r}; only {MESSAGE_ENCODING!r} loads into pandas"
+            f"{messages.message_encoding!r}; only {' and '.join(LOADABLE)} load into pandas"
         )
     try:
         rows = json.loads(b"[" + b",".join(messages.payloads) + b"]")
     except ValueError as e:
         raise LogError(f"messages on {topic!r} in {str(path)!r} are not valid JSON: {e}") from None
-    index = pd.Index(np.asarray(messages.log_times_ns, dtype=np.int64) / 1e9, name="t_s")
+    index = pd.Index(times_s, name="t_s")
     if rows and not all(isinstance(r, dict) for r in rows):
         df = pd.DataFrame({"value": rows}, index=index)
     else:
@@ -264,29 +292,39 @@ def _split_pair(df: pd.DataFrame, name: str) -> pd.DataFrame:
 
 
 def load_log(path: Path | str, topics: Iterable[str] | None = None) -> dict[str, pd.DataFrame]:
-    """Every JSON topic (or those named) as a DataFrame indexed by log time ``t_s`` (s).
+    """Every topic (or those named) as a DataFrame indexed by sim time ``t_s`` (s: log time
+    less the log's epoch).
 
-    Columns are the message fields as recorded (units in their names); ``cell`` [x, y]
-    becomes ``cell_x``, ``cell_y``. Topics in other encodings are left out.
+    JSON topics' columns are the message fields as recorded (units in their names); ``cell``
+    [x, y] becomes ``cell_x``, ``cell_y``. Foxglove's topics are flattened (``flatten.py``).
+    Topics in other encodings are left out, and so, when no topics are named, are protobuf
+    topics whose schema does not load.
     """
-    found = _read_topics(path, topics)
-    return {
-        topic: _frame(path, topic, messages)
-        for topic, messages in found.items()
-        if messages.message_encoding == MESSAGE_ENCODING
-    }
+    found, epoch = _read_topics(path, topics)
+    frames = {}
+    for topic, messages in found.items():
+        if messages.message_encoding not in LOADABLE:
+            continue
+        try:
+            frames[topic] = _frame(path, topic, messages, epoch)
+        except LogError:
+            if topics is not None or messages.message_encoding != PROTOBUF:
+                raise
+            # another program's protobuf topic whose schema does not load: left out of
+            # "every topic" (load_topic names the fault)
+    return frames
 
 
 def load_topic(path: Path | str, topic: str) -> pd.DataFrame:
     """One topic as a DataFrame (see ``load_log``); LogError if the log does not have it."""
-    found = _read_topics(path, [topic])
+    found, epoch = _read_topics(path, [topic])
     if topic not in found:
         present = read_info(path).topics
         raise LogError(
             f"topic {topic!r} is not in {str(path)!r}; topics present: "
             f"{', '.join(present) if present else 'none'}"
         )
-    return _frame(path, topic, found[topic])
+    return _frame(path, topic, found[topic], epoch)
 
 
 # --------------------------------------------------------------------------- metadata and info
@@ -339,6 +377,12 @@ class LogInfo:
     def mazebot(self) -> dict[str, str] | None:
         return self.metadata.get(METADATA_NAME)
 
+    @property
+    def epoch_ns(self) -> int:
+        """Log time of sim time 0 (0 for logs from other programs or older versions)."""
+        meta = self.mazebot
+        return 0 if meta is None else _epoch_ns(Metadata(METADATA_NAME, meta))
+
 
 def read_info(path: Path | str) -> LogInfo:
     """Topics with message counts, time span and metadata; a truncated log up to its last
@@ -371,27 +415,53 @@ def read_info(path: Path | str) -> LogInfo:
     return LogInfo(reader.path, counts, schema_names, start, end, metadata, reader.truncated)
 
 
-def describe(info: LogInfo) -> str:
-    """A human-readable account of a log: the text of ``logs info``."""
+def describe(info: LogInfo, whole_config: bool = False) -> str:
+    """A human-readable account of a log: the text of ``logs info``. The config is one line
+    of the options chosen unless ``whole_config``."""
     lines = [f"{info.path}: " + _kind(info)]
     if info.truncated:
         lines.append("  truncated: read up to its last whole chunk (see `logs recover`)")
     if info.start_ns is None or info.end_ns is None:
         lines.append("  no messages")
     else:
+        epoch = info.epoch_ns
+        since = ""
+        if epoch:
+            date = datetime.fromtimestamp(epoch // 10**9, UTC).isoformat().replace("+00:00", "Z")
+            since = f" (sim time: log time less the epoch {date})"
+        start_s, end_s = (info.start_ns - epoch) / 1e9, (info.end_ns - epoch) / 1e9
         lines.append(
-            f"  start {info.start_ns / 1e9:.3f} s, end {info.end_ns / 1e9:.3f} s, "
-            f"duration {info.duration_s:.3f} s, {info.message_count} messages"
+            f"  start {start_s:.3f} s, end {end_s:.3f} s, duration {info.duration_s:.3f} s, "
+            f"{info.message_count} messages{since}"
         )
     width = max((len(t) for t in info.topics), default=0)
     for topic, count in info.topics.items():
         schema = info.schema_names.get(topic, "")
         lines.append(f"  {topic:<{width}}  {count:>9}  {schema}")
     config = (info.mazebot or {}).get(META_CONFIG)
-    if config:
+    if config and whole_config:
         lines.append("  config:")
         lines.extend(f"    {line}" for line in config.rstrip("\n").splitlines())
+    elif config:
+        lines.append(f"  config: {_chosen_options(config)} (--config for all of it)")
     return "\n".join(lines)
+
+
+def _chosen_options(config_yaml: str) -> str:
+    """``maze lab3, lighting office, ...``: the name of each group's option, and the seed."""
+    try:
+        config = yaml.safe_load(config_yaml)
+    except yaml.YAMLError:
+        return "not readable YAML"
+    if not isinstance(config, dict):
+        return "not a mapping"
+    chosen = [
+        f"{group} {value['name']}"
+        for group, value in config.items()
+        if isinstance(value, dict) and isinstance(value.get("name"), str)
+    ]
+    chosen += [f"{key} {config[key]}" for key in ("seed", "dry_run", "live") if key in config]
+    return ", ".join(chosen) or "no options named"
 
 
 def _kind(info: LogInfo) -> str:

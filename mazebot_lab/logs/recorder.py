@@ -1,4 +1,5 @@
-"""The recorder: writes a run's MCAP log (JSON messages with JSON Schemas, log time = sim time).
+"""The recorder: writes a run's MCAP log (mazebot_lab's JSON topics and Foxglove's protobuf
+ones, see ``topics.py``; log time = the log's epoch + sim time).
 
 A log must survive the process being killed: chunks are small (64 KiB) and the file is
 flushed to the OS at least every ``flush_interval_s`` of wall time, so a SIGKILL loses
@@ -16,9 +17,10 @@ import threading
 import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from types import FrameType, TracebackType
-from typing import Any, BinaryIO
+from typing import Any, BinaryIO, Protocol
 
 import numpy as np
 from mcap.writer import CompressionType, Writer
@@ -29,25 +31,28 @@ from mazebot_lab.logs import scene
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.topics import (
     CAMERA_POSE,
+    CAMERA_POSE_IN_FRAME,
     CONTROL_STATE,
     ENCODERS,
+    EVENT_LOG,
     EVENTS,
     LINK,
     MAGNETOMETER,
     MAZE,
-    MESSAGE_ENCODING,
     META_GIT_COMMIT,
+    META_LOG_EPOCH_NS,
     META_VERSION,
     METADATA_NAME,
+    PROTOBUF,
     REFLECTANCE,
     SCENE_MAZE,
     SCENE_ROBOT,
     SCENE_TRAIL,
-    SCHEMA_ENCODING,
     TF,
     TOPICS,
     TRUTH_POSE,
 )
+from mazebot_lab.logs.trail import Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim.frames import MotorCommand, SensorFrame
 
@@ -56,6 +61,20 @@ _SENSOR_NAMES = ("front_left", "front_right", "side_left", "side_right")
 _REFLECTANCE_ON = tuple(f"{n}_us" for n in _SENSOR_NAMES)
 _REFLECTANCE_OFF = tuple(f"{n}_off_us" for n in _SENSOR_NAMES)
 _POSE_TOPICS = (TRUTH_POSE, CAMERA_POSE)
+_PROTOBUF_TOPICS = frozenset(t.name for t in TOPICS.values() if t.message_encoding == PROTOBUF)
+TRAIL_EVERY_NS = 1_000_000_000  # the trail is drawn anew once a second of sim time
+
+
+class FoxgloveMessage(Protocol):
+    """A foxglove-sdk message (``foxglove.messages``): it encodes itself."""
+
+    def encode(self) -> bytes: ...
+
+
+class MessageSink(Protocol):
+    """Something that gets every message as it is recorded (the live server)."""
+
+    def publish(self, topic: str, log_time_ns: int, data: bytes) -> None: ...
 
 
 @functools.cache
@@ -83,6 +102,23 @@ def git_commit() -> str | None:
     return lines[1]
 
 
+def epoch_ns(iso_date: str) -> int:
+    """A log epoch given as an ISO 8601 date and time with its zone, in ns since 1970."""
+    try:
+        when = datetime.fromisoformat(iso_date)
+    except ValueError:
+        when = None
+    if when is None or when.tzinfo is None:
+        raise LogError(
+            f"backend.log_epoch={iso_date!r} is not an ISO 8601 date and time with its zone "
+            "(e.g. 2026-01-01T00:00:00Z)"
+        )
+    seconds = (when - datetime(1970, 1, 1, tzinfo=UTC)) // timedelta(microseconds=1)
+    if seconds < 0:
+        raise LogError(f"backend.log_epoch={iso_date!r} is before 1970")
+    return seconds * 1000
+
+
 def _plain(value: Any) -> Any:
     """numpy scalars and arrays as Python numbers and lists (json calls this only for
     types it does not know, so plain payloads pay nothing)."""
@@ -95,7 +131,9 @@ class Recorder:
     """Writes one run's log; a context manager that finishes the file on exit.
 
     ``metadata`` (string values: the composed config as YAML, the seed, ...) goes into the
-    ``mazebot_lab`` metadata record with the package version and the git commit when known.
+    ``mazebot_lab`` metadata record with the package version, the git commit when known and
+    the epoch. Every time given to the recorder is sim time in ns; a record's log time is
+    ``epoch_ns`` plus that. ``sink`` (the live server) gets each message as it is written.
     """
 
     def __init__(
@@ -104,19 +142,25 @@ class Recorder:
         metadata: Mapping[str, str],
         chunk_size: int = 64 * 1024,
         flush_interval_s: float = 1.0,
+        epoch_ns: int = 0,
+        sink: MessageSink | None = None,
     ) -> None:
         for key, value in metadata.items():
             if not isinstance(value, str):
                 raise TypeError(f"metadata {key!r} must be a string, got {value!r}")
+        if epoch_ns < 0:
+            raise ValueError(f"log epoch {epoch_ns} ns is before 1970")
         self.path = Path(path)
         self.flush_interval_s = flush_interval_s
+        self.epoch_ns = epoch_ns
+        self._sink = sink
         try:
             self._file: BinaryIO = open(self.path, "wb")  # noqa: SIM115 (closed by close())
         except OSError as e:
             raise LogError(f"cannot create log {str(self.path)!r}: {e.strerror}") from None
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
         self._writer.start(library=LIBRARY)
-        record = {META_VERSION: __version__}
+        record = {META_VERSION: __version__, META_LOG_EPOCH_NS: str(epoch_ns)}
         commit = git_commit()
         if commit is not None:
             record[META_GIT_COMMIT] = commit
@@ -133,6 +177,9 @@ class Recorder:
         self._busy = False
         self._pending_signal: int | None = None
         self.message_count = 0
+        self._trail = Trail()
+        self._trail_due_ns = 0
+        self._trail_pending_ns: int | None = None  # a pose not yet drawn in the trail
 
     # ------------------------------------------------------------------ lifetime
 
@@ -155,6 +202,8 @@ class Recorder:
         """Finish the file (summary and indexes) and close it. Closing twice is harmless."""
         if self._closed:
             return
+        if self._trail_pending_ns is not None:  # the trail up to the last pose
+            self._write_trail(self._trail_pending_ns)
         self._busy = True
         try:
             self._writer.finish()  # type: ignore[no-untyped-call]
@@ -178,19 +227,28 @@ class Recorder:
 
     # ------------------------------------------------------------------ messages
 
-    def write(self, topic: str, log_time_ns: int, payload: Mapping[str, Any]) -> None:
-        """Record one message on a topic of the table in ``topics.py``; log time in ns."""
+    def write(self, topic: str, t_ns: int, payload: Mapping[str, Any]) -> None:
+        """Record one message on a JSON topic of the table in ``topics.py``; sim time in ns."""
+        if topic in _PROTOBUF_TOPICS:
+            raise ValueError(f"{topic!r} is a Foxglove topic: write it with write_foxglove")
         try:
             data = json.dumps(payload, separators=(",", ":"), default=_plain).encode()
         except TypeError as e:
             raise TypeError(f"message on {topic!r} cannot be JSON-encoded: {e}") from None
-        self._write_bytes(topic, log_time_ns, data)
+        self._write_bytes(topic, t_ns, data)
 
-    def _write_bytes(self, topic: str, log_time_ns: int, data: bytes) -> None:
+    def write_foxglove(self, topic: str, t_ns: int, message: FoxgloveMessage) -> None:
+        """Record a foxglove-sdk message on a Foxglove topic of ``topics.py``; sim time in ns."""
+        if topic in TOPICS and topic not in _PROTOBUF_TOPICS:
+            raise ValueError(f"{topic!r} is a JSON topic: write it with write")
+        self._write_bytes(topic, t_ns, message.encode())
+
+    def _write_bytes(self, topic: str, t_ns: int, data: bytes) -> None:
         if self._closed:
             raise ValueError(f"log {str(self.path)!r} is closed; cannot write {topic!r}")
-        if log_time_ns < 0:
-            raise ValueError(f"log time {log_time_ns} ns on {topic!r} is negative")
+        if t_ns < 0:
+            raise ValueError(f"sim time {t_ns} ns on {topic!r} is negative")
+        log_time_ns = self.epoch_ns + t_ns
         self._busy = True
         try:
             channel = self._channels.get(topic)
@@ -198,6 +256,8 @@ class Recorder:
                 channel = self._register(topic)
             self._writer.add_message(channel, log_time_ns, data, log_time_ns, self.message_count)
             self.message_count += 1
+            if self._sink is not None:
+                self._sink.publish(topic, log_time_ns, data)
             now_s = time.monotonic()  # about 50 ns: cheap next to encoding the message
             if now_s >= self._next_flush_s:
                 self._writer.flush()  # type: ignore[no-untyped-call]
@@ -214,35 +274,31 @@ class Recorder:
         schema = self._schemas.get(spec.schema_name)
         if schema is None:
             schema = self._writer.register_schema(
-                spec.schema_name, SCHEMA_ENCODING, spec.schema_bytes
+                spec.schema_name, spec.schema_encoding, spec.schema_bytes
             )
             self._schemas[spec.schema_name] = schema
-        channel: int = self._writer.register_channel(topic, MESSAGE_ENCODING, schema)
+        channel: int = self._writer.register_channel(topic, spec.message_encoding, schema)
         self._channels[topic] = channel
         return channel
 
     # ------------------------------------------------------------------ typed helpers
 
-    def write_frame(
-        self, log_time_ns: int, frame: SensorFrame, enc_since_reset: tuple[int, int]
-    ) -> None:
+    def write_frame(self, t_ns: int, frame: SensorFrame, enc_since_reset: tuple[int, int]) -> None:
         """One sensor frame: reflectance (with the emitters-off values if read),
         magnetometer and encoders (pulses since the controller's last reset, and totals)."""
-        t_s = log_time_ns / 1e9
+        t_s = t_ns / 1e9
         reflectance: dict[str, Any] = {
             "t_s": t_s,
             **dict(zip(_REFLECTANCE_ON, frame.td_us, strict=True)),
         }
         if frame.td_off_us is not None:
             reflectance.update(zip(_REFLECTANCE_OFF, frame.td_off_us, strict=True))
-        self.write(REFLECTANCE, log_time_ns, reflectance)
+        self.write(REFLECTANCE, t_ns, reflectance)
         x_uT, y_uT, z_uT = frame.mag_uT
-        self.write(
-            MAGNETOMETER, log_time_ns, {"t_s": t_s, "x_uT": x_uT, "y_uT": y_uT, "z_uT": z_uT}
-        )
+        self.write(MAGNETOMETER, t_ns, {"t_s": t_s, "x_uT": x_uT, "y_uT": y_uT, "z_uT": z_uT})
         self.write(
             ENCODERS,
-            log_time_ns,
+            t_ns,
             {
                 "t_s": t_s,
                 "left": enc_since_reset[0],
@@ -254,7 +310,7 @@ class Recorder:
 
     def write_control_state(
         self,
-        log_time_ns: int,
+        t_ns: int,
         operation: str,
         action_index: int,
         action_code: int,
@@ -263,9 +319,9 @@ class Recorder:
     ) -> None:
         self.write(
             CONTROL_STATE,
-            log_time_ns,
+            t_ns,
             {
-                "t_s": log_time_ns / 1e9,
+                "t_s": t_ns / 1e9,
                 "operation": operation,
                 "action_index": action_index,
                 "action_code": action_code,
@@ -282,49 +338,67 @@ class Recorder:
 
     def write_pose(
         self,
-        log_time_ns: int,
+        t_ns: int,
         pose: Pose,
         cell: Cell,
         topic: str = TRUTH_POSE,
         transform: bool = True,
     ) -> None:
-        """A pose in the maze frame on ``/truth/pose`` or ``/camera/pose``; with
-        ``transform`` also the ``/tf`` maze -> robot that moves the robot in Foxglove."""
+        """A pose in the maze frame on ``/truth/pose`` or ``/camera/pose`` (the camera's also
+        as a ``foxglove.PoseInFrame``); with ``transform`` also the ``/tf`` maze -> robot
+        that moves the robot in Foxglove. The true poses draw the trail."""
         if topic not in _POSE_TOPICS:
             raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
         payload = {
-            "t_s": log_time_ns / 1e9,
+            "t_s": t_ns / 1e9,
             "x_m": pose.x_m,
             "y_m": pose.y_m,
             "theta_rad": pose.theta_rad,
             "cell": [cell[0], cell[1]],
         }
-        self.write(topic, log_time_ns, payload)
+        self.write(topic, t_ns, payload)
+        stamp_ns = self.epoch_ns + t_ns
+        if topic == CAMERA_POSE:
+            self.write_foxglove(CAMERA_POSE_IN_FRAME, t_ns, scene.pose_in_frame(stamp_ns, pose))
         if transform:
-            self.write(TF, log_time_ns, scene.frame_transform(log_time_ns, pose))
+            self.write_foxglove(TF, t_ns, scene.frame_transform(stamp_ns, pose))
+        if topic == TRUTH_POSE:
+            self._trail.add(pose.x_m, pose.y_m)
+            self._trail_pending_ns = t_ns
+            if t_ns >= self._trail_due_ns:
+                self._write_trail(t_ns)
+
+    def _write_trail(self, t_ns: int) -> None:
+        points = self._trail.points_m
+        if len(points) >= 2:
+            update = scene.trail_scene(points, self.epoch_ns + t_ns)
+            self.write_foxglove(SCENE_TRAIL, t_ns, update)
+        self._trail_due_ns = t_ns + TRAIL_EVERY_NS
+        self._trail_pending_ns = None
 
     def write_link(
         self,
-        log_time_ns: int,
+        t_ns: int,
         direction: str,
         kind: str,
         payload: Mapping[str, Any] | str | None = None,
     ) -> None:
         """A message that crossed the link: ``host_to_robot`` or ``robot_to_host``."""
-        message: dict[str, Any] = {"t_s": log_time_ns / 1e9, "direction": direction, "kind": kind}
+        message: dict[str, Any] = {"t_s": t_ns / 1e9, "direction": direction, "kind": kind}
         if payload is not None:
             message["payload"] = payload
-        self.write(LINK, log_time_ns, message)
+        self.write(LINK, t_ns, message)
 
-    def write_event(self, log_time_ns: int, event_type: str, detail: str = "") -> None:
-        self.write(
-            EVENTS, log_time_ns, {"t_s": log_time_ns / 1e9, "type": event_type, "detail": detail}
-        )
+    def write_event(self, t_ns: int, event_type: str, detail: str = "") -> None:
+        """An event on ``/events`` and, for Foxglove's Log panel, on ``/events/log``."""
+        self.write(EVENTS, t_ns, {"t_s": t_ns / 1e9, "type": event_type, "detail": detail})
+        log = scene.event_log(self.epoch_ns + t_ns, event_type, detail)
+        self.write_foxglove(EVENT_LOG, t_ns, log)
 
-    def write_maze(self, maze: Maze, log_time_ns: int = 0) -> None:
+    def write_maze(self, maze: Maze, t_ns: int = 0) -> None:
         """The layout on ``/maze`` (once) and its drawing on ``/scene/maze``."""
         layout = {
-            "t_s": log_time_ns / 1e9,
+            "t_s": t_ns / 1e9,
             "name": maze.name,
             "width": maze.width,
             "height": maze.height,
@@ -334,19 +408,14 @@ class Recorder:
             "start": None if maze.start is None else list(maze.start),
             "goals": [list(g) for g in maze.goals],
         }
-        self.write(MAZE, log_time_ns, layout)
-        self.write(SCENE_MAZE, log_time_ns, scene.maze_scene(maze, log_time_ns))
+        self.write(MAZE, t_ns, layout)
+        maze_update = scene.maze_scene(maze, self.epoch_ns + t_ns)
+        self.write_foxglove(SCENE_MAZE, t_ns, maze_update)
 
-    def write_trail(self, log_time_ns: int, points: list[Pose], index: int) -> None:
-        """A piece of the robot's true path on ``/scene/trail`` (Foxglove draws them all)."""
-        if len(points) >= 2:
-            self.write(SCENE_TRAIL, log_time_ns, scene.trail_scene(points, index, log_time_ns))
-
-    def write_robot_model(
-        self, body_size_m: tuple[float, float, float], log_time_ns: int = 0
-    ) -> None:
+    def write_robot_model(self, body_size_m: tuple[float, float, float], t_ns: int = 0) -> None:
         """The robot body (length, width, height in m) on ``/scene/robot``, drawn at ``/tf``."""
-        self.write(SCENE_ROBOT, log_time_ns, scene.robot_scene(body_size_m, log_time_ns))
+        robot = scene.robot_scene(body_size_m, self.epoch_ns + t_ns)
+        self.write_foxglove(SCENE_ROBOT, t_ns, robot)
 
 
 @contextmanager

@@ -1,8 +1,10 @@
 """The MCAP log's layout, in one place: topic names, their schemas and message fields.
 
-Each topic's JSON Schema lives in ``schemas/`` next to this module and is written into
-every log that uses the topic, so a log describes itself. The field names are read from
-those files; units are in the names (DESIGN section 3).
+mazebot_lab's own topics are JSON with a JSON Schema from ``schemas/`` next to this module;
+Foxglove's topics (the 3D scene, the transform, the event log, the camera's pose) are
+protobuf with Foxglove's official schemas, as foxglove-sdk ships and encodes them. Every
+log carries the schemas of its topics, so it describes itself. Units are in the JSON field
+names (DESIGN section 3).
 """
 
 from __future__ import annotations
@@ -12,8 +14,11 @@ from dataclasses import dataclass, field
 from importlib import resources
 from typing import Any
 
+from foxglove import messages as foxglove_messages
+
 SCHEMA_ENCODING = "jsonschema"
 MESSAGE_ENCODING = "json"
+PROTOBUF = "protobuf"  # Foxglove's topics: schema and message encoding
 
 # The metadata record every mazebot_lab log carries, and its keys (all values are strings).
 METADATA_NAME = "mazebot_lab"
@@ -21,6 +26,9 @@ META_CONFIG = "config"  # the whole composed config, YAML
 META_SEED = "seed"
 META_VERSION = "version"  # mazebot_lab's package version
 META_GIT_COMMIT = "git_commit"  # present when known
+# Log time = this epoch (ns since 1970, from the config) + sim time, so that Foxglove shows a
+# date, not 1970; the loader subtracts it again. Absent in older logs (epoch 0).
+META_LOG_EPOCH_NS = "log_epoch_ns"
 
 REFLECTANCE = "/sensors/reflectance"
 MAGNETOMETER = "/sensors/magnetometer"
@@ -28,13 +36,15 @@ ENCODERS = "/sensors/encoders"
 CONTROL_STATE = "/control/state"
 TRUTH_POSE = "/truth/pose"
 CAMERA_POSE = "/camera/pose"
+CAMERA_POSE_IN_FRAME = "/camera/pose_in_frame"  # the same pose as foxglove.PoseInFrame
 LINK = "/link"
 EVENTS = "/events"
+EVENT_LOG = "/events/log"  # the same events as foxglove.Log, for Foxglove's Log panel
 MAZE = "/maze"
 TF = "/tf"
 SCENE_MAZE = "/scene/maze"
 SCENE_ROBOT = "/scene/robot"
-SCENE_TRAIL = "/scene/trail"  # the robot's true path, one line strip per second of it
+SCENE_TRAIL = "/scene/trail"  # the robot's true path so far, once a second of sim time
 
 # Foxglove's frame names: poses are in the maze frame, the robot model is drawn in its own.
 MAZE_FRAME = "maze"
@@ -43,28 +53,39 @@ ROBOT_FRAME = "robot"
 
 @dataclass(frozen=True)
 class Topic:
-    """A topic and the JSON Schema its messages follow."""
+    """A topic, its schema and how its messages are encoded."""
 
     name: str
     schema_name: str  # Foxglove recognises its well-known schemas by this name
-    schema_file: str
-    schema: dict[str, Any] = field(repr=False, compare=False)
+    schema_encoding: str
+    message_encoding: str
     schema_bytes: bytes = field(repr=False, compare=False)
+    schema: dict[str, Any] | None = field(default=None, repr=False, compare=False)  # JSON only
 
     @property
     def fields(self) -> tuple[str, ...]:
-        """The top-level message fields, in schema order."""
-        return tuple(self.schema["properties"])
+        """The top-level message fields of a JSON topic, in schema order."""
+        return tuple(self._json_schema()["properties"])
 
     @property
     def required(self) -> tuple[str, ...]:
-        return tuple(self.schema.get("required", ()))
+        return tuple(self._json_schema().get("required", ()))
+
+    def _json_schema(self) -> dict[str, Any]:
+        if self.schema is None:
+            raise ValueError(f"{self.name!r} is a {self.schema_encoding} topic, not a JSON one")
+        return self.schema
 
 
 def _topic(name: str, schema_file: str) -> Topic:
     data = resources.files("mazebot_lab.logs").joinpath("schemas", schema_file).read_bytes()
     schema = json.loads(data)
-    return Topic(name, schema["title"], schema_file, schema, data)
+    return Topic(name, schema["title"], SCHEMA_ENCODING, MESSAGE_ENCODING, data, schema)
+
+
+def _foxglove_topic(name: str, message_type: Any) -> Topic:
+    schema = message_type.get_schema()
+    return Topic(name, schema.name, schema.encoding, PROTOBUF, bytes(schema.data))
 
 
 TOPICS: dict[str, Topic] = {
@@ -79,10 +100,12 @@ TOPICS: dict[str, Topic] = {
         _topic(LINK, "link.json"),
         _topic(EVENTS, "event.json"),
         _topic(MAZE, "maze.json"),
-        _topic(TF, "foxglove_frame_transform.json"),
-        _topic(SCENE_MAZE, "foxglove_scene_update.json"),
-        _topic(SCENE_ROBOT, "foxglove_scene_update.json"),
-        _topic(SCENE_TRAIL, "foxglove_scene_update.json"),
+        _foxglove_topic(CAMERA_POSE_IN_FRAME, foxglove_messages.PoseInFrame),
+        _foxglove_topic(EVENT_LOG, foxglove_messages.Log),
+        _foxglove_topic(TF, foxglove_messages.FrameTransform),
+        _foxglove_topic(SCENE_MAZE, foxglove_messages.SceneUpdate),
+        _foxglove_topic(SCENE_ROBOT, foxglove_messages.SceneUpdate),
+        _foxglove_topic(SCENE_TRAIL, foxglove_messages.SceneUpdate),
     )
 }
 
