@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -10,6 +11,7 @@ import pytest
 from mcap.writer import Writer
 
 from mazebot_lab.logs.__main__ import main
+from mazebot_lab.logs.layout import shipped_layout_text
 from mazebot_lab.logs.recorder import Recorder, epoch_ns
 from mazebot_lab.logs.topics import ENCODERS, EVENTS
 from mazebot_lab.maze.model import Maze
@@ -130,3 +132,44 @@ def test_the_module_runs_and_hides_tracebacks(tmp_path: Path) -> None:
         check=False,
     )
     assert usage.returncode == 2 and "Traceback" not in usage.stderr
+
+
+def test_layout_shows_the_scene_sensors_thresholds_operation_and_events(tmp_path: Path) -> None:
+    out = tmp_path / "layout.json"
+    assert main(["layout", str(out)]) == 0
+    written = json.loads(out.read_text())
+    assert out.read_text() == shipped_layout_text()  # the shipped file is this command's
+    panels = written["configById"]
+    scene = panels["3D!scene"]["topics"]
+    assert all(scene[t]["visible"] for t in ("/scene/maze", "/scene/robot", "/scene/trail"))
+    sides = [p["value"] for p in panels["Plot!sides"]["paths"]]
+    assert sides[:2] == ["/sensors/reflectance.side_left_us", "/sensors/reflectance.side_right_us"]
+    assert sides[2:] == ["38", "80", "150", "39", "80", "140"]  # Table 4's bin edges
+    assert "60" in [p["value"] for p in panels["Plot!front"]["paths"]]
+    assert "-300" in [p["value"] for p in panels["Plot!magnetometer"]["paths"]]
+    transitions = panels["StateTransitions!operation"]["paths"]
+    assert transitions[0]["value"] == "/control/state.operation"
+    assert panels["RosOut!events"]["topicToRender"] == "/events/log"
+
+    def leaves(node: object) -> list[str]:
+        if isinstance(node, str):
+            return [node]
+        assert isinstance(node, dict)
+        return leaves(node["first"]) + leaves(node["second"])
+
+    assert sorted(leaves(written["layout"])) == sorted(panels)
+
+
+def test_layout_takes_a_logs_own_thresholds(tmp_path: Path) -> None:
+    controller = "controller:\n  front_stop_us: 75\n  border: {y_threshold_uT: -250}\n"
+    controller += "  linear:\n    td_left_bins_us: [[0, 30], [31, 2000]]\n"
+    controller += "    td_right_bins_us: [[0, 40], [41, 2000]]\n"
+    log = tmp_path / "run.mcap"
+    with Recorder(log, {"config": controller}) as rec:
+        rec.write_event(0, "start")
+    out = tmp_path / "layout.json"
+    assert main(["layout", str(out), "--log", str(log)]) == 0
+    panels = json.loads(out.read_text())["configById"]
+    assert [p["value"] for p in panels["Plot!sides"]["paths"]][2:] == ["30", "40"]
+    assert "75" in [p["value"] for p in panels["Plot!front"]["paths"]]
+    assert "-250" in [p["value"] for p in panels["Plot!magnetometer"]["paths"]]
