@@ -12,6 +12,9 @@ defaults:
   - backend: sim
   # sweeps: a job whose config does not compose is recorded (outcome error), not fatal
   - override hydra/sweeper: mazebot_basic
+  # the result line and progress through logging (also into the run's mazebot_lab.log)
+  - override hydra/job_logging: mazebot_lab
+  - override hydra/help: mazebot_lab
   - _self_
 
 seed: 0
@@ -29,6 +32,7 @@ hydra:
     aggregate:
       _target_: mazebot_lab.sweep.callback.AggregateResults
   job:
+    name: mazebot_lab
     chdir: false
     config:
       override_dirname:

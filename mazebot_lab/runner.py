@@ -225,5 +225,5 @@ def run_job(
         (run_dir / "error.txt").write_text(traceback.format_exc())
         summary = Summary(outcome="error", error=f"internal {type(exc).__name__}: {exc}")
         summary.write(run_dir)
-    print(result_line(summary, run_dir))
+    log.info(result_line(summary, run_dir))
     return summary

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import sys
+import logging
 import time
 from dataclasses import dataclass, field
 
@@ -29,6 +29,7 @@ from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.sim.simulator import Simulator
 
+log = logging.getLogger(__name__)
 PROGRESS_EVERY_S = 5.0  # wall-clock seconds between progress lines on long runs
 
 
@@ -185,10 +186,7 @@ def drive_sim(
         frame = sim.step_control(out.command)
         if time.perf_counter() > wall_next:
             wall_next += PROGRESS_EVERY_S
-            print(
-                f"  ... sim {t_s:6.1f} s, cell {list(true_cell)}, {out.operation}",
-                file=sys.stderr,
-            )
+            log.info("  ... sim %6.1f s, cell %s, %s", t_s, list(true_cell), out.operation)
 
     truth = sim.truth()
     result.outcome = outcome or "timeout"
