@@ -103,10 +103,16 @@ def test_run_report_from_the_command_line(runs: dict[str, Path], tmp_path: Path)
 
 @pytest.mark.slow
 def test_lighting_study_report(runs: dict[str, Path]) -> None:
-    [page] = build_report(runs["lighting"])
-    assert page.name == "lighting_study"
+    sweep, page = build_report(runs["lighting"])
+    assert (sweep.name, page.name) == ("sweep_report", "lighting_study")
     html = page.html.read_text()
     assert pngs(page.html) >= 1 and "sunlight" in html and "ci_high" in html
+    # any sweep gets the sweep report: the swept key, its rates, times, the runs
+    html = sweep.html.read_text()
+    assert 'id="lighting"' in html and 'id="sensors.reflectance.mode"' in html
+    assert pngs(sweep.html) >= 2  # the grid of the two keys, the times
+    assert html.count("trajectory</a>") == 4  # one link per job
+    assert "input_dir" not in html  # no code cells on the page
 
 
 @pytest.mark.slow
@@ -118,7 +124,7 @@ def test_sensor_calibration_report(runs: dict[str, Path], tmp_path: Path) -> Non
 
 @pytest.mark.slow
 def test_localization_study_report(runs: dict[str, Path]) -> None:
-    [page] = build_report(runs["localization"])
+    [page] = build_report(runs["localization"], names=["localization_study"])
     html = page.html.read_text()
     assert page.name == "localization_study" and "missed_share" in html
     assert pngs(page.html) >= 1
@@ -126,7 +132,7 @@ def test_localization_study_report(runs: dict[str, Path]) -> None:
 
 @pytest.mark.slow
 def test_planner_grading_report_writes_a_sheet_to_hand_back(runs: dict[str, Path]) -> None:
-    [page] = build_report(runs["grading"])
+    [page] = build_report(runs["grading"], names=["planner_grading"])
     assert page.name == "planner_grading"
     sheet = pd.read_csv(page.html.parent / "grades.csv").set_index("student")
     good = next(s for s in sheet.index if "good.py" in s)

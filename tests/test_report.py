@@ -18,6 +18,15 @@ from mazebot_lab.report.crossings import match_detections, true_crossings
 from mazebot_lab.report.grading import grade_jobs, grade_sheet, write_grades
 from mazebot_lab.report.notebooks import notebooks_for
 from mazebot_lab.report.stats import outcome_shares, rate_table, wilson_interval
+from mazebot_lab.report.sweep_summary import (
+    by_key,
+    headline,
+    load_overview,
+    rate_grid,
+    rate_grid_figure,
+    runs_table_html,
+    times_figure,
+)
 from mazebot_lab.report.table3 import TABLE3, rebuild_table3
 
 
@@ -152,14 +161,82 @@ def test_the_report_picks_the_notebooks_whose_columns_are_present(tmp_path: Path
     table = grading_table()
     table["job"] = [f"{i}_x" for i in range(len(table))]
     table.to_csv(sweep / "results.csv", index=False)
-    assert notebooks_for(sweep) == ["planner_grading"]
+    assert notebooks_for(sweep) == ["sweep_report", "planner_grading"]
     table.drop(columns="planner.entry").assign(lighting="dark").to_csv(
         sweep / "results.csv", index=False
     )
-    assert notebooks_for(sweep) == ["lighting_study"]
+    assert notebooks_for(sweep) == ["sweep_report", "lighting_study"]
 
 
 def test_report_of_a_missing_directory_is_bad_input(tmp_path: Path) -> None:
     proc = python_m("mazebot_lab.report", str(tmp_path / "nothing"))
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: ") and "nothing" in proc.stderr
+
+
+def fake_sweep(root: Path, outcomes: dict[tuple[str, int, str], str]) -> Path:
+    """A sweep directory as Hydra and the jobs leave it: overrides and summaries."""
+    sweep = root / "sweep"
+    for i, ((maze, seed, lighting), outcome) in enumerate(outcomes.items()):
+        job = sweep / f"{i}_job"
+        (job / ".hydra").mkdir(parents=True)
+        overrides = [f"maze={maze}", f"seed={seed}", f"lighting={lighting}", "dry_run=false"]
+        (job / ".hydra" / "overrides.yaml").write_text("".join(f"- {o}\n" for o in overrides))
+        summary = {
+            "outcome": outcome,
+            "reached_target": outcome == "reached_target",
+            "sim_time_s": 10.0 + i,
+            "wall_time_s": 0.5,
+            "maze": maze,
+        }
+        (job / "summary.json").write_text(json.dumps(summary))
+        (job / "trajectory.png").write_bytes(b"png")
+    return sweep
+
+
+def test_the_sweep_report_compares_every_swept_key_and_pair(tmp_path: Path) -> None:
+    outcomes = {
+        ("lab1", 0, "standard"): "reached_target",
+        ("lab1", 1, "standard"): "reached_target",
+        ("lab1", 0, "sunlight"): "front_stop",
+        ("lab1", 1, "sunlight"): "front_stop",
+        ("lab2", 0, "standard"): "reached_target",
+        ("lab2", 1, "standard"): "collision",
+        ("lab2", 0, "sunlight"): "front_stop",
+        ("lab2", 1, "sunlight"): "reached_target",
+    }
+    sweep = fake_sweep(tmp_path, outcomes)
+    overview = load_overview(sweep)
+    assert overview.swept == ["maze", "seed", "lighting"]
+    assert overview.fixed == {"dry_run": False}
+    assert overview.pairs == [("maze", "lighting")]  # seeds are replicates
+    head = headline(overview)
+    assert head["jobs"] == 8 and head["reached the target"] == 4
+    assert head["success rate"] == "50% (95 % interval 22% to 78%)"
+    lighting = by_key(overview, "lighting")
+    assert lighting.loc["standard", "successes"] == 3 and lighting.loc["sunlight", "runs"] == 4
+    assert lighting.loc["sunlight", "share front_stop"] == 0.75
+    low, high = wilson_interval(3, 4)
+    assert lighting.loc["standard", ["ci_low", "ci_high"]].tolist() == [low, high]
+    grid = rate_grid(overview, "maze", "lighting")
+    assert grid.loc["lab1", "sunlight"].startswith("0/2 (0%")
+    assert grid.loc["lab2", "sunlight"].startswith("1/2 (50%")
+    fig = rate_grid_figure(overview, "maze", "lighting")
+    assert fig.axes[0].get_xlabel() == "lighting" and fig.axes[0].get_ylabel() == "maze"
+    assert all(ax.get_xlabel() and ax.get_ylabel() for ax in times_figure(overview).axes)
+
+
+def test_the_runs_table_links_each_job_to_its_pages(tmp_path: Path) -> None:
+    sweep = fake_sweep(
+        tmp_path, {("lab1", 0, "dark"): "reached_target", ("lab1", 1, "dark"): "timeout"}
+    )
+    (sweep / "1_job" / "report").mkdir()
+    (sweep / "1_job" / "report" / "run_report.html").write_text("<html></html>")
+    report_dir = sweep / "report"
+    report_dir.mkdir()
+    page = runs_table_html(load_overview(sweep), report_dir)
+    assert '<a href="../0_job/trajectory.png">trajectory</a>' in page
+    assert '<a href="../0_job/summary.json">summary</a>' in page
+    assert '<a href="../1_job/report/run_report.html">run report</a>' in page
+    assert "../1_job/trajectory.png" not in page  # the run report replaces them
+    assert page.count("<tr>") == 3

@@ -23,6 +23,7 @@ INPUT_ENV = "MAZEBOT_REPORT_INPUT"
 NOTEBOOKS_ENV = "MAZEBOT_NOTEBOOKS_DIR"
 PARAMETERS_TAG = "parameters"
 RUN_NOTEBOOKS = ("run_report",)
+SWEEP_REPORT = "sweep_report"  # fits every sweep
 # A sweep notebook fits when one of its columns is in the results table (a swept key), or
 # when the sweep's experiment is one it is written for.
 SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
@@ -35,7 +36,7 @@ SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "planner_grading": (("planner.entry",), ("planner_grading",)),
     "sensor_calibration": ((), ("calibration", "paper_results")),
 }
-ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, *SWEEP_NOTEBOOKS)
+ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, SWEEP_REPORT, *SWEEP_NOTEBOOKS)
 
 
 def notebooks_dir() -> Path:
@@ -51,12 +52,13 @@ def is_run_dir(path: Path) -> bool:
 
 
 def notebooks_for(input_dir: Path) -> list[str]:
-    """The notebooks that fit a run directory or a sweep directory (by its columns)."""
+    """The notebooks that fit a run directory or a sweep directory: the sweep report, and
+    the studies whose columns (or experiment) the results table has."""
     if is_run_dir(input_dir):
         return list(RUN_NOTEBOOKS)
     table = load_results(input_dir)
     experiments = set(table["experiment"].dropna().astype(str)) if "experiment" in table else set()
-    return [
+    return [SWEEP_REPORT] + [
         name
         for name, (columns, for_experiments) in SWEEP_NOTEBOOKS.items()
         if any(c in table for c in columns) or experiments & set(for_experiments)
@@ -88,15 +90,23 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, timeout_s: float = 600) -> Non
     from nbclient import NotebookClient
 
     NotebookClient(
-        nb, timeout=timeout_s, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
+        nb,
+        timeout=timeout_s,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(cwd)}},
+        # The kernel talks to this process only, over localhost: its warning that the
+        # channel is unencrypted would be printed on every page.
+        extra_arguments=["--IPKernelApp.log_level=ERROR"],
     ).execute()
 
 
 def to_html(nb: nbformat.NotebookNode) -> str:
-    """The executed notebook as one HTML page, figures embedded, code cells folded away."""
+    """The executed notebook as one HTML page: its text, tables and figures (embedded),
+    without the code that made them."""
     from nbconvert import HTMLExporter
 
     exporter = HTMLExporter(template_name="lab")  # type: ignore[no-untyped-call]
+    exporter.exclude_input = True
     exporter.exclude_input_prompt = True
     exporter.exclude_output_prompt = True
     body, _ = exporter.from_notebook_node(nb)
