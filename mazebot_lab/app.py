@@ -17,6 +17,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
+from mazebot_lab.cli_flags import check_flags
 from mazebot_lab.config.build import build_run_config, config_errors, one_line
 from mazebot_lab.config.store import register
 from mazebot_lab.errors import BadInputError
@@ -48,6 +49,7 @@ def main() -> None:
     os.environ["HYDRA_FULL_ERROR"] = "1"
     register()
     try:
+        check_flags(sys.argv[1:])
         _task()
         if _failure:
             raise _failure.pop()
