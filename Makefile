@@ -2,15 +2,20 @@
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
+# bash for PIPESTATUS: an install that fails stops make, though its output is filtered
+SHELL := /bin/bash
 STAMP := $(VENV)/.installed
 
 .PHONY: setup run test lint bench clean
 
 $(STAMP): pyproject.toml
+	@echo "setting up $(VENV): mazebot_lab and its dependencies (hydra, pymunk, pandas, mcap,"
+	@echo "foxglove-sdk, jupyter, opencv, ... see pyproject.toml); the first time takes a minute or two"
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
-	touch $(STAMP)
+	$(BIN)/pip install -e '.[dev]' | grep --line-buffered -E '^(Collecting|Successfully installed)'; \
+		test $${PIPESTATUS[0]} -eq 0
+	@touch $(STAMP) && echo "$(VENV) is ready"
 
 setup: $(STAMP)
 
@@ -18,11 +23,11 @@ setup: $(STAMP)
 run: $(STAMP)
 	$(BIN)/python -m mazebot_lab
 
-## Set up and run the checks: lint, types, tests.
+## Set up and run the checks: lint, types, tests (pytest -rs names every skipped test and why).
 test: $(STAMP)
 	$(BIN)/ruff check mazebot_lab hydra_plugins tests benchmarks calibration notebooks
 	$(BIN)/mypy
-	$(BIN)/pytest
+	$(BIN)/pytest -rs
 
 lint: $(STAMP)
 	$(BIN)/ruff check mazebot_lab hydra_plugins tests benchmarks calibration notebooks

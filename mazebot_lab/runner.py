@@ -171,7 +171,10 @@ def drive(
         result.trajectory,
         result.borders,
         result.collision_points,
-        title=f"{maze.name}, seed {cfg.seed}: {result.outcome}",
+        title=f"{maze.name}, seed {cfg.seed}",
+        start=task.start,
+        target=task.target,
+        ended=f"ended: {result.outcome}" + (f" ({result.detail})" if result.detail else ""),
     )
 
 

@@ -33,7 +33,8 @@ input_dir = os.environ.get("MAZEBOT_REPORT_INPUT", "")  # a run directory
 run = load_run(Path(input_dir))
 summary = run.summary
 pd.Series(
-    {k: summary.get(k) for k in ("maze", "seed", "outcome", "reason", "sim_time_s", "replans")}
+    {k: summary.get(k) for k in ("maze", "seed", "outcome", "reason", "sim_time_s", "replans")},
+    dtype=object,  # counts stay integers
 ).to_frame("run")
 
 # %%
@@ -54,12 +55,18 @@ figures.show(figures.sensor_traces_figure(run))
 
 # %%
 figures.show(figures.operations_figure(run, match))
+lags_s = pd.Series(match.lags_s, dtype=float)
 pd.Series(
     {
         "true crossings": len(crossings),
         "detected": len(match.pairs) + len(match.false_s),
         "false detections": len(match.false_s),
         "missed crossings": len(match.missed_s),
-        "mean lag (s)": pd.Series(match.lags_s, dtype=float).mean(),
-    }
+        "mean lag (s)": round(float(lags_s.mean()), 3) if len(lags_s) else None,
+    },
+    dtype=object,  # counts stay integers
 ).to_frame("borders")
+
+# %% [markdown]
+# The lag is the detection's time minus the true crossing's: positive when the border was
+# detected after the point between the side sensors crossed it, negative when before.

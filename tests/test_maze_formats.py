@@ -295,6 +295,9 @@ def test_render_text_shows_path_start_arrow_and_target() -> None:
     assert lines[1] == "| v     | T |"
     assert lines[3] == "| *   *   * |"
     assert render_text(maze, start=(0, 0)).splitlines()[3].startswith("| S ")
+    assert lines[-1] == (
+        "north up; v start facing S, * planned path, T target, o post, --- | partition"
+    )
 
 
 def test_draw_maze_puts_partitions_between_posts_in_metres() -> None:

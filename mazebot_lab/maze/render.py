@@ -26,6 +26,7 @@ def render_text(
     start as an arrow of its heading (``^ > v <``), or ``S`` without one.
 
     Later marks win: a start on the path shows its arrow, a target on the path shows ``T``.
+    A legend line under the drawing explains the marks it uses (north is up).
     """
     marks: dict[Cell, str] = {goal: GOAL_MARK for goal in maze.goals}
     # Cells may arrive as [x, y] lists (from a config or a log): key them as tuples.
@@ -34,4 +35,16 @@ def render_text(
         marks[(target[0], target[1])] = TARGET_MARK
     if start is not None:
         marks[(start[0], start[1])] = HEADING_ARROWS[heading] if heading is not None else START_MARK
-    return text_grid(maze, marks)
+    return text_grid(maze, marks) + "\n" + legend(set(marks.values()), heading)
+
+
+def legend(used: set[str], heading: Heading | None) -> str:
+    """``north up; > start facing E, * planned path, T target, o post, --- | partition``:
+    the marks the drawing uses, then the kit's."""
+    meanings = {PATH_MARK: "planned path", TARGET_MARK: "target", GOAL_MARK: "goal cell"}
+    if heading is not None:
+        meanings = {HEADING_ARROWS[heading]: f"start facing {heading.name}", **meanings}
+    else:
+        meanings = {START_MARK: "start", **meanings}
+    shown = [f"{mark} {text}" for mark, text in meanings.items() if mark in used]
+    return "north up; " + ", ".join([*shown, "o post", "--- | partition"])

@@ -60,6 +60,8 @@ def trajectory_figure(run: RunData, crossings: pd.DataFrame) -> Figure:
             label="true crossing",
         )
     ax.set_title(f"{run.maze.name}: {run.summary.get('outcome')}")
+    ax.set_xlabel("x (m, east)")
+    ax.set_ylabel("y (m, north)")
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8)
     fig.tight_layout()
     return fig
@@ -156,6 +158,7 @@ def operations_figure(run: RunData, match: DetectionMatch) -> Figure:
             label=str(operation),
         )
     ax_ops.set_yticks([])
+    ax_ops.set_ylabel("operation")
     ax_ops.legend(fontsize=7, ncol=5, loc="upper center", bbox_to_anchor=(0.5, 1.6))
     crossings = [c for _, c in match.pairs] + match.missed_s
     detections = [d for d, _ in match.pairs] + match.false_s
@@ -177,7 +180,8 @@ def operations_figure(run: RunData, match: DetectionMatch) -> Figure:
         label="missed",
     )
     ax_b.set_yticks([0, 1], ["detected", "true crossing"])
-    ax_b.set_xlabel("t (s)")
+    ax_b.set_ylabel("borders")
+    ax_b.set_xlabel("sim time t (s)")
     if match.false_s or match.missed_s:
         ax_b.legend(fontsize=7, loc="upper right")
     fig.tight_layout()

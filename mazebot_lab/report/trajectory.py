@@ -1,11 +1,12 @@
-"""trajectory.png: the maze, the planned path(s), the true trajectory, borders, collisions."""
+"""trajectory.png: the maze, the start and the target, the planned path(s), the true
+trajectory, borders, collisions, and where and why the run ended."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
 
-from mazebot_lab.geometry import Cell, Pose
+from mazebot_lab.geometry import Cell, Pose, cell_centre_m
 from mazebot_lab.maze.draw import draw_maze, draw_path
 from mazebot_lab.maze.model import Maze
 
@@ -18,7 +19,11 @@ def plot_trajectory(
     borders: Sequence[Pose] = (),
     collisions: Sequence[tuple[float, float]] = (),
     title: str = "",
+    start: Cell | None = None,
+    target: Cell | None = None,
+    ended: str = "",
 ) -> None:
+    """``ended``: why the run ended (its outcome and reason), marked at the last pose."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -67,7 +72,21 @@ def plot_trajectory(
                 zorder=6,
                 label="collision",
             )
-        ax.set_title(title)
+        if start is not None:
+            x, y = cell_centre_m(start)
+            ax.scatter([x], [y], marker="s", s=140, facecolor="none", edgecolor="tab:green",
+                       linewidth=2, zorder=7, label=f"start {list(start)}")  # fmt: skip
+        if target is not None:
+            x, y = cell_centre_m(target)
+            ax.scatter([x], [y], marker="*", s=220, color="gold", edgecolor="black",
+                       zorder=7, label=f"target {list(target)}")  # fmt: skip
+        if trajectory and ended:
+            last = trajectory[-1]
+            ax.scatter([last.x_m], [last.y_m], marker="X", s=120, color="black", zorder=8,
+                       label="ended here")  # fmt: skip
+        ax.set_title(f"{title}\n{ended}" if ended else title, fontsize=10)
+        ax.set_xlabel("x (m, east)")
+        ax.set_ylabel("y (m, north)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8)
         fig.tight_layout()
         fig.savefig(path, dpi=110)
