@@ -27,6 +27,7 @@ from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.tables import ControlTables
+from mazebot_lab.run_progress import RunProgress
 from mazebot_lab.sim.simulator import Simulator
 
 log = logging.getLogger(__name__)
@@ -97,6 +98,7 @@ def drive_sim(
 
     max_ticks = int(cfg.backend.max_sim_time_s * cfg.controller.loop_rate_hz)
     wall_next = time.perf_counter() + PROGRESS_EVERY_S
+    progress = RunProgress(cfg.backend.max_sim_time_s)
     n_collisions = 0
     outcome: str | None = None
     for _tick in range(max_ticks):
@@ -184,10 +186,12 @@ def drive_sim(
         if outcome is not None:
             break
         frame = sim.step_control(out.command)
+        progress.advance(t_s)
         if time.perf_counter() > wall_next:
             wall_next += PROGRESS_EVERY_S
             log.info("  ... sim %6.1f s, cell %s, %s", t_s, list(true_cell), out.operation)
 
+    progress.close()
     truth = sim.truth()
     result.outcome = outcome or "timeout"
     result.sim_time_s = sim.t_s
