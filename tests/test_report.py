@@ -18,6 +18,7 @@ from mazebot_lab.report.crossings import match_detections, true_crossings
 from mazebot_lab.report.grading import grade_jobs, grade_sheet, write_grades
 from mazebot_lab.report.notebooks import notebooks_for
 from mazebot_lab.report.stats import outcome_shares, rate_table, wilson_interval
+from mazebot_lab.report.sweep_data import load_results, unescape_override
 from mazebot_lab.report.sweep_summary import (
     by_key,
     headline,
@@ -240,3 +241,14 @@ def test_the_runs_table_links_each_job_to_its_pages(tmp_path: Path) -> None:
     assert '<a href="../1_job/report/run_report.html">run report</a>' in page
     assert "../1_job/trajectory.png" not in page  # the run report replaces them
     assert page.count("<tr>") == 3
+
+
+def test_sweep_values_read_as_typed_not_as_hydra_escapes_them(tmp_path: Path) -> None:
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    pd.DataFrame(
+        {"job": ["0_a"], "planner.entry": [r"students/ana.py\:plan"], "outcome": ["planned"]}
+    ).to_csv(sweep / "results.csv", index=False)
+    assert load_results(sweep)["planner.entry"].tolist() == ["students/ana.py:plan"]
+    assert unescape_override(r"a\(1\, 2\)\=b") == "a(1, 2)=b"
+    assert unescape_override(r"C:\dir") == r"C:\dir"  # not an escape Hydra writes

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,19 @@ def load_results(sweep_dir: Path) -> pd.DataFrame:
         table = pd.read_csv(sweep_dir / RESULTS_CSV)
     else:
         table = aggregate(sweep_dir)
+    for column in table.columns:
+        if pd.api.types.is_string_dtype(table[column]) or table[column].dtype == object:
+            table[column] = table[column].map(unescape_override)
     return table
+
+
+# Hydra escapes these in the overrides it hands each sweep job (``a.py\\:plan``).
+_HYDRA_ESCAPE = re.compile(r"\\([\\()\[\]{}:=, \t])")
+
+
+def unescape_override(value: Any) -> Any:
+    """A value as the user typed it: ``students/ana.py:plan``, not ``students/ana.py\\:plan``."""
+    return _HYDRA_ESCAPE.sub(r"\1", value) if isinstance(value, str) else value
 
 
 def json_field(value: Any) -> Any:
