@@ -258,6 +258,7 @@ def test_a_long_trail_stays_bounded_and_keeps_its_start() -> None:
     for i in range(10_000):
         trail.add(i * 0.005, 0.0)
     points = trail.points_m
+    assert len(trail.points) == len(points)
     assert len(points) <= 101
     assert points[0] == (0.0, 0.0) and points[-1] == (9999 * 0.005, 0.0)
     steps = np.diff([x for x, _ in points[:-1]])

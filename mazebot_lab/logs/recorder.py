@@ -369,7 +369,7 @@ class Recorder:
                 self._write_trail(t_ns)
 
     def _write_trail(self, t_ns: int) -> None:
-        points = self._trail.points_m
+        points = self._trail.points
         if len(points) >= 2:
             update = scene.trail_scene(points, self.epoch_ns + t_ns)
             self.write_foxglove(SCENE_TRAIL, t_ns, update)

@@ -42,7 +42,6 @@ FLOOR_RGBA: Rgba = (0.25, 0.25, 0.27, 1.0)
 ROBOT_RGBA: Rgba = (0.15, 0.45, 0.85, 0.9)
 TRAIL_RGBA: Rgba = (0.85, 0.15, 0.15, 1.0)
 TRAIL_THICKNESS_M = 0.004
-TRAIL_Z_M = 0.001  # just above the floor
 FLOOR_THICKNESS_M = 0.002
 # A partition spans the gap between two posts (the 170 mm board sits in the posts' slots).
 PARTITION_SPAN_M = CELL_M - POST_M
@@ -139,14 +138,14 @@ def robot_scene(body_size_m: tuple[float, float, float], log_time_ns: int) -> Sc
     )
 
 
-def trail_scene(points_m: Sequence[tuple[float, float]], log_time_ns: int) -> SceneUpdate:
+def trail_scene(points: list[Point3], log_time_ns: int) -> SceneUpdate:
     """The whole trail so far as one line strip; each message replaces the last."""
     line = LinePrimitive(
         type=LinePrimitiveLineType.LineStrip,
         pose=_pose(0.0, 0.0, 0.0),
         thickness=TRAIL_THICKNESS_M,
         scale_invariant=False,
-        points=[Point3(x=x, y=y, z=TRAIL_Z_M) for x, y in points_m],
+        points=points,
         color=_color(TRAIL_RGBA),
     )
     return SceneUpdate(entities=[entity(log_time_ns, MAZE_FRAME, "trail", lines=[line])])

@@ -4,18 +4,23 @@ Each trail message carries the whole path so far, so it must stay small however 
 run: points closer than the spacing to the last kept one are skipped, and when more than
 ``max_points`` are kept every other one is dropped and the spacing doubles. A lab run
 (a few metres) keeps every centimetre; an hour's run (about 500 m) ends at about 0.5 m.
+The points are kept as Foxglove's ``Point3``, made once each: a message costs only its
+encoding.
 """
 
 from __future__ import annotations
 
 import math
 
+from foxglove.messages import Point3
+
 TRAIL_SPACING_M = 0.01  # finer than the 4 mm line is wide is invisible at a maze's scale
 TRAIL_MAX_POINTS = 1000  # about 20 KiB a message in protobuf
+TRAIL_Z_M = 0.001  # just above the floor
 
 
 class Trail:
-    """Points (x_m, y_m) of a path, thinned as described above."""
+    """Points of a path in the maze frame (m), thinned as described above."""
 
     def __init__(self, spacing_m: float = TRAIL_SPACING_M, max_points: int = TRAIL_MAX_POINTS):
         if spacing_m <= 0 or max_points < 2:
@@ -24,23 +29,32 @@ class Trail:
             )
         self.spacing_m = spacing_m
         self.max_points = max_points
-        self._kept: list[tuple[float, float]] = []
-        self._latest: tuple[float, float] | None = None
+        self._kept: list[Point3] = []
+        self._kept_m: list[tuple[float, float]] = []  # the same points as (x_m, y_m)
+        self._latest: tuple[float, float] | None = None  # where the robot is, if not kept
 
     def add(self, x_m: float, y_m: float) -> None:
-        self._latest = (x_m, y_m)
-        if self._kept:
-            last_x, last_y = self._kept[-1]
+        if self._kept_m:
+            last_x, last_y = self._kept_m[-1]
             if math.hypot(x_m - last_x, y_m - last_y) < self.spacing_m:
+                self._latest = (x_m, y_m)
                 return
-        self._kept.append((x_m, y_m))
+        self._kept.append(Point3(x=x_m, y=y_m, z=TRAIL_Z_M))
+        self._kept_m.append((x_m, y_m))
+        self._latest = None
         if len(self._kept) > self.max_points:
             self._kept = self._kept[::2]
+            self._kept_m = self._kept_m[::2]
             self.spacing_m *= 2
 
     @property
-    def points_m(self) -> list[tuple[float, float]]:
+    def points(self) -> list[Point3]:
         """The kept points from the start, ending where the robot is now."""
-        if self._latest is None or (self._kept and self._kept[-1] == self._latest):
-            return list(self._kept)
-        return [*self._kept, self._latest]
+        if self._latest is None:
+            return self._kept
+        return [*self._kept, Point3(x=self._latest[0], y=self._latest[1], z=TRAIL_Z_M)]
+
+    @property
+    def points_m(self) -> list[tuple[float, float]]:
+        """The same points as (x_m, y_m)."""
+        return self._kept_m if self._latest is None else [*self._kept_m, self._latest]
