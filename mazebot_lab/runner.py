@@ -60,6 +60,11 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
         backend=cfg.backend.name,
         shortest_path_cells=maze.shortest_path_length(task.start, task.target),
     )
+    log.debug(
+        "%s: start %s facing %s, target %s, planner %s, backend %s, seed %d%s",
+        maze.name, list(task.start), task.heading.name, list(task.target), cfg.planner.name,
+        cfg.backend.name, cfg.seed, ", dry run" if cfg.dry_run else "",
+    )  # fmt: skip
     try:
         route = planner.plan(task.start, task.heading, task.target)
     except InvalidPlanError as exc:

@@ -19,11 +19,13 @@ from mazebot_lab.errors import BadInputError
 
 def test_the_result_line_is_logged_into_the_run_directory(tmp_path: Path) -> None:
     run = tmp_path / "run"
-    proc = python_m("mazebot_lab", "dry_run=true", f"hydra.run.dir={run}")
+    proc = python_m("mazebot_lab", "dry_run=true", f"hydra.run.dir={run}", "hydra.verbose=true")
     assert proc.returncode == 0, proc.stderr
     line = next(x for x in proc.stdout.splitlines() if x.startswith("lab3: planned"))
     logged = (run / "mazebot_lab.log").read_text()
     assert "[mazebot_lab.runner][INFO] - " + line in logged
+    # hydra.verbose=true lets the debug messages through
+    assert "[mazebot_lab.runner][DEBUG] - lab3: start [0, 0] facing N" in logged
     hydra_cfg = (run / ".hydra" / "hydra.yaml").read_text()
     assert "    name: mazebot_lab\n" in hydra_cfg
 
