@@ -7,12 +7,14 @@ are written above it instead of through it.
 
 from __future__ import annotations
 
+import logging
 from contextlib import ExitStack
 
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
 SHOW_AFTER_S = 2.0  # wall seconds: short runs print no bar at all
+PROGRESS_LOGGER = "mazebot_lab.progress"  # its lines go to stderr (conf/hydra/job_logging)
 
 
 class RunProgress:
@@ -28,7 +30,8 @@ class RunProgress:
         )
         self._stack = ExitStack()
         if not self._bar.disable:
-            self._stack.enter_context(logging_redirect_tqdm())
+            loggers = [logging.root, logging.getLogger(PROGRESS_LOGGER)]
+            self._stack.enter_context(logging_redirect_tqdm(loggers=loggers))
 
     def advance(self, t_s: float) -> None:
         """The run has reached sim time ``t_s``."""

@@ -27,10 +27,10 @@ from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.tables import ControlTables
-from mazebot_lab.run_progress import RunProgress
+from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
 from mazebot_lab.sim.simulator import Simulator
 
-log = logging.getLogger(__name__)
+progress_log = logging.getLogger(PROGRESS_LOGGER)  # on stderr; the result line on stdout
 PROGRESS_EVERY_S = 5.0  # wall-clock seconds between progress lines on long runs
 
 
@@ -189,7 +189,7 @@ def drive_sim(
         progress.advance(t_s)
         if time.perf_counter() > wall_next:
             wall_next += PROGRESS_EVERY_S
-            log.info("  ... sim %6.1f s, cell %s, %s", t_s, list(true_cell), out.operation)
+            progress_log.info("  ... sim %6.1f s, cell %s, %s", t_s, list(true_cell), out.operation)
 
     progress.close()
     truth = sim.truth()

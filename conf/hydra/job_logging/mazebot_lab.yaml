@@ -1,6 +1,7 @@
-# Python logging of a run: the console shows each message as it is (the result line, the
-# progress of long runs); the run directory's mazebot_lab.log keeps them with time, logger
-# and level. hydra.verbose=true (or a logger name) adds the debug messages.
+# Python logging of a run: the console shows each message as it is, the result line on
+# stdout and the progress of long runs (logger mazebot_lab.progress) on stderr; the run
+# directory's mazebot_lab.log keeps them all with time, logger and level.
+# hydra.verbose=true (or a logger name) adds the debug messages.
 version: 1
 formatters:
   plain:
@@ -12,6 +13,10 @@ handlers:
     class: logging.StreamHandler
     formatter: plain
     stream: ext://sys.stdout
+  progress:
+    class: logging.StreamHandler
+    formatter: plain
+    stream: ext://sys.stderr
   file:
     class: logging.FileHandler
     formatter: detailed
@@ -19,4 +24,8 @@ handlers:
 root:
   level: INFO
   handlers: [console, file]
+loggers:
+  mazebot_lab.progress:
+    handlers: [progress, file]
+    propagate: false
 disable_existing_loggers: false
