@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import time
 import traceback
 from collections.abc import Callable
@@ -17,7 +18,8 @@ from mazebot_lab.errors import BadInputError, InvalidPlanError
 from mazebot_lab.firmware.select import controller_metadata
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
-from mazebot_lab.logs.recorder import Recorder, install_signal_close
+from mazebot_lab.logs.live import LiveServer
+from mazebot_lab.logs.recorder import Recorder, epoch_ns, install_signal_close
 from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
@@ -34,6 +36,8 @@ from mazebot_lab.summary import Summary
 
 if TYPE_CHECKING:
     from mazebot_lab.backends.sim import DriveResult, Observer
+
+log = logging.getLogger(__name__)
 
 
 def run(
@@ -71,6 +75,11 @@ def run(
         implementation=cfg.controller.implementation,
         shortest_path_cells=maze.shortest_path_length(task.start, task.target),
     )
+    log.debug(
+        "%s: start %s facing %s, target %s, planner %s, backend %s, seed %d%s",
+        maze.name, list(task.start), task.heading.name, list(task.target), cfg.planner.name,
+        cfg.backend.name, cfg.seed, ", dry run" if cfg.dry_run else "",
+    )  # fmt: skip
     try:
         route = planner.plan(task.start, task.heading, task.target)
     except InvalidPlanError as exc:
@@ -143,11 +152,17 @@ def drive(
 
     rng = np.random.default_rng(cfg.seed)
     run_dir.mkdir(parents=True, exist_ok=True)
-    recorder = None
+    recorder = live = None
+    if cfg.live and not cfg.backend.record:
+        raise BadInputError("live=true serves what is recorded: it needs backend.record=true")
     if cfg.backend.record:
         metadata = {META_CONFIG: to_yaml(cfg), META_SEED: str(cfg.seed)}
         metadata.update(controller_metadata(cfg.controller.implementation))
-        recorder = Recorder(run_dir / "run.mcap", metadata)
+        epoch = epoch_ns(cfg.backend.log_epoch)
+        if cfg.live:
+            live = LiveServer(cfg.backend.live_port, cfg.backend.live_speed)
+            log.info("live: %s (in Foxglove: Open connection, Foxglove WebSocket)", live.url)
+        recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
     try:
         if recorder is None:
             result = drive_sim(maze, cfg, task, planner, tables, rng, None, observer)
@@ -157,6 +172,8 @@ def drive(
     finally:
         if recorder is not None:
             recorder.close()
+        if live is not None:
+            live.close()
     summary.outcome = result.outcome
     summary.reached_target = result.outcome == "reached_target"
     summary.collisions = result.collisions
@@ -182,7 +199,10 @@ def drive(
         result.trajectory,
         result.borders,
         result.collision_points,
-        title=f"{maze.name}, seed {cfg.seed}: {result.outcome}",
+        title=f"{maze.name}, seed {cfg.seed}",
+        start=task.start,
+        target=task.target,
+        ended=f"ended: {result.outcome}" + (f" ({result.detail})" if result.detail else ""),
     )
 
 
@@ -236,5 +256,5 @@ def run_job(
         (run_dir / "error.txt").write_text(traceback.format_exc())
         summary = Summary(outcome="error", error=f"internal {type(exc).__name__}: {exc}")
         summary.write(run_dir)
-    print(result_line(summary, run_dir))
+    log.info(result_line(summary, run_dir))
     return summary

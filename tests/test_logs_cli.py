@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -10,7 +11,8 @@ import pytest
 from mcap.writer import Writer
 
 from mazebot_lab.logs.__main__ import main
-from mazebot_lab.logs.recorder import Recorder
+from mazebot_lab.logs.layout import shipped_layout_text
+from mazebot_lab.logs.recorder import Recorder, epoch_ns
 from mazebot_lab.logs.topics import ENCODERS, EVENTS
 from mazebot_lab.maze.model import Maze
 
@@ -35,13 +37,28 @@ def test_info_lists_topics_counts_times_and_config(
     assert main(["info", str(run_log)]) == 0
     out = capsys.readouterr().out
     assert "mazebot_lab log, version 0.1.0" in out and "seed 12" in out
-    assert "start 0.000 s, end 100.950 s, duration 100.950 s, 2003 messages" in out
+    assert "start 0.000 s, end 100.950 s, duration 100.950 s, 2004 messages" in out
     lines = {line.split()[0]: line.split()[1:] for line in out.splitlines() if "/" in line[:4]}
     assert lines[ENCODERS] == ["2000", "mazebot_lab.Encoders"]
     assert lines[EVENTS] == ["1", "mazebot_lab.Event"]
     assert lines["/scene/maze"] == ["1", "foxglove.SceneUpdate"]
-    assert "  config:\n    maze:\n      name: lab3\n" in out
+    assert "  config: maze lab3, lighting office (--config for all of it)" in out
+    assert "name: lab3" not in out
     assert "truncated" not in out
+    assert main(["info", "--config", str(run_log)]) == 0
+    assert "  config:\n    maze:\n      name: lab3\n" in capsys.readouterr().out
+
+
+def test_info_gives_sim_time_and_the_epoch(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "run.mcap"
+    with Recorder(path, {"config": CONFIG}, epoch_ns=epoch_ns("2026-01-01T00:00:00Z")) as rec:
+        rec.write_event(2_000_000_000, "collision", "post")
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "start 2.000 s, end 2.000 s" in out
+    assert "the epoch 2026-01-01T00:00:00Z" in out
 
 
 def test_recover_prints_one_line(
@@ -115,3 +132,44 @@ def test_the_module_runs_and_hides_tracebacks(tmp_path: Path) -> None:
         check=False,
     )
     assert usage.returncode == 2 and "Traceback" not in usage.stderr
+
+
+def test_layout_shows_the_scene_sensors_thresholds_operation_and_events(tmp_path: Path) -> None:
+    out = tmp_path / "layout.json"
+    assert main(["layout", str(out)]) == 0
+    written = json.loads(out.read_text())
+    assert out.read_text() == shipped_layout_text()  # the shipped file is this command's
+    panels = written["configById"]
+    scene = panels["3D!scene"]["topics"]
+    assert all(scene[t]["visible"] for t in ("/scene/maze", "/scene/robot", "/scene/trail"))
+    sides = [p["value"] for p in panels["Plot!sides"]["paths"]]
+    assert sides[:2] == ["/sensors/reflectance.side_left_us", "/sensors/reflectance.side_right_us"]
+    assert sides[2:] == ["38", "80", "150", "39", "80", "140"]  # Table 4's bin edges
+    assert "60" in [p["value"] for p in panels["Plot!front"]["paths"]]
+    assert "-300" in [p["value"] for p in panels["Plot!magnetometer"]["paths"]]
+    transitions = panels["StateTransitions!operation"]["paths"]
+    assert transitions[0]["value"] == "/control/state.operation"
+    assert panels["RosOut!events"]["topicToRender"] == "/events/log"
+
+    def leaves(node: object) -> list[str]:
+        if isinstance(node, str):
+            return [node]
+        assert isinstance(node, dict)
+        return leaves(node["first"]) + leaves(node["second"])
+
+    assert sorted(leaves(written["layout"])) == sorted(panels)
+
+
+def test_layout_takes_a_logs_own_thresholds(tmp_path: Path) -> None:
+    controller = "controller:\n  front_stop_us: 75\n  border: {y_threshold_uT: -250}\n"
+    controller += "  linear:\n    td_left_bins_us: [[0, 30], [31, 2000]]\n"
+    controller += "    td_right_bins_us: [[0, 40], [41, 2000]]\n"
+    log = tmp_path / "run.mcap"
+    with Recorder(log, {"config": controller}) as rec:
+        rec.write_event(0, "start")
+    out = tmp_path / "layout.json"
+    assert main(["layout", str(out), "--log", str(log)]) == 0
+    panels = json.loads(out.read_text())["configById"]
+    assert [p["value"] for p in panels["Plot!sides"]["paths"]][2:] == ["30", "40"]
+    assert "75" in [p["value"] for p in panels["Plot!front"]["paths"]]
+    assert "-250" in [p["value"] for p in panels["Plot!magnetometer"]["paths"]]

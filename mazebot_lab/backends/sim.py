@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import sys
+import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -31,10 +31,11 @@ from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
+from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
 from mazebot_lab.sim.simulator import Simulator
 
+progress_log = logging.getLogger(PROGRESS_LOGGER)  # on stderr; the result line on stdout
 PROGRESS_EVERY_S = 5.0  # wall-clock seconds between progress lines on long runs
-TRAIL_EVERY_TICKS = 20  # a piece of the Foxglove trail per second of sim time (20 Hz)
 
 
 @dataclass
@@ -122,6 +123,7 @@ def drive_sim(
 
     max_ticks = int(cfg.backend.max_sim_time_s * cfg.controller.loop_rate_hz)
     wall_next = time.perf_counter() + PROGRESS_EVERY_S
+    progress = RunProgress(cfg.backend.max_sim_time_s)
     n_collisions = 0
     outcome: str | None = None
     for _tick in range(max_ticks):
@@ -145,9 +147,6 @@ def drive_sim(
         out = controller.step(frame, inbox)
         result.frames += 1
         result.trajectory.append(truth)
-        if recorder is not None and result.frames % TRAIL_EVERY_TICKS == 0:
-            piece = result.trajectory[-TRAIL_EVERY_TICKS - 1 :]  # joined to the last piece
-            recorder.write_trail(t_ns, piece, result.frames // TRAIL_EVERY_TICKS)
         if recorder is not None:
             recorder.write_frame(t_ns, frame, (out.enc_left_since_reset, out.enc_right_since_reset))
             recorder.write_control_state(
@@ -223,18 +222,13 @@ def drive_sim(
         if outcome is not None:
             break
         frame = sim.step_control(out.command)
+        progress.advance(t_s)
         if time.perf_counter() > wall_next:
             wall_next += PROGRESS_EVERY_S
-            print(
-                f"  ... sim {t_s:6.1f} s, cell {list(true_cell)}, {out.operation}",
-                file=sys.stderr,
-            )
+            progress_log.info("  ... sim %6.1f s, cell %s, %s", t_s, list(true_cell), out.operation)
 
+    progress.close()
     truth = sim.truth()
-    if recorder is not None:  # the last, partial second of the trail
-        tail = result.frames % TRAIL_EVERY_TICKS
-        piece = result.trajectory[-tail - 1 :] if tail else []
-        recorder.write_trail(_ns(sim.t_s), piece, result.frames // TRAIL_EVERY_TICKS + 1)
     result.outcome = outcome or "timeout"
     result.sim_time_s = sim.t_s
     result.final_cell = nearest_cell(truth.x_m, truth.y_m)
