@@ -11,6 +11,8 @@ defaults:
   - planner: bfs
   - robot: paper
   - backend: sim
+  # every assumed model value with its range (read by +experiment=sensitivity)
+  - assumptions: paper
   # sweeps: a job whose config does not compose is recorded (outcome error), not fatal
   - override hydra/sweeper: mazebot_basic
   - _self_

@@ -15,7 +15,8 @@ CELL_M = 0.184  # cell pitch: partition length 170 mm + post 12 mm + fitting pla
 POST_M = 0.012  # posts are 12 x 12 mm
 # Assumed: the paper gives no thickness, but its partitions slide into a track on each side
 # of a 12 mm post (section 2.2), so they are thinner than the post: 6 mm leaves 3 mm of
-# aluminium each side of the track, and a 178 mm corridor between partition faces.
+# aluminium each side of the track, and a 178 mm corridor between partition faces. The nominal
+# of maze.partition_thickness_m (its range: conf/assumptions/paper.yaml).
 PARTITION_THICKNESS_M = 0.006
 WALL_HEIGHT_M = 0.100
 

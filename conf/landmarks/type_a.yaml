@@ -7,6 +7,8 @@
 # with the direction of travel). Calibrated (calibration/border.py) so that y < -300 uT
 # for about 4 cm around each crossing, centred on the side sensors passing the posts,
 # up to 3 cm off the corridor's middle.
+# Moment, depth, length and the Earth's field are assumed: their ranges are in
+# conf/assumptions/paper.yaml.
 defaults:
   - /schema/landmarks/base@_here_
   - _self_

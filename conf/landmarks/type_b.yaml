@@ -1,6 +1,8 @@
 # Type B: a small disc magnet under the middle of every border, lying flat (axis and
 # north pole up): a point dipole. Strong on z right above it, but its y dip narrows
 # quickly when the robot drives off the corridor's middle (no length along the border).
+# Moment, depth, length and the Earth's field are assumed: their ranges are in
+# conf/assumptions/paper.yaml.
 defaults:
   - /schema/landmarks/base@_here_
   - _self_

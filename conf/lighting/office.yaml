@@ -1,5 +1,6 @@
 # Fluorescent office light: more infrared than the standard lighting, flickering at twice
 # the mains frequency. Still far weaker than the emitters at maze distances.
+# Levels are assumed (the paper gives none): their ranges are in conf/assumptions/paper.yaml.
 defaults:
   - /schema/lighting/base@_here_
   - _self_

@@ -1,5 +1,6 @@
 # The paper's standardised lighting: lamps with little infrared. A partition at 8 cm
 # (about 122 us) reads under 1 us shorter than in the dark.
+# Levels are assumed (the paper gives none): their ranges are in conf/assumptions/paper.yaml.
 defaults:
   - /schema/lighting/base@_here_
   - _self_

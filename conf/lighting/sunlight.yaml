@@ -3,6 +3,7 @@
 # toward the window reads below the 60 us front-stop threshold even in open space.
 # Walls 100 mm tall cast shadows: a sensor with a wall between it and the window, within
 # (wall_height_m - sensor height) / tan(window_elevation_rad), gets no direct light.
+# Levels are assumed (the paper gives none): their ranges are in conf/assumptions/paper.yaml.
 defaults:
   - /schema/lighting/base@_here_
   - _self_

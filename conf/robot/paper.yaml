@@ -1,6 +1,7 @@
 # The paper's robot (section 2.4, Fig. 2). Robot frame: x forward, y left, origin at the
 # body centre. Values marked "assumed" are not in the paper; they are chosen to agree with
-# its tables, and the reason is given.
+# its tables, and the reason is given. Every assumed value is listed once, with its plausible
+# range and the paper number it was fitted to, in conf/assumptions/paper.yaml.
 defaults:
   - /schema/robot/base@_here_
   - _self_
@@ -14,7 +15,7 @@ body_height_m: 0.083
 # partitions of the 178 mm corridor (mazebot_lab/geometry.py), about the 18 mm off-centre
 # that Table 3 still calls "middle" (both gaps >= 2.5 cm): with 15 mm corners it sweeps 66 mm.
 body_corner_radius_m: 0.015
-mass_kg: 0.45                # assumed
+mass_kg: 0.45                # assumed (conf/assumptions/paper.yaml)
 wheel_diameter_m: 0.061
 # From Table 2: a turn back takes 13 pulses a wheel, a quarter turn 6, so the 7 extra
 # pulses (7 cm of travel, c = pi * 6.1 cm / 19 a pulse) turn the robot pi / 2:

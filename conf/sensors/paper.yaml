@@ -1,4 +1,6 @@
-# Sensor noise profile calibrated to the paper (sections 3.1-3.3, Table 3).
+# Sensor noise profile calibrated to the paper (sections 3.1-3.3, Table 3). Every value the
+# paper does not give is listed once, with its plausible range and the paper number it was
+# fitted to, in conf/assumptions/paper.yaml.
 defaults:
   - /schema/sensors/base@_here_
   - _self_
@@ -38,6 +40,9 @@ magnetometer:
   rate_hz: 20                # Hz
   noise_uT: 4                # uT, one sigma per axis
   range_uT: 800              # uT: readings clip to +-range_uT
+  # uT per sensor axis (x, y, z): the robot's own hard iron, assumed calibrated out (its
+  # range: conf/assumptions/paper.yaml)
+  offset_uT: [0.0, 0.0, 0.0]
 # Section 3.3: pulses are counted by polling the pins in the main loop. Assumed: the loop
 # polls about every millisecond between control ticks, so at these speeds (a pulse is about
 # 1 cm) no pulse is missed; a slower poll misses pulses when the wheel passes more than one

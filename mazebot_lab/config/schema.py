@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from mazebot_lab.geometry import Heading
+from mazebot_lab.geometry import PARTITION_THICKNESS_M, Heading
 
 # --------------------------------------------------------------------------- maze / task
 
@@ -27,6 +27,9 @@ class MazeConfig:
     start: list[int] | None = None
     heading: Heading | None = None
     target: list[int] | None = None
+    # The kit's partitions (assumed: conf/assumptions/paper.yaml); the walls of the simulated
+    # world. Drawings and the run report use the nominal thickness (geometry.py).
+    partition_thickness_m: float = PARTITION_THICKNESS_M
 
 
 @dataclass
@@ -155,6 +158,8 @@ class MagnetometerConfig:
     rate_hz: float = 20.0
     noise_uT: float = 4.0  # one sigma, per axis
     range_uT: float = 800.0  # readings clip to +-range_uT
+    # constant offset per sensor axis (x, y, z): the robot's own hard iron (motor magnets)
+    offset_uT: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
 
 
 @dataclass
@@ -330,6 +335,50 @@ class BackendConfig:
     record: bool = True
 
 
+# --------------------------------------------------------------------------- assumptions
+
+
+@dataclass
+class AssumptionEntry:
+    """A model value the paper does not give: its config key (the nominal is that key's value
+    in the composed config), its plausible range and why, and the paper number it was fitted
+    to, if any. ``tied`` keys take the same value, ``tied_negated`` its negation (the other
+    sensor of a symmetric pair). ``when`` names the config under which the value is in use
+    (``key=value`` pairs, e.g. ``lighting.name=sunlight``); empty: always."""
+
+    key: str = ""
+    low: float = 0.0
+    high: float = 0.0
+    reason: str = ""
+    fitted_to: str | None = None
+    scale: str = "linear"  # linear | log (varied evenly in log10 of the value)
+    tied: list[str] = field(default_factory=list)
+    tied_negated: list[str] = field(default_factory=list)
+    when: list[str] = field(default_factory=list)
+
+
+@dataclass
+class SensitivityDesign:
+    """How +experiment=sensitivity samples the ranges: OAT (each value at its low and high
+    end, the others nominal) and/or Morris (``trajectories`` on a grid of ``levels``)."""
+
+    methods: list[str] = field(default_factory=lambda: ["oat", "morris"])
+    trajectories: int = 4
+    levels: int = 4
+    design_seed: int = 0
+
+
+@dataclass
+class AssumptionsConfig:
+    """Every assumed model value, listed once (conf/assumptions/paper.yaml)."""
+
+    name: str = "paper"
+    entries: list[AssumptionEntry] = field(default_factory=list)
+    study: SensitivityDesign = field(default_factory=SensitivityDesign)
+    # Values drawn at random in every run rather than set: what they are drawn from.
+    drawn: dict[str, str] = field(default_factory=dict)
+
+
 # --------------------------------------------------------------------------- root
 
 
@@ -345,6 +394,7 @@ class RunConfig:
     robot: RobotConfig = field(default_factory=RobotConfig)
     backend: BackendConfig = field(default_factory=BackendConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
+    assumptions: AssumptionsConfig = field(default_factory=AssumptionsConfig)
     seed: int = 0
     dry_run: bool = False
 
@@ -359,4 +409,5 @@ GROUPS: dict[str, type] = {
     "planner": PlannerConfig,
     "robot": RobotConfig,
     "backend": BackendConfig,
+    "assumptions": AssumptionsConfig,
 }

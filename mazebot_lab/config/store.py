@@ -39,9 +39,12 @@ def register() -> None:
     from hydra.core.plugins import Plugins
 
     from hydra_plugins.mazebot_lab_launchers import MazebotBasicSweeper
+    from hydra_plugins.mazebot_lab_launchers.design import MazebotDesignSweeper
 
     plugins = Plugins.instance()
     if f"{_PLUGINS}.MazebotBasicSweeper" not in plugins.class_name_to_class:
         plugins.register(MazebotBasicSweeper)
+    if f"{_PLUGINS}.design.MazebotDesignSweeper" not in plugins.class_name_to_class:
+        plugins.register(MazebotDesignSweeper)
     for group, schema in GROUPS.items():
         cs.store(group=f"schema/{group}", name="base", node=schema)

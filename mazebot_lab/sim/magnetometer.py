@@ -4,7 +4,8 @@ The reading is the field of every dipole below the floor at the sensor,
 
     B = mu0 / (4 pi) * (3 (m . r_hat) r_hat - m) / r^3,
 
-plus Earth's field, turned into the sensor's axes, plus noise, clipped to the range.
+plus Earth's field, turned into the sensor's axes, plus the sensor's constant offset (the robot's
+own hard iron) and noise, clipped to the range.
 Only sources within two cells matter (a 0.3 A m^2 landmark gives about 1 uT at 0.37 m),
 so the dipoles are bucketed per cell once and a read sums a few dozen of them.
 """
@@ -76,7 +77,12 @@ class Magnetometer:
             raise ConfigError(
                 f"landmarks.earth_field_uT={landmarks.earth_field_uT} must have 3 components"
             )
+        if len(cfg.offset_uT) != 3:
+            raise ConfigError(
+                f"sensors.magnetometer.offset_uT={cfg.offset_uT} must have 3 components"
+            )
         self.cfg = cfg
+        self.offset_uT = np.asarray(cfg.offset_uT, dtype=float)
         self.dipoles = maze_dipoles(maze, landmarks, rng)
         self.earth_uT = np.asarray(landmarks.earth_field_uT, dtype=float)
         self.axes = axes_matrix(robot.magnetometer_axes)
@@ -126,7 +132,7 @@ class Magnetometer:
             ],
             axis=1,
         )
-        sensor_uT: FloatArray = robot_uT @ self.axes.T
+        sensor_uT: FloatArray = robot_uT @ self.axes.T + self.offset_uT
         return sensor_uT
 
     def read(self, pose: Pose, rng: np.random.Generator) -> tuple[float, float, float]:
@@ -147,7 +153,9 @@ class Magnetometer:
         robot_uT = np.array(
             [maze_uT[0] * c + maze_uT[1] * s, -maze_uT[0] * s + maze_uT[1] * c, maze_uT[2]]
         )
-        noisy = self.axes @ robot_uT + self.cfg.noise_uT * rng.standard_normal(3)
+        noisy = (
+            self.axes @ robot_uT + self.offset_uT + self.cfg.noise_uT * rng.standard_normal(3)
+        )
         lim = self.cfg.range_uT
         x, y, z = (float(v) for v in np.clip(noisy, -lim, lim))
         return (x, y, z)

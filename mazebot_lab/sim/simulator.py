@@ -112,7 +112,7 @@ class Simulator:
     def reset(self, start: Cell, heading: Heading) -> SensorFrame:
         """Power on at rest at the centre of ``start`` facing ``heading``; the first frame."""
         self.maze.check_cell(start, "start")
-        space = build_space(self.maze)
+        space = build_space(self.maze, self.cfg.maze.partition_thickness_m)
         self._body = RobotBody(space, self.cfg.robot)
         x_m, y_m = cell_centre_m(start)
         self._body.place(Pose(x_m, y_m, heading.theta_rad))

@@ -36,11 +36,11 @@ def _box(
     return shape
 
 
-def build_space(maze: Maze) -> pymunk.Space:
+def build_space(maze: Maze, partition_thickness_m: float = PARTITION_THICKNESS_M) -> pymunk.Space:
     """A pymunk space holding every partition and post of ``maze`` as static boxes."""
     space = pymunk.Space()
     half_post = POST_M / 2
-    half_thick = PARTITION_THICKNESS_M / 2
+    half_thick = partition_thickness_m / 2
     shapes: list[pymunk.Shape] = [
         _box(space, x - half_post, y - half_post, x + half_post, y + half_post, POST)
         for x, y in maze.posts_m()
