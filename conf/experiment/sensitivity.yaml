@@ -30,8 +30,6 @@ hydra:
     dir: multirun/sensitivity/${now:%Y-%m-%d_%H-%M-%S-%f}
     # a job's overrides hold every assumption's value: too long for a directory name
     subdir: ${hydra.job.num}_${maze.name}_${controller.name}
-  launcher:
-    n_jobs: 2
   sweeper:
     # the design sweeper (hydra_plugins/mazebot_lab_launchers/design.py): each point of the
     # design runs under every combination of these lists

@@ -34,6 +34,7 @@ SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     # not "planner": every results table has it (a summary field)
     "planner_grading": (("planner.entry",), ("planner_grading",)),
     "sensor_calibration": ((), ("calibration", "paper_results")),
+    "sensitivity": ((), ("sensitivity",)),
 }
 ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, *SWEEP_NOTEBOOKS)
 
