@@ -4,8 +4,10 @@
 # elementary effects (SALib) over all of them at once, for the paper's controller read
 # literally and for yaw_tolerant, on every lab maze, under the standardised lighting.
 # python -m mazebot_lab -m +experiment=sensitivity
-# Jobs: (1 + 2 k OAT points + trajectories * (k + 1) Morris points) x 2 controllers x 5 mazes
-# x seeds, k the number of assumptions in use (printed at the start). A smaller version:
+# Jobs: (1 + 2 k OAT points + trajectories * (g + 1) Morris points) x 2 controllers x 5 mazes
+# x seeds, k the number of assumptions in use, g the number of their groups (each Morris step
+# moves one group; morris_groups=false moves one assumption, g = k). Printed at the start.
+# A smaller version:
 #   python -m mazebot_lab -m +experiment=sensitivity assumptions.study.methods=[oat] maze=lab1
 # Report: python -m mazebot_lab.report multirun/sensitivity/<date>
 defaults:
@@ -19,6 +21,7 @@ assumptions:
     trajectories: 2
     levels: 4
     design_seed: 0
+    morris_groups: true
 
 backend:
   # the study reads summary.json only; a lab run takes under 90 s of simulated time

@@ -63,6 +63,7 @@ class MazebotDesignSweeper(Sweeper):
             study.trajectories,
             study.levels,
             study.design_seed,
+            study.morris_groups,
         )
 
     def sweep(self, arguments: list[str]) -> Any:

@@ -351,6 +351,7 @@ class AssumptionEntry:
     high: float = 0.0
     reason: str = ""
     fitted_to: str | None = None
+    group: str = ""  # the mechanism it acts through; Morris can move a group as one factor
     scale: str = "linear"  # linear | log (varied evenly in log10 of the value)
     tied: list[str] = field(default_factory=list)
     tied_negated: list[str] = field(default_factory=list)
@@ -366,6 +367,9 @@ class SensitivityDesign:
     trajectories: int = 4
     levels: int = 4
     design_seed: int = 0
+    # Morris over the entries' groups (each step moves one group): len(groups) + 1 points a
+    # trajectory instead of one per assumption plus one
+    morris_groups: bool = False
 
 
 @dataclass

@@ -17,7 +17,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from mazebot_lab.errors import BadInputError
-from mazebot_lab.sweep.design import DESIGN_FILE, Assumption, morris_problem
+from mazebot_lab.sweep.design import DESIGN_FILE, Assumption, morris_factors, morris_problem
 
 CONTROLLER = "controller"
 SUCCESS = "success"
@@ -33,6 +33,7 @@ class StudyDesign:
     points: pd.DataFrame  # point, method, trajectory, varied, level, x (list)
     job_point: dict[int, int]
     levels: int
+    groups: bool = False  # Morris moved groups of assumptions
 
     @property
     def keys(self) -> list[str]:
@@ -54,6 +55,7 @@ def load_design(sweep_dir: Path) -> StudyDesign:
         points=points,
         job_point={int(j["job"]): int(j["point"]) for j in body["jobs"]},
         levels=int(body["levels"]),
+        groups=bool(body.get("groups", False)),
     )
 
 
@@ -128,12 +130,14 @@ def oat_effects(points: pd.DataFrame, design: StudyDesign, metric: str = SUCCESS
 def morris_indices(
     points: pd.DataFrame, design: StudyDesign, metric: str = SUCCESS, seed: int = 0
 ) -> pd.DataFrame:
-    """Per controller and assumption: Morris's mu, mu* (with its 95 % bootstrap half-width)
-    and sigma of the metric, over the complete trajectories (SALib)."""
+    """Per controller and assumption (or group, when the design moved groups): Morris's mu,
+    mu* (with its 95 % bootstrap half-width) and sigma of the metric (NaN for a group of
+    several), over the complete trajectories (SALib)."""
     from SALib.analyze import morris  # type: ignore[import-untyped]  # no stubs
 
-    problem = morris_problem(design.assumptions)
-    steps = len(design.keys) + 1
+    problem = morris_problem(design.assumptions, design.groups)
+    factors = morris_factors(design.assumptions, design.groups)
+    steps = len(factors) + 1
     rows = []
     for controller, group in points.groupby(CONTROLLER, sort=True):
         m = group[group["method"] == "morris"].sort_values("point")
@@ -148,7 +152,7 @@ def morris_indices(
         result = morris.analyze(
             problem, x, y, num_levels=design.levels, print_to_console=False, seed=seed
         )
-        for i, key in enumerate(design.keys):
+        for i, key in enumerate(result["names"]):
             rows.append(
                 {
                     CONTROLLER: controller,

@@ -38,6 +38,7 @@ class Assumption:
     tied: tuple[str, ...] = ()
     tied_negated: tuple[str, ...] = ()
     fitted_to: str | None = None
+    group: str = ""
 
     def to_design(self, value: float) -> float:
         return math.log10(value) if self.scale == "log" else value
@@ -112,6 +113,7 @@ def resolve(entries: Sequence[AssumptionEntry], lookup: Callable[[str], Any]) ->
                 tied=tuple(entry.tied),
                 tied_negated=tuple(entry.tied_negated),
                 fitted_to=entry.fitted_to,
+                group=entry.group or entry.key,
             )
         )
     return out
@@ -151,19 +153,34 @@ def oat_points(assumptions: Sequence[Assumption], first: int = 0) -> list[Design
     return points
 
 
-def morris_problem(assumptions: Sequence[Assumption]) -> dict[str, Any]:
-    return {
+def morris_problem(assumptions: Sequence[Assumption], groups: bool = False) -> dict[str, Any]:
+    """SALib's problem; with ``groups`` each step of a trajectory moves one group."""
+    problem: dict[str, Any] = {
         "num_vars": len(assumptions),
         "names": [a.key for a in assumptions],
         "bounds": [list(a.design_bounds) for a in assumptions],
     }
+    if groups:
+        problem["groups"] = [a.group for a in assumptions]
+    return problem
+
+
+def morris_factors(assumptions: Sequence[Assumption], groups: bool = False) -> list[str]:
+    """What one Morris step moves: an assumption, or a group (in first-seen order)."""
+    names = [a.group if groups else a.key for a in assumptions]
+    return list(dict.fromkeys(names))
 
 
 def morris_points(
-    assumptions: Sequence[Assumption], trajectories: int, levels: int, seed: int, first: int = 0
+    assumptions: Sequence[Assumption],
+    trajectories: int,
+    levels: int,
+    seed: int,
+    first: int = 0,
+    groups: bool = False,
 ) -> list[DesignPoint]:
-    """Morris's design (SALib): ``trajectories`` trajectories of k + 1 points on a grid of
-    ``levels`` levels per assumption, each step changing one assumption."""
+    """Morris's design (SALib): ``trajectories`` trajectories on a grid of ``levels`` levels
+    per assumption, each step changing one assumption (or one group: ``groups``)."""
     from SALib.sample import morris  # type: ignore[import-untyped]  # no stubs
 
     if trajectories < 2:
@@ -171,9 +188,9 @@ def morris_points(
     if levels < 2 or levels % 2:
         raise ConfigError(f"levels {levels} must be an even number of at least 2")
     sample = morris.sample(
-        morris_problem(assumptions), N=trajectories, num_levels=levels, seed=seed
+        morris_problem(assumptions, groups), N=trajectories, num_levels=levels, seed=seed
     )
-    steps = len(assumptions) + 1
+    steps = len(morris_factors(assumptions, groups)) + 1
     return [
         _point(assumptions, row, first + i, "morris", trajectory=i // steps)
         for i, row in enumerate(np.asarray(sample, dtype=float))
@@ -190,6 +207,7 @@ class Design:
     levels: int = 4
     trajectories: int = 0
     seed: int = 0
+    groups: bool = False  # Morris moved groups
     jobs: list[dict[str, int]] = field(default_factory=list)
 
     def job_overrides(self) -> list[list[str]]:
@@ -212,6 +230,7 @@ class Design:
             "levels": self.levels,
             "trajectories": self.trajectories,
             "seed": self.seed,
+            "groups": self.groups,
             "points": [asdict(p) for p in self.points],
             "cartesian": self.cartesian,
             "jobs": self.jobs,
@@ -227,6 +246,7 @@ def build_design(
     trajectories: int,
     levels: int,
     seed: int,
+    groups: bool = False,
 ) -> Design:
     """OAT and/or Morris points (in that order) crossed with the cartesian overrides."""
     unknown = [m for m in methods if m not in METHODS]
@@ -244,7 +264,9 @@ def build_design(
     if "oat" in methods:
         points += oat_points(assumptions)
     if "morris" in methods:
-        points += morris_points(assumptions, trajectories, levels, seed, first=len(points))
+        points += morris_points(
+            assumptions, trajectories, levels, seed, first=len(points), groups=groups
+        )
     return Design(
         assumptions,
         points,
@@ -252,4 +274,5 @@ def build_design(
         levels=levels,
         trajectories=trajectories if "morris" in methods else 0,
         seed=seed,
+        groups=groups,
     )
