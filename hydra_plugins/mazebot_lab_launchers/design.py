@@ -64,6 +64,7 @@ class MazebotDesignSweeper(Sweeper):
             study.levels,
             study.design_seed,
             study.morris_groups,
+            study.oat_groups,
         )
 
     def sweep(self, arguments: list[str]) -> Any:

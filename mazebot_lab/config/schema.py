@@ -370,6 +370,8 @@ class SensitivityDesign:
     # Morris over the entries' groups (each step moves one group): len(groups) + 1 points a
     # trajectory instead of one per assumption plus one
     morris_groups: bool = False
+    # OAT ends only for the entries of these groups (empty: every entry); the rest stay nominal
+    oat_groups: list[str] = field(default_factory=list)
 
 
 @dataclass

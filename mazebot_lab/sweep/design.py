@@ -139,11 +139,16 @@ def _point(
     return DesignPoint(point, method, values, [float(v) for v in x], **kw)
 
 
-def oat_points(assumptions: Sequence[Assumption], first: int = 0) -> list[DesignPoint]:
-    """The nominal, then each assumption at its low and its high end, the others nominal."""
+def oat_points(
+    assumptions: Sequence[Assumption], first: int = 0, groups: Sequence[str] = ()
+) -> list[DesignPoint]:
+    """The nominal, then each assumption (of ``groups``, when given) at its low and its high
+    end, the others nominal."""
     nominal = [a.to_design(a.nominal) for a in assumptions]
     points = [_point(assumptions, nominal, first, "nominal")]
     for i, a in enumerate(assumptions):
+        if groups and a.group not in groups:
+            continue
         for level, end in (("low", a.low), ("high", a.high)):
             x = list(nominal)
             x[i] = a.to_design(end)
@@ -247,8 +252,10 @@ def build_design(
     levels: int,
     seed: int,
     groups: bool = False,
+    oat_groups: Sequence[str] = (),
 ) -> Design:
-    """OAT and/or Morris points (in that order) crossed with the cartesian overrides."""
+    """OAT and/or Morris points (in that order) crossed with the cartesian overrides; OAT
+    over the assumptions of ``oat_groups`` only, when given."""
     unknown = [m for m in methods if m not in METHODS]
     if unknown or not methods:
         raise ConfigError(f"methods {list(methods)} must be some of {', '.join(METHODS)}")
@@ -260,9 +267,13 @@ def build_design(
             key = override.split("=", 1)[0].lstrip("+~")
             if key in keys:
                 raise ConfigError(f"'{override}': {key} is an assumption the design varies")
+    unknown_groups = sorted(set(oat_groups) - {a.group for a in assumptions})
+    if unknown_groups:
+        known = ", ".join(dict.fromkeys(a.group for a in assumptions))
+        raise ConfigError(f"oat_groups {unknown_groups} are not groups in use (known: {known})")
     points: list[DesignPoint] = []
     if "oat" in methods:
-        points += oat_points(assumptions)
+        points += oat_points(assumptions, groups=oat_groups)
     if "morris" in methods:
         points += morris_points(
             assumptions, trajectories, levels, seed, first=len(points), groups=groups
