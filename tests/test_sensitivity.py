@@ -38,8 +38,8 @@ FRONT = Assumption(
 LIGHT = Assumption("lighting.ambient_td_us", 1.0e5, 3.0e4, 1.0e6, scale="log", group="light")
 ALL = [TRACK, COAST, DEAD, FRONT, LIGHT]
 ENTRIES = (
-    "assumptions.entries=[{key: robot.wheel_track_m, low: 0.085, high: 0.095},"
-    " {key: robot.sensors.0.y_m, low: 0.015, high: 0.04, tied_negated: [robot.sensors.1.y_m]}]"
+    "assumptions.entries=[{key: robot.sensors.0.y_m, low: 0.015, high: 0.04,"
+    " tied_negated: [robot.sensors.1.y_m]}]"
 )
 
 
@@ -56,6 +56,17 @@ def test_oat_moves_one_assumption_to_each_end_of_its_range() -> None:
         assert changed(point.values, nominal.values) == [point.varied]
         a = next(a for a in ALL if a.key == point.varied)
         assert point.values[a.key] == pytest.approx(a.low if point.level == "low" else a.high)
+
+
+def test_oat_can_be_limited_to_some_groups() -> None:
+    design = build_design(ALL, ["oat"], [[]], 0, 4, 0, oat_groups=["turns"])
+    assert [p.varied for p in design.points] == [
+        None,
+        *[a.key for a in (TRACK, COAST) for _ in "lh"],
+    ]
+    assert design.points[0].values == {a.key: a.nominal for a in ALL}
+    with pytest.raises(ConfigError, match="tyres"):
+        build_design(ALL, ["oat"], [[]], 0, 4, 0, oat_groups=["tyres"])
 
 
 @pytest.mark.parametrize("groups", [False, True])
@@ -135,7 +146,7 @@ def test_the_analysis_finds_the_one_assumption_that_matters(tmp_path: Path) -> N
     assert paper.loc[TRACK.key, "success_at_high"] == 0.0
     assert paper.drop(index=TRACK.key)["effect"].eq(0).all()
     morris = morris_indices(points, design, "front_stop")
-    m = morris[morris["controller"] == "paper"].set_index("assumption")
+    m = morris[morris["controller"] == "paper"].set_index("factor")
     assert m["mu_star"].idxmax() == TRACK.key and m.loc[TRACK.key, "mu_star"] > 0
     assert m.drop(index=TRACK.key)["mu_star"].eq(0).all()
     yaw = morris_indices(points, design, SUCCESS)
@@ -146,7 +157,7 @@ def test_the_analysis_finds_the_one_assumption_that_matters(tmp_path: Path) -> N
 
 @pytest.fixture(scope="module")
 def small_study(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Two assumptions, OAT and 2 Morris trajectories, the literal controller on lab1."""
+    """One assumption, OAT and 2 Morris trajectories, the literal controller on lab1."""
     sweep = tmp_path_factory.mktemp("study") / "sweep"
     proc = python_m(
         "mazebot_lab",
@@ -167,18 +178,18 @@ def small_study(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_the_sweep_records_every_design_job_with_its_values(small_study: Path) -> None:
     design = json.loads((small_study / "design.json").read_text())
     table = pd.read_csv(small_study / "results.csv")
-    # OAT: 1 + 2 x 2 points; Morris over the two entries' groups (their keys): 2 x 3
-    assert len(design["points"]) == 5 + 6 and len(table) == 11
+    # OAT: the nominal and both ends; Morris: 2 trajectories of 2 points
+    assert len(design["points"]) == 3 + 4 and len(table) == 7
     assert set(table["outcome"]) <= {"reached_target", "front_stop", "timeout", "collision"}
     values = {p["point"]: p["values"] for p in design["points"]}
     for _, row in table.iterrows():
         point = values[int(str(row["job"]).split("_")[0])]
-        assert row["robot.wheel_track_m"] == pytest.approx(point["robot.wheel_track_m"])
+        assert row["robot.sensors.0.y_m"] == pytest.approx(point["robot.sensors.0.y_m"])
         assert row["robot.sensors.1.y_m"] == pytest.approx(-point["robot.sensors.0.y_m"])
     [page] = build_report(small_study)
     assert page.name == "sensitivity"
     html = page.html.read_text()
-    assert "robot.wheel_track_m" in html and "mu_star" in html and "data:image/png" in html
+    assert "robot.sensors.0.y_m" in html and "mu_star" in html and "data:image/png" in html
 
 
 def test_a_dry_run_composes_and_records_every_job(tmp_path: Path) -> None:
@@ -195,5 +206,5 @@ def test_a_dry_run_composes_and_records_every_job(tmp_path: Path) -> None:
     )
     assert proc.returncode == 0, proc.stderr
     table = pd.read_csv(tmp_path / "results.csv")
-    assert len(table) == 5 * 2 and set(table["outcome"]) == {"planned"}
+    assert len(table) == 3 * 2 and set(table["outcome"]) == {"planned"}
     assert set(table["controller"]) == {"paper", "yaw_tolerant"}

@@ -156,7 +156,7 @@ def morris_indices(
             rows.append(
                 {
                     CONTROLLER: controller,
-                    "assumption": key,
+                    "factor": str(key),  # an assumption, or a group of them
                     "metric": metric,
                     "mu": float(result["mu"][i]),
                     "mu_star": float(result["mu_star"][i]),
@@ -241,7 +241,8 @@ def sensitivity_figure(
     oat: pd.DataFrame, morris: pd.DataFrame, top: int = 12, metric: str = SUCCESS
 ) -> Figure:
     """Per controller (a row each): the OAT change of the metric at each end of the largest
-    effects (left), and Morris's mu* against sigma (right), the largest mu* labelled."""
+    effects (left), and Morris's mu* against sigma (right) per factor (an assumption or a
+    group; a group of several has no sigma and is drawn at 0), the largest mu* labelled."""
     controllers = sorted(set(oat[CONTROLLER]) if not oat.empty else set(morris[CONTROLLER]))
     fig = Figure(figsize=(13, 4.6 * max(1, len(controllers))), layout="constrained")
     axes = fig.subplots(max(1, len(controllers)), 2, squeeze=False)
@@ -268,17 +269,18 @@ def sensitivity_figure(
             )
         mm = morris[morris[CONTROLLER] == controller] if not morris.empty else morris
         if not mm.empty:
-            ax_morris.scatter(mm["mu_star"], mm["sigma"], s=18, color="tab:purple")
+            ax_morris.scatter(mm["mu_star"], mm["sigma"].fillna(0.0), s=18, color="tab:purple")
             for r in mm.head(6).itertuples():
                 ax_morris.annotate(
-                    str(r.assumption).rsplit(".", 1)[-1],
-                    (r.mu_star, r.sigma),
+                    str(r.factor).rsplit(".", 1)[-1],
+                    (r.mu_star, 0.0 if np.isnan(r.sigma) else r.sigma),
                     fontsize=7,
                     xytext=(3, 3),
                     textcoords="offset points",
                 )
             ax_morris.set_xlabel(f"Morris mu* ({metric} rate per range)")
-            ax_morris.set_ylabel("sigma")
+            ax_morris.set_ylabel("sigma (0: a group of several)")
+            ax_morris.set_xlim(left=0)
             ax_morris.set_title(
                 f"controller={controller}: Morris, {int(mm['trajectories'].iloc[0])} trajectories",
                 fontsize=10,
