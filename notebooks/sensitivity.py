@@ -23,6 +23,7 @@
 import os
 from pathlib import Path
 
+import pandas as pd
 from IPython.display import display
 
 from mazebot_lab.report.figures import show
@@ -85,17 +86,15 @@ if not oat.empty:
 # (interactions and non-linearity), for the success rate and each failure mode.
 
 # %%
-morris_success = morris_indices(points, design, SUCCESS)
-if not morris_success.empty:
-    display(morris_success.groupby(CONTROLLER).head(10))
-    for mode in metrics[1:]:
-        indices = morris_indices(points, design, mode)
-        if not indices.empty:
-            print(mode)
-            display(indices.groupby(CONTROLLER).head(6))
+morris = pd.concat([morris_indices(points, design, m) for m in metrics], ignore_index=True)
+for metric, indices in morris.groupby("metric", sort=False) if not morris.empty else []:
+    print(metric)
+    display(indices.groupby(CONTROLLER).head(8))
+success_at_morris = points[points["method"] == "morris"].groupby(CONTROLLER)[SUCCESS]
+print("success over the Morris points:", success_at_morris.describe().round(2).to_dict())
 
 # %%
-figure = sensitivity_figure(oat, morris_success)
+figure = sensitivity_figure(oat, morris)
 figure.savefig("sensitivity.png", dpi=110)
 show(figure)
 

@@ -240,11 +240,12 @@ def failure_evidence(table: pd.DataFrame, controllers: Sequence[str] | None = No
 def sensitivity_figure(
     oat: pd.DataFrame, morris: pd.DataFrame, top: int = 12, metric: str = SUCCESS
 ) -> Figure:
-    """Per controller (a row each): the OAT change of the metric at each end of the largest
-    effects (left), and Morris's mu* against sigma (right) per factor (an assumption or a
-    group; a group of several has no sigma and is drawn at 0), the largest mu* labelled."""
-    controllers = sorted(set(oat[CONTROLLER]) if not oat.empty else set(morris[CONTROLLER]))
-    fig = Figure(figsize=(13, 4.6 * max(1, len(controllers))), layout="constrained")
+    """Per controller (a row each): the OAT change of ``metric`` at each end of the largest
+    effects (left), and Morris's mu* per factor (an assumption or a group) for every metric
+    in ``morris`` (its ``metric`` column: rates, and border counts per run) (right)."""
+    names = set(oat[CONTROLLER]) if not oat.empty else set()
+    controllers = sorted(names | (set(morris[CONTROLLER]) if not morris.empty else set()))
+    fig = Figure(figsize=(13, 4.8 * max(1, len(controllers))), layout="constrained")
     axes = fig.subplots(max(1, len(controllers)), 2, squeeze=False)
     for row, controller in enumerate(controllers):
         ax_oat, ax_morris = axes[row]
@@ -263,24 +264,21 @@ def sensitivity_figure(
             ax_oat.set_xlim(-1.05, 1.05)
             ax_oat.legend(loc="lower right", fontsize=8)
             ax_oat.set_title(
-                f"controller={controller}: OAT change of {metric} rate "
+                f"controller={controller}: OAT change of the {metric} rate "
                 f"(nominal {float(base[0]):.0%})",
                 fontsize=10,
             )
         mm = morris[morris[CONTROLLER] == controller] if not morris.empty else morris
         if not mm.empty:
-            ax_morris.scatter(mm["mu_star"], mm["sigma"].fillna(0.0), s=18, color="tab:purple")
-            for r in mm.head(6).itertuples():
-                ax_morris.annotate(
-                    str(r.factor).rsplit(".", 1)[-1],
-                    (r.mu_star, 0.0 if np.isnan(r.sigma) else r.sigma),
-                    fontsize=7,
-                    xytext=(3, 3),
-                    textcoords="offset points",
-                )
-            ax_morris.set_xlabel(f"Morris mu* ({metric} rate per range)")
-            ax_morris.set_ylabel("sigma (0: a group of several)")
-            ax_morris.set_xlim(left=0)
+            table = mm.pivot_table(index="factor", columns="metric", values="mu_star")
+            table = table.loc[table.max(axis=1).sort_values().index]
+            y = np.arange(len(table))
+            width = 0.8 / max(1, len(table.columns))
+            for k, name in enumerate(table.columns):
+                ax_morris.barh(y + k * width - 0.4 + width / 2, table[name], width, label=name)
+            ax_morris.set_yticks(y, [str(f) for f in table.index], fontsize=8)
+            ax_morris.set_xlabel("Morris mu* (rate, or borders per run, over a whole range)")
+            ax_morris.legend(loc="lower right", fontsize=8)
             ax_morris.set_title(
                 f"controller={controller}: Morris, {int(mm['trajectories'].iloc[0])} trajectories",
                 fontsize=10,
