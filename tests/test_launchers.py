@@ -81,6 +81,7 @@ def test_the_studies_sweep_what_they_study() -> None:
         "localization_study",
         "paper_results",
         "planner_grading",
+        "sensitivity",
     ]
     lighting = composed("+experiment=lighting_study").hydra.sweeper.params
     assert set(lighting["lighting"].split(",")) == {"dark", "standard", "office", "sunlight"}
@@ -114,7 +115,15 @@ TINY = {
         "maze.path=../shared/mazes/apec2017.txt,../shared/mazes/japan2018.txt",
         "seed=0",
     ],
+    # a design: the nominal and the two ends of one assumption
+    "sensitivity": [
+        "assumptions.entries=[{key: robot.wheel_track_m, low: 0.085, high: 0.095}]",
+        "assumptions.study.methods=[oat]",
+        "controller=paper",
+        "maze=lab1",
+    ],
 }
+JOBS = {"sensitivity": 3}  # the others: 2
 
 
 @pytest.mark.slow
@@ -131,7 +140,7 @@ def test_a_tiny_version_of_each_experiment_runs(tmp_path: Path, name: str) -> No
     )
     finished(proc)
     table = pd.read_parquet(tmp_path / "results.parquet")
-    assert len(table) == 2
+    assert len(table) == JOBS.get(name, 2)
     assert "error" not in set(table["outcome"]), table["error"].tolist()
     assert set(table["experiment"]) == {name}
 

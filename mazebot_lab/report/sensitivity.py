@@ -220,7 +220,7 @@ def failure_evidence(table: pd.DataFrame, controllers: Sequence[str] | None = No
     if controllers is not None:
         runs = runs[runs[CONTROLLER].isin(controllers)]
     for count in ("missed_borders", "false_borders", "collisions"):
-        runs[count] = pd.to_numeric(runs.get(count), errors="coerce").fillna(0)
+        runs[count] = pd.to_numeric(runs[count], errors="coerce").fillna(0) if count in runs else 0
     rows = []
     for (controller, outcome), group in runs.groupby([CONTROLLER, "outcome"], sort=True):
         rows.append(
