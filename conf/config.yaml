@@ -12,6 +12,8 @@ defaults:
   - robot: paper
   - backend: sim
   - console: default
+  # every assumed model value with its range (read by +experiment=sensitivity)
+  - assumptions: paper
   # sweeps: a job whose config does not compose is recorded (outcome error), not fatal
   - override hydra/sweeper: mazebot_basic
   # the result line and progress through logging (also into the run's mazebot_lab.log)

@@ -1,4 +1,6 @@
-# Sensor noise profile calibrated to the paper (sections 3.1-3.3, Table 3).
+# Sensor noise profile calibrated to the paper (sections 3.1-3.3, Table 3). Every value the
+# paper does not give is listed once, with its plausible range and the paper number it was
+# fitted to, in conf/assumptions/paper.yaml.
 defaults:
   - /schema/sensors/base@_here_
   - _self_
@@ -44,6 +46,9 @@ magnetometer:
   read_time_us: 800
   noise_uT: 4                # uT, one sigma per axis
   range_uT: 800              # uT: readings clip to +-range_uT
+  # uT per sensor axis (x, y, z): the robot's own hard iron, assumed calibrated out (its
+  # range: conf/assumptions/paper.yaml)
+  offset_uT: [0.0, 0.0, 0.0]
 # Section 3.3: pulses are counted by polling the pins in the main loop. Assumed: the loop
 # polls about every millisecond between control ticks (range 200-10000 Hz: a bare loop
 # polls far faster, serial handling slows it), and not at all while it reads the sensors

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from mazebot_lab.geometry import Heading
+from mazebot_lab.geometry import PARTITION_THICKNESS_M, Heading
 
 # --------------------------------------------------------------------------- maze / task
 
@@ -27,6 +27,9 @@ class MazeConfig:
     start: list[int] | None = None
     heading: Heading | None = None
     target: list[int] | None = None
+    # The kit's partitions (assumed: conf/assumptions/paper.yaml); the walls of the simulated
+    # world. Drawings and the run report use the nominal thickness (geometry.py).
+    partition_thickness_m: float = PARTITION_THICKNESS_M
 
 
 @dataclass
@@ -155,6 +158,8 @@ class MagnetometerConfig:
     read_time_us: float = 800.0  # the I2C transfer of one reading blocks the main loop
     noise_uT: float = 4.0  # one sigma, per axis
     range_uT: float = 800.0  # readings clip to +-range_uT
+    # constant offset per sensor axis (x, y, z): the robot's own hard iron (motor magnets)
+    offset_uT: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
 
 
 @dataclass
@@ -354,6 +359,56 @@ class ConsoleConfig:
     runs_dir: str = "outputs/console"  # each run started from the page gets a directory here
 
 
+# --------------------------------------------------------------------------- assumptions
+
+
+@dataclass
+class AssumptionEntry:
+    """A model value the paper does not give: its config key (the nominal is that key's value
+    in the composed config), its plausible range and why, and the paper number it was fitted
+    to, if any. ``tied`` keys take the same value, ``tied_negated`` its negation (the other
+    sensor of a symmetric pair). ``when`` names the config under which the value is in use
+    (``key=value`` pairs, e.g. ``lighting.name=sunlight``); empty: always."""
+
+    key: str = ""
+    low: float = 0.0
+    high: float = 0.0
+    reason: str = ""
+    fitted_to: str | None = None
+    group: str = ""  # the mechanism it acts through; Morris can move a group as one factor
+    scale: str = "linear"  # linear | log (varied evenly in log10 of the value)
+    tied: list[str] = field(default_factory=list)
+    tied_negated: list[str] = field(default_factory=list)
+    when: list[str] = field(default_factory=list)
+
+
+@dataclass
+class SensitivityDesign:
+    """How +experiment=sensitivity samples the ranges: OAT (each value at its low and high
+    end, the others nominal) and/or Morris (``trajectories`` on a grid of ``levels``)."""
+
+    methods: list[str] = field(default_factory=lambda: ["oat", "morris"])
+    trajectories: int = 4
+    levels: int = 4
+    design_seed: int = 0
+    # Morris over the entries' groups (each step moves one group): len(groups) + 1 points a
+    # trajectory instead of one per assumption plus one
+    morris_groups: bool = False
+    # OAT ends only for the entries of these groups (empty: every entry); the rest stay nominal
+    oat_groups: list[str] = field(default_factory=list)
+
+
+@dataclass
+class AssumptionsConfig:
+    """Every assumed model value, listed once (conf/assumptions/paper.yaml)."""
+
+    name: str = "paper"
+    entries: list[AssumptionEntry] = field(default_factory=list)
+    study: SensitivityDesign = field(default_factory=SensitivityDesign)
+    # Values drawn at random in every run rather than set: what they are drawn from.
+    drawn: dict[str, str] = field(default_factory=dict)
+
+
 # --------------------------------------------------------------------------- root
 
 
@@ -370,6 +425,7 @@ class RunConfig:
     backend: BackendConfig = field(default_factory=BackendConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
     console: ConsoleConfig = field(default_factory=ConsoleConfig)
+    assumptions: AssumptionsConfig = field(default_factory=AssumptionsConfig)
     seed: int = 0
     dry_run: bool = False
     live: bool = False  # serve the run to Foxglove as it happens (backend.live_port)
@@ -386,4 +442,5 @@ GROUPS: dict[str, type] = {
     "robot": RobotConfig,
     "backend": BackendConfig,
     "console": ConsoleConfig,
+    "assumptions": AssumptionsConfig,
 }

@@ -35,6 +35,7 @@ SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     # not "planner": every results table has it (a summary field)
     "planner_grading": (("planner.entry",), ("planner_grading",)),
     "sensor_calibration": ((), ("calibration", "paper_results")),
+    "sensitivity": ((), ("sensitivity",)),
 }
 ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, SWEEP_REPORT, *SWEEP_NOTEBOOKS)
 
