@@ -10,6 +10,7 @@ defaults:
   - planner: bfs
   - robot: paper
   - backend: sim
+  - camera: webcam
   # sweeps: a job whose config does not compose is recorded (outcome error), not fatal
   - override hydra/sweeper: mazebot_basic
   - _self_

@@ -170,6 +170,8 @@ class CameraConfig:
     heading_noise_rad: float = 0.02
     # The host takes a robot seen this close to the cell its plan expects as being there.
     cell_tolerance_m: float = 0.025
+    # truth: the true pose plus noise (fast); image: rendered frames through the extractor
+    mode: str = "truth"
 
 
 @dataclass
@@ -179,6 +181,68 @@ class SensorsConfig:
     magnetometer: MagnetometerConfig = field(default_factory=MagnetometerConfig)
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
+
+
+# --------------------------------------------------------------------------- overhead camera
+
+
+@dataclass
+class CameraMountConfig:
+    """Where the overhead camera hangs (conf/camera/*.yaml gives the ranges and reasons)."""
+
+    height_m: float | None = None  # lens above the floor; None: the maze fills fill_fraction
+    fill_fraction: float = 0.8  # of the frame's shorter side, when height_m is None
+    x_m: float | None = None  # None: the optical axis meets the floor at the maze's centre
+    y_m: float | None = None
+    tilt_rad: float = 0.0  # optical axis from the vertical
+    tilt_azimuth_rad: float = 0.0  # maze-frame direction the axis leans toward
+    turn_rad: float = 0.0  # about the vertical: image rows against the maze's x axis
+
+
+@dataclass
+class CameraSceneConfig:
+    """How the kit looks to the camera: reflectances and the room's light."""
+
+    floor_albedo: float = 0.3
+    wall_albedo: float = 0.85
+    post_albedo: float = 0.6
+    robot_albedo: float = 0.12
+    card_albedo: float = 0.9
+    marker_card_m: float = 0.052  # white card the marker is printed on
+    side_light: float = 0.55  # a vertical face's light relative to a top face's
+    gradient: float = 0.3  # relative fall-off of the lamp light across the maze
+    gradient_azimuth_rad: float = 0.0
+    sun_gain: float = 0.0  # extra light in the sunlit patch, relative to the lamps (0: none)
+    sun_x_m: float = 0.0
+    sun_y_m: float = 0.0
+    sun_size_m: list[float] = field(default_factory=lambda: [0.5, 0.3])
+    sun_angle_rad: float = 0.0
+    sun_edge_m: float = 0.03  # penumbra width
+    glare_gain: float = 0.0  # a lamp's specular spot on the floor, relative to the lamps
+    glare_x_m: float = 0.0
+    glare_y_m: float = 0.0
+    glare_radius_m: float = 0.05
+
+
+@dataclass
+class OverheadCameraConfig:
+    """The overhead camera: lens, mounting, exposure, noise, and the rendered scene."""
+
+    name: str = "webcam"
+    source: str = "sim"  # sim | device:N | a video or image file
+    calibration: str | None = None  # a calibration file (python -m mazebot_lab.camera calibrate)
+    width_px: int = 1280
+    height_px: int = 960
+    focal_px: float = 1000.0
+    principal_px: list[float] | None = None  # None: the image centre
+    distortion: list[float] = field(default_factory=lambda: [-0.03, 0.0, 0.0, 0.0, 0.0])
+    mount: CameraMountConfig = field(default_factory=CameraMountConfig)
+    exposure_dn: float = 200.0  # grey level of a white (albedo 1) top face in the lamp light
+    read_noise_dn: float = 2.0
+    shot_noise_dn: float = 0.05  # variance per grey level
+    blur_px: float = 0.6  # lens blur, Gaussian sigma
+    scene: CameraSceneConfig = field(default_factory=CameraSceneConfig)
+    image_log_hz: float = 0.0  # /camera/image in the log at this rate; 0: off
 
 
 # --------------------------------------------------------------------------- lighting
@@ -345,6 +409,7 @@ class RunConfig:
     robot: RobotConfig = field(default_factory=RobotConfig)
     backend: BackendConfig = field(default_factory=BackendConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
+    camera: OverheadCameraConfig = field(default_factory=OverheadCameraConfig)
     seed: int = 0
     dry_run: bool = False
 
@@ -359,4 +424,5 @@ GROUPS: dict[str, type] = {
     "planner": PlannerConfig,
     "robot": RobotConfig,
     "backend": BackendConfig,
+    "camera": OverheadCameraConfig,
 }

@@ -1,0 +1,1 @@
+"""The overhead camera: a renderer of the kit, the maze and pose extractor, calibration."""
