@@ -1,0 +1,308 @@
+"""The maze and the robot from one overhead frame.
+
+1. Outline: the wall tops are the brightest thin things in view; dividing the frame by
+   its floor level (a grey opening wider than a wall, narrower than a cell) leaves them
+   at 2-3 times the floor. The outer contour of the largest bright region, in ideal
+   (distortion-free) pixels, gives four sides, each fitted as a line.
+2. Grid size: on the wall-top plane every cell corner has a post, so the lattice lines
+   of the right width and height are brighter than the lines midway between them.
+3. Camera pose: the outline's corners are the outer faces of the corner partitions at the
+   wall-top height (h = 0.100 m); with the lens known, solvePnP places the camera.
+4. Slots: a partition's top is brighter than the wall-top plane 16 mm to either side of
+   it. Where the robot's marker card hides the plane the slot is judged from the rest of
+   it, and a slot hidden whole runs under the robot, so it is open.
+5. The walls make a Maze, which validation checks to be closed (naming a bad cell).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from mazebot_lab.camera.marker import MarkerLocator
+from mazebot_lab.camera.pinhole import (
+    CameraPose,
+    Intrinsics,
+    ideal_to_plane,
+    project,
+    project_ideal,
+)
+from mazebot_lab.errors import BadInputError
+from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, WALL_HEIGHT_M, Pose
+from mazebot_lab.maze.model import Maze
+
+Array = npt.NDArray[np.float64]
+Gray = npt.NDArray[np.uint8]
+
+WALL_RATIO = 1.5  # a wall top against the floor level: 2-3; the floor 1
+SLOT_RATIO = 1.35  # a partition's top against the plane beside it
+SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
+ALONG_M = np.linspace(-0.05, 0.05, 7)  # samples along a slot's middle
+ACROSS_M = (-0.002, 0.0, 0.002)
+MAX_CELLS = 64
+LATTICE_SHARE = 0.6
+ROBOT_HEIGHT_M = 0.083
+CARD_M = 0.052 + 0.012  # the marker's white card and a margin
+
+
+class ExtractionError(BadInputError):
+    """A frame in which the maze (or part of it) is not found."""
+
+
+@dataclass(frozen=True)
+class Extraction:
+    maze: Maze
+    pose: CameraPose  # of the camera
+    intrinsics: Intrinsics
+    corners_px: Array  # the outline's SW, SE, NE, NW corners in image pixels
+    robot: Pose | None
+    slot_ratio: tuple[Array, Array]  # what each slot scored (h, v), for the overlay
+
+
+def _sample(gray: Gray, px: Array) -> Array:
+    """Bilinear grey levels at image points (N, 2); 0 outside the frame."""
+    pts = px.astype(np.float32).reshape(1, -1, 2)
+    out = cv2.remap(gray, pts[..., 0], pts[..., 1], cv2.INTER_LINEAR, borderValue=0)
+    return np.asarray(out, dtype=np.float64).ravel()
+
+
+def _wall_mask(gray: Gray) -> npt.NDArray[np.uint8]:
+    h, w = gray.shape
+    small = cv2.resize(gray, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
+    k = max(5, round(min(h, w) / 40))
+    floor_small = cv2.morphologyEx(small, cv2.MORPH_OPEN, np.ones((k, k), np.uint8))
+    floor = cv2.resize(floor_small, (w, h), interpolation=cv2.INTER_LINEAR)
+    level = cv2.multiply(floor, WALL_RATIO, dtype=cv2.CV_8U)
+    mask = cv2.compare(gray, cv2.max(level, 12), cv2.CMP_GT)
+    return np.asarray(mask, dtype=np.uint8)
+
+
+def _fit_side(points: Array, a: Array, b: Array) -> tuple[Array, Array]:
+    """A line (point, direction) through the contour points along the side a-b."""
+    d = (b - a) / np.linalg.norm(b - a)
+    rel = points - a
+    t = rel @ d / np.linalg.norm(b - a)
+    off = np.abs(rel @ np.array([-d[1], d[0]]))
+    tol = max(3.0, 0.01 * float(np.linalg.norm(b - a)))
+    pick = points[(t > 0.04) & (t < 0.96) & (off < tol)]
+    if len(pick) < 10:
+        raise ExtractionError("no maze found: a side of the outline has too few wall pixels")
+    vx, vy, x0, y0 = cv2.fitLine(pick.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
+    return np.array([x0, y0], dtype=np.float64), np.array([vx, vy], dtype=np.float64)
+
+
+def _meet(p: tuple[Array, Array], q: tuple[Array, Array]) -> Array:
+    (a, u), (b, v) = p, q
+    s = np.linalg.solve(np.column_stack([u, -v]), b - a)
+    return np.asarray(a + s[0] * u, dtype=np.float64)
+
+
+def find_outline(gray: Gray, intrinsics: Intrinsics) -> Array:
+    """The outline's SW, SE, NE, NW corners (4, 2) in ideal pixels."""
+    mask = _wall_mask(gray)
+    contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    if not contours:
+        raise ExtractionError("no maze found: nothing in the frame looks like a white wall top")
+    contour = max(contours, key=cv2.contourArea)
+    area = cv2.contourArea(contour)
+    if area < 0.02 * gray.size:
+        raise ExtractionError(
+            f"no maze found: the largest bright outline covers {100 * area / gray.size:.1f} % "
+            "of the frame (a maze fills at least 2 %)"
+        )
+    points = intrinsics.undistort(contour.reshape(-1, 2).astype(np.float64))
+    hull = cv2.convexHull(points.astype(np.float32))
+    perimeter = cv2.arcLength(hull, True)
+    quad = cv2.approxPolyDP(hull, 0.02 * perimeter, True).reshape(-1, 2).astype(np.float64)
+    if len(quad) != 4:
+        raise ExtractionError(
+            f"no maze found: the outline of the wall tops has {len(quad)} corners, not 4"
+        )
+    # Order: the side nearest the image's top edge is north.
+    centre = quad.mean(axis=0)
+    angle = np.arctan2(-(quad[:, 1] - centre[1]), quad[:, 0] - centre[0])
+    quad = quad[np.argsort(angle)]  # counter-clockwise on the page, starting anywhere
+    # SW is the corner below-left of the centre: the one at an angle nearest -3pi/4.
+    start = int(np.argmin(np.abs(np.angle(np.exp(1j * (np.sort(angle) + 3 * math.pi / 4))))))
+    quad = np.roll(quad, -start, axis=0)
+    sides = [_fit_side(points, quad[k], quad[(k + 1) % 4]) for k in range(4)]
+    return np.array([_meet(sides[k - 1], sides[k]) for k in range(4)])
+
+
+def _homography(corners: Array) -> Array:
+    unit = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
+    return np.asarray(cv2.getPerspectiveTransform(unit, corners.astype(np.float32)))
+
+
+def _apply(h: Array, uv: Array) -> Array:
+    p = np.column_stack([uv, np.ones(len(uv))]) @ h.T
+    return np.asarray(p[:, :2] / p[:, 2:3], dtype=np.float64)
+
+
+def _edge_m(n: int) -> float:
+    """The outline's span for n cells: lattice lines plus a partition's outer half each side."""
+    return n * CELL_M + PARTITION_THICKNESS_M
+
+
+def _lattice_score(gray: Gray, intrinsics: Intrinsics, h: Array, axis: int, n: int) -> float:
+    """How much brighter the n-cell lattice lines are than the lines midway between."""
+    lines = (PARTITION_THICKNESS_M / 2 + np.arange(n + 1, dtype=np.float64) * CELL_M) / _edge_m(n)
+    mids = np.asarray((lines[:-1] + lines[1:]) / 2, dtype=np.float64)
+    if n == 1:  # no inner lines: as bright as the floor
+        return 0.0
+    lines = lines[1:-1]  # the outer walls are always there: they would favour small n
+    across = np.linspace(0.02, 0.98, 160)
+
+    def mean_along(at: Array) -> float:
+        a, c = np.meshgrid(at, across)
+        uv = (
+            np.column_stack([a.ravel(), c.ravel()])
+            if axis == 0
+            else np.column_stack([c.ravel(), a.ravel()])
+        )
+        return float(np.mean(_sample(gray, intrinsics.distort(_apply(h, uv)))))
+
+    return mean_along(lines) - mean_along(mids)
+
+
+def grid_size(gray: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, int]:
+    """The maze's width and height in cells, from the outline's ideal-pixel corners."""
+    h = _homography(corners)
+    side_px = (
+        float(
+            min(np.linalg.norm(corners[1] - corners[0]), np.linalg.norm(corners[2] - corners[3]))
+        ),
+        float(
+            min(np.linalg.norm(corners[3] - corners[0]), np.linalg.norm(corners[2] - corners[1]))
+        ),
+    )
+    size = []
+    for axis in (0, 1):
+        top = int(min(MAX_CELLS, side_px[axis] // 6))
+        if top < 1:
+            raise ExtractionError("no maze found: the outline is too small to hold a cell")
+        scores = np.array([_lattice_score(gray, intrinsics, h, axis, n) for n in range(1, top + 1)])
+        # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines);
+        # 2 n about half as high (half its lines are mid lines of n).
+        size.append(int(np.flatnonzero(scores >= LATTICE_SHARE * scores.max())[-1]) + 1)
+    return size[0], size[1]
+
+
+def camera_pose(corners: Array, width: int, height: int, intrinsics: Intrinsics) -> CameraPose:
+    """The camera's pose from the outline's corners (ideal pixels) on the wall-top plane."""
+    e = PARTITION_THICKNESS_M / 2
+    x1, y1 = width * CELL_M + e, height * CELL_M + e
+    world = np.array(
+        [
+            [-e, -e, WALL_HEIGHT_M],
+            [x1, -e, WALL_HEIGHT_M],
+            [x1, y1, WALL_HEIGHT_M],
+            [-e, y1, WALL_HEIGHT_M],
+        ]
+    )
+    ok, rvec, tvec = cv2.solvePnP(
+        world, corners.astype(np.float64), intrinsics.matrix, None, flags=cv2.SOLVEPNP_SQPNP
+    )
+    if not ok:
+        raise ExtractionError("no maze found: the outline's corners give no camera pose")
+    return CameraPose.from_rvec(np.asarray(rvec, np.float64), np.asarray(tvec, np.float64))
+
+
+def _slot_samples(width: int, height: int) -> tuple[list[Array], list[Array], list[Array]]:
+    """For horizontal then vertical slots: centre-line points (S, A, 3, 2) and the two sides."""
+    out_c, out_a, out_b = [], [], []
+    j, x = np.meshgrid(np.arange(height + 1), np.arange(width), indexing="ij")
+    i, y = np.meshgrid(np.arange(width + 1), np.arange(height), indexing="ij")
+    slots = [
+        (np.column_stack([(x.ravel() + 0.5) * CELL_M, j.ravel() * CELL_M]), np.array([1.0, 0.0])),
+        (np.column_stack([i.ravel() * CELL_M, (y.ravel() + 0.5) * CELL_M]), np.array([0.0, 1.0])),
+    ]
+    for mid, along in slots:
+        normal = np.array([-along[1], along[0]])
+        base = mid[:, None, :] + ALONG_M[None, :, None] * along
+        centre = base[:, :, None, :] + np.array(ACROSS_M)[None, None, :, None] * normal
+        out_c.append(centre)
+        out_a.append(base + SIDE_M * normal)
+        out_b.append(base - SIDE_M * normal)
+    return out_c, out_a, out_b
+
+
+def _values(gray: Gray, pose: CameraPose, intrinsics: Intrinsics, xy: Array) -> Array:
+    flat = xy.reshape(-1, 2)
+    pts = np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)])
+    return _sample(gray, project(pose, intrinsics, pts)).reshape(xy.shape[:-1])
+
+
+def _under_card(pose: CameraPose, intrinsics: Intrinsics, xy: Array, robot: Pose) -> Array:
+    """Which wall-top-plane points (.., 2) look down onto the robot's marker card."""
+    flat = xy.reshape(-1, 2)
+    pts = np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)])
+    on_card = ideal_to_plane(pose, intrinsics, project_ideal(pose, intrinsics, pts), ROBOT_HEIGHT_M)
+    c, s = math.cos(robot.theta_rad), math.sin(robot.theta_rad)
+    dx, dy = on_card[:, 0] - robot.x_m, on_card[:, 1] - robot.y_m
+    u, v = c * dx + s * dy, -s * dx + c * dy
+    hidden = (np.abs(u) < CARD_M / 2) & (np.abs(v) < CARD_M / 2)
+    return np.asarray(hidden.reshape(xy.shape[:-1]))
+
+
+def classify_slots(
+    gray: Gray,
+    pose: CameraPose,
+    intrinsics: Intrinsics,
+    width: int,
+    height: int,
+    robot: Pose | None,
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array, Array]:
+    """h_walls, v_walls and each slot's brightness ratio (NaN where the robot hides it)."""
+    centres, side_a, side_b = _slot_samples(width, height)
+    ratios = []
+    for c, a, b in zip(centres, side_a, side_b, strict=True):
+        top = _values(gray, pose, intrinsics, c).max(axis=2)
+        beside = np.maximum(_values(gray, pose, intrinsics, a), _values(gray, pose, intrinsics, b))
+        ratio = top / np.maximum(beside, 1.0)
+        if robot is not None:
+            ratio[_under_card(pose, intrinsics, c[:, :, 1, :], robot)] = np.nan
+        seen = np.isfinite(ratio).any(axis=1)
+        score = np.full(len(ratio), np.nan)
+        score[seen] = np.nanmedian(ratio[seen], axis=1)
+        ratios.append(score)
+    h_ratio = ratios[0].reshape(height + 1, width)
+    v_ratio = ratios[1].reshape(width + 1, height).T
+    # A slot hidden whole by the card runs under the robot: no partition there.
+    h_walls = np.nan_to_num(h_ratio, nan=0.0) > SLOT_RATIO
+    v_walls = np.nan_to_num(v_ratio, nan=0.0) > SLOT_RATIO
+    return h_walls, v_walls, h_ratio, v_ratio
+
+
+def extract(
+    gray: Gray,
+    intrinsics: Intrinsics,
+    name: str = "camera",
+    robot_height_m: float = ROBOT_HEIGHT_M,
+) -> Extraction:
+    """The maze (validated: closed, or an error naming the cell) and the robot, if seen."""
+    if gray.ndim != 2:
+        raise ExtractionError(f"expected a grey-level frame, got an array of shape {gray.shape}")
+    if (gray.shape[1], gray.shape[0]) != (intrinsics.width_px, intrinsics.height_px):
+        intrinsics = intrinsics.scaled_to(gray.shape[1], gray.shape[0])
+    corners = find_outline(gray, intrinsics)
+    width, height = grid_size(gray, intrinsics, corners)
+    pose = camera_pose(corners, width, height, intrinsics)
+    area = (0.0, 0.0, width * CELL_M, height * CELL_M)
+    fix = MarkerLocator(pose, intrinsics, robot_height_m, area).locate(gray)
+    robot = None if fix is None else fix.pose
+    h_walls, v_walls, h_ratio, v_ratio = classify_slots(
+        gray, pose, intrinsics, width, height, robot
+    )
+    maze = Maze(width, height, h_walls, v_walls, name=name)
+    try:
+        maze.validate()
+    except BadInputError as err:
+        raise ExtractionError(f"the walls seen do not close the maze: {err}") from None
+    return Extraction(
+        maze, pose, intrinsics, intrinsics.distort(corners), robot, (h_ratio, v_ratio)
+    )
