@@ -70,7 +70,8 @@ def _sample(gray: Gray, px: Array) -> Array:
     return np.asarray(out, dtype=np.float64).ravel()
 
 
-def _wall_mask(gray: Gray) -> npt.NDArray[np.uint8]:
+def wall_mask(gray: Gray) -> npt.NDArray[np.uint8]:
+    """255 where the frame is WALL_RATIO times brighter than the floor around it."""
     h, w = gray.shape
     small = cv2.resize(gray, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
     k = max(5, round(min(h, w) / 40))
@@ -101,17 +102,16 @@ def _meet(p: tuple[Array, Array], q: tuple[Array, Array]) -> Array:
     return np.asarray(a + s[0] * u, dtype=np.float64)
 
 
-def find_outline(gray: Gray, intrinsics: Intrinsics) -> Array:
-    """The outline's SW, SE, NE, NW corners (4, 2) in ideal pixels."""
-    mask = _wall_mask(gray)
+def find_outline(mask: Gray, intrinsics: Intrinsics) -> Array:
+    """The outline's SW, SE, NE, NW corners (4, 2) in ideal pixels, from the wall-top mask."""
     contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     if not contours:
         raise ExtractionError("no maze found: nothing in the frame looks like a white wall top")
     contour = max(contours, key=cv2.contourArea)
     area = cv2.contourArea(contour)
-    if area < 0.02 * gray.size:
+    if area < 0.02 * mask.size:
         raise ExtractionError(
-            f"no maze found: the largest bright outline covers {100 * area / gray.size:.1f} % "
+            f"no maze found: the largest bright outline covers {100 * area / mask.size:.1f} % "
             "of the frame (a maze fills at least 2 %)"
         )
     points = intrinsics.undistort(contour.reshape(-1, 2).astype(np.float64))
@@ -169,8 +169,8 @@ def _lattice_score(gray: Gray, intrinsics: Intrinsics, h: Array, axis: int, n: i
     return mean_along(lines) - mean_along(mids)
 
 
-def grid_size(gray: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, int]:
-    """The maze's width and height in cells, from the outline's ideal-pixel corners."""
+def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, int]:
+    """The maze's width and height in cells: the wall-top mask, the outline's corners."""
     h = _homography(corners)
     side_px = (
         float(
@@ -185,7 +185,7 @@ def grid_size(gray: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, 
         top = int(min(MAX_CELLS, side_px[axis] // 6))
         if top < 1:
             raise ExtractionError("no maze found: the outline is too small to hold a cell")
-        scores = np.array([_lattice_score(gray, intrinsics, h, axis, n) for n in range(1, top + 1)])
+        scores = np.array([_lattice_score(mask, intrinsics, h, axis, n) for n in range(1, top + 1)])
         # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines);
         # 2 n about half as high (half its lines are mid lines of n).
         size.append(int(np.flatnonzero(scores >= LATTICE_SHARE * scores.max())[-1]) + 1)
@@ -289,8 +289,9 @@ def extract(
         raise ExtractionError(f"expected a grey-level frame, got an array of shape {gray.shape}")
     if (gray.shape[1], gray.shape[0]) != (intrinsics.width_px, intrinsics.height_px):
         intrinsics = intrinsics.scaled_to(gray.shape[1], gray.shape[0])
-    corners = find_outline(gray, intrinsics)
-    width, height = grid_size(gray, intrinsics, corners)
+    mask = wall_mask(gray)
+    corners = find_outline(mask, intrinsics)
+    width, height = grid_size(mask, intrinsics, corners)
     pose = camera_pose(corners, width, height, intrinsics)
     area = (0.0, 0.0, width * CELL_M, height * CELL_M)
     fix = MarkerLocator(pose, intrinsics, robot_height_m, area).locate(gray)
