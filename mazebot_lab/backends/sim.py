@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mazebot_lab.camera.sim_camera import image_camera
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.geometry import Cell, Pose, nearest_cell
 from mazebot_lab.host.plan_server import PlanServer
@@ -85,7 +86,10 @@ def drive_sim(
             recorder.write_event(_ns(t_s), "link_lost", f"host_to_robot {message.kind}")
 
     # The host sees the robot with the camera, plans, and sends the first plan.
+    frames = image_camera(maze, cfg, rng)  # sensors.camera.mode=image: poses from frames
     first_camera = sim.camera()
+    if first_camera is not None and frames is not None:
+        first_camera = frames.see(first_camera.t_s, sim.truth())
     camera = first_camera.pose if first_camera is not None else sim.truth()
     send_to_robot(server.first_plan(task.start, task.heading), 0.0)
     if recorder is not None:
@@ -105,6 +109,8 @@ def drive_sim(
         truth = sim.truth()
         true_cell = nearest_cell(truth.x_m, truth.y_m)
         seen = sim.camera()
+        if seen is not None and frames is not None:
+            seen = frames.see(seen.t_s, truth)
         if seen is not None:
             camera = seen.pose
             if recorder is not None:

@@ -4,9 +4,9 @@ The marker (DICT_4X4_50, id 0, 40 mm) is printed on a white card centred on the 
 top face, its top edge toward the robot's front. Over a large maze it is only 10-15 px
 wide, too few for the detector to read its bits, but its candidate squares are still
 found: each is looked at on the marker's own plane (the top face, z = body height), where
-the known pattern of id 0 is matched at 10 degree steps, and the best match is refined by
-ECC image alignment (rotation and shift, on all of the pattern's pixels) to a fraction of
-a pixel. A frame with a pose to start from searches only near it.
+the known pattern of id 0 (blurred as the camera blurs it) is matched at 10 degree steps,
+then 2 degree steps around the best, and the peak is interpolated in heading and place.
+A frame with a pose to start from searches only near it.
 """
 
 from __future__ import annotations
@@ -36,10 +36,18 @@ PATCH_M = 0.064  # the pattern matched: card and marker, within the top face at 
 CARD_M = 0.052
 BODY_ALBEDO, CARD_ALBEDO = 0.12, 0.9
 COARSE_STEP_RAD = math.radians(10)
-MIN_SCORE = 0.4  # ECC correlation of a marker found
+STEP_RAD = math.radians(2)  # the patterns are made at this step of heading
+REFINE_STEPS = 5
+MIN_SCORE = 0.5  # correlation of a marker found
 TRACK_M = 0.04  # how far the robot may have gone from the pose a search starts from
 TRACK_TURN_RAD = math.radians(25)
 SURVEY_PX_M = 0.004  # the whole maze looked over at this resolution for a card
+
+
+def _vertex(left: float, mid: float, right: float) -> float:
+    """Where a parabola through three equally spaced scores peaks, from the middle one."""
+    curve = left - 2 * mid + right
+    return 0.0 if curve >= 0 else float(np.clip(0.5 * (left - right) / curve, -0.5, 0.5))
 
 
 def _patch(theta_rad: float) -> Plane:
@@ -66,7 +74,7 @@ def _patch(theta_rad: float) -> Plane:
 @dataclass(frozen=True)
 class MarkerFix:
     pose: Pose  # the body's centre and heading
-    score: float  # ECC correlation, 1 = the pattern exactly
+    score: float  # correlation with the pattern, 1 = exactly
 
 
 class MarkerLocator:
@@ -91,8 +99,8 @@ class MarkerLocator:
         sigma_px = 0.65 * footprint_m / PX_M
         self._patches = [
             np.asarray(cv2.GaussianBlur(_patch(a), (0, 0), sigma_px), dtype=np.float32)
-            for a in np.arange(0, 2 * math.pi, COARSE_STEP_RAD)
-        ]  # theta = k * step
+            for a in np.arange(0, 2 * math.pi - 1e-9, STEP_RAD)
+        ]  # theta = k * STEP_RAD
         # The pattern at every heading at once, at the survey's resolution.
         side = round(PATCH_M / SURVEY_PX_M) | 1
         mean_patch = np.mean(self._patches, axis=0)
@@ -135,53 +143,45 @@ class MarkerLocator:
             cv2.circle(response, (u, v), 2 * half, -1.0, -1)
         return out
 
+    def _match(self, view: Plane, k: int) -> tuple[float, tuple[int, int], Plane]:
+        result = np.asarray(
+            cv2.matchTemplate(view, self._patches[k % len(self._patches)], cv2.TM_CCOEFF_NORMED),
+            dtype=np.float32,
+        )
+        _, score, _, at = cv2.minMaxLoc(result)
+        return float(score), (int(at[0]), int(at[1])), result
+
     def _fit(
         self, gray: Gray, centre_xy: tuple[float, float], thetas: Array, reach_m: float
     ) -> MarkerFix | None:
-        """The best pattern match near ``centre_xy`` at the headings given, refined by ECC."""
+        """The best pattern match near ``centre_xy`` from the headings given, refined.
+
+        The headings are tried, then the fine steps around the best; the peak's heading and
+        place are interpolated (a parabola through the neighbouring scores).
+        """
         view = self._view(gray, centre_xy, PATCH_M / 2 + reach_m)
-        best: tuple[float, int, tuple[int, int]] | None = None
-        for theta in thetas:
-            k = round(theta / COARSE_STEP_RAD) % len(self._patches)
-            result = cv2.matchTemplate(view, self._patches[k], cv2.TM_CCOEFF_NORMED)
-            _, score, _, at = cv2.minMaxLoc(result)
-            if best is None or score > best[0]:
-                best = (float(score), k, (int(at[0]), int(at[1])))
-        if best is None or best[0] < MIN_SCORE / 2:
-            return None
-        _, k, (u0, v0) = best
-        theta0 = k * COARSE_STEP_RAD
-        template = self._patches[0]
-        # Template (heading 0) to view: a turn by theta (rows run down, so -theta on screen).
-        c, s = math.cos(theta0), math.sin(theta0)
-        half = (template.shape[0] - 1) / 2
-        tx, ty = u0 + half, v0 + half
-        warp = np.array(
-            [[c, s, tx - c * half - s * half], [-s, c, ty + s * half - c * half]],
-            dtype=np.float32,
-        )
-        criteria = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 60, 1e-5)
-        try:
-            score, warp = cv2.findTransformECC(
-                template,
-                view,
-                warp,
-                cv2.MOTION_EUCLIDEAN,
-                criteria,
-                None,
-                1,  # type: ignore[call-overload]
-            )
-        except cv2.error:  # the alignment did not converge: not the marker
-            return None
+        n = len(self._patches)
+        tried = {round(t / STEP_RAD) % n: self._match(view, round(t / STEP_RAD)) for t in thetas}
+        best = max(tried, key=lambda k: tried[k][0])
+        for k in range(best - REFINE_STEPS, best + REFINE_STEPS + 1):
+            if k % n not in tried:
+                tried[k % n] = self._match(view, k)
+        best = max(tried, key=lambda k: tried[k][0])
+        score, (u, v), result = tried[best]
         if score < MIN_SCORE:
             return None
-        centre_uv = warp @ np.array([half, half, 1.0])
-        ahead_uv = warp[:, :2] @ np.array([1.0, 0.0])
-        n = view.shape[0]
-        x = centre_xy[0] + (centre_uv[0] - n // 2) * PX_M
-        y = centre_xy[1] - (centre_uv[1] - n // 2) * PX_M
-        theta = math.atan2(-float(ahead_uv[1]), float(ahead_uv[0]))
-        return MarkerFix(Pose(float(x), float(y), theta), float(score))
+        lo, hi = tried[(best - 1) % n][0], tried[(best + 1) % n][0]
+        theta = (best + _vertex(lo, score, hi)) * STEP_RAD
+        du = dv = 0.0
+        if 0 < u < result.shape[1] - 1:
+            du = _vertex(float(result[v, u - 1]), score, float(result[v, u + 1]))
+        if 0 < v < result.shape[0] - 1:
+            dv = _vertex(float(result[v - 1, u]), score, float(result[v + 1, u]))
+        half = (self._patches[0].shape[0] - 1) / 2
+        size = view.shape[0]
+        x = centre_xy[0] + (u + du + half - size // 2) * PX_M
+        y = centre_xy[1] - (v + dv + half - size // 2) * PX_M
+        return MarkerFix(Pose(float(x), float(y), math.remainder(theta, math.tau)), score)
 
     def locate(self, gray: Gray, near: Pose | None = None) -> MarkerFix | None:
         """The robot's pose, searched near ``near`` first, else over the whole frame."""
@@ -192,7 +192,7 @@ class MarkerLocator:
             fix = self._fit(gray, (near.x_m, near.y_m), thetas, TRACK_M)
             if fix is not None:
                 return fix
-        all_thetas = np.arange(len(self._patches), dtype=np.float64) * COARSE_STEP_RAD
+        all_thetas = np.arange(0, 2 * math.pi - 1e-9, COARSE_STEP_RAD, dtype=np.float64)
         fixes = [
             fix
             for centre in self._candidates(gray)

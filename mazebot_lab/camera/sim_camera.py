@@ -1,0 +1,69 @@
+"""The simulated overhead camera in image mode: render the frame, take the pose from it.
+
+The host learns the camera's pose from the first frame (the whole extraction, as for a
+photo) and then finds the marker in each frame near where it last saw it, so a closed
+loop runs through the same pipeline a real camera feeds.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mazebot_lab.config.build import check_choice
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.geometry import Pose, nearest_cell
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.sim.camera import CameraReading
+
+if TYPE_CHECKING:
+    from mazebot_lab.camera.marker import MarkerLocator
+
+MODES = ("truth", "image")
+
+
+class ImageCamera:
+    """Frames of the simulated kit, and the robot's pose as the host finds it in them."""
+
+    def __init__(self, maze: Maze, cfg: RunConfig, rng: np.random.Generator):
+        # OpenCV is loaded only for runs that use it (a truth-mode sweep starts faster).
+        from mazebot_lab.camera.render import KitRenderer, maze_size_m
+
+        body = cfg.robot
+        self._height_m = body.body_height_m
+        self._renderer = KitRenderer(
+            maze, cfg.camera, (body.body_length_m, body.body_width_m, body.body_height_m)
+        )
+        self._rng = rng
+        self._area_m = (0.0, 0.0, *maze_size_m(maze))
+        self._locator: MarkerLocator | None = None
+        self._last: Pose | None = None
+        self.frames = 0
+
+    def see(self, t_s: float, truth: Pose) -> CameraReading | None:
+        """The pose found in a frame of the robot at ``truth``; None when it is not found."""
+        frame = self._renderer.render(truth, self._rng)
+        self.frames += 1
+        if self._locator is None:
+            from mazebot_lab.camera.extract import extract
+            from mazebot_lab.camera.marker import MarkerLocator
+
+            found = extract(frame, self._renderer.intrinsics, robot_height_m=self._height_m)
+            self._locator = MarkerLocator(
+                found.pose, found.intrinsics, self._height_m, self._area_m
+            )
+            pose = found.robot
+        else:
+            fix = self._locator.locate(frame, self._last)
+            pose = None if fix is None else fix.pose
+        if pose is None:
+            return None
+        self._last = pose
+        return CameraReading(t_s, pose, nearest_cell(pose.x_m, pose.y_m))
+
+
+def image_camera(maze: Maze, cfg: RunConfig, rng: np.random.Generator) -> ImageCamera | None:
+    """The image-mode camera when ``sensors.camera.mode=image``; None for the truth mode."""
+    check_choice("sensors.camera.mode", cfg.sensors.camera.mode, MODES)
+    return ImageCamera(maze, cfg, rng) if cfg.sensors.camera.mode == "image" else None
