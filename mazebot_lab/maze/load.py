@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from mazebot_lab.camera.photo import IMAGE_EXTENSIONS, maze_from_photo
 from mazebot_lab.config.schema import MazeConfig
 from mazebot_lab.errors import ConfigError, MazeFormatError
 from mazebot_lab.maze.maz_format import parse_maz
@@ -16,8 +17,8 @@ FORMATS = ("text", "num", "maz")
 MAX_FILE_BYTES = 64 * 2**20
 EXTENSIONS = {".txt": "text", ".map": "text", ".num": "num", ".maz": "maz"}
 # Names a maze config carries when it does not name the maze itself: the schema default and
-# the `file` option's own name. A maze read from a path then takes the file's stem.
-PLACEHOLDER_NAMES = frozenset({MazeConfig().name, "file"})
+# the `file` and `image` options' own names. A maze read from a path then takes the file's stem.
+PLACEHOLDER_NAMES = frozenset({MazeConfig().name, "file", "image"})
 
 
 def _sniff(data: bytes, path: Path) -> str:
@@ -60,7 +61,8 @@ def load_maze_file(
 ) -> Maze:
     """Read a maze file (.txt/.map text, .num, 256-byte .maz) and check that it is closed.
 
-    ``format`` is ``auto`` (by extension, else by content) or one of text, num, maz;
+    ``format`` is ``auto`` (by extension, else by content; a photo by its image extension)
+    or one of text, num, maz;
     ``byte_order`` applies to .maz only. The maze's name is ``name`` or the file's stem.
     """
     path = Path(path)
@@ -82,6 +84,8 @@ def load_maze_file(
     except OSError as err:
         raise MazeFormatError(f"cannot read maze file '{path}': {err.strerror}") from None
 
+    if format == "auto" and path.suffix.lower() in IMAGE_EXTENSIONS:
+        return maze_from_photo(path, name or path.stem)  # an overhead photo of the kit
     if format == "auto":
         format = EXTENSIONS.get(path.suffix.lower()) or _sniff(data, path)
     maze_name = name or path.stem
