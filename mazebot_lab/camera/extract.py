@@ -186,9 +186,16 @@ def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, 
         if top < 1:
             raise ExtractionError("no maze found: the outline is too small to hold a cell")
         scores = np.array([_lattice_score(mask, intrinsics, h, axis, n) for n in range(1, top + 1)])
-        # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines);
-        # 2 n about half as high (half its lines are mid lines of n).
-        size.append(int(np.flatnonzero(scores >= LATTICE_SHARE * scores.max())[-1]) + 1)
+        # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines),
+        # so the best score's odd multiples that score nearly as high are candidates too;
+        # 2 n scores about half as high (half its lines are mid lines of n).
+        best = int(np.argmax(scores)) + 1
+        odd_multiples = [
+            k * best
+            for k in range(3, top // best + 1, 2)
+            if scores[k * best - 1] >= LATTICE_SHARE * scores[best - 1]
+        ]
+        size.append(max(odd_multiples, default=best))
     return size[0], size[1]
 
 

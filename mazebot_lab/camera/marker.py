@@ -38,7 +38,8 @@ BODY_ALBEDO, CARD_ALBEDO = 0.12, 0.9
 COARSE_STEP_RAD = math.radians(10)
 STEP_RAD = math.radians(2)  # the patterns are made at this step of heading
 REFINE_STEPS = 5
-MIN_SCORE = 0.5  # correlation of a marker found
+MIN_SCORE = 0.5  # correlation of a marker found near its last place
+MIN_FIRST_SCORE = 0.8  # and anywhere in the frame (a true match scores about 0.95)
 TRACK_M = 0.04  # how far the robot may have gone from the pose a search starts from
 TRACK_TURN_RAD = math.radians(25)
 SURVEY_PX_M = 0.004  # the whole maze looked over at this resolution for a card
@@ -96,7 +97,7 @@ class MarkerLocator:
         # The patterns as the camera sees them: blurred over a pixel's footprint and the
         # lens's blur (about 0.65 of the footprint, one sigma).
         footprint_m = (pose.centre_m[2] - height_m) / intrinsics.matrix[0, 0]
-        sigma_px = 0.65 * footprint_m / PX_M
+        sigma_px = float(np.clip(0.65 * footprint_m / PX_M, 0.3, 10.0))
         self._patches = [
             np.asarray(cv2.GaussianBlur(_patch(a), (0, 0), sigma_px), dtype=np.float32)
             for a in np.arange(0, 2 * math.pi - 1e-9, STEP_RAD)
@@ -152,7 +153,12 @@ class MarkerLocator:
         return float(score), (int(at[0]), int(at[1])), result
 
     def _fit(
-        self, gray: Gray, centre_xy: tuple[float, float], thetas: Array, reach_m: float
+        self,
+        gray: Gray,
+        centre_xy: tuple[float, float],
+        thetas: Array,
+        reach_m: float,
+        min_score: float,
     ) -> MarkerFix | None:
         """The best pattern match near ``centre_xy`` from the headings given, refined.
 
@@ -168,7 +174,7 @@ class MarkerLocator:
                 tried[k % n] = self._match(view, k)
         best = max(tried, key=lambda k: tried[k][0])
         score, (u, v), result = tried[best]
-        if score < MIN_SCORE:
+        if score < min_score:
             return None
         lo, hi = tried[(best - 1) % n][0], tried[(best + 1) % n][0]
         theta = (best + _vertex(lo, score, hi)) * STEP_RAD
@@ -189,13 +195,13 @@ class MarkerLocator:
             thetas = near.theta_rad + np.arange(
                 -TRACK_TURN_RAD, TRACK_TURN_RAD + 1e-9, COARSE_STEP_RAD
             )
-            fix = self._fit(gray, (near.x_m, near.y_m), thetas, TRACK_M)
+            fix = self._fit(gray, (near.x_m, near.y_m), thetas, TRACK_M, MIN_SCORE)
             if fix is not None:
                 return fix
         all_thetas = np.arange(0, 2 * math.pi - 1e-9, COARSE_STEP_RAD, dtype=np.float64)
         fixes = [
             fix
             for centre in self._candidates(gray)
-            if (fix := self._fit(gray, centre, all_thetas, 0.012)) is not None
+            if (fix := self._fit(gray, centre, all_thetas, 0.012, MIN_FIRST_SCORE)) is not None
         ]
         return max(fixes, key=lambda f: f.score, default=None)
