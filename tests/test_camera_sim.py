@@ -1,0 +1,43 @@
+"""sensors.camera.mode=image: the closed loop takes the robot's pose from rendered frames."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from mcap.reader import make_reader
+from subprocesses import python_m
+
+
+def test_lab1_reaches_the_target_with_poses_from_frames(tmp_path: Path) -> None:
+    done = python_m(
+        "mazebot_lab", "maze=lab1", "sensors.camera.mode=image", f"hydra.run.dir={tmp_path}"
+    )
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["outcome"] == "reached_target"
+    camera, truth = {}, {}
+    with (tmp_path / "run.mcap").open("rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(
+            topics=["/camera/pose", "/truth/pose"]
+        ):
+            (camera if channel.topic == "/camera/pose" else truth)[message.log_time] = json.loads(
+                message.data
+            )
+    # 10 Hz over the run, every frame with the marker found.
+    assert len(camera) >= 10 * summary["sim_time_s"] - 1
+    errors = [
+        math.hypot(seen["x_m"] - truth[t]["x_m"], seen["y_m"] - truth[t]["y_m"])
+        for t, seen in camera.items()
+        if t in truth
+    ]
+    assert len(errors) > 100 and max(errors) < 0.005
+
+
+def test_an_unknown_camera_mode_is_exit_2_naming_it(tmp_path: Path) -> None:
+    done = python_m(
+        "mazebot_lab", "maze=lab1", "sensors.camera.mode=photo", f"hydra.run.dir={tmp_path}"
+    )
+    assert done.returncode == 2
+    assert "sensors.camera.mode='photo'" in done.stderr
