@@ -30,6 +30,7 @@ from mazebot_lab.camera.pinhole import (
     ideal_to_plane,
     project,
     project_ideal,
+    smooth_maps,
 )
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, WALL_HEIGHT_M, Pose
@@ -44,6 +45,7 @@ SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
 ALONG_M = np.linspace(-0.05, 0.05, 7)  # samples along a slot's middle
 ACROSS_M = (-0.002, 0.0, 0.002)
 MAX_CELLS = 64
+RECTIFIED_PX = 1024  # the outline's square for the lattice search
 LATTICE_SHARE = 0.6
 ROBOT_HEIGHT_M = 0.083
 CARD_M = 0.052 + 0.012  # the marker's white card and a margin
@@ -148,25 +150,19 @@ def _edge_m(n: int) -> float:
     return n * CELL_M + PARTITION_THICKNESS_M
 
 
-def _lattice_score(gray: Gray, intrinsics: Intrinsics, h: Array, axis: int, n: int) -> float:
-    """How much brighter the n-cell lattice lines are than the lines midway between."""
-    lines = (PARTITION_THICKNESS_M / 2 + np.arange(n + 1, dtype=np.float64) * CELL_M) / _edge_m(n)
-    mids = np.asarray((lines[:-1] + lines[1:]) / 2, dtype=np.float64)
+def _lattice_score(profile: Array, n: int) -> float:
+    """How much brighter the n-cell lattice lines are than the lines midway between them.
+
+    ``profile``: the wall-top mask averaged across the maze, along one axis of the outline
+    (0 to 1 from its outer edge to the other).
+    """
     if n == 1:  # no inner lines: as bright as the floor
         return 0.0
-    lines = lines[1:-1]  # the outer walls are always there: they would favour small n
-    across = np.linspace(0.02, 0.98, 160)
-
-    def mean_along(at: Array) -> float:
-        a, c = np.meshgrid(at, across)
-        uv = (
-            np.column_stack([a.ravel(), c.ravel()])
-            if axis == 0
-            else np.column_stack([c.ravel(), a.ravel()])
-        )
-        return float(np.mean(_sample(gray, intrinsics.distort(_apply(h, uv)))))
-
-    return mean_along(lines) - mean_along(mids)
+    lines = (PARTITION_THICKNESS_M / 2 + np.arange(n + 1, dtype=np.float64) * CELL_M) / _edge_m(n)
+    mids = (lines[:-1] + lines[1:]) / 2
+    at = (np.arange(len(profile)) + 0.5) / len(profile)
+    # Inner lines only: the outer walls are always there and would favour small n.
+    return float(np.interp(lines[1:-1], at, profile).mean() - np.interp(mids, at, profile).mean())
 
 
 def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, int]:
@@ -180,12 +176,22 @@ def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, 
             min(np.linalg.norm(corners[3] - corners[0]), np.linalg.norm(corners[2] - corners[1]))
         ),
     )
+
+    # The mask seen square-on: the outline's unit square at RECTIFIED_PX (rows north first).
+    def to_px(cr: Array) -> Array:
+        uv = np.column_stack([cr[:, 0] / RECTIFIED_PX, 1 - cr[:, 1] / RECTIFIED_PX])
+        return intrinsics.distort(_apply(h, uv))
+
+    maps = smooth_maps(to_px, (RECTIFIED_PX, RECTIFIED_PX))
+    square = np.asarray(cv2.remap(mask, maps[0], maps[1], cv2.INTER_LINEAR), np.float64)
+    inner = slice(RECTIFIED_PX // 50, RECTIFIED_PX - RECTIFIED_PX // 50)
+    profiles = (square[inner].mean(axis=0), square[:, inner].mean(axis=1)[::-1])
     size = []
     for axis in (0, 1):
         top = int(min(MAX_CELLS, side_px[axis] // 6))
         if top < 1:
             raise ExtractionError("no maze found: the outline is too small to hold a cell")
-        scores = np.array([_lattice_score(mask, intrinsics, h, axis, n) for n in range(1, top + 1)])
+        scores = np.array([_lattice_score(profiles[axis], n) for n in range(1, top + 1)])
         # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines),
         # so the best score's odd multiples that score nearly as high are candidates too;
         # 2 n scores about half as high (half its lines are mid lines of n).

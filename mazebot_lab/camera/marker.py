@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 
 import cv2
 import numpy as np
 import numpy.typing as npt
 
-from mazebot_lab.camera.pinhole import CameraPose, Intrinsics, project
+from mazebot_lab.camera.pinhole import CameraPose, Intrinsics, plane_maps
 from mazebot_lab.camera.scene import (
     INK_ALBEDO,
     MARKER_CELLS,
@@ -38,10 +39,11 @@ BODY_ALBEDO, CARD_ALBEDO = 0.12, 0.9
 COARSE_STEP_RAD = math.radians(10)
 STEP_RAD = math.radians(2)  # the patterns are made at this step of heading
 REFINE_STEPS = 5
-MIN_SCORE = 0.5  # correlation of a marker found near its last place
-MIN_FIRST_SCORE = 0.8  # and anywhere in the frame (a true match scores about 0.95)
+MIN_SCORE = 0.35  # correlation of a marker found
+MIN_LEAD = 0.15  # of a match anywhere in the frame over the next best place
 TRACK_M = 0.04  # how far the robot may have gone from the pose a search starts from
 TRACK_TURN_RAD = math.radians(25)
+CANDIDATES = 4  # places the survey offers, best first
 SURVEY_PX_M = 0.004  # the whole maze looked over at this resolution for a card
 
 
@@ -51,15 +53,16 @@ def _vertex(left: float, mid: float, right: float) -> float:
     return 0.0 if curve >= 0 else float(np.clip(0.5 * (left - right) / curve, -0.5, 0.5))
 
 
-def _patch(theta_rad: float) -> Plane:
-    """The pattern seen from above for a robot heading ``theta_rad`` (image rows = -y)."""
-    n = round(PATCH_M / PX_M)
-    fine = 4
-    k = (np.arange(n * fine) + 0.5) / (n * fine) * PATCH_M - PATCH_M / 2
-    x, y = np.meshgrid(k, -k)  # image right = +x, image down = -y
-    c, s = math.cos(theta_rad), math.sin(theta_rad)
-    fwd, left = c * x + s * y, -s * x + c * y  # robot frame
-    out = np.full(x.shape, BODY_ALBEDO)
+FINE = 4  # supersampling of the drawn pattern
+
+
+@cache
+def _pattern() -> Plane:
+    """The pattern for a robot heading east (image right = +x, down = -y), FINE x sampled."""
+    n = round(PATCH_M / PX_M) * FINE
+    k = (np.arange(n) + 0.5) / n * PATCH_M - PATCH_M / 2
+    fwd, left = np.meshgrid(k, -k)  # robot frame
+    out = np.full(fwd.shape, BODY_ALBEDO)
     out[(np.abs(fwd) < CARD_M / 2) & (np.abs(left) < CARD_M / 2)] = CARD_ALBEDO
     cell = MARKER_M / MARKER_CELLS
     row = np.floor((MARKER_M / 2 - fwd) / cell).astype(int)
@@ -68,8 +71,23 @@ def _patch(theta_rad: float) -> Plane:
     ink = np.zeros_like(inside)
     ink[inside] = marker_bits()[row[inside], col[inside]]
     out[ink] = INK_ALBEDO
-    small = cv2.resize(out.astype(np.float32), (n, n), interpolation=cv2.INTER_AREA)
-    return np.asarray(small, dtype=np.float32)
+    return np.asarray(out, dtype=np.float32)
+
+
+@cache
+def _patches(sigma_px: float) -> tuple[Plane, ...]:
+    """The pattern at every STEP_RAD of heading, blurred by ``sigma_px`` (one sigma)."""
+    base = _pattern()
+    n = base.shape[0]
+    centre = ((n - 1) / 2, (n - 1) / 2)
+    out = []
+    for theta in np.arange(0, 2 * math.pi - 1e-9, STEP_RAD):
+        # Counter-clockwise on the ground is counter-clockwise on the page here too.
+        turn = cv2.getRotationMatrix2D(centre, math.degrees(theta), 1.0)
+        turned = cv2.warpAffine(base, turn, (n, n), flags=cv2.INTER_LINEAR, borderValue=BODY_ALBEDO)
+        small = cv2.resize(turned, (n // FINE, n // FINE), interpolation=cv2.INTER_AREA)
+        out.append(np.asarray(cv2.GaussianBlur(small, (0, 0), sigma_px), dtype=np.float32))
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -91,17 +109,14 @@ class MarkerLocator:
         """``area_m``: x0, y0, x1, y1 of the part of the marker's plane the robot can be in."""
         self.pose = pose
         self.area_m = area_m
-        self._survey: tuple[npt.NDArray[np.float32], Array, Array] | None = None
+        self._survey: tuple[Plane, Plane] | None = None
         self.intrinsics = intrinsics
         self.height_m = height_m
         # The patterns as the camera sees them: blurred over a pixel's footprint and the
         # lens's blur (about 0.65 of the footprint, one sigma).
         footprint_m = (pose.centre_m[2] - height_m) / intrinsics.matrix[0, 0]
         sigma_px = float(np.clip(0.65 * footprint_m / PX_M, 0.3, 10.0))
-        self._patches = [
-            np.asarray(cv2.GaussianBlur(_patch(a), (0, 0), sigma_px), dtype=np.float32)
-            for a in np.arange(0, 2 * math.pi - 1e-9, STEP_RAD)
-        ]  # theta = k * STEP_RAD
+        self._patches = _patches(round(sigma_px, 1))  # heading = index * STEP_RAD
         # The pattern at every heading at once, at the survey's resolution.
         side = round(PATCH_M / SURVEY_PX_M) | 1
         mean_patch = np.mean(self._patches, axis=0)
@@ -112,35 +127,30 @@ class MarkerLocator:
     def _view(self, gray: Gray, centre_xy: tuple[float, float], half_m: float) -> Plane:
         """The frame resampled on the marker's plane around ``centre_xy`` (rows = -y)."""
         n = 2 * round(half_m / PX_M) + 1
-        k = (np.arange(n) - n // 2) * PX_M
-        x, y = np.meshgrid(centre_xy[0] + k, centre_xy[1] - k)
-        pts = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, self.height_m)])
-        px = project(self.pose, self.intrinsics, pts).astype(np.float32).reshape(n, n, 2)
-        view = cv2.remap(gray, px[..., 0], px[..., 1], cv2.INTER_LINEAR, borderValue=0)
+        corner = (centre_xy[0] - (n // 2) * PX_M, centre_xy[1] + (n // 2) * PX_M)
+        maps = plane_maps(self.pose, self.intrinsics, corner, PX_M, (n, n), self.height_m)
+        view = cv2.remap(gray, maps[0], maps[1], cv2.INTER_LINEAR, borderValue=0)
         return np.asarray(view, dtype=np.float32)
 
-    def _candidates(self, gray: Gray, count: int = 8) -> list[tuple[float, float]]:
+    def _candidates(self, gray: Gray) -> list[tuple[float, float]]:
         """Where on the maze the pattern, averaged over all headings, matches best."""
+        x0, y0, x1, y1 = self.area_m
         if self._survey is None:
-            x0, y0, x1, y1 = self.area_m
-            k_x = np.arange(x0, x1, SURVEY_PX_M)
-            k_y = np.arange(y1, y0, -SURVEY_PX_M)
-            x, y = np.meshgrid(k_x, k_y)
-            pts = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, self.height_m)])
-            px = project(self.pose, self.intrinsics, pts).astype(np.float32)
-            self._survey = (px.reshape(*x.shape, 2), k_x, k_y)
-        maps, k_x, k_y = self._survey
+            shape = (math.ceil((y1 - y0) / SURVEY_PX_M), math.ceil((x1 - x0) / SURVEY_PX_M))
+            self._survey = plane_maps(
+                self.pose, self.intrinsics, (x0, y1), SURVEY_PX_M, shape, self.height_m
+            )
         view = np.asarray(
-            cv2.remap(gray, maps[..., 0], maps[..., 1], cv2.INTER_LINEAR), dtype=np.float32
+            cv2.remap(gray, self._survey[0], self._survey[1], cv2.INTER_LINEAR), dtype=np.float32
         )
         response = cv2.matchTemplate(view, self._round_patch, cv2.TM_CCOEFF_NORMED)
         half = self._round_patch.shape[0] // 2
         out = []
-        for _ in range(count):
+        for _ in range(CANDIDATES):
             _, peak, _, (u, v) = cv2.minMaxLoc(response)
             if peak <= 0:
                 break
-            out.append((float(k_x[u + half]), float(k_y[v + half])))
+            out.append((x0 + (u + half) * SURVEY_PX_M, y1 - (v + half) * SURVEY_PX_M))
             cv2.circle(response, (u, v), 2 * half, -1.0, -1)
         return out
 
@@ -199,9 +209,18 @@ class MarkerLocator:
             if fix is not None:
                 return fix
         all_thetas = np.arange(0, 2 * math.pi - 1e-9, COARSE_STEP_RAD, dtype=np.float64)
-        fixes = [
-            fix
-            for centre in self._candidates(gray)
-            if (fix := self._fit(gray, centre, all_thetas, 0.012, MIN_FIRST_SCORE)) is not None
-        ]
-        return max(fixes, key=lambda f: f.score, default=None)
+        fixes = sorted(
+            (
+                fix
+                for centre in self._candidates(gray)
+                if (fix := self._fit(gray, centre, all_thetas, 0.012, 0.0)) is not None
+            ),
+            key=lambda f: -f.score,
+        )
+        # Over a large maze a true match scores as low as 0.45 (a blurred, noisy 10 px
+        # marker): it is taken when it stands out from the best of the other places.
+        if not fixes or fixes[0].score < MIN_SCORE:
+            return None
+        if len(fixes) > 1 and fixes[0].score - fixes[1].score < MIN_LEAD:
+            return None
+        return fixes[0]

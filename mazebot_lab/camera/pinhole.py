@@ -8,6 +8,7 @@ tilt and no turn the image's top edge is north and its right edge east.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import cv2
@@ -160,3 +161,43 @@ def ideal_to_plane(pose: CameraPose, intrinsics: Intrinsics, ideal_px: Array, z_
     centre = pose.centre_m
     t = (z_m - centre[2]) / rays[:, 2]
     return np.asarray(centre[:2] + rays[:, :2] * t[:, None], dtype=np.float64)
+
+
+def smooth_maps(
+    to_px: Callable[[Array], Array], shape: tuple[int, int], step: int = 8
+) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
+    """cv2.remap maps of ``shape`` (rows, cols) from a smooth mapping of (col, row) indices.
+
+    ``to_px`` is evaluated on every ``step``-th node only and interpolated in between:
+    perspective and lens are smooth on that scale, and a map of a whole maze is 64 times
+    cheaper.
+    """
+    rows, cols = shape
+    n_r, n_c = -(-(rows - 1) // step) + 1, -(-(cols - 1) // step) + 1
+    c, r = np.meshgrid(np.arange(n_c) * step, np.arange(n_r) * step)
+    nodes = to_px(np.column_stack([c.ravel(), r.ravel()]).astype(np.float64))
+    coarse = nodes.reshape(n_r, n_c, 2).astype(np.float32)
+    u = np.repeat((np.arange(cols, dtype=np.float32) / step)[None, :], rows, 0)
+    v = np.repeat((np.arange(rows, dtype=np.float32) / step)[:, None], cols, 1)
+    map_x = cv2.remap(coarse[..., 0], u, v, cv2.INTER_LINEAR)
+    map_y = cv2.remap(coarse[..., 1], u, v, cv2.INTER_LINEAR)
+    return np.asarray(map_x, np.float32), np.asarray(map_y, np.float32)
+
+
+def plane_maps(
+    pose: CameraPose,
+    intrinsics: Intrinsics,
+    corner_xy: tuple[float, float],
+    px_m: float,
+    shape: tuple[int, int],
+    z_m: float,
+) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
+    """Maps that resample a frame onto the plane z = ``z_m`` (columns east, rows south),
+    ``px_m`` per pixel, the top-left pixel at ``corner_xy``."""
+
+    def to_px(cr: Array) -> Array:
+        x = corner_xy[0] + cr[:, 0] * px_m
+        y = corner_xy[1] - cr[:, 1] * px_m
+        return project(pose, intrinsics, np.column_stack([x, y, np.full(len(x), z_m)]))
+
+    return smooth_maps(to_px, shape)
