@@ -41,6 +41,8 @@ Gray = npt.NDArray[np.uint8]
 
 WALL_RATIO = 1.5  # a wall top against the floor level: 2-3; the floor 1
 SLOT_RATIO = 1.35  # a partition's top against the plane beside it
+SIDES_RATIO = 1.2  # a partition's top against both sides (the near one its lit face)
+SATURATED = 250  # grey level
 SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
 ALONG_M = np.linspace(-0.05, 0.05, 7)  # samples along a slot's middle
 ACROSS_M = (-0.002, 0.0, 0.002)
@@ -49,6 +51,7 @@ RECTIFIED_PX = 1024  # the outline's square for the lattice search
 LATTICE_SHARE = 0.6
 ROBOT_HEIGHT_M = 0.083
 CARD_M = 0.052 + 0.012  # the marker's white card and a margin
+BODY_M = (0.110, 0.094)  # the body's top face, length and width
 
 
 class ExtractionError(BadInputError):
@@ -119,7 +122,11 @@ def find_outline(mask: Gray, intrinsics: Intrinsics) -> Array:
     points = intrinsics.undistort(contour.reshape(-1, 2).astype(np.float64))
     hull = cv2.convexHull(points.astype(np.float32))
     perimeter = cv2.arcLength(hull, True)
-    quad = cv2.approxPolyDP(hull, 0.02 * perimeter, True).reshape(-1, 2).astype(np.float64)
+    # A sunlit patch or glare beside an outer wall can bulge the hull: coarser fits drop it.
+    for share in (0.02, 0.04, 0.07):
+        quad = cv2.approxPolyDP(hull, share * perimeter, True).reshape(-1, 2).astype(np.float64)
+        if len(quad) <= 4:
+            break
     if len(quad) != 4:
         raise ExtractionError(
             f"no maze found: the outline of the wall tops has {len(quad)} corners, not 4"
@@ -250,15 +257,23 @@ def _values(gray: Gray, pose: CameraPose, intrinsics: Intrinsics, xy: Array) -> 
     return _sample(gray, project(pose, intrinsics, pts)).reshape(xy.shape[:-1])
 
 
-def _under_card(pose: CameraPose, intrinsics: Intrinsics, xy: Array, robot: Pose) -> Array:
-    """Which wall-top-plane points (.., 2) look down onto the robot's marker card."""
+def _sees_robot(
+    pose: CameraPose,
+    intrinsics: Intrinsics,
+    xy: Array,
+    robot: Pose,
+    half_m: tuple[float, float],
+    height_m: float,
+) -> npt.NDArray[np.bool_]:
+    """Which wall-top-plane points (.., 2) look down onto a rectangle of the robot's top
+    (``half_m``: half its length and width, centred on the body)."""
     flat = xy.reshape(-1, 2)
     pts = np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)])
-    on_card = ideal_to_plane(pose, intrinsics, project_ideal(pose, intrinsics, pts), ROBOT_HEIGHT_M)
+    on_top = ideal_to_plane(pose, intrinsics, project_ideal(pose, intrinsics, pts), height_m)
     c, s = math.cos(robot.theta_rad), math.sin(robot.theta_rad)
-    dx, dy = on_card[:, 0] - robot.x_m, on_card[:, 1] - robot.y_m
+    dx, dy = on_top[:, 0] - robot.x_m, on_top[:, 1] - robot.y_m
     u, v = c * dx + s * dy, -s * dx + c * dy
-    hidden = (np.abs(u) < CARD_M / 2) & (np.abs(v) < CARD_M / 2)
+    hidden = (np.abs(u) < half_m[0]) & (np.abs(v) < half_m[1])
     return np.asarray(hidden.reshape(xy.shape[:-1]))
 
 
@@ -269,16 +284,41 @@ def classify_slots(
     width: int,
     height: int,
     robot: Pose | None,
+    robot_height_m: float = ROBOT_HEIGHT_M,
 ) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array, Array]:
-    """h_walls, v_walls and each slot's brightness ratio (NaN where the robot hides it)."""
+    """h_walls, v_walls and each slot's brightness ratio (NaN where the robot hides it).
+
+    A slot's top is compared with the plane beside it on the side away from the camera:
+    there the ray passes the partition and meets the floor, while on the near side it meets
+    the partition's lit face (as bright as the top in a sunlit patch, where both saturate).
+    Where the far side looks onto the robot's dark body, the near side is used.
+    """
     centres, side_a, side_b = _slot_samples(width, height)
+    camera_xy = pose.centre_m[:2]
     ratios = []
     for c, a, b in zip(centres, side_a, side_b, strict=True):
         top = _values(gray, pose, intrinsics, c).max(axis=2)
-        beside = np.maximum(_values(gray, pose, intrinsics, a), _values(gray, pose, intrinsics, b))
-        ratio = top / np.maximum(beside, 1.0)
+        value_a, value_b = _values(gray, pose, intrinsics, a), _values(gray, pose, intrinsics, b)
+        mid = c[:, :, 1, :]
+        normal = a - mid  # toward side a
+        a_is_far = np.einsum("sak,sak->sa", mid - camera_xy, normal) > 0
+        far = np.where(a_is_far, value_a, value_b)
+        near = np.where(a_is_far, value_b, value_a)
+        beside = far
         if robot is not None:
-            ratio[_under_card(pose, intrinsics, c[:, :, 1, :], robot)] = np.nan
+            body = (BODY_M[0] / 2 + 0.005, BODY_M[1] / 2 + 0.005)
+            on_a = _sees_robot(pose, intrinsics, a, robot, body, robot_height_m)
+            on_b = _sees_robot(pose, intrinsics, b, robot, body, robot_height_m)
+            far_on, near_on = np.where(a_is_far, on_a, on_b), np.where(a_is_far, on_b, on_a)
+            beside = np.where(far_on, np.where(near_on, np.nan, near), far)
+        ratio = top / np.maximum(beside, 1.0)
+        # A spot of glare or the edge of a sunlit patch lights the far side less than the
+        # middle: a top is also brighter than both sides, unless it is saturated.
+        both = top / np.maximum(np.maximum(value_a, value_b), 1.0)
+        ratio[(both < SIDES_RATIO) & (top < SATURATED)] = 1.0
+        if robot is not None:
+            card = (CARD_M / 2, CARD_M / 2)
+            ratio[_sees_robot(pose, intrinsics, mid, robot, card, robot_height_m)] = np.nan
         seen = np.isfinite(ratio).any(axis=1)
         score = np.full(len(ratio), np.nan)
         score[seen] = np.nanmedian(ratio[seen], axis=1)
@@ -310,7 +350,7 @@ def extract(
     fix = MarkerLocator(pose, intrinsics, robot_height_m, area).locate(gray)
     robot = None if fix is None else fix.pose
     h_walls, v_walls, h_ratio, v_ratio = classify_slots(
-        gray, pose, intrinsics, width, height, robot
+        gray, pose, intrinsics, width, height, robot, robot_height_m
     )
     maze = Maze(width, height, h_walls, v_walls, name=name)
     try:
