@@ -39,8 +39,8 @@ BODY_ALBEDO, CARD_ALBEDO = 0.12, 0.9
 COARSE_STEP_RAD = math.radians(10)
 STEP_RAD = math.radians(2)  # the patterns are made at this step of heading
 REFINE_STEPS = 5
-MIN_SCORE = 0.35  # correlation of a marker found
-MIN_LEAD = 0.15  # of a match anywhere in the frame over the next best place
+MIN_SCORE = 0.42  # correlation of a marker found
+MIN_LEAD = 1.25  # a match anywhere in the frame against the next best place's
 TRACK_M = 0.04  # how far the robot may have gone from the pose a search starts from
 TRACK_TURN_RAD = math.radians(25)
 CANDIDATES = 4  # places the survey offers, best first
@@ -221,6 +221,6 @@ class MarkerLocator:
         # marker): it is taken when it stands out from the best of the other places.
         if not fixes or fixes[0].score < MIN_SCORE:
             return None
-        if len(fixes) > 1 and fixes[0].score - fixes[1].score < MIN_LEAD:
+        if len(fixes) > 1 and fixes[0].score < MIN_LEAD * fixes[1].score:
             return None
         return fixes[0]
