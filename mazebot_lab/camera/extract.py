@@ -41,14 +41,17 @@ Gray = npt.NDArray[np.uint8]
 
 WALL_RATIO = 1.5  # a wall top against the floor level: 2-3; the floor 1
 SLOT_RATIO = 1.35  # a partition's top against the plane beside it
+SATURATED_RATIO = 1.12  # the same where the top is saturated
 SIDES_RATIO = 1.2  # a partition's top against both sides (the near one its lit face)
 SATURATED = 250  # grey level
+CLEAR_RATIO = 1.6  # a slot's score beyond doubt
 SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
 ALONG_M = np.linspace(-0.05, 0.05, 7)  # samples along a slot's middle
 ACROSS_M = (-0.002, 0.0, 0.002)
 MAX_CELLS = 64
 RECTIFIED_PX = 1024  # the outline's square for the lattice search
 LATTICE_SHARE = 0.6
+ASPECT_TOLERANCE = 0.2  # cells: how far the outline's shape may be off a grid's
 ROBOT_HEIGHT_M = 0.083
 CARD_M = 0.052 + 0.012  # the marker's white card and a margin
 BODY_M = (0.110, 0.094)  # the body's top face, length and width
@@ -193,23 +196,36 @@ def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, 
     square = np.asarray(cv2.remap(mask, maps[0], maps[1], cv2.INTER_LINEAR), np.float64)
     inner = slice(RECTIFIED_PX // 50, RECTIFIED_PX - RECTIFIED_PX // 50)
     profiles = (square[inner].mean(axis=0), square[:, inner].mean(axis=1)[::-1])
-    size = []
-    for axis in (0, 1):
-        top = int(min(MAX_CELLS, side_px[axis] // 6))
-        if top < 1:
-            raise ExtractionError("no maze found: the outline is too small to hold a cell")
-        scores = np.array([_lattice_score(profiles[axis], n) for n in range(1, top + 1)])
-        # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines),
-        # so the best score's odd multiples that score nearly as high are candidates too;
-        # 2 n scores about half as high (half its lines are mid lines of n).
-        best = int(np.argmax(scores)) + 1
-        odd_multiples = [
-            k * best
-            for k in range(3, top // best + 1, 2)
-            if scores[k * best - 1] >= LATTICE_SHARE * scores[best - 1]
-        ]
-        size.append(max(odd_multiples, default=best))
-    return size[0], size[1]
+    tops = [int(min(MAX_CELLS, side_px[axis] // 6)) for axis in (0, 1)]
+    if min(tops) < 1:
+        raise ExtractionError("no maze found: the outline is too small to hold a cell")
+    scores = [
+        np.array([_lattice_score(profiles[axis], n) for n in range(1, tops[axis] + 1)])
+        for axis in (0, 1)
+    ]
+    # The lens known, the outline's homography gives its shape: width over height.
+    m = np.linalg.solve(intrinsics.matrix, h)
+    aspect = float(np.linalg.norm(m[:, 0]) / np.linalg.norm(m[:, 1]))
+    pairs: dict[tuple[int, int], float] = {}
+    for w in range(1, tops[0] + 1):
+        fit = (_edge_m(w) / aspect - PARTITION_THICKNESS_M) / CELL_M
+        n_h = round(fit)
+        if 1 <= n_h <= tops[1] and abs(fit - n_h) < ASPECT_TOLERANCE:
+            pairs[(w, n_h)] = float(scores[0][w - 1] + scores[1][n_h - 1])
+    if not pairs:
+        raise ExtractionError(
+            f"no maze found: the outline's shape (width / height {aspect:.3f}) fits no grid"
+        )
+    # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines),
+    # so the best pair's odd multiples that score nearly as high are candidates too;
+    # 2 n scores about half as high (half its lines are mid lines of n).
+    best = max(pairs, key=lambda p: pairs[p])
+    odd_multiples = [
+        (k * best[0], k * best[1])
+        for k in range(3, tops[0] // best[0] + 1, 2)
+        if pairs.get((k * best[0], k * best[1]), -math.inf) >= LATTICE_SHARE * pairs[best]
+    ]
+    return max(odd_multiples, default=best)
 
 
 def camera_pose(corners: Array, width: int, height: int, intrinsics: Intrinsics) -> CameraPose:
@@ -286,7 +302,7 @@ def classify_slots(
     robot: Pose | None,
     robot_height_m: float = ROBOT_HEIGHT_M,
 ) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array, Array]:
-    """h_walls, v_walls and each slot's brightness ratio (NaN where the robot hides it).
+    """h_walls, v_walls and each slot's score (above 1: a wall; NaN where the robot hides it).
 
     A slot's top is compared with the plane beside it on the side away from the camera:
     there the ray passes the partition and meets the floor, while on the near side it meets
@@ -311,11 +327,15 @@ def classify_slots(
             on_b = _sees_robot(pose, intrinsics, b, robot, body, robot_height_m)
             far_on, near_on = np.where(a_is_far, on_a, on_b), np.where(a_is_far, on_b, on_a)
             beside = np.where(far_on, np.where(near_on, np.nan, near), far)
-        ratio = top / np.maximum(beside, 1.0)
+        # Against the threshold: a saturated top (a sunlit wall) has lost its contrast.
+        ratio = (
+            top / np.maximum(beside, 1.0) / np.where(top < SATURATED, SLOT_RATIO, SATURATED_RATIO)
+        )
         # A spot of glare or the edge of a sunlit patch lights the far side less than the
-        # middle: a top is also brighter than both sides, unless it is saturated.
+        # middle: a top is also brighter than both sides, unless it is saturated or the far
+        # side leaves no doubt (a sunlit patch's edge can light the near face more).
         both = top / np.maximum(np.maximum(value_a, value_b), 1.0)
-        ratio[(both < SIDES_RATIO) & (top < SATURATED)] = 1.0
+        ratio[(both < SIDES_RATIO) & (top < SATURATED) & (ratio < CLEAR_RATIO)] = 0.0
         if robot is not None:
             card = (CARD_M / 2, CARD_M / 2)
             ratio[_sees_robot(pose, intrinsics, mid, robot, card, robot_height_m)] = np.nan
@@ -326,8 +346,8 @@ def classify_slots(
     h_ratio = ratios[0].reshape(height + 1, width)
     v_ratio = ratios[1].reshape(width + 1, height).T
     # A slot hidden whole by the card runs under the robot: no partition there.
-    h_walls = np.nan_to_num(h_ratio, nan=0.0) > SLOT_RATIO
-    v_walls = np.nan_to_num(v_ratio, nan=0.0) > SLOT_RATIO
+    h_walls = np.nan_to_num(h_ratio, nan=0.0) > 1.0
+    v_walls = np.nan_to_num(v_ratio, nan=0.0) > 1.0
     return h_walls, v_walls, h_ratio, v_ratio
 
 
