@@ -71,3 +71,28 @@ def test_render_then_overlay_draws_over_the_photo(tmp_path: Path) -> None:
     # The walls are drawn in green: some pixels are far greener than they are red or blue.
     green = (image[..., 1].astype(int) - image[..., 2].astype(int)) > 100
     assert green.sum() > 1000
+
+
+def test_watch_a_video_prints_the_maze_then_a_pose_per_frame(tmp_path: Path) -> None:
+    photo = cv2.imread(str(PHOTO))
+    video = tmp_path / "run.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 10, (640, 480))
+    for _ in range(3):
+        writer.write(photo)
+    writer.release()
+    done = python_m("mazebot_lab.camera", "watch", str(video))
+    assert done.returncode == 0, done.stderr
+    lines = [json.loads(line) for line in done.stdout.splitlines()]
+    assert lines[0] == {"width": 4, "height": 4}
+    assert [line["frame"] for line in lines[1:]] == [0, 1, 2]
+    for line in lines[1:]:
+        assert line["robot"]["cell"] == [0, 1]
+        assert abs(line["robot"]["y_m"] - 0.300) < 0.01
+
+
+def test_watch_a_camera_that_is_not_there_is_exit_2_with_one_error_line() -> None:
+    done = python_m("mazebot_lab.camera", "watch", "device:99")
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [
+        "error: camera.source 'device:99': OpenCV cannot open the camera device 99"
+    ]

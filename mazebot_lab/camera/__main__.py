@@ -4,6 +4,8 @@ extract    the maze (micromouse text format with -o) and one JSON line with the 
            the robot's pose in the maze frame (``"robot": null`` when no robot is seen)
 overlay    the frame with what the extractor found drawn over it, as a PNG
 calibrate  the lens from photos of a chessboard, as a JSON file for --calibration
+watch      a camera (device:N) or a video file: the maze from the first frame, then one
+           JSON line of the robot's pose per frame
 render     a frame of a maze file as the simulated camera sees it (for trials)
 
 Without --calibration the lens is the camera config's (conf/camera/webcam.yaml), scaled to
@@ -23,13 +25,14 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from mazebot_lab.camera import calibration, overlay
-from mazebot_lab.camera.extract import extract
+from mazebot_lab.camera import calibration, overlay, source
+from mazebot_lab.camera.extract import ROBOT_HEIGHT_M, extract
+from mazebot_lab.camera.marker import MarkerLocator
 from mazebot_lab.camera.pinhole import Intrinsics
 from mazebot_lab.camera.render import KitRenderer
 from mazebot_lab.config.schema import OverheadCameraConfig, RobotConfig
 from mazebot_lab.errors import BadInputError
-from mazebot_lab.geometry import Pose, nearest_cell
+from mazebot_lab.geometry import CELL_M, Pose, nearest_cell
 from mazebot_lab.maze.load import load_maze_file
 from mazebot_lab.maze.text_format import write_text
 
@@ -70,6 +73,10 @@ def _parser() -> argparse.ArgumentParser:
     cal.add_argument("-o", "--output", type=Path, required=True, metavar="CAL.json")
     cal.add_argument("--board", default="9x6", help="inner corners, columns x rows (9x6)")
     cal.add_argument("--square-mm", type=float, default=25.0)
+    watch = commands.add_parser("watch", help="the robot's pose in each frame of a camera")
+    watch.add_argument("source", metavar="SOURCE", help="device:N or a video file")
+    watch.add_argument("--calibration", type=Path, metavar="CAL.json")
+    watch.add_argument("--frames", type=int, default=None, help="stop after this many")
     ren = commands.add_parser("render", help="a simulated overhead frame of a maze file")
     ren.add_argument("maze", type=Path, metavar="MAZE")
     ren.add_argument("output", type=Path, metavar="OUT.png")
@@ -86,16 +93,40 @@ def _extract(args: argparse.Namespace) -> None:
     found = extract(gray, _intrinsics(args.calibration), name=args.image.stem)
     if args.output is not None:
         args.output.write_text(write_text(found.maze))
-    robot = None
-    if found.robot is not None:
-        r = found.robot
-        robot = {
-            "x_m": round(r.x_m, 4),
-            "y_m": round(r.y_m, 4),
-            "theta_rad": round(r.theta_rad, 4),
-            "cell": list(nearest_cell(r.x_m, r.y_m)),
+    pose = json.loads(_pose_json(found.robot))
+    print(json.dumps({"width": found.maze.width, "height": found.maze.height, **pose}))
+
+
+def _pose_json(robot: Pose | None, t_s: float | None = None) -> str:
+    line: dict[str, object] = {} if t_s is None else {"frame": t_s}
+    if robot is None:
+        line["robot"] = None
+    else:
+        line["robot"] = {
+            "x_m": round(robot.x_m, 4),
+            "y_m": round(robot.y_m, 4),
+            "theta_rad": round(robot.theta_rad, 4),
+            "cell": list(nearest_cell(robot.x_m, robot.y_m)),
         }
-    print(json.dumps({"width": found.maze.width, "height": found.maze.height, "robot": robot}))
+    return json.dumps(line)
+
+
+def _watch(args: argparse.Namespace) -> None:
+    stream = source.frames(args.source, args.frames)
+    first = next(stream, None)
+    if first is None:
+        raise BadInputError(f"camera.source {args.source!r} gave no frame")
+    found = extract(first, _intrinsics(args.calibration), name="camera")
+    print(json.dumps({"width": found.maze.width, "height": found.maze.height}), flush=True)
+    maze = found.maze
+    area = (0.0, 0.0, maze.width * CELL_M, maze.height * CELL_M)
+    locator = MarkerLocator(found.pose, found.intrinsics, ROBOT_HEIGHT_M, area)
+    last = found.robot
+    print(_pose_json(last, 0), flush=True)
+    for k, gray in enumerate(stream, start=1):
+        fix = locator.locate(gray, last)
+        last = None if fix is None else fix.pose
+        print(_pose_json(last, k), flush=True)
 
 
 def _board(text: str) -> tuple[int, int]:
@@ -145,11 +176,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             result = calibration.calibrate(photos, _board(args.board), args.square_mm / 1000)
             calibration.save(result, args.output)
             print(f"{result.views} views, reprojection error {result.rms_px:.3f} px")
+        elif args.command == "watch":
+            _watch(args)
         else:
             _render(args)
     except BadInputError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (``... watch device:0 | head``)
+        sys.stderr.close()
+        return 0
     except OSError as e:
         print(f"error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
         return 2
