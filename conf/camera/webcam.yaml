@@ -5,10 +5,13 @@ defaults:
   - _self_
 
 name: webcam
-# sim: frames rendered from the simulated kit; device:N: a camera through cv2.VideoCapture;
-# or the path of a video or image file.
+# sim: frames rendered from the simulated kit (backend=sim with sensors.camera.mode=image);
+# device:N (a camera) or a video file, read through cv2.VideoCapture by
+# `python -m mazebot_lab.camera watch SOURCE`.
 source: sim
-calibration: null     # a file written by `python -m mazebot_lab.camera calibrate`
+# A file written by `python -m mazebot_lab.camera calibrate`: the lens the host assumes
+# when it takes the maze and the pose from frames (null: the values below).
+calibration: null
 # A 1.2 Mpx webcam mode (4:3). Range: 640x480 to 1920x1440.
 width_px: 1280
 height_px: 960
@@ -55,4 +58,3 @@ scene:
   glare_x_m: 0.0
   glare_y_m: 0.0
   glare_radius_m: 0.05
-image_log_hz: 0       # Hz: frames on /camera/image in the log; 0: off

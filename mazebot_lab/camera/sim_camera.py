@@ -7,12 +7,14 @@ loop runs through the same pipeline a real camera feeds.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mazebot_lab.config.build import check_choice
 from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Pose, nearest_cell
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim.camera import CameraReading
@@ -28,12 +30,25 @@ class ImageCamera:
 
     def __init__(self, maze: Maze, cfg: RunConfig, rng: np.random.Generator):
         # OpenCV is loaded only for runs that use it (a truth-mode sweep starts faster).
+        from mazebot_lab.camera import calibration
         from mazebot_lab.camera.render import KitRenderer, maze_size_m
 
+        if cfg.camera.source != "sim":
+            raise ConfigError(
+                f"camera.source={cfg.camera.source!r} is a real camera; a simulated run renders "
+                "its frames (camera.source=sim); read a real one with python -m "
+                "mazebot_lab.camera watch"
+            )
         body = cfg.robot
         self._height_m = body.body_height_m
         self._renderer = KitRenderer(
             maze, cfg.camera, (body.body_length_m, body.body_width_m, body.body_height_m)
+        )
+        # What the host assumes about the lens: a calibration file, else the config's values.
+        self._lens = (
+            self._renderer.intrinsics
+            if cfg.camera.calibration is None
+            else calibration.load(Path(cfg.camera.calibration))
         )
         self._rng = rng
         self._area_m = (0.0, 0.0, *maze_size_m(maze))
@@ -49,7 +64,7 @@ class ImageCamera:
             from mazebot_lab.camera.extract import extract
             from mazebot_lab.camera.marker import MarkerLocator
 
-            found = extract(frame, self._renderer.intrinsics, robot_height_m=self._height_m)
+            found = extract(frame, self._lens, robot_height_m=self._height_m)
             self._locator = MarkerLocator(
                 found.pose, found.intrinsics, self._height_m, self._area_m
             )

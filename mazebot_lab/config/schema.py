@@ -229,7 +229,7 @@ class OverheadCameraConfig:
     """The overhead camera: lens, mounting, exposure, noise, and the rendered scene."""
 
     name: str = "webcam"
-    source: str = "sim"  # sim | device:N | a video or image file
+    source: str = "sim"  # sim (rendered) | device:N | a video file (camera watch)
     calibration: str | None = None  # a calibration file (python -m mazebot_lab.camera calibrate)
     width_px: int = 1280
     height_px: int = 960
@@ -242,7 +242,6 @@ class OverheadCameraConfig:
     shot_noise_dn: float = 0.05  # variance per grey level
     blur_px: float = 0.6  # lens blur, Gaussian sigma
     scene: CameraSceneConfig = field(default_factory=CameraSceneConfig)
-    image_log_hz: float = 0.0  # /camera/image in the log at this rate; 0: off
 
 
 # --------------------------------------------------------------------------- lighting
