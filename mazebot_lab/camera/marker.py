@@ -129,7 +129,7 @@ class MarkerLocator:
         n = 2 * round(half_m / PX_M) + 1
         corner = (centre_xy[0] - (n // 2) * PX_M, centre_xy[1] + (n // 2) * PX_M)
         maps = plane_maps(self.pose, self.intrinsics, corner, PX_M, (n, n), self.height_m)
-        view = cv2.remap(gray, maps[0], maps[1], cv2.INTER_LINEAR, borderValue=0)
+        view = cv2.remap(gray, maps[0], maps[1], cv2.INTER_CUBIC, borderValue=0)
         return np.asarray(view, dtype=np.float32)
 
     def _candidates(self, gray: Gray) -> list[tuple[float, float]]:

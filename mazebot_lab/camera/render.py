@@ -27,6 +27,7 @@ from mazebot_lab.maze.model import Maze
 Image = npt.NDArray[np.uint8]
 SHIFT = 4  # fixed-point bits of the polygon vertices (1/16 px)
 LIGHT_STEP_PX = 8  # the light is computed on this grid and interpolated
+ROBOT_SUPERSAMPLE = 4
 
 
 def _f32(image: object) -> npt.NDArray[np.float32]:
@@ -145,10 +146,28 @@ class KitRenderer:
         body = self._visible(body)
         body_px = self._to_canvas(body.quads_m)
         order = np.argsort(-self._depth(body.quads_m))
-        self._draw(canvas, body_px[order], body.shade[order])
-        self._draw(canvas, self._to_canvas(marker.quads_m), marker.shade)
-        # Redraw the kit's faces that overlap the robot and are nearer the camera.
         lo, hi = body_px.reshape(-1, 2).min(axis=0), body_px.reshape(-1, 2).max(axis=0)
+        # The robot is small (its marker's cells 2-3 px over a large maze): it is drawn
+        # ROBOT_SUPERSAMPLE times finer and averaged down, as a sensor's pixels integrate.
+        x0, y0 = (int(v) for v in np.maximum(np.floor(lo) - 2, 0))
+        x1, y1 = (int(v) for v in np.minimum(np.ceil(hi) + 3, canvas.shape[::-1]))
+        if x1 > x0 and y1 > y0:
+            k = ROBOT_SUPERSAMPLE
+            fine_size = ((x1 - x0) * k, (y1 - y0) * k)
+            crop = np.asarray(
+                cv2.resize(canvas[y0:y1, x0:x1], fine_size, interpolation=cv2.INTER_NEAREST),
+                dtype=np.uint8,
+            )
+            shift = np.array([x0, y0], dtype=np.float64)
+            # Pixel centres: canvas pixel i spans the fine pixels k*i .. k*i + k - 1.
+            body_fine = (body_px[order] - shift + 0.5) * k - 0.5
+            marker_fine = (self._to_canvas(marker.quads_m) - shift + 0.5) * k - 0.5
+            self._draw(crop, body_fine, body.shade[order])
+            self._draw(crop, marker_fine, marker.shade)
+            canvas[y0:y1, x0:x1] = cv2.resize(
+                crop, (x1 - x0, y1 - y0), interpolation=cv2.INTER_AREA
+            )
+        # Redraw the kit's faces that overlap the robot and are nearer the camera.
         overlap = np.all(self._kit_hi >= lo, axis=1) & np.all(self._kit_lo <= hi, axis=1)
         nearer = overlap & (self._kit_depth < self._depth(body.quads_m).min())
         idx = np.nonzero(nearer)[0]
