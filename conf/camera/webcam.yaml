@@ -22,9 +22,9 @@ principal_px: null
 # OpenCV's k1, k2, p1, p2, k3: a webcam lens's mild barrel distortion (k1 -0.1 to 0).
 distortion: [-0.03, 0.0, 0.0, 0.0, 0.0]
 mount:
-  # m: lens above the floor. null: high enough that the maze fills fill_fraction of the
-  # frame's shorter side (a 4x4 maze about 1 m, a 16x16 one about 3.8 m: a stand arm or a
-  # ceiling bracket).
+  # m: lens above the floor. null: high enough that the maze spans fill_fraction of the
+  # frame the tighter way (a 4x4 maze about 1.1 m, a 16x16 one about 3.9 m: a stand arm or
+  # a ceiling bracket).
   height_m: null
   fill_fraction: 0.8  # 0.6-0.9: a margin for tilt, turn and distortion
   x_m: null           # null: the optical axis meets the floor at the maze's centre

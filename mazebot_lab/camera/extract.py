@@ -323,8 +323,11 @@ def classify_slots(
         beside = far
         if robot is not None:
             body = (BODY_M[0] / 2 + 0.005, BODY_M[1] / 2 + 0.005)
+            # A ray that meets the top, or the floor under the body, passes the body.
             on_a = _sees_robot(pose, intrinsics, a, robot, body, robot_height_m)
+            on_a |= _sees_robot(pose, intrinsics, a, robot, body, 0.0)
             on_b = _sees_robot(pose, intrinsics, b, robot, body, robot_height_m)
+            on_b |= _sees_robot(pose, intrinsics, b, robot, body, 0.0)
             far_on, near_on = np.where(a_is_far, on_a, on_b), np.where(a_is_far, on_b, on_a)
             beside = np.where(far_on, np.where(near_on, np.nan, near), far)
         # Against the threshold: a saturated top (a sunlit wall) has lost its contrast.

@@ -191,7 +191,7 @@ class CameraMountConfig:
     """Where the overhead camera hangs (conf/camera/*.yaml gives the ranges and reasons)."""
 
     height_m: float | None = None  # lens above the floor; None: the maze fills fill_fraction
-    fill_fraction: float = 0.8  # of the frame's shorter side, when height_m is None
+    fill_fraction: float = 0.8  # of the frame the maze spans (the tighter way), height_m None
     x_m: float | None = None  # None: the optical axis meets the floor at the maze's centre
     y_m: float | None = None
     tilt_rad: float = 0.0  # optical axis from the vertical
