@@ -15,8 +15,11 @@ from mazebot_lab.maze.model import Maze
 IMAGE_EXTENSIONS = frozenset({".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"})
 
 
-def maze_from_photo(path: Path, name: str, camera: OverheadCameraConfig | None = None) -> Maze:
-    """The maze in the photo, its start the robot's cell when the robot is in view.
+def maze_from_photo(
+    data: bytes, path: Path, name: str, camera: OverheadCameraConfig | None = None
+) -> Maze:
+    """The maze in the photo (the file's bytes, ``data``), its start the robot's cell when the
+    robot is in view.
 
     The lens is ``camera``'s (the camera config's defaults when not given).
     """
@@ -26,7 +29,7 @@ def maze_from_photo(path: Path, name: str, camera: OverheadCameraConfig | None =
     from mazebot_lab.camera.extract import extract
     from mazebot_lab.camera.pinhole import Intrinsics
 
-    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    gray = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
     if gray is None:
         raise MazeFormatError(f"maze photo '{path}' is not an image OpenCV can read")
     found = extract(

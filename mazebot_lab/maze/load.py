@@ -85,7 +85,7 @@ def load_maze_file(
         raise MazeFormatError(f"cannot read maze file '{path}': {err.strerror}") from None
 
     if format == "auto" and path.suffix.lower() in IMAGE_EXTENSIONS:
-        return maze_from_photo(path, name or path.stem)  # an overhead photo of the kit
+        return maze_from_photo(data, path, name or path.stem)  # an overhead photo of the kit
     if format == "auto":
         format = EXTENSIONS.get(path.suffix.lower()) or _sniff(data, path)
     maze_name = name or path.stem
