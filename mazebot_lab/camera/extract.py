@@ -68,7 +68,7 @@ class Extraction:
     intrinsics: Intrinsics
     corners_px: Array  # the outline's SW, SE, NE, NW corners in image pixels
     robot: Pose | None
-    slot_ratio: tuple[Array, Array]  # what each slot scored (h, v), for the overlay
+    slot_ratio: tuple[Array, Array]  # each slot's score (h, v): above 1 a wall; NaN hidden
 
 
 def _sample(gray: Gray, px: Array) -> Array:
