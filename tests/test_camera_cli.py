@@ -96,3 +96,18 @@ def test_watch_a_camera_that_is_not_there_is_exit_2_with_one_error_line() -> Non
     assert done.stderr.strip().splitlines() == [
         "error: camera.source 'device:99': OpenCV cannot open the camera device 99"
     ]
+
+
+def test_the_default_lens_is_the_webcam_configs() -> None:
+    # extract, overlay and maze=image use the camera schema's defaults when no calibration is
+    # given: they must be conf/camera/webcam.yaml's values.
+    from hydra import compose, initialize_config_module
+
+    from mazebot_lab.config.build import build_run_config
+    from mazebot_lab.config.schema import OverheadCameraConfig
+    from mazebot_lab.config.store import register
+
+    register()
+    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
+        composed = build_run_config(compose("config", overrides=["camera=webcam"])).camera
+    assert composed == OverheadCameraConfig()
