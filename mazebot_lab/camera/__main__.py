@@ -9,7 +9,8 @@ watch      a camera (device:N) or a video file: the maze from the first frame, t
 render     a frame of a maze file as the simulated camera sees it (for trials)
 
 Without --calibration the lens is the camera schema's default (conf/camera/webcam.yaml's
-values), scaled to the image's size. Exit status 0 on success, 2 for bad input (one ``error: ...`` line).
+values), scaled to the image's size. Exit status 0 on success, 2 for bad input (one
+``error: ...`` line).
 """
 
 from __future__ import annotations
