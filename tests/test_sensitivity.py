@@ -186,8 +186,9 @@ def test_the_sweep_records_every_design_job_with_its_values(small_study: Path) -
         point = values[int(str(row["job"]).split("_")[0])]
         assert row["robot.sensors.0.y_m"] == pytest.approx(point["robot.sensors.0.y_m"])
         assert row["robot.sensors.1.y_m"] == pytest.approx(-point["robot.sensors.0.y_m"])
-    [page] = build_report(small_study)
-    assert page.name == "sensitivity"
+    pages = {page.name: page for page in build_report(small_study)}
+    assert set(pages) == {"sweep_report", "sensitivity"}  # any sweep's page, and the study's
+    page = pages["sensitivity"]
     html = page.html.read_text()
     assert "robot.sensors.0.y_m" in html and "mu_star" in html and "data:image/png" in html
 
