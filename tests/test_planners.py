@@ -259,7 +259,7 @@ def test_an_unknown_planner_is_named_with_a_suggestion() -> None:
     with pytest.raises(ConfigError) as caught:
         get_planner(PlannerConfig(name="a-star"), 2, PLANNERS)
     assert str(caught.value) == (
-        "unknown planner 'a-star': expected one of bfs, dijkstra, astar, student "
+        "unknown planner 'a-star': expected one of bfs, dijkstra, astar, student, process "
         "(did you mean 'astar'?)"
     )
 

@@ -20,7 +20,7 @@ from mazebot_lab.errors import ConfigError
 CHOICES: dict[str, tuple[str, ...]] = {
     "maze.format": ("auto", "text", "num", "maz"),
     "maze.byte_order": ("auto", "xy", "yx"),
-    "planner.name": ("bfs", "dijkstra", "astar", "student"),
+    "planner.name": ("bfs", "dijkstra", "astar", "student", "process"),
     "backend.name": ("sim", "serial", "simavr", "replay"),
     "controller.implementation": ("python", "firmware"),
     "localization.strategy": ("y_and_posts", "y_and_z"),

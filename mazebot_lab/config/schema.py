@@ -52,10 +52,14 @@ class TaskConfig:
 
 @dataclass
 class PlannerConfig:
-    name: str = "bfs"  # bfs | dijkstra | astar | student
+    name: str = "bfs"  # bfs | dijkstra | astar | student | process
     entry: str | None = None  # student only: PATH.py:function or module:function
     sparse: bool = False  # pass a scipy.sparse CSR matrix instead of a dense array
     max_dense_vertices: int = 4096  # a dense V x V matrix beyond this is refused
+    command: str | None = None  # process only: the program and its arguments (shell words)
+    # student and process planners run in a child process, each call under these limits
+    timeout_s: float = 5.0  # wall clock; the CPU limit is this rounded up plus 1 s
+    memory_limit_mb: int | None = 1024  # address space, where the platform limits it
 
 
 # --------------------------------------------------------------------------- robot

@@ -23,10 +23,12 @@ class Route:
 class RoutePlanner:
     """The host's planning step: built once per run, called for the first plan and each replan."""
 
-    def __init__(self, maze: Maze, cfg: PlannerConfig, base_dir: Path) -> None:
+    def __init__(
+        self, maze: Maze, cfg: PlannerConfig, base_dir: Path, output_dir: Path | None = None
+    ) -> None:
         self.maze = maze
         self.adjacency = build_adjacency(maze, cfg.sparse, cfg.max_dense_vertices)
-        self.plan_fn = get_planner(cfg, maze.width, base_dir)
+        self.plan_fn = get_planner(cfg, maze.width, base_dir, output_dir)
 
     def plan(self, start: Cell, heading: Heading, target: Cell) -> Route:
         """Raises TaskError when the target is unreachable, InvalidPlanError for a bad plan."""

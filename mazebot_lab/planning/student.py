@@ -13,6 +13,7 @@ import inspect
 import itertools
 import re
 import sys
+import traceback
 from pathlib import Path
 from types import ModuleType
 from typing import cast
@@ -44,6 +45,19 @@ def _error(entry: str, what: str) -> PlannerLoadError:
 def describe_exception(exc: BaseException) -> str:
     """'ZeroDivisionError: division by zero', on one line whatever the message holds."""
     return f"{type(exc).__name__}: {' '.join(str(exc).split()) or '(no message)'}"
+
+
+def where_raised(exc: BaseException) -> str:
+    """' (my_plan.py line 7)': the innermost frame of the traceback outside mazebot_lab and
+    the installed libraries, so the student's own line; '' when there is none."""
+    package_dir = str(Path(__file__).resolve().parents[1])
+    libraries = tuple({sys.prefix, sys.base_prefix, sys.exec_prefix})
+    found = ""
+    for frame, line in traceback.walk_tb(exc.__traceback__):
+        file = str(Path(frame.f_code.co_filename).resolve())
+        if not file.startswith((package_dir, *libraries)) and not file.startswith("<"):
+            found = f" ({Path(file).name} line {line})"
+    return found
 
 
 def _load_file(entry: str, path: Path) -> ModuleType:

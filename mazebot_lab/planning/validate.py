@@ -13,7 +13,7 @@ from mazebot_lab.geometry import Cell
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.planning.actions import heading_towards
 from mazebot_lab.planning.adjacency import Adjacency, PlanFn
-from mazebot_lab.planning.student import describe_exception
+from mazebot_lab.planning.student import describe_exception, where_raised
 
 
 def _read_only_copy(adjacency: Adjacency) -> Adjacency:
@@ -29,11 +29,16 @@ def _read_only_copy(adjacency: Adjacency) -> Adjacency:
 
 
 def call_planner(plan: PlanFn, adjacency: Adjacency, start: int, target: int) -> object:
-    """Run ``plan`` on a read-only copy of the adjacency; whatever it raises is an invalid plan."""
+    """Run ``plan`` on a read-only copy of the adjacency; whatever it raises is an invalid plan
+    (the reason names the file and line of the routine's code that raised, where known)."""
     try:
         return plan(_read_only_copy(adjacency), start, target)
+    except InvalidPlanError:
+        raise  # a planner in a child process: its reason is complete
     except (Exception, SystemExit) as exc:  # SystemExit too: a student's exit() must not end a run
-        raise InvalidPlanError(f"planner raised {describe_exception(exc)}") from exc
+        raise InvalidPlanError(
+            f"planner raised {describe_exception(exc)}{where_raised(exc)}"
+        ) from exc
 
 
 def _vertex(item: object, index: int) -> int:
@@ -45,7 +50,8 @@ def _vertex(item: object, index: int) -> int:
     raise InvalidPlanError(f"vertex {index} is {item!r}, not a vertex index")
 
 
-def _vertices(output: object) -> list[int]:
+def plan_vertices(output: object) -> list[int]:
+    """A routine's output as vertex indices; InvalidPlanError when it is no vertex sequence."""
     if isinstance(output, np.ndarray):
         if output.ndim != 1:
             raise InvalidPlanError(
@@ -77,7 +83,7 @@ def validate_plan(output: object, maze: Maze, start: Cell, target: Cell) -> list
 
     Raises InvalidPlanError naming the first fault (step k goes from cell k - 1 to cell k).
     """
-    vertices = _vertices(output)
+    vertices = plan_vertices(output)
     if not vertices:
         raise InvalidPlanError("the plan is empty")
     n = maze.n_cells
