@@ -16,6 +16,7 @@ defaults:
 
 seed: 0
 dry_run: false
+overwrite: false  # true: replace a run already in the run directory
 
 hydra:
   run:

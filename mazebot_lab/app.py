@@ -11,6 +11,7 @@ import os
 import sys
 import traceback
 from pathlib import Path
+from typing import NoReturn
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
@@ -20,23 +21,30 @@ from omegaconf import DictConfig
 from mazebot_lab.config.build import build_run_config, config_errors, one_line
 from mazebot_lab.config.store import register
 from mazebot_lab.errors import BadInputError
+from mazebot_lab.run_dir import cannot_make, claim_run_dir
 from mazebot_lab.runner import run_job
+from mazebot_lab.sweep.callback import ERRORED_SWEEPS
 
 EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT = 0, 1, 2
 
 # The single run's failure, raised again by main() once Hydra has returned (a task function
 # that raises makes Hydra print its own report first).
 _failure: list[BaseException] = []
+# Set once Hydra calls the task: an OSError before that is Hydra failing to make a directory.
+_started: list[bool] = []
 
 
 @hydra.main(config_path="pkg://mazebot_lab.conf", config_name="config", version_base="1.3")
 def _task(cfg: DictConfig) -> None:
+    _started.append(True)
     hc = HydraConfig.get()
     run_dir = Path(hc.runtime.output_dir)
     base_dir = Path(hydra.utils.get_original_cwd())
     # A sweep job never raises: it records its outcome and error, and the sweep goes on.
     in_sweep = hc.mode == RunMode.MULTIRUN
     try:
+        # a sweep's jobs: the sweeper refused a sweep directory holding runs already
+        claim_run_dir(run_dir, overwrite=in_sweep or cfg.get("overwrite") is True)
         run_job(lambda: build_run_config(cfg), run_dir, base_dir, in_sweep=in_sweep)
     except Exception as exc:
         _failure.append(exc)
@@ -51,22 +59,33 @@ def main() -> None:
         _task()
         if _failure:
             raise _failure.pop()
+        if ERRORED_SWEEPS:
+            _fail(EXIT_FAULT, f"error: {ERRORED_SWEEPS[-1]}")
     except BadInputError as exc:
         _fail(EXIT_BAD_INPUT, f"error: {one_line(exc)}")
     except config_errors() as exc:
         _fail(EXIT_BAD_INPUT, f"error: {one_line(exc)}")
+    except OSError as exc:
+        if _started or exc.filename is None:
+            _internal(exc)
+        _fail(EXIT_BAD_INPUT, f"error: {cannot_make(str(exc.filename), exc)}")
     except KeyboardInterrupt:
         _fail(130, "interrupted")
-    except Exception as exc:  # an internal fault: say so in one line, keep the details reachable
-        if os.environ.get("MAZEBOT_DEBUG"):
-            traceback.print_exc()
-        _fail(
-            EXIT_FAULT,
-            f"internal error: {type(exc).__name__}: {one_line(exc)} "
-            "(set MAZEBOT_DEBUG=1 for the traceback)",
-        )
+    except Exception as exc:
+        _internal(exc)
 
 
-def _fail(status: int, message: str) -> None:
+def _internal(exc: BaseException) -> NoReturn:
+    """An internal fault: said in one line, the details reachable."""
+    if os.environ.get("MAZEBOT_DEBUG"):
+        traceback.print_exc()
+    _fail(
+        EXIT_FAULT,
+        f"internal error: {type(exc).__name__}: {one_line(exc)} "
+        "(set MAZEBOT_DEBUG=1 for the traceback)",
+    )
+
+
+def _fail(status: int, message: str) -> NoReturn:
     print(message, file=sys.stderr)
     sys.exit(status)

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+SUMMARY_FILE = "summary.json"
 OUTCOMES = (
     "reached_target",
     "collision",
@@ -59,6 +60,6 @@ class Summary:
 
     def write(self, run_dir: Path) -> Path:
         run_dir.mkdir(parents=True, exist_ok=True)
-        path = run_dir / "summary.json"
+        path = run_dir / SUMMARY_FILE
         path.write_text(json.dumps(self.to_dict(), indent=2) + "\n")
         return path

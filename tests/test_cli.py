@@ -191,3 +191,80 @@ def test_builtin_planners_give_shortest_paths(tmp_path: Path, planner: str) -> N
     assert proc.returncode == 0, proc.stderr
     s = summary(tmp_path)
     assert len(s["planned_cells"]) == s["shortest_path_cells"] + 1  # type: ignore[operator, arg-type]
+
+
+@pytest.mark.parametrize(
+    ("override", "line"),
+    [
+        ("+lightning=sunlight", "unknown key 'lightning': RunConfig has no such field"),
+        ("+maze.sizee=3", "unknown key 'maze.sizee': MazeConfig has no such field"),
+        ("seed=-1", "seed=-1 is outside its range [0, inf)"),
+        ("backend.link.loss_rate=2.0", "backend.link.loss_rate=2.0 is outside its range [0, 1]"),
+        ("backend.max_sim_time_s=-5", "backend.max_sim_time_s=-5.0 is outside its range (0, inf)"),
+        ("task.max_replans=-1", "task.max_replans=-1 is outside its range [0, inf)"),
+        ("planner.timeout_s=0", "planner.timeout_s=0.0 is outside its range (0, inf)"),
+    ],
+)
+def test_an_added_key_or_a_value_out_of_range_is_refused_in_a_dry_run(
+    tmp_path: Path, override: str, line: str
+) -> None:
+    proc = cli(tmp_path, override, "dry_run=true")
+    assert_bad_input(proc, line)
+    assert proc.stderr.startswith(f"error: {line}")
+    assert not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_an_added_key_gets_the_nearest_field_suggested(tmp_path: Path) -> None:
+    assert_bad_input(
+        cli(tmp_path, "+lightning=sunlight", "dry_run=true"), "did you mean 'lighting'"
+    )
+
+
+def test_a_run_directory_that_cannot_be_made_is_bad_input(tmp_path: Path) -> None:
+    (tmp_path / "a_file").write_text("")
+    proc = cli(tmp_path, f"hydra.run.dir={tmp_path / 'a_file' / 'run'}", "dry_run=true")
+    assert_bad_input(proc, "cannot make the run directory", "Not a directory")
+
+
+def test_a_run_directory_that_holds_a_run_is_refused_unless_overwritten(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "run.mcap").write_bytes(b"an old run's log")
+    (run / "notes.txt").write_text("the user's own file")
+    assert_bad_input(cli(tmp_path, "dry_run=true"), "already holds a run (run.mcap)", "overwrite")
+    proc = cli(tmp_path, "dry_run=true", "overwrite=true")
+    assert proc.returncode == 0, proc.stderr
+    assert summary(tmp_path)["outcome"] == "planned"
+    assert not (run / "run.mcap").exists()  # no old log beside the new summary
+    assert (run / "notes.txt").read_text() == "the user's own file"
+
+
+def test_a_planner_program_plans_the_run(tmp_path: Path) -> None:
+    command = f"{sys.executable} tests/data/planners/protocol_bfs.py"
+    proc = cli(
+        tmp_path, "maze=lab5", "planner=process", f"planner.command='{command}'", "dry_run=true"
+    )
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert s["planner"] == "process" and s["outcome"] == "planned"
+    assert len(s["planned_cells"]) == s["shortest_path_cells"] + 1  # type: ignore[operator, arg-type]
+
+
+def test_a_looping_student_planner_is_an_invalid_plan_after_its_timeout(tmp_path: Path) -> None:
+    (tmp_path / "loops.py").write_text(
+        "def plan(a, s, t):\n    while True:\n        print('searching')\n"
+    )
+    proc = cli(
+        tmp_path,
+        "planner=student",
+        f"planner.entry={tmp_path / 'loops.py'}:plan",
+        "planner.timeout_s=2",
+        "dry_run=true",
+    )
+    assert proc.returncode == 0, proc.stderr
+    s = summary(tmp_path)
+    assert s["outcome"] == "invalid_plan"
+    entry = f"{tmp_path / 'loops.py'}:plan"
+    assert s["reason"] == f"planner '{entry}' took longer than 2 s (its last output: searching)"
+    assert "searching\n" not in proc.stdout  # its output went to the file, not the terminal
+    assert (tmp_path / "run" / "planner_output.txt").stat().st_size > 0

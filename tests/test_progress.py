@@ -50,6 +50,7 @@ def test_the_job_count_is_the_product_of_the_sweeps() -> None:
 
 
 def test_progress_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "multirun.yaml").write_text("{}\n")  # Hydra's mark of a sweep directory
     fake_job(tmp_path, "0_seed=0", "reached_target")
     assert main([str(tmp_path)]) == 0
     assert capsys.readouterr().out.strip() == "[1/?] 1 reached (100 %)"

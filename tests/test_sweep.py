@@ -22,7 +22,12 @@ def test_a_dry_run_sweep_leaves_one_table_with_overrides_and_summary_fields(
     proc = sweep(
         tmp_path, "maze=lab1,file", "maze.path=null,tests/nothing.txt", "dry_run=true", "seed=3"
     )
-    assert proc.returncode == 0, proc.stderr
+    # jobs that could not run make the sweep fail, saying how many and where the table is
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stderr.strip().splitlines()[-1] == (
+        f"error: 3 of 4 sweep jobs could not run (outcome error); their errors are in "
+        f"{tmp_path / 'results.csv'}"
+    )
     table = pd.read_csv(tmp_path / "results.csv")
     assert len(table) == 4
     parquet = pd.read_parquet(tmp_path / "results.parquet")
@@ -78,8 +83,44 @@ def test_a_job_whose_config_does_not_compose_is_a_row_and_the_sweep_goes_on(
     proc = sweep(
         tmp_path, "maze=lab1", "seed=1,abc,2", "dry_run=true", f"hydra/launcher={launcher}"
     )
-    assert proc.returncode == 0, proc.stderr
+    assert proc.returncode == 1, proc.stderr
+    assert "1 of 3 sweep jobs could not run" in proc.stderr
     table = pd.read_parquet(tmp_path / "results.parquet").set_index("seed")
     assert list(table.index) == ["1", "abc", "2"]
     assert list(table["outcome"]) == ["planned", "error", "planned"]
     assert "abc" in table.loc["abc", "error"] and "Integer" in table.loc["abc", "error"]
+    # each good job ran once: one result line each, and each progress count printed once
+    assert proc.stdout.count("lab1: planned") == 2, proc.stdout
+    progress = [line for line in proc.stdout.splitlines() if line.startswith("[")]
+    assert len(progress) == len(set(progress)), progress
+
+
+def test_a_sweep_directory_holding_runs_is_refused_unless_overwritten(tmp_path: Path) -> None:
+    assert sweep(tmp_path, "maze=lab1,lab2", "dry_run=true").returncode == 0
+    again = sweep(tmp_path, "maze=lab3", "dry_run=true")
+    assert again.returncode == 2
+    assert (
+        again.stderr.strip()
+        .splitlines()[-1]
+        .startswith(f"error: sweep directory '{tmp_path}' already holds runs")
+    )
+    assert sweep(tmp_path, "maze=lab3", "dry_run=true", "overwrite=true").returncode == 0
+    table = pd.read_csv(tmp_path / "results.csv")
+    assert list(table["maze"]) == ["lab3"]  # the old sweep's jobs are gone
+
+
+@pytest.mark.parametrize("command", ["mazebot_lab.aggregate", "mazebot_lab.sweep.progress"])
+def test_aggregate_and_progress_refuse_a_folder_that_is_no_sweep(
+    tmp_path: Path, command: str
+) -> None:
+    # a folder of run directories (outputs/DATE) looks like a sweep's job directories
+    for name in ("run_a", "run_b"):
+        (tmp_path / name / ".hydra").mkdir(parents=True)
+        (tmp_path / name / ".hydra" / "overrides.yaml").write_text("- seed=1\n")
+        (tmp_path / name / "summary.json").write_text('{"outcome": "planned"}')
+    proc = python_m(command, str(tmp_path))
+    assert proc.returncode == 2
+    assert proc.stderr == f"error: '{tmp_path}' is no sweep directory: it has no multirun.yaml\n"
+    assert not (tmp_path / "results.csv").exists()
+    run = python_m(command, str(tmp_path / "run_a"))
+    assert run.returncode == 2 and "is a run directory" in run.stderr

@@ -5,6 +5,8 @@ Hydra only instantiates plugins that live under ``hydra_plugins``."""
 
 from __future__ import annotations
 
+import shutil
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -18,21 +20,25 @@ from omegaconf import DictConfig
 
 from mazebot_lab.config.build import config_errors, one_line
 from mazebot_lab.config.store import path_safe
-from mazebot_lab.summary import Summary
+from mazebot_lab.errors import BadInputError
+from mazebot_lab.summary import SUMMARY_FILE, Summary
+from mazebot_lab.sweep.aggregate import job_dirs
 
 
 class RecordingLauncher(Launcher):
     """Wraps the configured launcher. It first launches the whole batch as it is: composing a
     job's config costs a few tenths of a second, and checking every job first (as Hydra's
     own sweeper does) would do that twice per job, serially in this process. Only when a
-    job's config fails to compose does it check each job, launch the good ones in runs of
-    consecutive ones (so every job keeps its number, and a job already done is done again
-    the same way) and record the bad ones."""
+    job's config fails to compose does it check each job, launch the good ones that have
+    not run yet in runs of consecutive ones (so every job keeps its number) and record the bad
+    ones. A job has run when its directory holds a summary.json written since the sweep
+    began (every job writes one, whatever happens to it)."""
 
     def __init__(self, inner: Launcher, hydra_context: HydraContext, config: DictConfig) -> None:
         self.inner = inner
         self.hydra_context = hydra_context
         self.config = config
+        self.began_s = time.time()
 
     def setup(self, **kwargs: Any) -> None:  # the inner launcher is set up already
         return None
@@ -54,6 +60,11 @@ class RecordingLauncher(Launcher):
         batch_start = initial_job_idx
         for k, overrides in enumerate(job_overrides):
             idx = initial_job_idx + k
+            if self._has_run(overrides, idx):
+                if batch:
+                    runs.extend(self.inner.launch(batch, batch_start))
+                    batch = []
+                continue
             error = self._composition_error(overrides)
             if error is None:
                 if not batch:
@@ -75,10 +86,20 @@ class RecordingLauncher(Launcher):
             return one_line(exc)
         return None
 
-    def _record(self, overrides: Sequence[str], idx: int, error: str) -> None:
-        # The directory Hydra would have given the job (hydra.sweep.subdir in conf/config.yaml).
+    def _job_dir(self, overrides: Sequence[str], idx: int) -> Path:
+        """The directory Hydra gives the job (hydra.sweep.subdir in conf/config.yaml)."""
         sweep_dir = Path(str(self.config.hydra.sweep.dir))
-        job_dir = sweep_dir / f"{idx}_{path_safe(','.join(sorted(overrides)))}"
+        return sweep_dir / f"{idx}_{path_safe(','.join(sorted(overrides)))}"
+
+    def _has_run(self, overrides: Sequence[str], idx: int) -> bool:
+        summary = self._job_dir(overrides, idx) / "summary.json"
+        try:
+            return summary.stat().st_mtime >= self.began_s
+        except OSError:
+            return False
+
+    def _record(self, overrides: Sequence[str], idx: int, error: str) -> None:
+        job_dir = self._job_dir(overrides, idx)
         (job_dir / ".hydra").mkdir(parents=True, exist_ok=True)
         (job_dir / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(list(overrides)))
         Summary(outcome="error", error=error).write(job_dir)
@@ -109,6 +130,18 @@ class MazebotBasicSweeper(Sweeper):
         inner.validate_batch_is_legal = _no_check  # type: ignore[method-assign]
 
     def sweep(self, arguments: list[str]) -> Any:
+        config = self.inner.config
+        assert config is not None
+        sweep_dir = Path(str(config.hydra.sweep.dir))
+        held = sorted(sweep_dir.glob(f"*/{SUMMARY_FILE}")) if sweep_dir.is_dir() else []
+        if held and config.get("overwrite") is not True:
+            raise BadInputError(
+                f"sweep directory '{sweep_dir}' already holds runs ({held[0].parent.name}, "
+                f"...): pass overwrite=true to replace them, or choose another hydra.sweep.dir"
+            )
+        if held:  # the old sweep's jobs go, or its rows would join the new table
+            for job_dir in job_dirs(sweep_dir):
+                shutil.rmtree(job_dir)
         return self.inner.sweep(arguments)
 
 

@@ -9,10 +9,11 @@ from collections.abc import Iterable
 
 import yaml
 from hydra.errors import HydraException
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, ListConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from mazebot_lab.config import schema
+from mazebot_lab.config.ranges import check_ranges
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 
@@ -32,11 +33,38 @@ CHOICES: dict[str, tuple[str, ...]] = {
 
 def build_run_config(cfg: DictConfig) -> RunConfig:
     """Convert and validate; raises ConfigError (or OmegaConf's errors) naming the bad value."""
+    check_known_keys(cfg)
     obj = OmegaConf.to_object(cfg)
     if not isinstance(obj, RunConfig):  # composed without the run schema
         raise ConfigError(f"config is a {type(obj).__name__}, expected RunConfig")
     validate_choices(obj)
+    check_ranges(obj)
     return obj
+
+
+def check_known_keys(cfg: DictConfig, prefix: str = "") -> None:
+    """Refuse keys the schema does not have. ``+key=value`` adds one to a structured config
+    without complaint, so ``+lightning=sunlight`` would otherwise run in standard lighting."""
+    schema_type = OmegaConf.get_type(cfg)
+    fields = None
+    if isinstance(schema_type, type) and dataclasses.is_dataclass(schema_type):
+        fields = [f.name for f in dataclasses.fields(schema_type)]
+    for key in cfg:
+        name = f"{prefix}{key!s}"
+        if fields is not None and key not in fields:
+            raise ConfigError(
+                f"unknown key {name!r}: {getattr(schema_type, '__name__', '')} has no such "
+                f"field{suggest(str(key), fields)}"
+            )
+        node = cfg._get_node(key)
+        if node is None or node._is_none() or node._is_missing() or node._is_interpolation():
+            continue
+        if isinstance(node, DictConfig):
+            check_known_keys(node, f"{name}.")
+        elif isinstance(node, ListConfig):
+            for i, item in enumerate(node):
+                if isinstance(item, DictConfig):
+                    check_known_keys(item, f"{name}[{i}].")
 
 
 def to_yaml(cfg: RunConfig) -> str:

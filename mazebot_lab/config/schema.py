@@ -351,6 +351,7 @@ class RunConfig:
     task: TaskConfig = field(default_factory=TaskConfig)
     seed: int = 0
     dry_run: bool = False
+    overwrite: bool = False  # replace a run already in the run directory
 
 
 GROUPS: dict[str, type] = {

@@ -13,6 +13,16 @@ from mazebot_lab.errors import BadInputError
 
 RESULTS_CSV = "results.csv"
 RESULTS_PARQUET = "results.parquet"
+SWEEP_CONFIG = "multirun.yaml"  # Hydra writes it into every sweep directory when it starts
+
+
+def check_sweep_dir(sweep_dir: Path) -> None:
+    """Refuse what is no sweep directory (a run directory, outputs/, any other folder)."""
+    if not sweep_dir.is_dir():
+        raise BadInputError(f"sweep directory not found: '{sweep_dir}'")
+    if not (sweep_dir / SWEEP_CONFIG).is_file():
+        what = "a run directory" if (sweep_dir / ".hydra").is_dir() else "no sweep directory"
+        raise BadInputError(f"'{sweep_dir}' is {what}: it has no {SWEEP_CONFIG}")
 
 
 def job_dirs(sweep_dir: Path) -> list[Path]:
@@ -65,8 +75,7 @@ def job_row(job_dir: Path) -> dict[str, Any]:
 
 def aggregate(sweep_dir: Path) -> pd.DataFrame:
     """Build the table and write results.csv and results.parquet into the sweep directory."""
-    if not sweep_dir.is_dir():
-        raise BadInputError(f"sweep directory not found: '{sweep_dir}'")
+    check_sweep_dir(sweep_dir)
     jobs = job_dirs(sweep_dir)
     if not jobs:
         raise BadInputError(f"'{sweep_dir}' holds no sweep jobs (no */.hydra/overrides.yaml)")

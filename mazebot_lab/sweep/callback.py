@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -13,7 +14,7 @@ from hydra.experimental.callback import Callback
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from mazebot_lab.sweep.aggregate import aggregate
+from mazebot_lab.sweep.aggregate import RESULTS_CSV, aggregate
 from mazebot_lab.sweep.progress import sweep_progress, write_total
 
 # Sweepers whose jobs are the product of the sweep lists (Hydra's basic one and ours).
@@ -23,12 +24,35 @@ BASIC_SWEEPERS = (
 )
 
 
+@dataclass(frozen=True)
+class SweepErrors:
+    """A sweep some of whose jobs could not run (outcome ``error``)."""
+
+    errors: int
+    jobs: int
+    table: Path
+
+    def __str__(self) -> str:
+        return (
+            f"{self.errors} of {self.jobs} sweep jobs could not run (outcome error); "
+            f"their errors are in {self.table}"
+        )
+
+
+# The sweeps of this process whose jobs errored, for the command's exit status: Hydra turns a
+# callback's exception into a warning, so it cannot be raised from here.
+ERRORED_SWEEPS: list[SweepErrors] = []
+
+
 class AggregateResults(Callback):
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)
         table = aggregate(sweep_dir)
         done = table["outcome"].value_counts().to_dict() if "outcome" in table else {}
-        print(f"sweep: {len(table)} jobs {done} -> {sweep_dir / 'results.csv'}")
+        print(f"sweep: {len(table)} jobs {done} -> {sweep_dir / RESULTS_CSV}")
+        errors = int(done.get("error", 0))
+        if errors:
+            ERRORED_SWEEPS.append(SweepErrors(errors, len(table), sweep_dir / RESULTS_CSV))
 
 
 def sweep_job_count(sweeper_params: dict[str, str], task_overrides: Iterable[str]) -> int | None:

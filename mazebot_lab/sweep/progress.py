@@ -13,6 +13,9 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from mazebot_lab.errors import BadInputError
+from mazebot_lab.sweep.aggregate import check_sweep_dir
+
 # Written by the sweep's first callback: how many jobs the sweep launches.
 TOTAL_FILE = "sweep_total.json"
 
@@ -78,8 +81,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("sweep_dir", type=Path)
     args = parser.parse_args(argv)
-    if not args.sweep_dir.is_dir():
-        print(f"error: sweep directory not found: '{args.sweep_dir}'", file=sys.stderr)
+    try:
+        check_sweep_dir(args.sweep_dir)
+    except BadInputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 2
     print(sweep_progress(args.sweep_dir).line())
     return 0
