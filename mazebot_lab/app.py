@@ -20,7 +20,8 @@ from omegaconf import DictConfig
 
 from mazebot_lab.config.build import build_run_config, config_errors, one_line
 from mazebot_lab.config.store import register
-from mazebot_lab.errors import BadInputError
+from mazebot_lab.errors import BadInputError, RunInterrupted
+from mazebot_lab.interruption import signal_name
 from mazebot_lab.run_dir import cannot_make, claim_run_dir
 from mazebot_lab.runner import run_job
 from mazebot_lab.sweep.callback import ERRORED_SWEEPS
@@ -69,6 +70,8 @@ def main() -> None:
         if _started or exc.filename is None:
             _internal(exc)
         _fail(EXIT_BAD_INPUT, f"error: {cannot_make(str(exc.filename), exc)}")
+    except RunInterrupted as stop:
+        _fail(128 + stop.signum, f"interrupted by {signal_name(stop.signum)}")
     except KeyboardInterrupt:
         _fail(130, "interrupted")
     except Exception as exc:

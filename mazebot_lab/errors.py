@@ -31,3 +31,12 @@ class PlannerLoadError(BadInputError):
 
 class InvalidPlanError(MazebotError):
     """A planner's output that fails validation; a run records it as outcome invalid_plan."""
+
+
+class RunInterrupted(SystemExit):
+    """SIGINT or SIGTERM stopped a run; it exits with status 128 + the signal number once the
+    run has closed its log and written its summary (outcome interrupted)."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(128 + signum)
+        self.signum = signum

@@ -13,20 +13,18 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from mazebot_lab.backends.replay import ReplayReport, replay_log
+from mazebot_lab.backends.replay import ReplayReport, maze_from_layout, replay_log
 from mazebot_lab.errors import BadInputError
-from mazebot_lab.geometry import Cell
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import load_log
 from mazebot_lab.logs.recorder import git_commit
 from mazebot_lab.logs.topics import CAMERA_POSE, MAZE, TRUTH_POSE
-from mazebot_lab.maze.model import Maze
 
 EXIT_AGREED, EXIT_DIVERGED, EXIT_BAD_INPUT = 0, 1, 2
+UNKNOWN_OUTCOME = "unknown (not in the log, and no summary.json beside it)"
 
 
 def describe(report: ReplayReport) -> str:
@@ -35,7 +33,7 @@ def describe(report: ReplayReport) -> str:
     part = " (truncated log: its whole ticks)" if report.truncated else ""
     head = (
         f"{report.path}: replayed {report.ticks} ticks{part}{changed}; "
-        f"recorded outcome {report.recorded_outcome}"
+        f"recorded outcome {report.recorded_outcome or UNKNOWN_OUTCOME}"
     )
     first = report.first_divergence
     if first is None:
@@ -66,7 +64,7 @@ def plot_replay(report: ReplayReport, out_path: Path) -> None:
     topics = load_log(report.path, (MAZE, TRUTH_POSE, CAMERA_POSE))
     if MAZE not in topics or not len(topics[MAZE]):
         raise LogError(f"log {str(report.path)!r} has no {MAZE} topic to draw the maze from")
-    maze = _maze(topics[MAZE].iloc[0].to_dict())
+    maze = maze_from_layout(topics[MAZE].iloc[0].to_dict())
     poses = topics.get(TRUTH_POSE, topics.get(CAMERA_POSE))
     size = max(4.0, min(10.0, 0.6 * max(maze.width, maze.height)))
     fig, ax = plt.subplots(figsize=(size + 2.5, size))  # room for the legend on the right
@@ -96,29 +94,6 @@ def plot_replay(report: ReplayReport, out_path: Path) -> None:
         fig.savefig(out_path, dpi=110)
     finally:
         plt.close(fig)
-
-
-def _maze(layout: dict[str, object]) -> Maze:
-    """The Maze of a /maze message (walls only matter for the drawing)."""
-    goals = layout.get("goals") or []
-    start = layout.get("start")
-    try:
-        return Maze(
-            int(layout["width"]),  # type: ignore[call-overload]
-            int(layout["height"]),  # type: ignore[call-overload]
-            np.asarray(layout["h_walls"], dtype=bool),
-            np.asarray(layout["v_walls"], dtype=bool),
-            name=str(layout.get("name", "unnamed")),
-            start=_cell(start) if isinstance(start, list) else None,
-            goals=tuple(_cell(g) for g in goals) if isinstance(goals, list) else (),
-        )
-    except (KeyError, TypeError, ValueError) as e:
-        raise LogError(f"the {MAZE} message is not a maze layout: {e}") from None
-
-
-def _cell(pair: list[Any]) -> Cell:
-    x, y = pair
-    return int(x), int(y)
 
 
 def _parser() -> argparse.ArgumentParser:

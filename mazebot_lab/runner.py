@@ -13,9 +13,10 @@ import pandas as pd
 
 from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
-from mazebot_lab.errors import BadInputError, InvalidPlanError
+from mazebot_lab.errors import BadInputError, InvalidPlanError, RunInterrupted
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
+from mazebot_lab.interruption import mark_interrupted
 from mazebot_lab.logs.recorder import Recorder, install_signal_close
 from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
@@ -77,7 +78,14 @@ def run(cfg: RunConfig, run_dir: Path, base_dir: Path, show_maze: bool = True) -
                 )
             )
         if not cfg.dry_run:
-            drive(cfg, maze, task, planner, tables, summary, run_dir)
+            try:
+                drive(cfg, maze, task, planner, tables, summary, run_dir)
+            except RunInterrupted as stop:  # the log is closed: say how far it got, then stop
+                log = run_dir / "run.mcap" if cfg.backend.record else None
+                mark_interrupted(summary, stop.signum, log)
+                summary.wall_time_s = time.perf_counter() - wall_start
+                summary.write(run_dir)
+                raise
     summary.wall_time_s = time.perf_counter() - wall_start
     summary.write(run_dir)
     return summary
@@ -92,11 +100,20 @@ def replay(cfg: RunConfig, run_dir: Path) -> Summary:
         raise BadInputError("backend=replay needs the log to replay: backend.log=RUN.mcap")
     report = replay_log(cfg.backend.log)
     print(describe(report))
+    task = report.recorded_task
     summary = Summary(
-        outcome=report.recorded_outcome,
+        outcome=report.recorded_outcome or "unknown",
         reached_target=report.recorded_outcome == "reached_target",
         sim_time_s=round(report.end_t_s, 6),
         frames=report.ticks,
+        start=None if task.start is None else list(task.start),
+        heading=None if task.heading is None else task.heading.name,
+        target=None if task.target is None else list(task.target),
+        final_cell=None if task.final_cell is None else list(task.final_cell),
+        reason=None
+        if report.recorded_outcome
+        else "the log does not record how its run ended"
+        + (" (it is truncated)" if report.truncated else ""),
         maze=report.config.maze.name,
         seed=report.config.seed,
         planner=report.config.planner.name,
@@ -132,11 +149,8 @@ def drive(
         metadata = {META_CONFIG: to_yaml(cfg), META_SEED: str(cfg.seed)}
         recorder = Recorder(run_dir / "run.mcap", metadata)
     try:
-        if recorder is None:
-            result = drive_sim(maze, cfg, task, planner, tables, rng, None)
-        else:
-            with install_signal_close(recorder):
-                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder)
+        with install_signal_close(recorder):
+            result = drive_sim(maze, cfg, task, planner, tables, rng, recorder)
     finally:
         if recorder is not None:
             recorder.close()

@@ -17,7 +17,9 @@ OUTCOMES = (
     "lost",
     "invalid_plan",
     "planned",
+    "interrupted",  # stopped by SIGINT or SIGTERM; sim_time_s and frames say how far it got
     "error",  # a sweep job with bad input or an internal fault (see `error`)
+    "unknown",  # a replayed log that does not record how its run ended (truncated)
 )
 
 

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
+from subprocesses import clean_env, python_m
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -268,3 +271,126 @@ def test_a_looping_student_planner_is_an_invalid_plan_after_its_timeout(tmp_path
     assert s["reason"] == f"planner '{entry}' took longer than 2 s (its last output: searching)"
     assert "searching\n" not in proc.stdout  # its output went to the file, not the terminal
     assert (tmp_path / "run" / "planner_output.txt").stat().st_size > 0
+
+
+# ------------------------------------------------------------------ logs: replay, signals, report
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A driven, recorded lab1 run that reaches its target."""
+    out = tmp_path_factory.mktemp("driven") / "lab1"
+    proc = python_m("mazebot_lab", "maze=lab1", f"hydra.run.dir={out}")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads((out / "summary.json").read_text())["outcome"] == "reached_target"
+    return out
+
+
+def test_a_truncated_log_replays_with_its_task_and_no_invented_outcome(
+    driven: Path, tmp_path: Path
+) -> None:
+    recorded = json.loads((driven / "summary.json").read_text())
+    log = driven / "run.mcap"
+    whole = tmp_path / "whole"
+    proc = python_m("mazebot_lab", "backend=replay", f"backend.log={log}", f"hydra.run.dir={whole}")
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads((whole / "summary.json").read_text())
+    for key in ("outcome", "start", "heading", "target", "final_cell"):
+        assert s[key] == recorded[key], key
+    data = (driven / "run.mcap").read_bytes()
+    cut = tmp_path / "cut" / "run.mcap"  # a copy elsewhere: no summary.json beside it
+    cut.parent.mkdir()
+    cut.write_bytes(data[: len(data) * 6 // 10])
+    proc = python_m("mazebot_lab.replay", str(cut))
+    assert proc.returncode in (0, 1), proc.stderr
+    head = proc.stdout.splitlines()[0]
+    assert "(truncated log: its whole ticks)" in head
+    assert head.endswith("recorded outcome unknown (not in the log, and no summary.json beside it)")
+    out = tmp_path / "replayed"
+    proc = python_m("mazebot_lab", "backend=replay", f"backend.log={cut}", f"hydra.run.dir={out}")
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "unknown" and not s["reached_target"]
+    assert s["reason"] == "the log does not record how its run ended (it is truncated)"
+    assert (s["start"], s["heading"], s["target"]) == (
+        recorded["start"],
+        recorded["heading"],
+        recorded["target"],
+    )
+    assert s["final_cell"] is not None and s["final_cell"] != recorded["final_cell"]
+
+
+@pytest.mark.parametrize(("signum", "status"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_run_stopped_by_a_signal_writes_its_summary(
+    tmp_path: Path, signum: int, status: int
+) -> None:
+    run = tmp_path / "run"
+    # every link message lost: the robot waits in its start cell for the whole sim time
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "mazebot_lab",
+            "maze=lab5",
+            "backend.link.loss_rate=1.0",
+            "backend.max_sim_time_s=3000",
+            f"hydra.run.dir={run}",
+        ],
+        cwd=ROOT,
+        env=clean_env(),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while not (run / "run.mcap").exists() and time.monotonic() < deadline:
+        assert proc.poll() is None, "the run ended before its log was opened"
+        time.sleep(0.05)
+    time.sleep(1.0)
+    proc.send_signal(signum)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == status, stderr
+    assert stderr.strip().splitlines()[-1] == f"interrupted by {signal.Signals(signum).name}"
+    s = summary(tmp_path)
+    assert s["outcome"] == "interrupted"
+    assert s["reason"] == f"stopped by {signal.Signals(signum).name}"
+    assert 0 < s["sim_time_s"] < 3000  # type: ignore[operator]
+    assert s["frames"] > 0  # type: ignore[operator]
+    assert s["final_cell"] == s["start"] == [0, 0]
+
+
+@pytest.mark.parametrize(
+    ("overrides", "what"),
+    [
+        (("dry_run=true",), "is a dry run: it has no run.mcap to report on"),
+        (
+            ("planner=student", "planner.entry=tests/data/planners/wrong_end.py:plan"),
+            "is a run whose plan was invalid: it has no run.mcap to report on",
+        ),
+    ],
+)
+def test_report_on_a_run_without_a_log_is_one_error_line(
+    tmp_path: Path, overrides: tuple[str, ...], what: str
+) -> None:
+    assert cli(tmp_path, *overrides).returncode == 0
+    proc = python_m("mazebot_lab.report", str(tmp_path / "run"))
+    assert proc.returncode == 2
+    assert (
+        proc.stderr == f"error: '{tmp_path / 'run'}' {what} (only driven, recorded runs have one)\n"
+    )
+
+
+def test_report_on_a_folder_that_is_neither_run_nor_sweep(tmp_path: Path) -> None:
+    proc = python_m("mazebot_lab.report", str(tmp_path))
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"error: '{tmp_path}' is neither a run directory")
+
+
+@pytest.mark.slow
+def test_a_killed_runs_log_gets_the_run_report(driven: Path, tmp_path: Path) -> None:
+    killed = tmp_path / "killed"  # SIGKILL: a log and no summary.json
+    killed.mkdir()
+    (killed / "run.mcap").write_bytes((driven / "run.mcap").read_bytes())
+    proc = python_m("mazebot_lab.report", str(killed), timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert (killed / "report" / "run_report.html").stat().st_size > 10_000

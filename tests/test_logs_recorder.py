@@ -19,6 +19,7 @@ from hypothesis import given, settings
 from mcap.records import Channel, Schema
 
 from mazebot_lab import __version__
+from mazebot_lab.errors import RunInterrupted
 from mazebot_lab.geometry import CELL_M, POST_M, Pose
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, RawMessage, load_log, read_metadata
@@ -342,21 +343,18 @@ def test_the_file_is_flushed_within_the_flush_interval(tmp_path: Path) -> None:
     rec.close()
 
 
-@pytest.mark.parametrize(
-    ("signum", "raised"), [(signal.SIGTERM, SystemExit), (signal.SIGINT, KeyboardInterrupt)]
-)
+@pytest.mark.parametrize(("signum", "status"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_sigterm_and_sigint_close_the_log_and_restore_the_handlers(
-    tmp_path: Path, signum: int, raised: type[BaseException]
+    tmp_path: Path, signum: int, status: int
 ) -> None:
     path = tmp_path / "signalled.mcap"
     before = signal.getsignal(signum)
     rec = Recorder(path, META)
-    with pytest.raises(raised) as caught, install_signal_close(rec):
+    with pytest.raises(RunInterrupted) as caught, install_signal_close(rec):
         rec.write_event(0, "start")
         os.kill(os.getpid(), signum)
         time.sleep(1)  # the handler runs before this returns
-    if isinstance(caught.value, SystemExit):
-        assert caught.value.code == 143
+    assert caught.value.signum == signum and caught.value.code == status
     assert rec.closed
     assert signal.getsignal(signum) is before
     reader = LogReader(path)

@@ -16,9 +16,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
+import numpy as np
+
 from mazebot_lab.config.from_log import run_config_from_yaml
 from mazebot_lab.config.schema import RunConfig
-from mazebot_lab.errors import ConfigError
+from mazebot_lab.errors import ConfigError, TaskError
+from mazebot_lab.geometry import Cell, Heading
+from mazebot_lab.host.task import resolve_task
 from mazebot_lab.link.messages import (
     HostMessage,
     NoChange,
@@ -33,16 +37,20 @@ from mazebot_lab.link.messages import (
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, load_log, require_mazebot_log
 from mazebot_lab.logs.topics import (
+    CAMERA_POSE,
     CONTROL_STATE,
     ENCODERS,
     EVENTS,
     LINK,
     MAGNETOMETER,
+    MAZE,
     META_CONFIG,
     META_GIT_COMMIT,
     REFLECTANCE,
     TOPICS,
+    TRUTH_POSE,
 )
+from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
@@ -87,6 +95,17 @@ class Divergence:
 
 
 @dataclass(frozen=True)
+class RecordedTask:
+    """The recorded run's task, as the run resolved it from its config and maze, and the cell
+    its last recorded pose is in (None where the log does not tell)."""
+
+    start: Cell | None
+    heading: Heading | None
+    target: Cell | None
+    final_cell: Cell | None
+
+
+@dataclass(frozen=True)
 class ReplayReport:
     """What a replay found. ``divergences`` holds one entry per differing tick."""
 
@@ -97,7 +116,8 @@ class ReplayReport:
     field_counts: dict[str, int]  # differing ticks per field
     truncated: bool  # the log ended before its footer (only its whole ticks were replayed)
     overrides: tuple[str, ...]
-    recorded_outcome: str  # the recorded run's outcome (summary.OUTCOMES)
+    recorded_outcome: str | None  # the recorded run's outcome (summary.OUTCOMES); None: unknown
+    recorded_task: RecordedTask  # where the recorded run started, aimed and ended
     recorded_commit: str | None  # the git commit the log was recorded at, when known
     config: RunConfig = field(repr=False)
 
@@ -157,7 +177,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         ControlTables.from_config(cfg.controller), cfg.localization, cfg.robot
     )
     truncated = _is_truncated(path)
-    topics = load_log(path, (*REQUIRED_TOPICS, LINK, EVENTS))
+    topics = load_log(path, (*REQUIRED_TOPICS, LINK, EVENTS, MAZE, TRUTH_POSE, CAMERA_POSE))
     missing = [t for t in REQUIRED_TOPICS if t not in topics]
     if missing:
         state = "truncated " if truncated else ""
@@ -188,6 +208,7 @@ def replay_log(path: Path | str, overrides: Sequence[str] = ()) -> ReplayReport:
         truncated=truncated,
         overrides=tuple(overrides),
         recorded_outcome=recorded_outcome(path, topics.get(EVENTS)),
+        recorded_task=recorded_task(cfg, topics),
         recorded_commit=metadata.get(META_GIT_COMMIT),
         config=cfg,
     )
@@ -332,9 +353,53 @@ def _replayed_values(out: TickOutput) -> dict[str, Any]:
     }
 
 
-def recorded_outcome(path: Path, events: pd.DataFrame | None) -> str:
+def recorded_task(cfg: RunConfig, topics: dict[str, pd.DataFrame]) -> RecordedTask:
+    """Start, heading and target as the recorded run resolved them (its config and its
+    /maze), and the cell of the last recorded pose (truth, else camera)."""
+    start = heading = target = None
+    layout = topics.get(MAZE)
+    if layout is not None and len(layout):
+        try:
+            task = resolve_task(maze_from_layout(layout.iloc[0].to_dict()), cfg.maze, cfg.task)
+        except (LogError, TaskError):
+            pass  # a layout or a task this version cannot read: the fields stay unknown
+        else:
+            start, heading, target = task.start, task.heading, task.target
+    final_cell = None
+    poses = topics.get(TRUTH_POSE, topics.get(CAMERA_POSE))
+    if poses is not None and len(poses) and {"cell_x", "cell_y"} <= set(poses.columns):
+        last = poses.iloc[-1]
+        final_cell = (int(last["cell_x"]), int(last["cell_y"]))
+    return RecordedTask(start, heading, target, final_cell)
+
+
+def maze_from_layout(layout: dict[str, object]) -> Maze:
+    """The Maze of a /maze message."""
+    goals = layout.get("goals") or []
+    start = layout.get("start")
+    try:
+        return Maze(
+            int(layout["width"]),  # type: ignore[call-overload]
+            int(layout["height"]),  # type: ignore[call-overload]
+            np.asarray(layout["h_walls"], dtype=bool),
+            np.asarray(layout["v_walls"], dtype=bool),
+            name=str(layout.get("name", "unnamed")),
+            start=_cell(start) if isinstance(start, list) else None,
+            goals=tuple(_cell(g) for g in goals) if isinstance(goals, list) else (),
+        )
+    except (KeyError, TypeError, ValueError) as e:
+        raise LogError(f"the {MAZE} message is not a maze layout: {e}") from None
+
+
+def _cell(pair: list[Any]) -> Cell:
+    x, y = pair
+    return int(x), int(y)
+
+
+def recorded_outcome(path: Path, events: pd.DataFrame | None) -> str | None:
     """The recorded run's outcome: reached_target if the log has a target_reached event,
-    else the outcome in the summary.json next to the log, else timeout."""
+    else the outcome in the summary.json next to the log, else None: not known (a
+    truncated or recovered log lacks its last second and has no summary beside it)."""
     if (
         events is not None
         and "type" in events.columns
@@ -345,5 +410,5 @@ def recorded_outcome(path: Path, events: pd.DataFrame | None) -> str:
     try:
         outcome = json.loads(summary_path.read_text()).get("outcome")
     except (OSError, ValueError, AttributeError):
-        return "timeout"
-    return outcome if outcome in OUTCOMES else "timeout"
+        return None
+    return outcome if outcome in OUTCOMES else None

@@ -24,6 +24,7 @@ import numpy as np
 from mcap.writer import CompressionType, Writer
 
 from mazebot_lab import __version__
+from mazebot_lab.errors import RunInterrupted
 from mazebot_lab.geometry import CELL_M, Cell, Pose
 from mazebot_lab.logs import scene
 from mazebot_lab.logs.errors import LogError
@@ -172,9 +173,7 @@ class Recorder:
     def _close_for_signal(self, signum: int) -> None:
         self._pending_signal = None
         self.close()
-        if signum == signal.SIGINT:
-            raise KeyboardInterrupt
-        raise SystemExit(128 + signum)
+        raise RunInterrupted(signum)
 
     # ------------------------------------------------------------------ messages
 
@@ -350,9 +349,9 @@ class Recorder:
 
 
 @contextmanager
-def install_signal_close(recorder: Recorder) -> Iterator[None]:
-    """While active, SIGINT and SIGTERM close the log properly, then raise KeyboardInterrupt
-    (SIGINT) or exit with status 143 (SIGTERM). The previous handlers come back on exit.
+def install_signal_close(recorder: Recorder | None) -> Iterator[None]:
+    """While active, SIGINT and SIGTERM close the log properly (if there is one), then raise
+    RunInterrupted (exit status 130 or 143). The previous handlers come back on exit.
 
     Signals can only be handled in the main thread; elsewhere this does nothing and the
     caller's ``finally`` (or the recorder's ``with``) closes the log.
@@ -364,6 +363,8 @@ def install_signal_close(recorder: Recorder) -> Iterator[None]:
     previous = {s: signal.getsignal(s) for s in signals}
 
     def close_on_signal(signum: int, frame: FrameType | None) -> None:
+        if recorder is None:
+            raise RunInterrupted(signum)
         recorder._on_signal(signum)
 
     for s in signals:

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse
 
-from mazebot_lab.errors import InvalidPlanError, PlannerLoadError, TaskError
+from mazebot_lab.errors import InvalidPlanError, PlannerLoadError, RunInterrupted, TaskError
 from mazebot_lab.geometry import Cell
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.planning.actions import heading_towards
@@ -33,8 +33,8 @@ def call_planner(plan: PlanFn, adjacency: Adjacency, start: int, target: int) ->
     (the reason names the file and line of the routine's code that raised, where known)."""
     try:
         return plan(_read_only_copy(adjacency), start, target)
-    except (InvalidPlanError, PlannerLoadError):
-        raise  # from a planner in a child process (process.py): complete as they are
+    except (InvalidPlanError, PlannerLoadError, RunInterrupted):
+        raise  # from a planner in a child process (process.py), or a signal: as they are
     except (Exception, SystemExit) as exc:  # SystemExit too: a student's exit() must not end a run
         raise InvalidPlanError(
             f"planner raised {describe_exception(exc)}{where_raised(exc)}"

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from mazebot_lab.errors import BadInputError
-from mazebot_lab.report.notebooks import ALL_NOTEBOOKS, build_report
+from mazebot_lab.report.notebooks import ALL_NOTEBOOKS, NotebookFailed, build_report
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,6 +27,9 @@ def main(argv: list[str] | None = None) -> int:
     except BadInputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except NotebookFailed as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     for page in pages:
         print(f"{page.name}: {page.html}")
     return 0

@@ -15,9 +15,13 @@ from pathlib import Path
 
 import nbformat
 
-from mazebot_lab.errors import BadInputError
-from mazebot_lab.report.run_data import SUMMARY_FILE
+from mazebot_lab import errors
+from mazebot_lab.errors import BadInputError, MazebotError
+from mazebot_lab.logs.errors import LogError
+from mazebot_lab.logs.loader import require_mazebot_log
+from mazebot_lab.report.run_data import LOG_FILE, SUMMARY_FILE, read_summary
 from mazebot_lab.report.sweep_data import load_results
+from mazebot_lab.sweep.aggregate import RESULTS_CSV, RESULTS_PARQUET, SWEEP_CONFIG
 
 INPUT_ENV = "MAZEBOT_REPORT_INPUT"
 NOTEBOOKS_ENV = "MAZEBOT_NOTEBOOKS_DIR"
@@ -36,6 +40,15 @@ SWEEP_NOTEBOOKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "sensor_calibration": ((), ("calibration", "paper_results")),
 }
 ALL_NOTEBOOKS = (*RUN_NOTEBOOKS, *SWEEP_NOTEBOOKS)
+# The exception names a notebook's kernel reports for bad input (errors.BadInputError's kind).
+BAD_INPUT_NAMES = frozenset(
+    {LogError.__name__}
+    | {
+        name
+        for name, value in vars(errors).items()
+        if isinstance(value, type) and issubclass(value, BadInputError)
+    }
+)
 
 
 def notebooks_dir() -> Path:
@@ -47,13 +60,37 @@ def notebooks_dir() -> Path:
 
 
 def is_run_dir(path: Path) -> bool:
-    return (path / SUMMARY_FILE).is_file()
+    """A run directory: a summary, or only a log (a run killed before it wrote its summary)."""
+    return (path / SUMMARY_FILE).is_file() or (path / LOG_FILE).is_file()
+
+
+def check_run_input(run_dir: Path) -> None:
+    """Refuse, before any notebook runs, a run with no log of its own to report on."""
+    if (run_dir / LOG_FILE).is_file():
+        require_mazebot_log(run_dir / LOG_FILE)  # a LogError (bad input) for any other file
+        return
+    summary = read_summary(run_dir)
+    outcome = summary.get("outcome")
+    what = {
+        "planned": "a dry run",
+        "invalid_plan": "a run whose plan was invalid",
+        "error": "a run that could not be carried out",
+    }.get(str(outcome), f"a {summary.get('backend') or 'run'} run with outcome {outcome!r}")
+    raise BadInputError(
+        f"'{run_dir}' is {what}: it has no {LOG_FILE} to report on "
+        "(only driven, recorded runs have one)"
+    )
 
 
 def notebooks_for(input_dir: Path) -> list[str]:
     """The notebooks that fit a run directory or a sweep directory (by its columns)."""
     if is_run_dir(input_dir):
         return list(RUN_NOTEBOOKS)
+    if not any((input_dir / f).is_file() for f in (SWEEP_CONFIG, RESULTS_PARQUET, RESULTS_CSV)):
+        raise BadInputError(
+            f"'{input_dir}' is neither a run directory ({SUMMARY_FILE} or {LOG_FILE}) nor a "
+            f"sweep directory ({SWEEP_CONFIG} or a results table)"
+        )
     table = load_results(input_dir)
     experiments = set(table["experiment"].dropna().astype(str)) if "experiment" in table else set()
     return [
@@ -103,6 +140,23 @@ def to_html(nb: nbformat.NotebookNode) -> str:
     return str(body)
 
 
+def _execute_reporting(name: str, nb: nbformat.NotebookNode, cwd: Path) -> None:
+    """Execute; a notebook that stops on bad input says so in one line, not a traceback."""
+    from nbclient.exceptions import CellExecutionError
+
+    try:
+        execute(nb, cwd)
+    except CellExecutionError as exc:
+        message = " ".join(str(exc.evalue).split())
+        if exc.ename in BAD_INPUT_NAMES:
+            raise BadInputError(message) from None
+        raise NotebookFailed(f"notebook {name} failed: {exc.ename}: {message}") from None
+
+
+class NotebookFailed(MazebotError):
+    """A notebook's cell raised something other than bad input (an internal fault)."""
+
+
 @dataclass(frozen=True)
 class ReportPage:
     name: str
@@ -126,12 +180,14 @@ def build_report(
             f"no notebook fits '{input_dir}': its results table has none of the columns "
             f"{sorted({c for cols, _ in SWEEP_NOTEBOOKS.values() for c in cols})}"
         )
+    if is_run_dir(input_dir) and any(n in RUN_NOTEBOOKS for n in chosen):
+        check_run_input(input_dir)
     out = out_dir if out_dir is not None else input_dir / "report"
     out.mkdir(parents=True, exist_ok=True)
     pages = []
     for name in chosen:
         nb = read_notebook(name, input_dir)
-        execute(nb, out)
+        _execute_reporting(name, nb, out)
         page = out / f"{name}.html"
         page.write_text(to_html(nb))
         pages.append(ReportPage(name, page))

@@ -68,9 +68,10 @@ def maze_from_log(record: pd.Series) -> Maze:
 
 
 def load_run(run_dir: Path) -> RunData:
-    """Read a run directory: summary.json and run.mcap (BadInputError if either is missing)."""
-    summary = read_summary(run_dir)
+    """Read a run directory: summary.json and run.mcap (BadInputError if the log is missing;
+    a run killed before it wrote its summary has only the log, and an empty summary)."""
     log = run_dir / LOG_FILE
+    summary = read_summary(run_dir) if (run_dir / SUMMARY_FILE).exists() or not log.exists() else {}
     if not log.exists():
         raise BadInputError(
             f"run '{run_dir}' has no {LOG_FILE} (outcome {summary.get('outcome')!r}): "
