@@ -70,6 +70,10 @@ def main() -> None:
         if _started or exc.filename is None:
             _internal(exc)
         _fail(EXIT_BAD_INPUT, f"error: {cannot_make(str(exc.filename), exc)}")
+    except (ValueError, TypeError) as exc:  # before the task: Hydra refusing an override
+        if _started:
+            _internal(exc)
+        _fail(EXIT_BAD_INPUT, f"error: {one_line(exc)}")
     except RunInterrupted as stop:
         _fail(128 + stop.signum, f"interrupted by {signal_name(stop.signum)}")
     except KeyboardInterrupt:
