@@ -33,7 +33,6 @@ from mazebot_lab.sim.world import build_space
 
 HERE = Path(__file__).resolve().parent
 LENGTH_CELLS = 6
-Y_THRESHOLD_UT = -300.0
 SPEED_MPS = 0.12
 LATERAL_CM = (-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0)
 
@@ -69,9 +68,12 @@ def crossings_m(cfg: RunConfig) -> np.ndarray:
 
 
 def dip_windows(
-    cfg: RunConfig, seed: int, threshold_uT: float = Y_THRESHOLD_UT
+    cfg: RunConfig, seed: int, threshold_uT: float | None = None
 ) -> list[dict[str, object]]:
-    """Noise-free: the runs of y < threshold along the line, as s ranges around each border."""
+    """Noise-free: the runs of y < threshold along the line, as s ranges around each border
+    (threshold: the border's, controller.border.y_threshold_uT, unless given)."""
+    if threshold_uT is None:
+        threshold_uT = cfg.controller.border.y_threshold_uT
     rng = np.random.default_rng(seed)
     mag = Magnetometer(corridor(True), cfg.landmarks, cfg.sensors.magnetometer, cfg.robot, rng)
     travel = np.arange(0.0, (LENGTH_CELLS - 1) * CELL_M, 0.0005)

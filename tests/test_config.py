@@ -8,7 +8,8 @@ import pytest
 from hydra import compose, initialize_config_module
 from omegaconf.errors import ValidationError
 
-from mazebot_lab.config.build import build_run_config, one_line
+from mazebot_lab.config.build import build_run_config, config_errors, one_line
+from mazebot_lab.config.ranges import RANGES, value_at
 from mazebot_lab.config.schema import GROUPS, RunConfig
 from mazebot_lab.config.store import register
 from mazebot_lab.errors import ConfigError
@@ -90,8 +91,25 @@ def test_bad_heading_names_the_value() -> None:
 
 
 def test_bad_choice_names_the_value_and_the_nearest() -> None:
-    with pytest.raises(ConfigError, match="did you mean 'on_and_off'"):
+    # an Enum field: composition itself refuses the value
+    with pytest.raises(config_errors()) as info:
         compose_run(["sensors.reflectance.mode=on_and_of"])
+    message = one_line(info.value)
+    assert "Invalid value 'on_and_of', expected one of [on, on_and_off]" in message
+    assert "sensors.reflectance.mode" in message
+    assert message.endswith("(did you mean 'on_and_off'?)")
+
+
+def test_every_range_names_a_numeric_schema_key() -> None:
+    cfg = RunConfig()
+    for key in RANGES:
+        assert isinstance(value_at(cfg, key), (int, float, type(None))), key
+
+
+def test_a_value_outside_its_range_names_key_value_and_range() -> None:
+    with pytest.raises(ConfigError) as info:
+        compose_run(["sensors.encoders.slip=1.0"])
+    assert str(info.value) == "sensors.encoders.slip=1.0 is outside its range [0, 1)"
 
 
 def test_inconsistent_table4_bins_are_rejected() -> None:

@@ -17,19 +17,6 @@ from mazebot_lab.config.ranges import check_ranges
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 
-# Choices for string fields whose set of values is fixed. (key, allowed values)
-CHOICES: dict[str, tuple[str, ...]] = {
-    "maze.format": ("auto", "text", "num", "maz"),
-    "maze.byte_order": ("auto", "xy", "yx"),
-    "planner.name": ("bfs", "dijkstra", "astar", "student", "process"),
-    "backend.name": ("sim", "serial", "simavr", "replay"),
-    "controller.implementation": ("python", "firmware"),
-    "localization.strategy": ("y_and_posts", "y_and_z"),
-    "sensors.reflectance.mode": ("on", "on_and_off"),
-    "landmarks.orientation": ("along_border", "across_border", "vertical"),
-    "landmarks.borders": ("all", "open"),
-}
-
 
 def build_run_config(cfg: DictConfig) -> RunConfig:
     """Convert and validate; raises ConfigError (or OmegaConf's errors) naming the bad value."""
@@ -37,7 +24,6 @@ def build_run_config(cfg: DictConfig) -> RunConfig:
     obj = OmegaConf.to_object(cfg)
     if not isinstance(obj, RunConfig):  # composed without the run schema
         raise ConfigError(f"config is a {type(obj).__name__}, expected RunConfig")
-    validate_choices(obj)
     check_ranges(obj)
     return obj
 
@@ -72,22 +58,6 @@ def to_yaml(cfg: RunConfig) -> str:
     return OmegaConf.to_yaml(OmegaConf.structured(cfg))
 
 
-def validate_choices(cfg: RunConfig) -> None:
-    for key, allowed in CHOICES.items():
-        value: object = cfg
-        for part in key.split("."):
-            value = getattr(value, part)
-        check_choice(key, str(value), allowed)
-
-
-def check_choice(key: str, value: str, allowed: Iterable[str]) -> None:
-    allowed = tuple(allowed)
-    if value not in allowed:
-        raise ConfigError(
-            f"{key}={value!r} is not one of {', '.join(allowed)}{suggest(value, allowed)}"
-        )
-
-
 def suggest(value: str, candidates: Iterable[str]) -> str:
     close = difflib.get_close_matches(value, list(candidates), n=1)
     return f" (did you mean {close[0]!r}?)" if close else ""
@@ -100,6 +70,9 @@ def config_errors() -> tuple[type[BaseException], ...]:
 
 _NOISE = ("reference_type=", "object_type=", "Set the environment variable HYDRA_FULL_ERROR")
 _KEY_NOT_IN = re.compile(r"Key '(?P<key>[^']+)' not in '(?P<schema>\w+)'")
+_NOT_A_CHOICE = re.compile(
+    r"Invalid value '(?P<value>[^']*)', expected one of \[(?P<choices>[^]]*)\]"
+)
 
 
 def one_line(exc: BaseException) -> str:
@@ -123,6 +96,9 @@ def one_line(exc: BaseException) -> str:
     if match:
         fields = _schema_fields(match["schema"])
         text += suggest(match["key"], fields)
+    choice = _NOT_A_CHOICE.search(text)
+    if choice:
+        text += suggest(choice["value"], choice["choices"].split(", "))
     return text
 
 

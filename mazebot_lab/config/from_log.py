@@ -8,7 +8,8 @@ import yaml
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from mazebot_lab.config.build import one_line, validate_choices
+from mazebot_lab.config.build import one_line
+from mazebot_lab.config.ranges import check_ranges
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 
@@ -33,5 +34,5 @@ def run_config_from_yaml(text: str, overrides: Sequence[str] = ()) -> RunConfig:
         raise ConfigError(one_line(e)) from None
     if not isinstance(cfg, RunConfig):
         raise ConfigError(f"config is a {type(cfg).__name__}, expected RunConfig")
-    validate_choices(cfg)
+    check_ranges(cfg)
     return cfg

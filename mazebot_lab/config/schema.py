@@ -8,8 +8,78 @@ the field names; the paper's units (us, uT, pulses, duty 0..255) at the edges, S
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 from mazebot_lab.geometry import Heading
+
+# --------------------------------------------------------------------------- choices
+# A key whose values are a fixed set is an Enum: composition refuses any other value. Each
+# member's name is its value (what the YAML and the command line say).
+
+
+class MazeFormat(StrEnum):
+    auto = "auto"
+    text = "text"
+    num = "num"
+    maz = "maz"
+
+
+class ByteOrder(StrEnum):
+    auto = "auto"
+    xy = "xy"  # index x*16+y
+    yx = "yx"  # index y*16+x
+
+
+class PlannerName(StrEnum):
+    bfs = "bfs"
+    dijkstra = "dijkstra"
+    astar = "astar"
+    student = "student"
+    process = "process"
+
+
+class ReflectanceMode(StrEnum):
+    on = "on"
+    on_and_off = "on_and_off"  # emitters-off reading compensated (the QTR OnAndOff idea)
+
+
+class LandmarkOrientation(StrEnum):
+    vertical = "vertical"  # north pole up
+    along_border = "along_border"
+    across_border = "across_border"
+
+
+class LandmarkBorders(StrEnum):
+    all = "all"
+    open = "open"  # only borders without a partition
+
+
+class Implementation(StrEnum):
+    python = "python"
+    firmware = "firmware"
+
+
+class Strategy(StrEnum):
+    y_and_posts = "y_and_posts"
+    y_and_z = "y_and_z"
+
+
+class PostPairing(StrEnum):
+    same_frame = "same_frame"
+    within_dip = "within_dip"
+
+
+class BorderAt(StrEnum):
+    detection = "detection"
+    midpoint = "midpoint"
+
+
+class BackendName(StrEnum):
+    sim = "sim"
+    serial = "serial"
+    simavr = "simavr"
+    replay = "replay"
+
 
 # --------------------------------------------------------------------------- maze / task
 
@@ -22,8 +92,8 @@ class MazeConfig:
     description: str = ""
     layout: str | None = None
     path: str | None = None
-    format: str = "auto"  # auto | text | num | maz
-    byte_order: str = "auto"  # .maz only: auto | xy (index x*16+y) | yx (index y*16+x)
+    format: MazeFormat = MazeFormat.auto
+    byte_order: ByteOrder = ByteOrder.auto  # .maz only
     start: list[int] | None = None
     heading: Heading | None = None
     target: list[int] | None = None
@@ -52,7 +122,7 @@ class TaskConfig:
 
 @dataclass
 class PlannerConfig:
-    name: str = "bfs"  # bfs | dijkstra | astar | student | process
+    name: PlannerName = PlannerName.bfs
     entry: str | None = None  # student only: PATH.py:function or module:function
     sparse: bool = False  # pass a scipy.sparse CSR matrix instead of a dense array
     max_dense_vertices: int = 4096  # a dense V x V matrix beyond this is refused
@@ -126,7 +196,7 @@ class ReflectanceConfig:
     proportional to the phototransistor current, so light sources add as 1/td.
     """
 
-    mode: str = "on"  # on | on_and_off (emitters-off reading compensated, the QTR OnAndOff idea)
+    mode: ReflectanceMode = ReflectanceMode.on
     # on_and_off: emitter-on/emitter-off pairs read per 20 Hz sample, their ambient-free
     # currents averaged (each pair takes about 2 timeouts, 4 ms; 4 pairs fit the 50 ms loop)
     on_and_off_pairs: int = 4
@@ -234,10 +304,10 @@ class LandmarksConfig:
     type: str = "type_a"
     moment_Am2: float = 0.5
     depth_m: float = 0.005  # of the magnet's centre below the floor
-    orientation: str = "vertical"  # vertical (north pole up) | along_border | across_border
+    orientation: LandmarkOrientation = LandmarkOrientation.vertical
     length_m: float = 0.0  # 0: a point dipole
     segments: int = 1
-    borders: str = "all"  # all | open (only borders without a partition)
+    borders: LandmarkBorders = LandmarkBorders.all
     earth_field_uT: list[float] = field(default_factory=lambda: [0.0, 20.0, -45.0])  # maze frame
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
 
@@ -277,7 +347,7 @@ class BorderConfig:
 @dataclass
 class ControllerConfig:
     name: str = "paper"
-    implementation: str = "python"  # python | firmware
+    implementation: Implementation = Implementation.python
     loop_rate_hz: float = 20.0
     spot_turns: list[SpotTurn] = field(default_factory=list)
     linear: LinearTable = field(default_factory=LinearTable)
@@ -299,18 +369,18 @@ class ControllerConfig:
 class LocalizationConfig:
     """Border detection (section 6.3); thresholds shared with the controller in its ``border``."""
 
-    strategy: str = "y_and_posts"  # y_and_posts | y_and_z
+    strategy: Strategy = Strategy.y_and_posts
     z_threshold_uT: float = 150.0  # y_and_z: z above this confirms a landmark on its own
     # Mean wheel pulses since the exit began before a border may be seen. The side sensors
     # start 9.2 - 5.5 = 3.7 cm before the next border's posts.
     min_pulses_between_borders: int = 0
     # y_and_posts: same_frame (both posts in the dip's same reading) | within_dip (each post
     # seen while y is below the threshold)
-    post_pairing: str = "within_dip"
+    post_pairing: PostPairing = PostPairing.within_dip
     # Where the entrance's pulses count from: detection (the reading that completes the
     # signal) | midpoint (within_dip: halfway between the readings that saw the first post
     # and the second, where the middle of a yawed robot's front crossed the border)
-    border_at: str = "midpoint"
+    border_at: BorderAt = BorderAt.midpoint
 
 
 # --------------------------------------------------------------------------- backend
@@ -324,7 +394,7 @@ class LinkConfig:
 
 @dataclass
 class BackendConfig:
-    name: str = "sim"  # sim | serial | simavr | replay
+    name: BackendName = BackendName.sim
     physics_rate_hz: float = 500.0
     max_sim_time_s: float = 300.0
     link: LinkConfig = field(default_factory=LinkConfig)

@@ -7,7 +7,7 @@ import shlex
 from collections.abc import Callable
 from pathlib import Path
 
-from mazebot_lab.config.schema import PlannerConfig
+from mazebot_lab.config.schema import PlannerConfig, PlannerName
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.planning.adjacency import PlanFn
 from mazebot_lab.planning.builtin import bfs, dijkstra, make_astar
@@ -19,7 +19,7 @@ _BUILTIN: dict[str, Callable[[int], PlanFn]] = {
     "dijkstra": lambda width: dijkstra,
     "astar": make_astar,
 }
-PLANNER_NAMES = (*_BUILTIN, "student", "process")
+PLANNER_NAMES = tuple(name.value for name in PlannerName)
 
 
 def get_planner(
