@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_module
+from composed import compose_run
 from omegaconf.errors import ValidationError
 
-from mazebot_lab.config.build import build_run_config, config_errors, one_line
+from mazebot_lab.config.build import config_errors, one_line
 from mazebot_lab.config.ranges import RANGES, value_at
 from mazebot_lab.config.schema import GROUPS, RunConfig
-from mazebot_lab.config.store import register
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.robot.tables import ControlTables
@@ -21,12 +21,6 @@ CONF = Path(__file__).resolve().parents[1] / "conf"
 
 def options(group: str) -> list[str]:
     return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
-
-
-def compose_run(overrides: list[str]) -> RunConfig:
-    register()
-    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
-        return build_run_config(compose("config", overrides=overrides))
 
 
 def test_every_group_of_the_design_has_options() -> None:
@@ -101,7 +95,7 @@ def test_bad_choice_names_the_value_and_the_nearest() -> None:
 
 
 def test_every_range_names_a_numeric_schema_key() -> None:
-    cfg = RunConfig()
+    cfg = compose_run([])
     for key in RANGES:
         assert isinstance(value_at(cfg, key), (int, float, type(None))), key
 
@@ -144,3 +138,16 @@ def test_a_worker_processs_traceback_is_left_out_of_the_one_line_message() -> No
         message = one_line(exc)
     assert message.startswith("In 'maze/lab3': Key 'colour' not in 'MazeConfig'")
     assert "Traceback" not in message and "x.py" not in message
+
+
+def test_the_yaml_is_the_only_source_of_the_papers_values() -> None:
+    """Tables and thresholds have no default in the schema: the YAML must give them."""
+    from omegaconf import MISSING
+
+    from mazebot_lab.config.schema import BorderConfig, ControllerConfig, LinearTable
+
+    for cls in (BorderConfig, LinearTable):
+        assert all(f.default is MISSING for f in dataclasses.fields(cls)), cls.__name__
+    controller = {f.name: f.default for f in dataclasses.fields(ControllerConfig)}
+    assert controller["front_stop_us"] is MISSING and controller["entrance_pulses"] is MISSING
+    assert compose_run([]).controller.border.y_threshold_uT == -300

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from composed import compose_run
 from fuzz import fuzz, mutated
 from hypothesis import given
 from hypothesis import strategies as st
 
 from mazebot_lab.config.build import to_yaml
-from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.link.codec import Decoder, encode
 from mazebot_lab.link.messages import NoChange, Plan, PlanFinished, PlanRequest, Resume, Stopped
@@ -105,7 +105,7 @@ def test_random_bytes_as_a_maze_file_are_refused_or_read(
 def small_log(tmp_path_factory: pytest.TempPathFactory) -> bytes:
     """A few kilobytes of a real log: metadata, the maze, events."""
     path = tmp_path_factory.mktemp("log") / "run.mcap"
-    with Recorder(path, {META_CONFIG: to_yaml(RunConfig()), META_SEED: "0"}) as rec:
+    with Recorder(path, {META_CONFIG: to_yaml(compose_run()), META_SEED: "0"}) as rec:
         rec.write_maze(Maze.empty(3, 2))
         for k in range(50):
             rec.write_event(k * 50_000_000, "plan_request", f"tick {k}")

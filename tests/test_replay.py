@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import pytest
+from composed import compose_run
 from mcap.records import Channel
 from mcap.writer import Writer
 from subprocesses import python_m
@@ -15,7 +16,6 @@ from subprocesses import python_m
 from mazebot_lab.backends.replay import COMPARED_FIELDS, replay_log
 from mazebot_lab.config.build import to_yaml
 from mazebot_lab.config.from_log import run_config_from_yaml
-from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, RawMessage, load_log, read_metadata
@@ -53,14 +53,14 @@ def assert_one_error_line(stderr: str, *needles: str) -> None:
 
 
 def test_the_logged_config_comes_back_as_it_was() -> None:
-    cfg = RunConfig()
+    cfg = compose_run()
     cfg.seed = 7
     cfg.controller.front_stop_us = 44
     assert run_config_from_yaml(to_yaml(cfg)) == cfg
 
 
 def test_overrides_change_the_logged_config() -> None:
-    cfg = run_config_from_yaml(to_yaml(RunConfig()), [ALL_KD, "controller.entrance_pulses=14"])
+    cfg = run_config_from_yaml(to_yaml(compose_run()), [ALL_KD, "controller.entrance_pulses=14"])
     assert cfg.controller.linear.table == [["KD"] * 4] * 4
     assert cfg.controller.entrance_pulses == 14
 
@@ -76,7 +76,7 @@ def test_overrides_change_the_logged_config() -> None:
 )
 def test_a_bad_override_names_the_bad_key_or_value(override: str, needle: str) -> None:
     with pytest.raises(ConfigError, match=needle):
-        run_config_from_yaml(to_yaml(RunConfig()), [override])
+        run_config_from_yaml(to_yaml(compose_run()), [override])
 
 
 # --------------------------------------------------------------------------- agreement

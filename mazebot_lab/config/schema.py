@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import StrEnum
 
+from omegaconf import MISSING
+
 from mazebot_lab.geometry import Heading
 
 # --------------------------------------------------------------------------- choices
@@ -196,39 +198,39 @@ class ReflectanceConfig:
     proportional to the phototransistor current, so light sources add as 1/td.
     """
 
-    mode: ReflectanceMode = ReflectanceMode.on
+    mode: ReflectanceMode = MISSING
     # on_and_off: emitter-on/emitter-off pairs read per 20 Hz sample, their ambient-free
     # currents averaged (each pair takes about 2 timeouts, 4 ms; 4 pairs fit the 50 ms loop)
-    on_and_off_pairs: int = 4
-    rate_hz: float = 20.0
-    timeout_us: float = 2000.0
-    resolution_us: float = 4.0  # micros() ticks on a 16 MHz AVR
-    read_noise_us: float = 3.0  # one sigma, per reading
-    gain_spread: float = 0.03  # relative, per sensor, drawn once per run
-    max_range_m: float = 0.40  # beyond this no reflected light is seen
-    beam_half_angle_rad: float = 0.26  # the emitter's cone
-    n_rays: int = 5  # rays across the cone
-    partition_intercept_us: float = 7.6
-    partition_slope_us_per_cm: float = 12.35
-    partition_far_slope_us_per_cm: float = 190.0  # beyond partition_linear_max_cm
-    partition_linear_max_cm: float = 32.0
+    on_and_off_pairs: int = MISSING
+    rate_hz: float = MISSING
+    timeout_us: float = MISSING
+    resolution_us: float = MISSING  # micros() ticks on a 16 MHz AVR
+    read_noise_us: float = MISSING  # one sigma, per reading
+    gain_spread: float = MISSING  # relative, per sensor, drawn once per run
+    max_range_m: float = MISSING  # beyond this no reflected light is seen
+    beam_half_angle_rad: float = MISSING  # the emitter's cone
+    n_rays: int = MISSING  # rays across the cone
+    partition_intercept_us: float = MISSING
+    partition_slope_us_per_cm: float = MISSING
+    partition_far_slope_us_per_cm: float = MISSING  # beyond partition_linear_max_cm
+    partition_linear_max_cm: float = MISSING
     # Posts (bare aluminium) glint: a specular return that saturates the phototransistor
     # (td near zero, erratic) while a post face is square to the beam within
     # post_glint_range_m, then fades as 1/l^3 (a small mirror: its share of the beam ~ 1/l,
     # the emitter's image ~ 1/l^2).
-    post_mean_us: float = 12.0  # median td of a square-on glint at post_glint_range_m
-    post_spread_us: float = 10.0  # its erratic spread (lognormal)
-    post_glint_range_m: float = 0.08
-    post_specular_width_rad: float = 0.12  # one-sigma roughness of the specular lobe
+    post_mean_us: float = MISSING  # median td of a square-on glint at post_glint_range_m
+    post_spread_us: float = MISSING  # its erratic spread (lognormal)
+    post_glint_range_m: float = MISSING
+    post_specular_width_rad: float = MISSING  # one-sigma roughness of the specular lobe
 
 
 @dataclass
 class MagnetometerConfig:
     """HMC5883L: three axes, read at rate_hz, in the paper's units (uT)."""
 
-    rate_hz: float = 20.0
-    noise_uT: float = 4.0  # one sigma, per axis
-    range_uT: float = 800.0  # readings clip to +-range_uT
+    rate_hz: float = MISSING
+    noise_uT: float = MISSING  # one sigma, per axis
+    range_uT: float = MISSING  # readings clip to +-range_uT
 
 
 @dataclass
@@ -248,7 +250,7 @@ class CameraConfig:
 
 @dataclass
 class SensorsConfig:
-    name: str = "paper"
+    name: str = MISSING
     reflectance: ReflectanceConfig = field(default_factory=ReflectanceConfig)
     magnetometer: MagnetometerConfig = field(default_factory=MagnetometerConfig)
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
@@ -266,16 +268,16 @@ class LightingConfig:
     toward it unless a 100 mm wall between them and the window casts a shadow.
     """
 
-    name: str = "standard"
-    ambient_td_us: float = 1.0e6  # emitter-off td in the diffuse light
-    sensor_spread: float = 0.1  # relative spread of the diffuse level between sensors
-    window_azimuth_rad: float | None = None  # maze-frame direction the light comes from
+    name: str = MISSING
+    ambient_td_us: float = MISSING  # emitter-off td in the diffuse light
+    sensor_spread: float = MISSING  # relative spread of the diffuse level between sensors
+    window_azimuth_rad: float | None = MISSING  # maze-frame direction the light comes from
     window_elevation_rad: float = 0.6  # the sun's height above the horizon
     direct_td_us: float | None = None  # emitter-off td of a sensor facing the window
     direct_half_power_rad: float = 0.5  # off-axis angle where a sensor gets half the direct light
     wall_height_m: float = 0.100
-    flicker_hz: float = 0.0  # mains lamps: 100 Hz
-    flicker_depth: float = 0.0  # relative modulation of the diffuse level
+    flicker_hz: float = MISSING  # mains lamps: 100 Hz
+    flicker_depth: float = MISSING  # relative modulation of the diffuse level
 
 
 # --------------------------------------------------------------------------- landmarks
@@ -288,10 +290,10 @@ class ClutterConfig:
     Their moments are mostly vertical, so they show mostly on z.
     """
 
-    sources_per_cell: float = 0.0  # mean number per cell (Poisson), drawn once per run
-    moment_Am2: float = 0.0  # largest moment; each source gets 0.5..1 of it
-    depth_m: float = 0.02  # below the floor
-    tilt_rad: float = 0.3  # one-sigma tilt of the moments from vertical
+    sources_per_cell: float = MISSING  # mean number per cell (Poisson), drawn once per run
+    moment_Am2: float = MISSING  # largest moment; each source gets 0.5..1 of it
+    depth_m: float = MISSING  # below the floor
+    tilt_rad: float = MISSING  # one-sigma tilt of the moments from vertical
 
 
 @dataclass
@@ -301,14 +303,14 @@ class LandmarksConfig:
     A bar of ``length_m`` along the border is ``segments`` dipoles sharing ``moment_Am2``.
     """
 
-    type: str = "type_a"
-    moment_Am2: float = 0.5
-    depth_m: float = 0.005  # of the magnet's centre below the floor
-    orientation: LandmarkOrientation = LandmarkOrientation.vertical
-    length_m: float = 0.0  # 0: a point dipole
-    segments: int = 1
-    borders: LandmarkBorders = LandmarkBorders.all
-    earth_field_uT: list[float] = field(default_factory=lambda: [0.0, 20.0, -45.0])  # maze frame
+    type: str = MISSING
+    moment_Am2: float = MISSING
+    depth_m: float = MISSING  # of the magnet's centre below the floor
+    orientation: LandmarkOrientation = MISSING
+    length_m: float = MISSING  # 0: a point dipole
+    segments: int = MISSING
+    borders: LandmarkBorders = MISSING
+    earth_field_uT: list[float] = MISSING  # maze frame
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
 
 
@@ -329,39 +331,39 @@ class SpotTurn:
 class LinearTable:
     """Table 4 (rows tdL bins, columns tdR bins) and Table 5 (duty per control action)."""
 
-    td_left_bins_us: list[list[int]] = field(default_factory=list)
-    td_right_bins_us: list[list[int]] = field(default_factory=list)
-    table: list[list[str]] = field(default_factory=list)
-    duty: dict[str, list[int]] = field(default_factory=dict)
+    td_left_bins_us: list[list[int]] = MISSING
+    td_right_bins_us: list[list[int]] = MISSING
+    table: list[list[str]] = MISSING
+    duty: dict[str, list[int]] = MISSING
 
 
 @dataclass
 class BorderConfig:
     """Border detection thresholds (section 6.3)."""
 
-    y_threshold_uT: float = -300.0
-    post_left_us: list[int] = field(default_factory=lambda: [0, 38])
-    post_right_us: list[int] = field(default_factory=lambda: [0, 39])
+    y_threshold_uT: float = MISSING
+    post_left_us: list[int] = MISSING
+    post_right_us: list[int] = MISSING
 
 
 @dataclass
 class ControllerConfig:
-    name: str = "paper"
-    implementation: Implementation = Implementation.python
-    loop_rate_hz: float = 20.0
-    spot_turns: list[SpotTurn] = field(default_factory=list)
+    name: str = MISSING
+    implementation: Implementation = MISSING
+    loop_rate_hz: float = MISSING
+    spot_turns: list[SpotTurn] = MISSING
     linear: LinearTable = field(default_factory=LinearTable)
-    forward_dir: list[int] = field(default_factory=lambda: [1, 1])
-    front_stop_us: int = 60
-    entrance_pulses: int = 15
-    plan_request_body_fraction: float = 0.5
+    forward_dir: list[int] = MISSING
+    front_stop_us: int = MISSING
+    entrance_pulses: int = MISSING
+    plan_request_body_fraction: float = MISSING
     # "The motions are always run separately" (section 4): after a spot turn the robot stands
     # until a tick brings no new pulse (the wheels stopped), at most this many ticks.
-    turn_settle_ticks: int = 20
-    turn_settle_quiet_ticks: int = 3  # stopped: this many ticks in a row without a pulse
+    turn_settle_ticks: int = MISSING
+    turn_settle_quiet_ticks: int = MISSING  # stopped: this many ticks in a row without a pulse
     # Keep direction while y shows a landmark: the side sensors see the border's posts then.
-    hold_at_borders: bool = True
-    hold_below_uT: float = -150.0  # ... while y is below this (a landmark is near)
+    hold_at_borders: bool = MISSING
+    hold_below_uT: float = MISSING  # ... while y is below this (a landmark is near)
     border: BorderConfig = field(default_factory=BorderConfig)
 
 
