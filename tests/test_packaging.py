@@ -89,7 +89,9 @@ def test_wheel_installs_into_a_fresh_venv_and_runs_from_anywhere(tmp_path: Path)
         text=True,
         timeout=120,
     )
-    assert proc.returncode == 0, proc.stderr
+    # the sweep goes on past the bad job, then exits 1 saying how many jobs could not run
+    assert proc.returncode == 1, proc.stderr
+    assert "1 of 2 sweep jobs could not run" in proc.stderr
     outcomes = sorted(
         json.loads(p.read_text())["outcome"] for p in sweep_dir.glob("*/summary.json")
     )
