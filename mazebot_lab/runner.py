@@ -14,10 +14,11 @@ import pandas as pd
 
 from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
-from mazebot_lab.errors import BadInputError, InvalidPlanError
+from mazebot_lab.errors import BadInputError, InvalidPlanError, RunInterrupted
 from mazebot_lab.firmware.select import controller_metadata
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
+from mazebot_lab.interruption import mark_interrupted
 from mazebot_lab.logs.live import LiveServer
 from mazebot_lab.logs.recorder import Recorder, epoch_ns, install_signal_close
 from mazebot_lab.logs.topics import META_CONFIG, META_SEED
@@ -61,7 +62,7 @@ def run(
     maze = load_maze(cfg.maze, base_dir)
     tables = ControlTables.from_config(cfg.controller)  # bad tables fail before anything runs
     task = resolve_task(maze, cfg.maze, cfg.task)
-    planner = RoutePlanner(maze, cfg.planner, base_dir)
+    planner = RoutePlanner(maze, cfg.planner, base_dir, run_dir)
     summary = Summary(
         outcome="planned",
         start=list(task.start),
@@ -101,7 +102,14 @@ def run(
                 )
             )
         if not cfg.dry_run:
-            drive(cfg, maze, task, planner, tables, summary, run_dir, observer)
+            try:
+                drive(cfg, maze, task, planner, tables, summary, run_dir, observer)
+            except RunInterrupted as stop:  # the log is closed: say how far it got, then stop
+                log_path = run_dir / "run.mcap" if cfg.backend.record else None
+                mark_interrupted(summary, stop.signum, log_path)
+                summary.wall_time_s = time.perf_counter() - wall_start
+                summary.write(run_dir)
+                raise
     summary.wall_time_s = time.perf_counter() - wall_start
     summary.write(run_dir)
     return summary
@@ -116,11 +124,20 @@ def replay(cfg: RunConfig, run_dir: Path) -> Summary:
         raise BadInputError("backend=replay needs the log to replay: backend.log=RUN.mcap")
     report = replay_log(cfg.backend.log)
     print(describe(report))
+    task = report.recorded_task
     summary = Summary(
-        outcome=report.recorded_outcome,
+        outcome=report.recorded_outcome or "unknown",
         reached_target=report.recorded_outcome == "reached_target",
         sim_time_s=round(report.end_t_s, 6),
         frames=report.ticks,
+        start=None if task.start is None else list(task.start),
+        heading=None if task.heading is None else task.heading.name,
+        target=None if task.target is None else list(task.target),
+        final_cell=None if task.final_cell is None else list(task.final_cell),
+        reason=None
+        if report.recorded_outcome
+        else "the log does not record how its run ended"
+        + (" (it is truncated)" if report.truncated else ""),
         maze=report.config.maze.name,
         seed=report.config.seed,
         planner=report.config.planner.name,
@@ -164,11 +181,8 @@ def drive(
             log.info("live: %s (in Foxglove: Open connection, Foxglove WebSocket)", live.url)
         recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
     try:
-        if recorder is None:
-            result = drive_sim(maze, cfg, task, planner, tables, rng, None, observer)
-        else:
-            with install_signal_close(recorder):
-                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
+        with install_signal_close(recorder):
+            result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
     finally:
         if recorder is not None:
             recorder.close()

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+SUMMARY_FILE = "summary.json"
 OUTCOMES = (
     "reached_target",
     "collision",
@@ -16,7 +17,9 @@ OUTCOMES = (
     "lost",
     "invalid_plan",
     "planned",
+    "interrupted",  # stopped by SIGINT or SIGTERM; sim_time_s and frames say how far it got
     "error",  # a sweep job with bad input or an internal fault (see `error`)
+    "unknown",  # a replayed log that does not record how its run ended (truncated)
 )
 
 
@@ -65,6 +68,6 @@ class Summary:
 
     def write(self, run_dir: Path) -> Path:
         run_dir.mkdir(parents=True, exist_ok=True)
-        path = run_dir / "summary.json"
+        path = run_dir / SUMMARY_FILE
         path.write_text(json.dumps(self.to_dict(), indent=2) + "\n")
         return path

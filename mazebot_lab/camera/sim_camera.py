@@ -12,7 +12,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mazebot_lab.config.build import check_choice
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Pose, nearest_cell
@@ -22,7 +21,6 @@ from mazebot_lab.sim.camera import CameraReading
 if TYPE_CHECKING:
     from mazebot_lab.camera.marker import MarkerLocator
 
-MODES = ("truth", "image")
 
 
 class ImageCamera:
@@ -80,5 +78,4 @@ class ImageCamera:
 
 def image_camera(maze: Maze, cfg: RunConfig, rng: np.random.Generator) -> ImageCamera | None:
     """The image-mode camera when ``sensors.camera.mode=image``; None for the truth mode."""
-    check_choice("sensors.camera.mode", cfg.sensors.camera.mode, MODES)
     return ImageCamera(maze, cfg, rng) if cfg.sensors.camera.mode == "image" else None

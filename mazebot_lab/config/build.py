@@ -9,56 +9,53 @@ from collections.abc import Iterable
 
 import yaml
 from hydra.errors import HydraException
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, ListConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from mazebot_lab.config import schema
+from mazebot_lab.config.ranges import check_ranges
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
-
-# Choices for string fields whose set of values is fixed. (key, allowed values)
-CHOICES: dict[str, tuple[str, ...]] = {
-    "maze.format": ("auto", "text", "num", "maz"),
-    "maze.byte_order": ("auto", "xy", "yx"),
-    "planner.name": ("bfs", "dijkstra", "astar", "student"),
-    "backend.name": ("sim", "serial", "simavr", "replay"),
-    "controller.implementation": ("python", "firmware"),
-    "localization.strategy": ("y_and_posts", "y_and_z"),
-    "localization.combine": ("either", "both"),
-    "sensors.reflectance.mode": ("on", "on_and_off"),
-    "landmarks.orientation": ("along_border", "across_border", "vertical"),
-    "landmarks.borders": ("all", "open"),
-}
 
 
 def build_run_config(cfg: DictConfig) -> RunConfig:
     """Convert and validate; raises ConfigError (or OmegaConf's errors) naming the bad value."""
+    check_known_keys(cfg)
     obj = OmegaConf.to_object(cfg)
     if not isinstance(obj, RunConfig):  # composed without the run schema
         raise ConfigError(f"config is a {type(obj).__name__}, expected RunConfig")
-    validate_choices(obj)
+    check_ranges(obj)
     return obj
+
+
+def check_known_keys(cfg: DictConfig, prefix: str = "") -> None:
+    """Refuse keys the schema does not have. ``+key=value`` adds one to a structured config
+    without complaint, so ``+lightning=sunlight`` would otherwise run in standard lighting."""
+    schema_type = OmegaConf.get_type(cfg)
+    fields = None
+    if isinstance(schema_type, type) and dataclasses.is_dataclass(schema_type):
+        fields = [f.name for f in dataclasses.fields(schema_type)]
+    for key in cfg:
+        name = f"{prefix}{key!s}"
+        if fields is not None and key not in fields:
+            raise ConfigError(
+                f"unknown key {name!r}: {getattr(schema_type, '__name__', '')} has no such "
+                f"field{suggest(str(key), fields)}"
+            )
+        node = cfg._get_node(key)
+        if node is None or node._is_none() or node._is_missing() or node._is_interpolation():
+            continue
+        if isinstance(node, DictConfig):
+            check_known_keys(node, f"{name}.")
+        elif isinstance(node, ListConfig):
+            for i, item in enumerate(node):
+                if isinstance(item, DictConfig):
+                    check_known_keys(item, f"{name}[{i}].")
 
 
 def to_yaml(cfg: RunConfig) -> str:
     """The whole config as YAML (for the log's metadata)."""
     return OmegaConf.to_yaml(OmegaConf.structured(cfg))
-
-
-def validate_choices(cfg: RunConfig) -> None:
-    for key, allowed in CHOICES.items():
-        value: object = cfg
-        for part in key.split("."):
-            value = getattr(value, part)
-        check_choice(key, str(value), allowed)
-
-
-def check_choice(key: str, value: str, allowed: Iterable[str]) -> None:
-    allowed = tuple(allowed)
-    if value not in allowed:
-        raise ConfigError(
-            f"{key}={value!r} is not one of {', '.join(allowed)}{suggest(value, allowed)}"
-        )
 
 
 def suggest(value: str, candidates: Iterable[str]) -> str:
@@ -73,6 +70,9 @@ def config_errors() -> tuple[type[BaseException], ...]:
 
 _NOISE = ("reference_type=", "object_type=", "Set the environment variable HYDRA_FULL_ERROR")
 _KEY_NOT_IN = re.compile(r"Key '(?P<key>[^']+)' not in '(?P<schema>\w+)'")
+_NOT_A_CHOICE = re.compile(
+    r"Invalid value '(?P<value>[^']*)', expected one of \[(?P<choices>[^]]*)\]"
+)
 
 
 def one_line(exc: BaseException) -> str:
@@ -96,6 +96,9 @@ def one_line(exc: BaseException) -> str:
     if match:
         fields = _schema_fields(match["schema"])
         text += suggest(match["key"], fields)
+    choice = _NOT_A_CHOICE.search(text)
+    if choice:
+        text += suggest(choice["value"], choice["choices"].split(", "))
     return text
 
 

@@ -8,8 +8,90 @@ the field names; the paper's units (us, uT, pulses, duty 0..255) at the edges, S
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
+
+from omegaconf import MISSING
 
 from mazebot_lab.geometry import PARTITION_THICKNESS_M, Heading
+
+# --------------------------------------------------------------------------- choices
+# A key whose values are a fixed set is an Enum: composition refuses any other value. Each
+# member's name is its value (what the YAML and the command line say).
+
+
+class MazeFormat(StrEnum):
+    auto = "auto"
+    text = "text"
+    num = "num"
+    maz = "maz"
+
+
+class ByteOrder(StrEnum):
+    auto = "auto"
+    xy = "xy"  # index x*16+y
+    yx = "yx"  # index y*16+x
+
+
+class PlannerName(StrEnum):
+    bfs = "bfs"
+    dijkstra = "dijkstra"
+    astar = "astar"
+    student = "student"
+    process = "process"
+
+
+class ReflectanceMode(StrEnum):
+    on = "on"
+    on_and_off = "on_and_off"  # emitters-off reading compensated (the QTR OnAndOff idea)
+
+
+class LandmarkOrientation(StrEnum):
+    vertical = "vertical"  # north pole up
+    along_border = "along_border"
+    across_border = "across_border"
+
+
+class LandmarkBorders(StrEnum):
+    all = "all"
+    open = "open"  # only borders without a partition
+
+
+class Implementation(StrEnum):
+    python = "python"
+    firmware = "firmware"
+
+
+class Strategy(StrEnum):
+    y_and_posts = "y_and_posts"
+    y_and_z = "y_and_z"
+
+
+class CameraMode(StrEnum):
+    truth = "truth"  # the true pose plus noise (fast)
+    image = "image"  # rendered frames through the extractor
+
+
+class Combine(StrEnum):
+    either = "either"  # y_and_z: one axis past its threshold confirms a landmark
+    both = "both"  # y_and_z: both axes in the same reading
+
+
+class PostPairing(StrEnum):
+    same_frame = "same_frame"
+    within_dip = "within_dip"
+
+
+class BorderAt(StrEnum):
+    detection = "detection"
+    midpoint = "midpoint"
+
+
+class BackendName(StrEnum):
+    sim = "sim"
+    serial = "serial"
+    simavr = "simavr"
+    replay = "replay"
+
 
 # --------------------------------------------------------------------------- maze / task
 
@@ -22,8 +104,8 @@ class MazeConfig:
     description: str = ""
     layout: str | None = None
     path: str | None = None
-    format: str = "auto"  # auto | text | num | maz
-    byte_order: str = "auto"  # .maz only: auto | xy (index x*16+y) | yx (index y*16+x)
+    format: MazeFormat = MazeFormat.auto
+    byte_order: ByteOrder = ByteOrder.auto  # .maz only
     start: list[int] | None = None
     heading: Heading | None = None
     target: list[int] | None = None
@@ -55,10 +137,14 @@ class TaskConfig:
 
 @dataclass
 class PlannerConfig:
-    name: str = "bfs"  # bfs | dijkstra | astar | student
+    name: PlannerName = PlannerName.bfs
     entry: str | None = None  # student only: PATH.py:function or module:function
     sparse: bool = False  # pass a scipy.sparse CSR matrix instead of a dense array
     max_dense_vertices: int = 4096  # a dense V x V matrix beyond this is refused
+    command: str | None = None  # process only: the program and its arguments (shell words)
+    # student and process planners run in a child process, each call under these limits
+    timeout_s: float = 5.0  # wall clock; the CPU limit is this rounded up plus 1 s
+    memory_limit_mb: int | None = 1024  # address space, where the platform limits it
 
 
 # --------------------------------------------------------------------------- robot
@@ -125,41 +211,41 @@ class ReflectanceConfig:
     proportional to the phototransistor current, so light sources add as 1/td.
     """
 
-    mode: str = "on"  # on | on_and_off (emitters-off reading compensated, the QTR OnAndOff idea)
+    mode: ReflectanceMode = MISSING
     # on_and_off: emitter-on/emitter-off pairs read per 20 Hz sample, their ambient-free
     # currents averaged (each pair takes about 2 timeouts, 4 ms; 4 pairs fit the 50 ms loop)
-    on_and_off_pairs: int = 4
-    timeout_us: float = 2000.0
-    charge_time_us: float = 10.0  # the lines are charged this long before each read
-    resolution_us: float = 4.0  # micros() ticks on a 16 MHz AVR
-    read_noise_us: float = 3.0  # one sigma, per reading
-    gain_spread: float = 0.03  # relative, per sensor, drawn once per run
-    max_range_m: float = 0.40  # beyond this no reflected light is seen
-    beam_half_angle_rad: float = 0.26  # the emitter's cone
-    n_rays: int = 5  # rays across the cone
-    partition_intercept_us: float = 7.6
-    partition_slope_us_per_cm: float = 12.35
-    partition_far_slope_us_per_cm: float = 190.0  # beyond partition_linear_max_cm
-    partition_linear_max_cm: float = 32.0
+    on_and_off_pairs: int = MISSING
+    timeout_us: float = MISSING
+    charge_time_us: float = MISSING  # the lines are charged this long before each read
+    resolution_us: float = MISSING  # micros() ticks on a 16 MHz AVR
+    read_noise_us: float = MISSING  # one sigma, per reading
+    gain_spread: float = MISSING  # relative, per sensor, drawn once per run
+    max_range_m: float = MISSING  # beyond this no reflected light is seen
+    beam_half_angle_rad: float = MISSING  # the emitter's cone
+    n_rays: int = MISSING  # rays across the cone
+    partition_intercept_us: float = MISSING
+    partition_slope_us_per_cm: float = MISSING
+    partition_far_slope_us_per_cm: float = MISSING  # beyond partition_linear_max_cm
+    partition_linear_max_cm: float = MISSING
     # Posts (bare aluminium) glint: a specular return that saturates the phototransistor
     # (td near zero, erratic) while a post face is square to the beam within
     # post_glint_range_m, then fades as 1/l^3 (a small mirror: its share of the beam ~ 1/l,
     # the emitter's image ~ 1/l^2).
-    post_mean_us: float = 12.0  # median td of a square-on glint at post_glint_range_m
-    post_spread_us: float = 10.0  # its erratic spread (lognormal)
-    post_glint_range_m: float = 0.08
-    post_specular_width_rad: float = 0.12  # one-sigma roughness of the specular lobe
+    post_mean_us: float = MISSING  # median td of a square-on glint at post_glint_range_m
+    post_spread_us: float = MISSING  # its erratic spread (lognormal)
+    post_glint_range_m: float = MISSING
+    post_specular_width_rad: float = MISSING  # one-sigma roughness of the specular lobe
 
 
 @dataclass
 class MagnetometerConfig:
     """HMC5883L: three axes, read every control tick, in the paper's units (uT)."""
 
-    read_time_us: float = 800.0  # the I2C transfer of one reading blocks the main loop
-    noise_uT: float = 4.0  # one sigma, per axis
-    range_uT: float = 800.0  # readings clip to +-range_uT
+    read_time_us: float = MISSING  # the I2C transfer of one reading blocks the main loop
+    noise_uT: float = MISSING  # one sigma, per axis
+    range_uT: float = MISSING  # readings clip to +-range_uT
     # constant offset per sensor axis (x, y, z): the robot's own hard iron (motor magnets)
-    offset_uT: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    offset_uT: list[float] = MISSING
 
 
 @dataclass
@@ -176,12 +262,12 @@ class CameraConfig:
     # The host takes a robot seen this close to the cell its plan expects as being there.
     cell_tolerance_m: float = 0.025
     # truth: the true pose plus noise (fast); image: rendered frames through the extractor
-    mode: str = "truth"
+    mode: CameraMode = CameraMode.truth
 
 
 @dataclass
 class SensorsConfig:
-    name: str = "paper"
+    name: str = MISSING
     reflectance: ReflectanceConfig = field(default_factory=ReflectanceConfig)
     magnetometer: MagnetometerConfig = field(default_factory=MagnetometerConfig)
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
@@ -260,16 +346,16 @@ class LightingConfig:
     toward it unless a 100 mm wall between them and the window casts a shadow.
     """
 
-    name: str = "standard"
-    ambient_td_us: float = 1.0e6  # emitter-off td in the diffuse light
-    sensor_spread: float = 0.1  # relative spread of the diffuse level between sensors
-    window_azimuth_rad: float | None = None  # maze-frame direction the light comes from
+    name: str = MISSING
+    ambient_td_us: float = MISSING  # emitter-off td in the diffuse light
+    sensor_spread: float = MISSING  # relative spread of the diffuse level between sensors
+    window_azimuth_rad: float | None = MISSING  # maze-frame direction the light comes from
     window_elevation_rad: float = 0.6  # the sun's height above the horizon
     direct_td_us: float | None = None  # emitter-off td of a sensor facing the window
     direct_half_power_rad: float = 0.5  # off-axis angle where a sensor gets half the direct light
     wall_height_m: float = 0.100
-    flicker_hz: float = 0.0  # mains lamps: 100 Hz
-    flicker_depth: float = 0.0  # relative modulation of the diffuse level
+    flicker_hz: float = MISSING  # mains lamps: 100 Hz
+    flicker_depth: float = MISSING  # relative modulation of the diffuse level
 
 
 # --------------------------------------------------------------------------- landmarks
@@ -282,10 +368,10 @@ class ClutterConfig:
     Their moments are mostly vertical, so they show mostly on z.
     """
 
-    sources_per_cell: float = 0.0  # mean number per cell (Poisson), drawn once per run
-    moment_Am2: float = 0.0  # largest moment; each source gets 0.5..1 of it
-    depth_m: float = 0.02  # below the floor
-    tilt_rad: float = 0.3  # one-sigma tilt of the moments from vertical
+    sources_per_cell: float = MISSING  # mean number per cell (Poisson), drawn once per run
+    moment_Am2: float = MISSING  # largest moment; each source gets 0.5..1 of it
+    depth_m: float = MISSING  # below the floor
+    tilt_rad: float = MISSING  # one-sigma tilt of the moments from vertical
 
 
 @dataclass
@@ -295,14 +381,14 @@ class LandmarksConfig:
     A bar of ``length_m`` along the border is ``segments`` dipoles sharing ``moment_Am2``.
     """
 
-    type: str = "type_a"
-    moment_Am2: float = 0.5
-    depth_m: float = 0.005  # of the magnet's centre below the floor
-    orientation: str = "vertical"  # vertical (north pole up) | along_border | across_border
-    length_m: float = 0.0  # 0: a point dipole
-    segments: int = 1
-    borders: str = "all"  # all | open (only borders without a partition)
-    earth_field_uT: list[float] = field(default_factory=lambda: [0.0, 20.0, -45.0])  # maze frame
+    type: str = MISSING
+    moment_Am2: float = MISSING
+    depth_m: float = MISSING  # of the magnet's centre below the floor
+    orientation: LandmarkOrientation = MISSING
+    length_m: float = MISSING  # 0: a point dipole
+    segments: int = MISSING
+    borders: LandmarkBorders = MISSING
+    earth_field_uT: list[float] = MISSING  # maze frame
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
 
 
@@ -323,45 +409,45 @@ class SpotTurn:
 class LinearTable:
     """Table 4 (rows tdL bins, columns tdR bins) and Table 5 (duty per control action)."""
 
-    td_left_bins_us: list[list[int]] = field(default_factory=list)
-    td_right_bins_us: list[list[int]] = field(default_factory=list)
-    table: list[list[str]] = field(default_factory=list)
-    duty: dict[str, list[int]] = field(default_factory=dict)
+    td_left_bins_us: list[list[int]] = MISSING
+    td_right_bins_us: list[list[int]] = MISSING
+    table: list[list[str]] = MISSING
+    duty: dict[str, list[int]] = MISSING
 
 
 @dataclass
 class BorderConfig:
     """Border detection thresholds (section 6.3)."""
 
-    y_threshold_uT: float = -300.0
-    post_left_us: list[int] = field(default_factory=lambda: [0, 38])
-    post_right_us: list[int] = field(default_factory=lambda: [0, 39])
+    y_threshold_uT: float = MISSING
+    post_left_us: list[int] = MISSING
+    post_right_us: list[int] = MISSING
 
 
 @dataclass
 class ControllerConfig:
-    name: str = "paper"
-    implementation: str = "python"  # python | firmware
-    loop_rate_hz: float = 20.0
-    spot_turns: list[SpotTurn] = field(default_factory=list)
+    name: str = MISSING
+    implementation: Implementation = MISSING
+    loop_rate_hz: float = MISSING
+    spot_turns: list[SpotTurn] = MISSING
     linear: LinearTable = field(default_factory=LinearTable)
-    forward_dir: list[int] = field(default_factory=lambda: [1, 1])
-    front_stop_us: int = 60
-    entrance_pulses: int = 15
-    plan_request_body_fraction: float = 0.5
-    detection_lead_m: float = 0.016  # the side sensors at most this short of the border line
+    forward_dir: list[int] = MISSING
+    front_stop_us: int = MISSING
+    entrance_pulses: int = MISSING
+    plan_request_body_fraction: float = MISSING
+    detection_lead_m: float = MISSING  # the side sensors at most this short of the border line
     # "The motions are always run separately" (section 4): after a spot turn the robot stands
     # until a tick brings no new pulse (the wheels stopped), at most this many ticks.
-    turn_settle_ticks: int = 20
-    turn_settle_quiet_ticks: int = 3  # stopped: this many ticks in a row without a pulse
+    turn_settle_ticks: int = MISSING
+    turn_settle_quiet_ticks: int = MISSING  # stopped: this many ticks in a row without a pulse
     # Keep direction while y shows a landmark: the side sensors see the border's posts then.
-    hold_at_borders: bool = True
-    hold_below_uT: float = -150.0  # ... while y is below this (a landmark is near)
+    hold_at_borders: bool = MISSING
+    hold_below_uT: float = MISSING  # ... while y is below this (a landmark is near)
     # Heading from the posts: at a border the two side sensors see their posts apart by the
     # yaw; after the detection the robot turns back by TL/TR ticks (Table 5's duties).
-    heading_from_posts: bool = False
-    correction_deg_per_tick: float = 3.9  # the heading one TL or TR tick turns the robot
-    max_correction_ticks: int = 3
+    heading_from_posts: bool = MISSING
+    correction_deg_per_tick: float = MISSING  # the heading one TL or TR tick turns the robot
+    max_correction_ticks: int = MISSING
     border: BorderConfig = field(default_factory=BorderConfig)
 
 
@@ -369,19 +455,19 @@ class ControllerConfig:
 class LocalizationConfig:
     """Border detection (section 6.3); thresholds shared with the controller in its ``border``."""
 
-    strategy: str = "y_and_posts"  # y_and_posts | y_and_z
+    strategy: Strategy = Strategy.y_and_posts
     z_threshold_uT: float = 150.0  # y_and_z: z above this shows a landmark
-    combine: str = "either"  # y_and_z: either axis confirms a landmark | both together
+    combine: Combine = Combine.either  # y_and_z: either axis confirms a landmark, or both
     # Mean wheel pulses since the exit began before a border may be seen. The side sensors
     # start 9.2 - 5.5 = 3.7 cm before the next border's posts.
     min_pulses_between_borders: int = 0
     # y_and_posts: same_frame (both posts in the dip's same reading) | within_dip (each post
     # seen while y is below the threshold)
-    post_pairing: str = "within_dip"
+    post_pairing: PostPairing = PostPairing.within_dip
     # Where the entrance's pulses count from: detection (the reading that completes the
     # signal) | midpoint (within_dip: halfway between the readings that saw the first post
     # and the second, where the middle of a yawed robot's front crossed the border)
-    border_at: str = "midpoint"
+    border_at: BorderAt = BorderAt.midpoint
 
 
 # --------------------------------------------------------------------------- backend
@@ -395,7 +481,7 @@ class LinkConfig:
 
 @dataclass
 class BackendConfig:
-    name: str = "sim"  # sim | serial | simavr | replay
+    name: BackendName = BackendName.sim
     physics_rate_hz: float = 500.0
     max_sim_time_s: float = 300.0
     link: LinkConfig = field(default_factory=LinkConfig)
@@ -493,6 +579,7 @@ class RunConfig:
     seed: int = 0
     dry_run: bool = False
     live: bool = False  # serve the run to Foxglove as it happens (backend.live_port)
+    overwrite: bool = False  # replace a run already in the run directory
 
 
 GROUPS: dict[str, type] = {

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from mazebot_lab.config.build import one_line
-from mazebot_lab.config.schema import PlannerConfig, RunConfig
+from mazebot_lab.config.schema import PlannerConfig, PlannerName, RunConfig
 from mazebot_lab.console.hub import Hub
 from mazebot_lab.console.layout import maze_layout, sensor_layout, task_layout
 from mazebot_lab.console.watcher import RunStopped, RunWatcher
@@ -69,7 +69,7 @@ def planner_choices(cfg: RunConfig) -> dict[str, PlannerConfig]:
                 f"({', '.join(BUILTIN_PLANNERS)}); a student's routine comes from "
                 "planner=student planner.entry=PATH.py:function"
             )
-        choices[name] = dataclasses.replace(cfg.planner, name=name, entry=None)
+        choices[name] = dataclasses.replace(cfg.planner, name=PlannerName(name), entry=None)
     if cfg.planner.name == "student":
         choices["student"] = cfg.planner
     if not choices:

@@ -84,7 +84,7 @@ def check(name: str, log: Path) -> Conformance:
     for implementation in IMPLEMENTATIONS:
         report = replay_log(log, (), implementation)
         diverged[implementation] = report.diverged_ticks
-        ticks, outcome = report.ticks, report.recorded_outcome
+        ticks, outcome = report.ticks, report.recorded_outcome or "unknown"
     return Conformance(name, outcome, ticks, diverged)
 
 
