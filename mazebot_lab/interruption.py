@@ -31,6 +31,6 @@ def mark_interrupted(summary: Summary, signum: int, log_path: Path | None) -> No
         return  # the log is unreadable: the summary says only that the run was stopped
     summary.frames = info.topics.get(REFLECTANCE, 0)
     if info.end_ns is not None:
-        summary.sim_time_s = round(info.end_ns / 1e9, 6)
+        summary.sim_time_s = round((info.end_ns - info.epoch_ns) / 1e9, 6)
     if poses is not None and len(poses) and {"cell_x", "cell_y"} <= set(poses.columns):
         summary.final_cell = [int(poses["cell_x"].iloc[-1]), int(poses["cell_y"].iloc[-1])]
