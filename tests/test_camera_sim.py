@@ -45,4 +45,4 @@ def test_an_unknown_camera_mode_is_exit_2_naming_it(tmp_path: Path) -> None:
         "mazebot_lab", "maze=lab1", "sensors.camera.mode=photo", f"hydra.run.dir={tmp_path}"
     )
     assert done.returncode == 2
-    assert "sensors.camera.mode='photo'" in done.stderr
+    assert "sensors.camera.mode" in done.stderr and "'photo'" in done.stderr

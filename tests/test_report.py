@@ -176,8 +176,11 @@ def test_report_of_a_missing_directory_is_bad_input(tmp_path: Path) -> None:
 
 
 def fake_sweep(root: Path, outcomes: dict[tuple[str, int, str], str]) -> Path:
-    """A sweep directory as Hydra and the jobs leave it: overrides and summaries."""
+    """A sweep directory as Hydra and the jobs leave it: its multirun.yaml, the jobs'
+    overrides and summaries."""
     sweep = root / "sweep"
+    sweep.mkdir(parents=True)
+    (sweep / "multirun.yaml").write_text("hydra:\n  mode: MULTIRUN\n")
     for i, ((maze, seed, lighting), outcome) in enumerate(outcomes.items()):
         job = sweep / f"{i}_job"
         (job / ".hydra").mkdir(parents=True)

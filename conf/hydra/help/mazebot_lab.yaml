@@ -16,17 +16,23 @@ template: |-
   ${hydra.help.header}
 
   Config groups (pick one option each: GROUP=OPTION):
-    maze          lab1 lab2 lab3 lab4 lab5, file (maze.path=PATH: .txt .map .num .maz)
-    planner       bfs dijkstra astar, student (planner.entry=FILE.py:function)
-    controller    paper python firmware: Tables 2, 4, 5 and the thresholds
+    maze          lab1 lab2 lab3 lab4 lab5, file (maze.path=PATH: .txt .map .num .maz),
+                  image (maze.path=PHOTO: the overhead camera's view)
+    planner       bfs dijkstra astar, student (planner.entry=FILE.py:function),
+                  process (planner.command='PROGRAM ARGS': JSON on stdin and stdout)
+    controller    yaw_tolerant (default), paper (the paper read literally), python firmware
+                  (the default's tables on either implementation)
     localization  y_and_posts (this paper's border detection), y_and_z (the 2016 system's)
     lighting      dark standard office sunlight
     sensors       paper (sensors.reflectance.mode=on|on_and_off)
     landmarks     type_a type_b
     robot         paper
     backend       sim, replay (backend.log=RUN.mcap), serial, simavr
+    camera        webcam (the overhead camera: intrinsics, mounting, exposure, noise)
+    console       default (python -m mazebot_lab.console: host, port, planners offered)
+    assumptions   paper (every assumed model value with its range, for the sensitivity study)
     +experiment   paper_results competition_mazes lighting_study localization_study
-                  planner_grading calibration (studies to run with -m)
+                  planner_grading calibration sensitivity (studies to run with -m)
 
   Other keys: seed=N  dry_run=true  live=true (serve the run to Foxglove)
               task.start=[x,y] task.heading=N|E|S|W task.target=[x,y]
