@@ -30,6 +30,11 @@ def test_the_line_gives_jobs_done_of_total_and_the_success_rate() -> None:
     assert Progress(0, 0, 0, 5).success_rate is None
 
 
+def test_a_dry_sweep_counts_its_jobs_as_planned_not_as_failed() -> None:
+    assert Progress(3, 0, 0, 3, planned=3).line() == "[3/3] 3 planned (dry run)"
+    assert Progress(4, 1, 0, 4, planned=2).line() == "[4/4] 1 reached (50 %), 2 planned (dry run)"
+
+
 def test_progress_counts_finished_jobs_in_the_sweep_directory(tmp_path: Path) -> None:
     write_total(tmp_path, 5)
     fake_job(tmp_path, "0_seed=0", "reached_target")
@@ -82,7 +87,7 @@ def test_a_sweep_prints_its_progress_as_jobs_end(tmp_path: Path, launcher: str) 
     assert proc.returncode == 0, proc.stderr
     assert "sweep: 4 jobs" in proc.stdout
     counts = sorted(
-        int(m) for m in re.findall(r"^\[(\d)/4\] 0 reached \(0 %\)$", proc.stdout, re.M)
+        int(m) for m in re.findall(r"^\[(\d)/4\] \1 planned \(dry run\)$", proc.stdout, re.M)
     )
     # jobs that end at the same moment in parallel may print the same count
     assert counts[-1] == 4 and len(counts) == 4

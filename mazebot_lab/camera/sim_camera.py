@@ -22,7 +22,6 @@ if TYPE_CHECKING:
     from mazebot_lab.camera.marker import MarkerLocator
 
 
-
 class ImageCamera:
     """Frames of the simulated kit, and the robot's pose as the host finds it in them."""
 

@@ -153,9 +153,7 @@ class Magnetometer:
         robot_uT = np.array(
             [maze_uT[0] * c + maze_uT[1] * s, -maze_uT[0] * s + maze_uT[1] * c, maze_uT[2]]
         )
-        noisy = (
-            self.axes @ robot_uT + self.offset_uT + self.cfg.noise_uT * rng.standard_normal(3)
-        )
+        noisy = self.axes @ robot_uT + self.offset_uT + self.cfg.noise_uT * rng.standard_normal(3)
         lim = self.cfg.range_uT
         x, y, z = (float(v) for v in np.clip(noisy, -lim, lim))
         return (x, y, z)

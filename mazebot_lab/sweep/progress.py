@@ -22,25 +22,38 @@ TOTAL_FILE = "sweep_total.json"
 
 @dataclass(frozen=True)
 class Progress:
-    """Jobs done so far (a summary.json written), of which reached the target or failed."""
+    """Jobs done so far (a summary.json written), of which reached the target, were only
+    planned (a dry run drives nothing) or could not run."""
 
     done: int
     reached: int
     errors: int
     total: int | None  # None: the sweeper's job count is not known in advance
+    planned: int = 0
+
+    @property
+    def driven(self) -> int:
+        """The jobs done that were to drive a robot (all but the dry runs)."""
+        return self.done - self.planned
 
     @property
     def success_rate(self) -> float | None:
-        """reached / done, or None before the first job is done."""
-        return self.reached / self.done if self.done else None
+        """reached / driven, or None before the first such job is done."""
+        return self.reached / self.driven if self.driven else None
 
     def line(self) -> str:
-        """``[7/40] 6 reached (86 %)``, plus the errors when there are any."""
+        """``[7/40] 6 reached (86 %)``; a dry sweep's ``[3/3] 3 planned (dry run)``; plus the
+        planned jobs of a mixed sweep and the errors when there are any."""
         total = "?" if self.total is None else str(self.total)
         rate = self.success_rate
-        text = f"[{self.done}/{total}] {self.reached} reached"
-        if rate is not None:
-            text += f" ({100 * rate:.0f} %)"
+        if self.planned and not self.driven:
+            text = f"[{self.done}/{total}] {self.planned} planned (dry run)"
+        else:
+            text = f"[{self.done}/{total}] {self.reached} reached"
+            if rate is not None:
+                text += f" ({100 * rate:.0f} %)"
+            if self.planned:
+                text += f", {self.planned} planned (dry run)"
         if self.errors:
             text += f", {self.errors} error{'s' if self.errors > 1 else ''}"
         return text
@@ -61,7 +74,7 @@ def read_total(sweep_dir: Path) -> int | None:
 
 def sweep_progress(sweep_dir: Path) -> Progress:
     """Count the finished jobs of the sweep in ``sweep_dir`` (its ``*/summary.json``)."""
-    done = reached = errors = 0
+    done = reached = errors = planned = 0
     for path in sweep_dir.glob("*/summary.json"):
         try:
             summary = json.loads(path.read_text())
@@ -72,7 +85,8 @@ def sweep_progress(sweep_dir: Path) -> Progress:
         done += 1
         reached += summary.get("reached_target") is True
         errors += summary.get("outcome") == "error"
-    return Progress(done, reached, errors, read_total(sweep_dir))
+        planned += summary.get("outcome") == "planned"
+    return Progress(done, reached, errors, read_total(sweep_dir), planned)
 
 
 def main(argv: list[str] | None = None) -> int:
