@@ -14,14 +14,14 @@ from typing import Any, TypeGuard
 import numpy as np
 import numpy.typing as npt
 
-from mazebot_lab.config.schema import BorderConfig, ControllerConfig
+from mazebot_lab.config.schema import BorderConfig, ControllerConfig, Implementation
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.robot.actions import ACTION_CODES, Action, Decision
 
 TD_MAX_US = 2000  # QTR RC timeout: the reflective sensors read 0..2000 us
 DUTY_MAX = 255  # 8-bit PWM on pins 9 and 10
 FLUX_RANGE_UT = 800.0  # HMC5883L range in the paper's units
-IMPLEMENTATIONS = ("python", "firmware")
+IMPLEMENTATIONS = tuple(i.value for i in Implementation)  # python, firmware
 
 
 @dataclass(frozen=True, slots=True)
