@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import pytest
+from omegaconf import OmegaConf
 from composed import compose_run
 from mcap.records import Channel
 from mcap.writer import Writer
@@ -65,6 +66,16 @@ def test_the_logged_config_comes_back_as_it_was() -> None:
     cfg.seed = 7
     cfg.controller.front_stop_us = 44
     assert run_config_from_yaml(to_yaml(cfg)) == cfg
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [[], ["maze=lab1", "lighting=sunlight", "sensors.reflectance.mode=on_and_off"],
+     ["controller=paper", "localization=y_and_z", "planner=astar", "seed=7"]],
+)  # fmt: skip
+def test_the_logged_config_is_omegaconfs_yaml_of_it(overrides: list[str]) -> None:
+    cfg = compose_run(overrides)
+    assert to_yaml(cfg) == OmegaConf.to_yaml(OmegaConf.structured(cfg))
 
 
 def test_overrides_change_the_logged_config() -> None:

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import enum
 import re
 from collections.abc import Iterable
+from typing import Any
 
 import yaml
 from hydra.errors import HydraException
 from omegaconf import DictConfig, ListConfig, OmegaConf
+from omegaconf._utils import OmegaConfDumper
 from omegaconf.errors import OmegaConfBaseException
 
 from mazebot_lab.config import schema
@@ -53,9 +56,37 @@ def check_known_keys(cfg: DictConfig, prefix: str = "") -> None:
                     check_known_keys(item, f"{name}[{i}].")
 
 
+class _YamlDumper(yaml.CDumper):
+    """libyaml's emitter with OmegaConf's rule for strings (quoted when they would read back
+    as a bool or a number), so the text is ``OmegaConf.to_yaml``'s."""
+
+
+_YamlDumper.add_representer(str, OmegaConfDumper.str_representer)
+
+
+def _plain(value: Any) -> Any:
+    """A config as OmegaConf lays it out: dataclasses as dicts in field order, Enums by
+    name, tuples as lists."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, enum.Enum):
+        return value.name
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
 def to_yaml(cfg: RunConfig) -> str:
-    """The whole config as YAML (for the log's metadata)."""
-    return OmegaConf.to_yaml(OmegaConf.structured(cfg))
+    """The whole config as YAML (for the log's metadata): ``OmegaConf.to_yaml`` of the
+    structured config, written directly (a run pays a few ms for it, not a few tenths of a
+    second of building OmegaConf nodes)."""
+    text: str = yaml.dump(
+        _plain(cfg), Dumper=_YamlDumper, default_flow_style=False, allow_unicode=True,
+        sort_keys=False,
+    )  # fmt: skip
+    return text
 
 
 def suggest(value: str, candidates: Iterable[str]) -> str:
