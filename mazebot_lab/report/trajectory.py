@@ -30,7 +30,13 @@ def plot_trajectory(
     import matplotlib.pyplot as plt
 
     size = max(4.0, min(10.0, 0.6 * max(maze.width, maze.height)))
-    fig, ax = plt.subplots(figsize=(size + 2.5, size))  # room for the legend beside it
+    width = size + 2.5  # room for the legend beside the maze
+    fig, ax = plt.subplots(figsize=(width, size))
+    # Fixed margins (inches: tick labels and axis label left and below, two title lines
+    # above): a tight layout would draw the whole figure once more just to measure it.
+    fig.subplots_adjust(
+        left=0.75 / width, right=(size + 0.1) / width, bottom=0.6 / size, top=1 - 0.6 / size
+    )
     try:
         draw_maze(ax, maze)
         for i, cells in enumerate(plans):
@@ -87,8 +93,7 @@ def plot_trajectory(
         ax.set_title(f"{title}\n{ended}" if ended else title, fontsize=10)
         ax.set_xlabel("x (m, east)")
         ax.set_ylabel("y (m, north)")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8)
-        fig.tight_layout()
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
         fig.savefig(path, dpi=110)
     finally:
         plt.close(fig)
