@@ -112,15 +112,17 @@ class _Nearby:
         ty2 = (self.hi_y - py2) * inv_y
         tx_in = np.minimum(tx1, tx2)
         ty_in = np.minimum(ty1, ty2)
-        t_out = np.minimum(np.maximum(tx1, tx2), np.maximum(ty1, ty2))
-        t = np.maximum(np.maximum(tx_in, ty_in), 0.0)
-        t[t_out < t] = math.inf
-        best = np.argmin(t, axis=1)
-        rows = np.arange(n)
+        # (in place: the exits are not needed once t_out is known)
+        t_out = np.minimum(np.maximum(tx1, tx2, out=tx1), np.maximum(ty1, ty2, out=ty1), out=tx1)
+        t = np.maximum(tx_in, ty_in)
+        np.maximum(t, 0.0, out=t)
+        np.putmask(t, t_out < t, math.inf)
+        best = t.argmin(axis=1)
+        flat = best + np.arange(0, n * len(self.material), len(self.material))
         # The face entered last (the larger entering t) is the one the ray met.
-        x_face = tx_in[rows, best] >= ty_in[rows, best]
+        x_face = tx_in.take(flat) >= ty_in.take(flat)
         cos_inc = np.where(x_face, np.abs(dx), np.abs(dy))
-        return t[rows, best], self.material[best], cos_inc
+        return t.take(flat), self.material.take(best), cos_inc
 
 
 class MazeBoxes:

@@ -31,7 +31,7 @@ from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Pose
 from mazebot_lab.sim import rays
 from mazebot_lab.sim.lighting import ambient_td_us
-from mazebot_lab.sim.rays import FloatArray
+from mazebot_lab.sim.rays import FloatArray, IntArray
 
 Td4 = tuple[float, float, float, float]
 MODES = ("on", "on_and_off")
@@ -105,6 +105,12 @@ class ReflectanceArray:
         # td_lin is proportional to distance, so its current share is w_i cos^2(a_i).
         self._norm = float(np.sum(self._weights * np.cos(self._offsets) ** 2))
         self._glint_sigma = math.log1p(cfg.post_spread_us / max(cfg.post_mean_us, 1e-9))
+        self._ambient_gain = self.gains * self.ambient_shares
+        # Without direct sun the ambient light is the same everywhere; without flicker it
+        # is also the same at all times, and is worked out once.
+        self._ambient_uniform = lighting.window_azimuth_rad is None or lighting.direct_td_us is None
+        self._steady_ambient_td_us: FloatArray | None = None
+        self._steady = self._ambient_uniform and lighting.flicker_hz <= 0.0
 
     def sensor_origins(self, pose: Pose) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Each sensor's position (m) and beam direction (rad) in the maze frame."""
@@ -117,26 +123,43 @@ class ReflectanceArray:
         self, space: pymunk.Space, pose: Pose, rng: np.random.Generator
     ) -> FloatArray:
         """The emitters' light that comes back to each sensor (1/us, nominal gain)."""
+        return self._reflected_current(space, *self.sensor_origins(pose), rng)
+
+    def _reflected_current(
+        self,
+        space: pymunk.Space,
+        x: FloatArray,
+        y: FloatArray,
+        beam: FloatArray,
+        rng: np.random.Generator,
+    ) -> FloatArray:
         cfg = self.cfg
-        x, y, beam = self.sensor_origins(pose)
+        boxes = rays.boxes_of(space)
         n = len(self._offsets)
-        traced = rays.boxes_of(space).trace(
-            np.repeat(x, n),
-            np.repeat(y, n),
-            (beam[:, None] + self._offsets).ravel(),
-            cfg.max_range_m,
-        )
-        met = (traced.material != rays.NO_MATERIAL).reshape(4, n)
-        dist = np.where(met, traced.distance_m.reshape(4, n), 1.0)
+        rays_n = 4 * n
+        # The glint's lines of sight go into the same trace as the beams' rays.
+        glint, rows, cols, aim, glint_dist = self._glint(boxes, x, y, beam)
+        ray_x, ray_y = np.repeat(x, n), np.repeat(y, n)
+        ray_angle = (beam[:, None] + self._offsets).ravel()
+        if len(rows):
+            ray_x = np.concatenate([ray_x, x[rows]])
+            ray_y = np.concatenate([ray_y, y[rows]])
+            ray_angle = np.concatenate([ray_angle, aim])
+        traced = boxes.trace(ray_x, ray_y, ray_angle, cfg.max_range_m)
+        material = traced.material[:rays_n].reshape(4, n)
+        met = material != rays.NO_MATERIAL
+        dist = np.where(met, traced.distance_m[:rays_n].reshape(4, n), 1.0)
         # Partitions and the diffuse part of posts: Lambert's cosine.
-        cos_incidence = traced.cos_incidence.reshape(4, n)
+        cos_incidence = traced.cos_incidence[:rays_n].reshape(4, n)
         # A sensor pressed against a wall (distance 0) saturates rather than divides by 0.
         td_us = np.maximum(partition_td_us(dist, cfg), 0.5 * cfg.resolution_us)
         diffuse = np.where(met, cos_incidence / td_us, 0.0)
         diffuse_current: FloatArray = (diffuse * self._weights).sum(axis=1) / self._norm
         glint_td_us = cfg.post_mean_us * np.exp(self._glint_sigma * rng.standard_normal(4))
-        glint = self.glint_weight(space, x, y, beam)
-        current: FloatArray = diffuse_current + glint / glint_td_us
+        if len(rows):  # a wall between the sensor and the glint point blocks it
+            blocked = traced.distance_m[rays_n:] < glint_dist - 1e-3
+            glint[rows[blocked], cols[blocked]] = 0.0
+        current: FloatArray = diffuse_current + glint.sum(axis=1) / glint_td_us
         return current
 
     def glint_weight(
@@ -151,25 +174,38 @@ class ReflectanceArray:
         specular lobe (angle from the face normal) x beam profile x 1/l^3 fade, counted
         only when no wall stands in between.
         """
-        cfg = self.cfg
         boxes = rays.boxes_of(space)
+        weight, rows, cols, aim, dist = self._glint(boxes, x, y, beam)
+        if len(rows):
+            traced = boxes.trace(x[rows], y[rows], aim, self.cfg.max_range_m)
+            blocked = traced.distance_m < dist - 1e-3
+            weight[rows[blocked], cols[blocked]] = 0.0
+        result: FloatArray = weight.sum(axis=1)
+        return result
+
+    def _glint(
+        self, boxes: rays.MazeBoxes, x: FloatArray, y: FloatArray, beam: FloatArray
+    ) -> tuple[FloatArray, IntArray, IntArray, FloatArray, FloatArray]:
+        """Each (sensor, post face pair)'s glint weight before walls block it, and the pairs
+        worth a line of sight: their sensor and face indices, direction and distance."""
+        cfg = self.cfg
         faces = boxes.post_faces_near(float(x[0]), float(y[0]))
         if len(faces.n_lo) == 0:
-            return np.zeros(4)
+            none = np.zeros(0, np.int64)
+            return np.zeros((4, 1)), none, none, np.zeros(0), np.zeros(0)
         # (sensors, face pairs): each pair's coordinates along and across its normal.
         sx, sy = x[:, None], y[:, None]
         normal_x = faces.normal_x
         s_n = np.where(normal_x, sx, sy)
         s_t = np.where(normal_x, sy, sx)
         beyond = s_n > faces.n_hi
-        before = s_n < faces.n_lo
         d = np.where(beyond, s_n - faces.n_hi, faces.n_lo - s_n)  # > 0 on the visible side
         face_n = np.where(beyond, faces.n_hi, faces.n_lo)
-        t = np.clip(s_t, faces.t_lo, faces.t_hi)  # the face point nearest the normal's foot
+        # the face point nearest the normal's foot
+        t = np.minimum(np.maximum(s_t, faces.t_lo), faces.t_hi)
         u = np.abs(s_t - t)
         gx = np.where(normal_x, face_n, t)
         gy = np.where(normal_x, t, face_n)
-        visible = beyond | before
         dist = np.hypot(d, u)
         aim = np.arctan2(gy - sy, gx - sx)
         off_axis = np.angle(np.exp(1j * (aim - beam[:, None])))
@@ -179,14 +215,9 @@ class ReflectanceArray:
         )
         lobe = np.exp(-0.5 * (np.arctan2(u, d) / cfg.post_specular_width_rad) ** 2)
         fade = (cfg.post_glint_range_m / np.maximum(dist, 1e-3)) ** 3
-        weight = np.where(visible & (dist <= cfg.max_range_m), lobe * profile * fade, 0.0)
+        weight = np.where((d > 0) & (dist <= cfg.max_range_m), lobe * profile * fade, 0.0)
         rows, cols = np.nonzero(weight > 1e-4)
-        if len(rows):  # a wall between the sensor and the glint point blocks it
-            traced = boxes.trace(x[rows], y[rows], aim[rows, cols], cfg.max_range_m)
-            blocked = traced.distance_m < dist[rows, cols] - 1e-3
-            weight[rows[blocked], cols[blocked]] = 0.0
-        result: FloatArray = weight.sum(axis=1)
-        return result
+        return weight, rows, cols, aim[rows, cols], dist[rows, cols]
 
     def _digitise(self, td_us: FloatArray, rng: np.random.Generator) -> FloatArray:
         """Noise, then the timer: td counted in whole ticks from a random tick phase (so the
@@ -200,18 +231,31 @@ class ReflectanceArray:
             td_us >= cfg.timeout_us, cfg.timeout_us, np.clip(ticks, 0.0, cfg.timeout_us)
         )
 
-    def _ambient_td_us(self, pose: Pose, t_s: float, space: pymunk.Space) -> FloatArray:
-        x, y, beam = self.sensor_origins(pose)
-        gain = self.gains * self.ambient_shares
+    def _ambient_td_us(
+        self, x: FloatArray, y: FloatArray, beam: FloatArray, t_s: float, space: pymunk.Space
+    ) -> FloatArray:
+        lighting = self.lighting
+        if self._ambient_uniform:  # no sun: the diffuse level alone, the same at every pose
+            if self._steady_ambient_td_us is not None:
+                return self._steady_ambient_td_us
+            td_us = np.array(
+                [
+                    ambient_td_us(lighting, (0.0, 0.0), 0.0, t_s, space, float(g))
+                    for g in self._ambient_gain
+                ]
+            )
+            if self._steady:
+                self._steady_ambient_td_us = td_us
+            return td_us
         return np.array(
             [
                 ambient_td_us(
-                    self.lighting,
+                    lighting,
                     (float(x[i]), float(y[i])),
                     float(beam[i]),
                     t_s,
                     space,
-                    float(gain[i]),
+                    float(self._ambient_gain[i]),
                     self.mounts[i].height_m,
                 )
                 for i in range(4)
@@ -222,8 +266,10 @@ class ReflectanceArray:
         self, space: pymunk.Space, pose: Pose, t_s: float, rng: np.random.Generator
     ) -> ReflectanceReading:
         """One reading of all four sensors at ``pose`` (maze frame) and sim time ``t_s``."""
-        reflected = self.gains * self.reflected_current(space, pose, rng)
-        on_td = self._digitise(1.0 / (reflected + 1.0 / self._ambient_td_us(pose, t_s, space)), rng)
+        x, y, beam = self.sensor_origins(pose)
+        reflected = self.gains * self._reflected_current(space, x, y, beam, rng)
+        ambient_td = self._ambient_td_us(x, y, beam, t_s, space)
+        on_td = self._digitise(1.0 / (reflected + 1.0 / ambient_td), rng)
         if self.cfg.mode == "on":
             return ReflectanceReading(_td4(on_td), None, self._read_time_us(on_td))
         # on_and_off: pairs of readings a few ms apart (the robot moves < 1 mm meanwhile);
@@ -234,9 +280,11 @@ class ReflectanceArray:
         for k in range(pairs):
             t_k = t_s + 2 * k * _OFF_READ_DELAY_S
             if k:
-                ambient = 1.0 / self._ambient_td_us(pose, t_k, space)
+                ambient = 1.0 / self._ambient_td_us(x, y, beam, t_k, space)
                 on_td = self._digitise(1.0 / (reflected + ambient), rng)
-            off_td = self._digitise(self._ambient_td_us(pose, t_k + _OFF_READ_DELAY_S, space), rng)
+            off_td = self._digitise(
+                self._ambient_td_us(x, y, beam, t_k + _OFF_READ_DELAY_S, space), rng
+            )
             current += self.ambient_free_current(on_td, off_td)
             read_time_us += self._read_time_us(on_td) + self._read_time_us(off_td)
         mean = current / pairs
