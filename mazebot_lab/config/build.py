@@ -61,7 +61,13 @@ class _YamlDumper(yaml.CDumper):
     as a bool or a number), so the text is ``OmegaConf.to_yaml``'s."""
 
 
-_YamlDumper.add_representer(str, OmegaConfDumper.str_representer)
+def _represent_str(dumper: _YamlDumper, data: str) -> yaml.Node:
+    # OmegaConf's rule takes any representer; its stub names the pure-Python Dumper
+    node: yaml.Node = OmegaConfDumper.str_representer(dumper, data)  # type: ignore[arg-type]
+    return node
+
+
+_YamlDumper.add_representer(str, _represent_str)
 
 
 def _plain(value: Any) -> Any:
