@@ -1,32 +1,52 @@
 """A sweep of lab3 runs on this machine's cores (DESIGN section 6: 40 runs on 2 cores at
-least 100 runs a minute).
+least 200 runs a minute, and at least 1.8x Hydra's basic launcher).
 
-Runs ``python -m mazebot_lab -m maze=lab3 'seed=range(N)' hydra/launcher=joblib`` into a
-temporary sweep directory, with recording on (as a user's sweep records), and times it
-from the command's start to its end: Hydra's start-up, the joblib workers, every run and
-the results table included. Prints runs a minute and the outcomes, and writes
-benchmarks/results/sweep.json.
-Usage: python benchmarks/bench_sweep.py [--runs 40]
+Runs ``python -m mazebot_lab -m maze=lab3 'seed=range(N)' hydra/launcher=L`` into a
+temporary sweep directory for the basic launcher (one job after another, in the command's
+own process) and the joblib launcher (a worker per core), with recording on (as a user's
+sweep records), and times each from the command's start to its end: Hydra's start-up, the
+workers, every run and the results table included. The two alternate, the best of each
+counts.
+
+Then the fixed cost a job pays besides its run, measured in this process: composing its
+config (Hydra's compose and the typed schema), the set-up before the robot moves (maze,
+task, plan: a dry run), opening and closing the log with its maze and metadata, and drawing
+``trajectory.png``. Prints a table and writes benchmarks/results/sweep.json.
+Usage: python benchmarks/bench_sweep.py [--runs 40] [--repeats 1]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pandas as pd
+from hydra import compose, initialize_config_module
+
+from mazebot_lab.config.build import build_run_config, to_yaml
+from mazebot_lab.config.store import register
+from mazebot_lab.logs.recorder import Recorder
+from mazebot_lab.logs.topics import META_CONFIG, META_SEED
+from mazebot_lab.maze.load import load_maze
+from mazebot_lab.report.trajectory import plot_trajectory
+from mazebot_lab.runner import run
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "sweep.json"
+LAUNCHERS = ("basic", "joblib")
 
 
-def sweep(runs: int, sweep_dir: Path) -> float:
+def sweep(runs: int, launcher: str, sweep_dir: Path) -> float:
     """Wall seconds of one lab3 sweep of ``runs`` seeds into ``sweep_dir``."""
     command = [
         sys.executable,
@@ -35,7 +55,7 @@ def sweep(runs: int, sweep_dir: Path) -> float:
         "-m",
         "maze=lab3",
         f"seed=range({runs})",
-        "hydra/launcher=joblib",
+        f"hydra/launcher={launcher}",
         f"hydra.sweep.dir={sweep_dir}",
     ]
     begin = time.perf_counter()
@@ -43,26 +63,103 @@ def sweep(runs: int, sweep_dir: Path) -> float:
     return time.perf_counter() - begin
 
 
+def best_ms(job: Callable[[], Any], repeats: int = 5) -> float:
+    times = []
+    for _ in range(repeats):
+        begin = time.perf_counter()
+        job()
+        times.append(time.perf_counter() - begin)
+    return round(1000.0 * min(times), 1)
+
+
+def fixed_costs(tmp: Path) -> dict[str, float]:
+    """Milliseconds of each fixed cost of a lab3 job, best of a few, in a warm process."""
+    register()
+    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
+
+        def composed() -> Any:
+            return build_run_config(compose("config", overrides=["maze=lab3", "seed=3"]))
+
+        cfg = composed()
+        compose_ms = best_ms(composed)
+    dry = build_run_config_dry(cfg)
+    maze = load_maze(cfg.maze, ROOT)
+    summary = run(cfg, tmp / "lab3", ROOT, show_maze=False)  # a whole run, for the picture
+    setup_ms = best_ms(lambda: run(dry, tmp / "dry", ROOT, show_maze=False))
+
+    def log() -> None:
+        metadata = {META_CONFIG: to_yaml(cfg), META_SEED: str(cfg.seed)}
+        with Recorder(tmp / "run.mcap", metadata) as recorder:
+            recorder.write_maze(maze)
+            recorder.write_robot_model((0.11, 0.094, 0.083))
+
+    trajectory = [_pose(p) for p in np.linspace(0.0, 1.0, summary.frames)]
+    picture_ms = best_ms(
+        lambda: plot_trajectory(
+            tmp / "trajectory.png", maze, [[(0, 0), (0, 1)]], trajectory, trajectory[:5],
+            title="lab3", start=(0, 0), target=(3, 3), ended="ended: reached_target",
+        )
+    )  # fmt: skip
+    return {
+        "compose_ms": compose_ms,
+        "setup_dry_run_ms": setup_ms,
+        "log_open_close_ms": best_ms(log),
+        "trajectory_png_ms": picture_ms,
+        "lab3_run_wall_ms": round(1000.0 * summary.wall_time_s, 1),
+    }
+
+
+def build_run_config_dry(cfg: Any) -> Any:
+    import dataclasses
+
+    return dataclasses.replace(cfg, dry_run=True)
+
+
+def _pose(s: float) -> Any:
+    from mazebot_lab.geometry import Pose
+
+    return Pose(0.092 + 0.5 * s, 0.092 + 0.5 * s, 0.0)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=40)
+    parser.add_argument("--repeats", type=int, default=1, help="sweeps per launcher, best counts")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        seconds = sweep(args.runs, Path(tmp) / "sweep")
-        table = pd.read_csv(Path(tmp) / "sweep" / "results.csv")
+    best = {launcher: math.inf for launcher in LAUNCHERS}
+    outcomes: dict[str, int] = {}
+    run_wall_s = 0.0
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        for i in range(args.repeats):
+            for launcher in LAUNCHERS:
+                sweep_dir = tmp / f"{launcher}{i}"
+                best[launcher] = min(best[launcher], sweep(args.runs, launcher, sweep_dir))
+                table = pd.read_csv(sweep_dir / "results.csv")
+                outcomes = table["outcome"].value_counts().to_dict()
+                run_wall_s = float(table["wall_time_s"].mean())
+        costs = fixed_costs(tmp)
+    per_minute = {k: round(60.0 * args.runs / v, 1) for k, v in best.items()}
     results = {
         "runs": args.runs,
         "cores": os.cpu_count(),
-        "wall_s": round(seconds, 2),
-        "runs_per_minute": round(60.0 * args.runs / seconds, 1),
-        "run_wall_s_mean": round(float(table["wall_time_s"].mean()), 3),
-        "outcomes": table["outcome"].value_counts().to_dict(),
+        "wall_s": {k: round(v, 2) for k, v in best.items()},
+        "runs_per_minute": per_minute,
+        "joblib_over_basic": round(best["basic"] / best["joblib"], 2),
+        "run_wall_s_mean": round(run_wall_s, 3),
+        "outcomes": outcomes,
+        "fixed_cost_ms": costs,
     }
+    print(f"{args.runs} lab3 runs, recording on, {results['cores']} cores:")
+    for launcher in LAUNCHERS:
+        print(
+            f"  {launcher:>7}: {best[launcher]:6.1f} s, {per_minute[launcher]:6.1f} runs a minute"
+        )
     print(
-        f"{args.runs} lab3 runs on {results['cores']} cores in {seconds:.1f} s: "
-        f"{results['runs_per_minute']} runs a minute (a run alone {results['run_wall_s_mean']} s); "
-        f"outcomes {results['outcomes']}"
+        f"  joblib / basic {results['joblib_over_basic']}x; a run alone "
+        f"{results['run_wall_s_mean']} s (its wall_time_s); outcomes {outcomes}"
     )
+    print("  fixed cost a job pays (ms): " + ", ".join(f"{k} {v}" for k, v in costs.items()))
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(results, indent=2) + "\n")
     print(f"wrote {RESULTS.relative_to(ROOT)}")

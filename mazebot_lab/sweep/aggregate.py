@@ -14,6 +14,13 @@ from mazebot_lab.errors import BadInputError
 RESULTS_CSV = "results.csv"
 RESULTS_PARQUET = "results.parquet"
 SWEEP_CONFIG = "multirun.yaml"  # Hydra writes it into every sweep directory when it starts
+# libyaml's parser with PyYAML's safe constructor: the same values, read several times faster
+# (a sweep of 10,000 jobs reads 10,000 overrides files and their values).
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def _safe_load(text: str) -> Any:
+    return yaml.load(text, Loader=_LOADER)
 
 
 def check_sweep_dir(sweep_dir: Path) -> None:
@@ -32,7 +39,7 @@ def job_dirs(sweep_dir: Path) -> list[Path]:
 
 def read_overrides(job_dir: Path) -> dict[str, Any]:
     """The job's command-line overrides as {key: value}; group choices keep their option name."""
-    raw = yaml.safe_load((job_dir / ".hydra" / "overrides.yaml").read_text()) or []
+    raw = _safe_load((job_dir / ".hydra" / "overrides.yaml").read_text()) or []
     out: dict[str, Any] = {}
     for item in raw:
         key, _, value = str(item).partition("=")
@@ -47,7 +54,7 @@ def _value(text: str) -> Any:
     """An override's value as Hydra reads it: YAML, but only true/false are booleans
     (YAML 1.1 would turn sensors.reflectance.mode=on into True)."""
     try:
-        parsed = yaml.safe_load(text)
+        parsed = _safe_load(text)
     except yaml.YAMLError:
         return text
     if isinstance(parsed, bool) and text.strip().lower() not in ("true", "false"):
