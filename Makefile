@@ -34,8 +34,9 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check mazebot_lab tests benchmarks
 	$(BIN)/mypy
 
+## Every benchmark (about 10 minutes quiet), then the DESIGN section 6 targets in one table.
 bench: $(STAMP)
-	for b in benchmarks/bench_*.py; do $(BIN)/python $$b || exit 1; done
+	$(BIN)/python benchmarks/run_all.py
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info outputs multirun

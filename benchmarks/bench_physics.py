@@ -142,6 +142,7 @@ def measure(maze: Maze, cfg: RunConfig, seconds: float, repeats: int) -> dict[st
         "floor_real_time_factor": seconds / floor_s,
         "simulator_real_time_factor": seconds / sim_s,
         "simulator_us_per_control_period": 1e6 * sim_s / periods,
+        "floor_us_per_control_period": 1e6 * floor_s / periods,
         "collisions": collisions,
     }
 
@@ -171,9 +172,17 @@ def main() -> None:
             f"ratio to floor {row['ratio_simulator_to_floor']:.2f}"
         )
     sensors = sensor_reads_us(maze, cfg)
+    # A reading's cost beside the floor: what one control period of bare physics costs.
+    floor_period_us = rows[0]["floor_us_per_control_period"]
+    sensors["floor_us_per_control_period"] = floor_period_us
+    sensors["reflectance_read_over_floor_period"] = round(
+        sensors["reflectance_read_us"] / floor_period_us, 2
+    )
     print(
         f"sensors once a control period: reflectance {sensors['reflectance_read_us']:.0f} us, "
-        f"magnetometer {sensors['magnetometer_read_us']:.0f} us a reading"
+        f"magnetometer {sensors['magnetometer_read_us']:.0f} us a reading; the floor "
+        f"{floor_period_us:.0f} us a control period (reflectance "
+        f"{sensors['reflectance_read_over_floor_period']}x that)"
     )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     results = {"maze": cfg.maze.name, "runs": rows, "sensors": sensors}

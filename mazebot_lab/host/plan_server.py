@@ -7,6 +7,7 @@ the camera's cell and heading when they differ or when the user changed the targ
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from mazebot_lab.config.schema import TargetChange
@@ -31,6 +32,10 @@ class PlanServer:
     cell_tolerance_m: float = 0.0  # seen this far short of the expected cell: still in it
     plans: list[PlanRecord] = field(default_factory=list)
     failure: str | None = None  # why no plan could be made (the run is then lost)
+    # update_target's summary of the pending changes, for the length of list it was made of
+    _due_for: int = field(default=-1, init=False, repr=False)
+    _earliest_s: float = field(default=math.inf, init=False, repr=False)
+    _due_cells: set[Cell] = field(default_factory=set, init=False, repr=False)
 
     @property
     def current(self) -> PlanRecord:
@@ -46,12 +51,29 @@ class PlanServer:
 
     def update_target(self, t_s: float, true_cell: Cell) -> None:
         """Apply the user's target changes that are due (by time or by the robot's cell)."""
+        if not self._may_be_due(t_s, true_cell):  # most ticks: a long list is not walked
+            return
         for change in list(self.target_changes):
             due_time = change.time_s is not None and t_s >= change.time_s
             due_cell = change.at_cell is not None and tuple(change.at_cell) == true_cell
             if due_time or due_cell:
                 self.target_changes.remove(change)
                 self.change_target((int(change.target[0]), int(change.target[1])))
+
+    def _may_be_due(self, t_s: float, true_cell: Cell) -> bool:
+        """Whether some pending change is due now: by the earliest time or a cell among them
+        (both worked out again whenever the list of changes has changed)."""
+        pending = len(self.target_changes)
+        if self._due_for != pending:
+            times = [c.time_s for c in self.target_changes if c.time_s is not None]
+            self._earliest_s = min(times, default=math.inf)
+            self._due_cells = {
+                (int(c.at_cell[0]), int(c.at_cell[1]))
+                for c in self.target_changes
+                if c.at_cell is not None and len(c.at_cell) == 2
+            }
+            self._due_for = pending
+        return t_s >= self._earliest_s or true_cell in self._due_cells
 
     def change_target(self, target: Cell) -> None:
         """The user picked a new target: the next plan request (or stop) replans to it."""

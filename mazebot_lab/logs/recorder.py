@@ -128,6 +128,10 @@ def _plain(value: Any) -> Any:
     raise TypeError(f"{value!r} of type {type(value).__name__} is not JSON serializable")
 
 
+# One encoder for every message: json.dumps with options would build a new one each call.
+_JSON = json.JSONEncoder(separators=(",", ":"), default=_plain)
+
+
 class Recorder:
     """Writes one run's log; a context manager that finishes the file on exit.
 
@@ -231,7 +235,7 @@ class Recorder:
         if topic in _PROTOBUF_TOPICS:
             raise ValueError(f"{topic!r} is a Foxglove topic: write it with write_foxglove")
         try:
-            data = json.dumps(payload, separators=(",", ":"), default=_plain).encode()
+            data = _JSON.encode(payload).encode()
         except TypeError as e:
             raise TypeError(f"message on {topic!r} cannot be JSON-encoded: {e}") from None
         self._write_bytes(topic, t_ns, data)

@@ -86,6 +86,8 @@ class Magnetometer:
         self.dipoles = maze_dipoles(maze, landmarks, rng)
         self.earth_uT = np.asarray(landmarks.earth_field_uT, dtype=float)
         self.axes = axes_matrix(robot.magnetometer_axes)
+        self._axes_rows = [tuple(float(v) for v in row) for row in self.axes]
+        self._offset = [float(v) for v in self.offset_uT]
         self.mount_xy_m = (robot.magnetometer_x_m, robot.magnetometer_y_m)
         self.height_m = robot.magnetometer_height_m
         cells = np.floor(self.dipoles.position_m[:, :2] / CELL_M).astype(np.int64)
@@ -150,10 +152,15 @@ class Magnetometer:
             maze_uT += (MU0_OVER_4PI * 1.0e6) * (
                 (3.0 * m_dot_r * inv_r3 * inv_r2) @ r - inv_r3 @ near.moment_Am2
             )
-        robot_uT = np.array(
-            [maze_uT[0] * c + maze_uT[1] * s, -maze_uT[0] * s + maze_uT[1] * c, maze_uT[2]]
-        )
-        noisy = self.axes @ robot_uT + self.offset_uT + self.cfg.noise_uT * rng.standard_normal(3)
+        # The rest in plain floats, in numpy's order of operations: the same numbers, without
+        # a dozen array calls on three values. The axes are a signed permutation, so the
+        # matrix product is exact either way.
+        bx, by, bz = (float(v) for v in maze_uT)
+        robot_uT = (bx * c + by * s, -bx * s + by * c, bz)
+        noise = self.cfg.noise_uT * rng.standard_normal(3)
         lim = self.cfg.range_uT
-        x, y, z = (float(v) for v in np.clip(noisy, -lim, lim))
+        x, y, z = (
+            min(max(sum(a * r for a, r in zip(row, robot_uT, strict=True)) + off + n, -lim), lim)
+            for row, off, n in zip(self._axes_rows, self._offset, noise.tolist(), strict=True)
+        )
         return (x, y, z)
