@@ -4,7 +4,7 @@ what was measured, in one table (benchmarks/results/all.json).
 Each benchmark runs in its own process with the sizes below (about 10 minutes in all on a
 quiet 2-core machine; ``--quick`` for a smoke run of a minute or two). Each figure is a
 ratio or a time measured side by side within one benchmark's run.
-Usage: python benchmarks/run_all.py [--quick] [--only physics run ...]
+Usage: python benchmarks/run_all.py [--quick] [--only physics run ...] [--table]
 """
 
 from __future__ import annotations
@@ -158,11 +158,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small sizes: a smoke run")
     parser.add_argument("--only", nargs="+", choices=list(BENCHMARKS), help="these benchmarks")
+    parser.add_argument(
+        "--table", action="store_true", help="run nothing: the table of the results on disk"
+    )
     args = parser.parse_args()
     began = time.perf_counter()
     seconds: dict[str, float] = {}
     failed: list[str] = []
-    for name in args.only or list(BENCHMARKS):
+    for name in [] if args.table else args.only or list(BENCHMARKS):
         full, quick = BENCHMARKS[name]
         print(f"== bench_{name}.py", flush=True)
         start = time.perf_counter()
