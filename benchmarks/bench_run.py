@@ -37,7 +37,7 @@ from mazebot_lab.summary import Summary
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "run.json"
-MAZES_DIR = Path(os.environ.get("MAZEBOT_MAZES", ROOT.parent / "shared" / "mazes"))
+MAZES_DIR = Path(os.environ.get("MAZEBOT_MAZES_DIR", ROOT.parent / "shared" / "mazes"))
 # The parts of a run the profile names, by the function that does them (file:function).
 PARTS = {
     "sensors (reflectance, magnetometer)": "simulator.py:_sense",
