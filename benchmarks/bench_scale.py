@@ -1,9 +1,10 @@
 """Costs that must stay flat as the work grows (DESIGN section 6).
 
 - Long runs: lab3 with recording on, driven for 1, 10 and 60 simulated minutes (the user
-  moves the target between two far cells every few seconds, so the robot never stops
-  driving; the run ends at ``backend.max_sim_time_s``). Each runs in a fresh process:
-  its peak memory (ru_maxrss) under 400 MB, its wall time linear in simulated time.
+  moves the target round four cells every few seconds, so the robot never stops driving;
+  the run ends at ``backend.max_sim_time_s``). Each runs in a fresh process: its peak
+  memory (ru_maxrss) under 400 MB, its wall time linear in simulated time (the wall time
+  each added simulated second costs, from one length to the next, stays the same).
 - ``load_log`` of the longest run's log (about a million messages at an hour): under 10 s
   and under 1 GB, in a fresh process.
 - ``aggregate`` of generated sweep directories of 1,000, 3,000 and 10,000 jobs (each an
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import itertools
 import json
 import os
 import resource
@@ -64,7 +66,7 @@ def long_run(minutes: float, run_dir: Path) -> dict[str, Any]:
         overrides = ["maze=lab3", f"backend.max_sim_time_s={seconds}", "task.max_replans=1000000"]
         cfg = build_run_config(compose("config", overrides=overrides))
     moves = [
-        TargetChange(target=list(TARGETS[(k + 1) % 2]), time_s=MOVE_EVERY_S * (k + 1))
+        TargetChange(target=list(TARGETS[(k + 1) % len(TARGETS)]), time_s=MOVE_EVERY_S * (k + 1))
         for k in range(int(seconds / MOVE_EVERY_S))
     ]
     cfg = dataclasses.replace(cfg, task=dataclasses.replace(cfg.task, target_changes=moves))
@@ -182,17 +184,23 @@ def main() -> None:
                 f"({a['peak_before_MB']} MB before)",
                 flush=True,
             )
-    per_sim_s = [r["wall_time_s"] / r["sim_time_s"] for r in runs]
+    # Linear in simulated time: a fixed start (imports on first use, the picture) plus a cost
+    # per simulated second that stays the same from one length to the next.
+    marginal = [
+        (b["wall_time_s"] - a["wall_time_s"]) / (b["sim_time_s"] - a["sim_time_s"])
+        for a, b in itertools.pairwise(runs)
+    ]
     results = {
         "cores": os.cpu_count(),
         "long_runs": runs,
-        "wall_per_sim_s_longest_over_shortest": round(per_sim_s[-1] / per_sim_s[0], 2),
+        "marginal_ms_per_sim_s": [round(1000 * m, 2) for m in marginal],
+        "marginal_last_over_first": round(marginal[-1] / marginal[0], 2) if marginal else None,
         "load_log": loaded,
         "aggregate": aggregated,
     }
     print(
-        f"wall time per simulated second, longest run over shortest: "
-        f"{results['wall_per_sim_s_longest_over_shortest']} (1 = linear)"
+        f"wall time per added simulated second: {results['marginal_ms_per_sim_s']} ms "
+        f"(last over first {results['marginal_last_over_first']}; 1 = linear)"
     )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(results, indent=2) + "\n")

@@ -122,10 +122,16 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         lambda v: v < 400,
     )
     add(
-        "wall per sim s, longest / shortest run",
-        "about 1 (linear)",
-        lambda: scale["wall_per_sim_s_longest_over_shortest"],
-        lambda v: v <= 1.2,
+        "added sim s cost, last step / first (linear)",
+        "about 1",
+        lambda: scale["marginal_last_over_first"],
+        lambda v: 0.75 <= v <= 1.25,
+    )
+    add(
+        "longest run's outcome",
+        "timeout (drove all along)",
+        lambda: scale["long_runs"][-1]["outcome"],
+        lambda v: v == "timeout",
     )
     add(
         "load_log of the longest log (s)",
