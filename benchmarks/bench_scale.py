@@ -1,10 +1,12 @@
 """Costs that must stay flat as the work grows (DESIGN section 6).
 
-- Long runs: lab3 with recording on, driven for 1, 10 and 60 simulated minutes (the user
-  moves the target round four cells every few seconds, so the robot never stops driving;
-  the run ends at ``backend.max_sim_time_s``). Each runs in a fresh process: its peak
-  memory (ru_maxrss) under 400 MB, its wall time linear in simulated time (the wall time
-  each added simulated second costs, from one length to the next, stays the same).
+- Long runs: the 16x16 uk2019f with recording on, driven for 1, 10 and 60 simulated
+  minutes (the robot starts halfway along the route from the start to the goal, and the user
+  moves the target between those two every 5 s, so it drives back and forth along the route
+  and never arrives; the run ends at ``backend.max_sim_time_s``). Each runs in a fresh
+  process: its peak memory (ru_maxrss) under 400 MB, its wall time linear in simulated time
+  (the wall time each added simulated second costs, from one length to the next, stays the
+  same).
 - ``load_log`` of the longest run's log (about a million messages at an hour): under 10 s
   and under 1 GB, in a fresh process.
 - ``aggregate`` of generated sweep directories of 1,000, 3,000 and 10,000 jobs (each an
@@ -18,6 +20,7 @@ Usage: python benchmarks/bench_scale.py [--minutes 1 10 60] [--jobs 1000 3000 10
 from __future__ import annotations
 
 import argparse
+import collections
 import dataclasses
 import itertools
 import json
@@ -32,8 +35,10 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "scale.json"
-TARGETS = ([3, 3], [0, 0])  # lab3: the target and the start, 12 steps apart
-MOVE_EVERY_S = 5.0  # the robot turns back before it can reach either
+MAZES_DIR = Path(os.environ.get("MAZEBOT_MAZES_DIR", ROOT.parent / "shared" / "mazes"))
+LONG_RUN_MAZE = "uk2019f.txt"  # 16 x 16, 94 steps from the start to the goal
+MOVE_EVERY_S = 5.0  # about 3 cells of straight driving
+Cell = tuple[int, int]
 
 
 def peak_mb() -> float:
@@ -52,27 +57,60 @@ def child(argv: list[str]) -> dict[str, Any]:
 # ------------------------------------------------------------------ in the child process
 
 
+def middle_of_route(maze: Any, a: Cell, b: Cell) -> tuple[Cell, Any]:
+    """The cell halfway along a shortest route from ``a`` to ``b``, and the heading there
+    toward ``b``."""
+    came: dict[Cell, tuple[Cell, Any] | None] = {a: None}
+    queue = collections.deque([a])
+    while queue:
+        cell = queue.popleft()
+        for heading, nxt in maze.open_neighbours(cell):
+            if nxt not in came:
+                came[nxt] = (cell, heading)
+                queue.append(nxt)
+    route: list[tuple[Cell, Any]] = []
+    cell = b
+    while (step := came[cell]) is not None:
+        route.append(step)
+        cell = step[0]
+    route.reverse()  # (cell, heading to the next one) from a to b
+    return route[len(route) // 2]
+
+
 def long_run(minutes: float, run_dir: Path) -> dict[str, Any]:
     from hydra import compose, initialize_config_module
 
     from mazebot_lab.config.build import build_run_config
     from mazebot_lab.config.schema import TargetChange
     from mazebot_lab.config.store import register
+    from mazebot_lab.maze.load import load_maze
     from mazebot_lab.runner import run
 
     register()
     seconds = 60.0 * minutes
     with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
-        overrides = ["maze=lab3", f"backend.max_sim_time_s={seconds}", "task.max_replans=1000000"]
+        overrides = [
+            "maze=file", f"maze.path={MAZES_DIR / LONG_RUN_MAZE}",
+            f"backend.max_sim_time_s={seconds}", "task.max_replans=1000000",
+        ]  # fmt: skip
         cfg = build_run_config(compose("config", overrides=overrides))
+    maze = load_maze(cfg.maze, ROOT)
+    ends = (maze.start or (0, 0), maze.goals[0])
+    middle, heading = middle_of_route(maze, *ends)
+    # The target moves between the route's two ends sooner than the robot, starting halfway
+    # between them, can get to either: it turns back and forth along the route.
     moves = [
-        TargetChange(target=list(TARGETS[(k + 1) % len(TARGETS)]), time_s=MOVE_EVERY_S * (k + 1))
+        TargetChange(target=list(ends[k % 2]), time_s=MOVE_EVERY_S * (k + 1))
         for k in range(int(seconds / MOVE_EVERY_S))
     ]
-    cfg = dataclasses.replace(cfg, task=dataclasses.replace(cfg.task, target_changes=moves))
+    task = dataclasses.replace(
+        cfg.task, start=list(middle), heading=heading, target=list(ends[1]), target_changes=moves
+    )
+    cfg = dataclasses.replace(cfg, task=task)
     summary = run(cfg, run_dir, ROOT, show_maze=False)
     return {
         "minutes": minutes,
+        "maze": LONG_RUN_MAZE,
         "outcome": summary.outcome,
         "sim_time_s": summary.sim_time_s,
         "wall_time_s": round(summary.wall_time_s, 2),
