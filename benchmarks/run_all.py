@@ -66,7 +66,8 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         except (KeyError, IndexError, TypeError, ZeroDivisionError):
             rows.append((what, target, "not measured", None))
             return
-        rows.append((what, target, value, bool(ok(value))))
+        shown = round(value, 2) if isinstance(value, float) else value
+        rows.append((what, target, shown, bool(ok(value))))
 
     physics, run, sweep, scale = read("physics"), read("run"), read("sweep"), read("scale")
     add(
@@ -152,10 +153,10 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         lambda v: v < 30,
     )
     add(
-        "aggregate peak memory, largest - smallest sweep (MB)",
-        "flat",
+        "aggregate peak memory growth, smallest to largest sweep (MB)",
+        "flat (< 10)",
         lambda: round(scale["aggregate"][-1]["peak_MB"] - scale["aggregate"][0]["peak_MB"], 1),
-        lambda v: v < 100,
+        lambda v: v < 10,
     )
     return rows  # fmt: skip
 
