@@ -8,10 +8,10 @@ import json
 from pathlib import Path
 
 import pytest
-from omegaconf import OmegaConf
 from composed import compose_run
 from mcap.records import Channel
 from mcap.writer import Writer
+from omegaconf import OmegaConf
 from subprocesses import python_m
 
 from mazebot_lab.backends.replay import COMPARED_FIELDS, replay_log
