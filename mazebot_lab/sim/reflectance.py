@@ -119,12 +119,6 @@ class ReflectanceArray:
         y = pose.y_m + self._mount_x * sin_t + self._mount_y * cos_t
         return x, y, pose.theta_rad + self._mount_angle
 
-    def reflected_current(
-        self, space: pymunk.Space, pose: Pose, rng: np.random.Generator
-    ) -> FloatArray:
-        """The emitters' light that comes back to each sensor (1/us, nominal gain)."""
-        return self._reflected_current(space, *self.sensor_origins(pose), rng)
-
     def _reflected_current(
         self,
         space: pymunk.Space,
@@ -133,6 +127,7 @@ class ReflectanceArray:
         beam: FloatArray,
         rng: np.random.Generator,
     ) -> FloatArray:
+        """The emitters' light that comes back to each sensor (1/us, nominal gain)."""
         cfg = self.cfg
         boxes = rays.boxes_of(space)
         n = len(self._offsets)
@@ -162,10 +157,12 @@ class ReflectanceArray:
         current: FloatArray = diffuse_current + glint.sum(axis=1) / glint_td_us
         return current
 
-    def glint_weight(
-        self, space: pymunk.Space, x: FloatArray, y: FloatArray, beam: FloatArray
-    ) -> FloatArray:
-        """How much of each emitter's light a post mirrors back into its detector.
+    def _glint(
+        self, boxes: rays.MazeBoxes, x: FloatArray, y: FloatArray, beam: FloatArray
+    ) -> tuple[FloatArray, IntArray, IntArray, FloatArray, FloatArray]:
+        """How much of each emitter's light a post mirrors back into its detector, per
+        (sensor, post face pair), before walls block it; and the pairs worth a line of sight:
+        their sensor and face indices, direction and distance.
 
         A flat aluminium face returns light from the point whose normal passes (nearly)
         through the sensor, so the glint is seen while that point lies on the face: while
@@ -174,20 +171,6 @@ class ReflectanceArray:
         specular lobe (angle from the face normal) x beam profile x 1/l^3 fade, counted
         only when no wall stands in between.
         """
-        boxes = rays.boxes_of(space)
-        weight, rows, cols, aim, dist = self._glint(boxes, x, y, beam)
-        if len(rows):
-            traced = boxes.trace(x[rows], y[rows], aim, self.cfg.max_range_m)
-            blocked = traced.distance_m < dist - 1e-3
-            weight[rows[blocked], cols[blocked]] = 0.0
-        result: FloatArray = weight.sum(axis=1)
-        return result
-
-    def _glint(
-        self, boxes: rays.MazeBoxes, x: FloatArray, y: FloatArray, beam: FloatArray
-    ) -> tuple[FloatArray, IntArray, IntArray, FloatArray, FloatArray]:
-        """Each (sensor, post face pair)'s glint weight before walls block it, and the pairs
-        worth a line of sight: their sensor and face indices, direction and distance."""
         cfg = self.cfg
         faces = boxes.post_faces_near(float(x[0]), float(y[0]))
         if len(faces.n_lo) == 0:
