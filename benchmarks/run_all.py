@@ -110,7 +110,7 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         lambda v: v <= 15,
     )
     add(
-        "40-run lab3 sweep, joblib (runs/min)",
+        f"{sweep.get('runs', 40)}-run lab3 sweep, joblib (runs/min)",
         ">= 200",
         lambda: sweep["runs_per_minute"]["joblib"],
         lambda v: v >= 200,
