@@ -3,8 +3,9 @@
 Times are for 1280x960 frames on one core (OpenCV's threads off). The accuracy runs the
 extractor on rendered random scenes (mazes 4x4 to 16x16, tilt and turn up to 10 degrees,
 lamp gradient, sunlit patch, glare, noise): a scene counts for the walls when every slot is
-right, for the pose when the robot is within 10 mm and 2 degrees. Prints a table and writes
-benchmarks/results/camera.json.
+right, for the pose when the robot is within 10 mm and 2 degrees. Scene k of a run is drawn
+from the generator seeded (seed, k). Prints a table and writes benchmarks/results/camera.json
+(camera_seedN.json for a seed other than 0).
 
     python benchmarks/bench_camera.py [--images 100] [--seed 0]
 """
@@ -43,12 +44,13 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     cv2.setNumThreads(1)
-    rng = np.random.default_rng(args.seed)
     render_s, extract_s, pose_s = [], [], []
     walls_ok = pose_ok = robot_seen = 0
     failures: dict[str, int] = {}
     pos_err_mm, head_err_deg = [], []
-    for _ in range(args.images):
+    for image in range(args.images):
+        # Each scene its own generator: the scenes do not depend on what was found before.
+        rng = np.random.default_rng([args.seed, image])
         trial = random_trial(OverheadCameraConfig(), rng)
         renderer = KitRenderer(trial.maze, trial.camera, SIZE_M)
         t0 = time.perf_counter()
@@ -120,8 +122,9 @@ def main() -> None:
         print(f"{name:<32}{shown:>12}  {target}")
     for why, count in sorted(failures.items()):
         print(f"  failed: {count} x {why}")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps(result, indent=2) + "\n")
+    out = RESULTS if args.seed == 0 else RESULTS.with_name(f"camera_seed{args.seed}.json")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 
 import cv2
 import numpy as np
@@ -44,6 +45,17 @@ SLOT_RATIO = 1.35  # a partition's top against the plane beside it
 SATURATED_RATIO = 1.12  # the same where the top is saturated
 SIDES_RATIO = 1.1  # a partition's top against both sides (the near one its lit face)
 SATURATED = 250  # grey level
+FLOOR_TURNS = 6  # headings of the floor opening's square, over a right angle
+WINDOW_CELLS = 0.5  # the floor opening's square against a cell
+WINDOW_SLACK = 1.5  # a square up to this much larger than the cells call for is kept
+MIN_WINDOW_PX = 3  # quarter-resolution px
+SIDE_BAND = 0.05  # of a side's length: how far from the outline's corners' line its edge may be
+SIDE_BINS = 24  # stretches of a side whose outermost points are fitted
+SIDE_TOLERANCE = 0.003  # of a side's length: a point on the side's line
+MIN_SIDE_STRETCHES = 6
+MAPS_REUSE_PX = 0.3  # outline corners this close share their square maps
+PIECE_REACH = 0.05  # of the outline's size: how far a piece of it may lie from the rest
+MIN_PIECE_PX = 20  # contour points of a piece of wall top (less: noise)
 CLEAR_RATIO = 1.6  # a slot's score beyond doubt
 SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
 ALONG_M = np.linspace(-0.05, 0.05, 7)  # samples along a slot's middle
@@ -78,29 +90,139 @@ def _sample(gray: Gray, px: Array) -> Array:
     return np.asarray(out, dtype=np.float64).ravel()
 
 
-def wall_mask(gray: Gray) -> npt.NDArray[np.uint8]:
-    """255 where the frame is WALL_RATIO times brighter than the floor around it."""
+@cache
+def _floor_kernels(side: int) -> tuple[npt.NDArray[np.uint8], ...]:
+    """Squares of ``side`` px turned through a right angle in FLOOR_TURNS steps."""
+    n = math.ceil(side * math.sqrt(2)) | 1
+    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float64) * side / 2
+    out = []
+    for k in range(FLOOR_TURNS):
+        a = k * (math.pi / 2) / FLOOR_TURNS
+        turn = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        quad = corners @ turn.T + (n - 1) / 2
+        kernel = np.zeros((n, n), np.uint8)
+        cv2.fillConvexPoly(kernel, np.round(quad * 16).astype(np.int32), 1, cv2.LINE_8, 4)
+        out.append(kernel)
+    return tuple(out)
+
+
+def first_window_px(gray: Gray) -> int:
+    """The floor opening's first square (quarter-resolution px): wide enough for the top and
+    lit face of a wall seen from the side over the smallest maze filling the frame."""
+    return max(5, round(min(int(gray.shape[0]), int(gray.shape[1])) / 40))
+
+
+def floor_level(gray: Gray, window_px: int) -> Gray:
+    """The floor's grey level under the thin bright walls: a grey opening (at a quarter of the
+    resolution) by a square of ``window_px`` (quarter px), wider than a wall top with its lit
+    face and narrower than a cell.
+
+    The opening is the largest of those by the square at FLOOR_TURNS headings: a square
+    fits into a corner of a sunlit patch only when it is turned as the patch is, and a
+    corner left out would read as wall top (up to half the square deep).
+    """
     h, w = gray.shape
     small = cv2.resize(gray, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
-    k = max(5, round(min(h, w) / 40))
-    floor_small = cv2.morphologyEx(small, cv2.MORPH_OPEN, np.ones((k, k), np.uint8))
-    floor = cv2.resize(floor_small, (w, h), interpolation=cv2.INTER_LINEAR)
+    floor_small = small
+    for k, kernel in enumerate(_floor_kernels(window_px)):
+        opened = cv2.morphologyEx(small, cv2.MORPH_OPEN, kernel)
+        floor_small = opened if k == 0 else cv2.max(floor_small, opened)
+    return np.asarray(cv2.resize(floor_small, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)
+
+
+def wall_mask(gray: Gray, window_px: int | None = None) -> npt.NDArray[np.uint8]:
+    """255 where the frame is WALL_RATIO times brighter than the floor around it, or
+    saturated and SATURATED_RATIO times brighter (a wall top in a sunlit patch, where the
+    floor is lit 2-3 times as much and the top clips at 255)."""
+    floor = floor_level(gray, first_window_px(gray) if window_px is None else window_px)
     level = cv2.multiply(floor, WALL_RATIO, dtype=cv2.CV_8U)
     mask = cv2.compare(gray, cv2.max(level, 12), cv2.CMP_GT)
-    return np.asarray(mask, dtype=np.uint8)
+    clipped_level = cv2.multiply(floor, SATURATED_RATIO, dtype=cv2.CV_8U)
+    clipped = cv2.compare(gray, cv2.max(clipped_level, SATURATED - 1), cv2.CMP_GT)
+    return np.asarray(cv2.bitwise_or(mask, clipped), dtype=np.uint8)
 
 
-def _fit_side(points: Array, a: Array, b: Array) -> tuple[Array, Array]:
-    """A line (point, direction) through the contour points along the side a-b."""
-    d = (b - a) / np.linalg.norm(b - a)
+def outline_and_grid(gray: Gray, intrinsics: Intrinsics) -> tuple[Array, tuple[int, int]]:
+    """The outline's corners (ideal px) and the grid size, with the floor's window fitted to
+    the cells found.
+
+    The first window suits the largest cells; over smaller cells a sunlit patch narrower
+    than it (or a corner of one) would read as wall top, so the walls are found again with
+    the window the cells found call for (WINDOW_CELLS of a cell). While no window has found
+    a maze, half of the last is tried.
+    """
+    window = first_window_px(gray)
+    tried: set[int] = set()
+    found: tuple[Array, tuple[int, int]] | None = None
+    error: ExtractionError | None = None
+    made: tuple[Array, Maps] | None = None  # the last corners' square maps
+    while window not in tried and window >= MIN_WINDOW_PX:
+        tried.add(window)
+        mask = wall_mask(gray, window)
+        try:
+            corners = find_outline(mask, intrinsics)
+            if made is None or np.abs(made[0] - corners).max() > MAPS_REUSE_PX:
+                made = (corners, square_maps(intrinsics, corners))
+            size = grid_size(mask, intrinsics, corners, made[1])
+        except ExtractionError as err:
+            if found is not None:  # the cells' window finds less than the first one did
+                break
+            error = error or err
+            window //= 2
+            continue
+        found = (corners, size)
+        sides = np.linalg.norm(corners - np.roll(corners, -1, axis=0), axis=1)
+        cell_px = min((sides[0] + sides[2]) / 2 / size[0], (sides[1] + sides[3]) / 2 / size[1])
+        fit = max(MIN_WINDOW_PX, round(WINDOW_CELLS * cell_px / 4))
+        if fit >= window / WINDOW_SLACK:
+            break
+        window = fit
+    if found is None:
+        assert error is not None
+        raise error
+    return found
+
+
+def _fit_side(points: Array, a: Array, b: Array, centre: Array) -> tuple[Array, Array]:
+    """A line (point, direction) along the outer edge of the contour points near the side a-b.
+
+    Where an outer wall's top is lost (a sunlit patch beside it, glare) the contour runs
+    inside it, and a sunlit patch beyond it can add bright floor outside: the outermost
+    contour point of each of SIDE_BINS stretches of the side is taken, the line through
+    most of them is found by trying every pair, and the contour points on it are fitted.
+    """
+    length = float(np.linalg.norm(b - a))
+    d = (b - a) / length
+    normal = np.array([-d[1], d[0]])
+    if normal @ ((a + b) / 2 - centre) < 0:
+        normal = -normal  # outward
     rel = points - a
-    t = rel @ d / np.linalg.norm(b - a)
-    off = np.abs(rel @ np.array([-d[1], d[0]]))
-    tol = max(3.0, 0.01 * float(np.linalg.norm(b - a)))
-    pick = points[(t > 0.04) & (t < 0.96) & (off < tol)]
-    if len(pick) < 10:
+    t = rel @ d / length
+    off = rel @ normal
+    near = (t > 0.04) & (t < 0.96) & (np.abs(off) < max(6.0, SIDE_BAND * length))
+    if np.count_nonzero(near) < 10:
         raise ExtractionError("no maze found: a side of the outline has too few wall pixels")
-    vx, vy, x0, y0 = cv2.fitLine(pick.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
+    pts, t_near, off_near = points[near], t[near], off[near]
+    stretch = np.minimum(((t_near - 0.04) / 0.92 * SIDE_BINS).astype(int), SIDE_BINS - 1)
+    order = np.lexsort((-off_near, stretch))  # by stretch, outermost first
+    first = order[np.r_[True, np.diff(stretch[order]) != 0]]
+    outer = pts[first]
+    tol = max(1.5, SIDE_TOLERANCE * length)
+    if len(outer) >= 2:
+        i, j = np.triu_indices(len(outer), 1)
+        u = outer[j] - outer[i]
+        u /= np.maximum(np.linalg.norm(u, axis=1, keepdims=True), 1e-9)
+        # Distance of every outermost point from every pair's line.
+        rel_o = outer[None, :, :] - outer[i][:, None, :]
+        dist = np.abs(rel_o[..., 0] * u[:, None, 1] - rel_o[..., 1] * u[:, None, 0])
+        support = (dist < tol).sum(axis=1)
+        k = int(np.argmax(support))
+        base, along = outer[i[k]], u[k]
+        rel_p = pts - base
+        on_line = np.abs(rel_p[:, 0] * along[1] - rel_p[:, 1] * along[0]) < tol
+        if support[k] >= MIN_SIDE_STRETCHES and np.count_nonzero(on_line) >= 10:
+            pts = pts[on_line]
+    vx, vy, x0, y0 = cv2.fitLine(pts.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
     return np.array([x0, y0], dtype=np.float64), np.array([vx, vy], dtype=np.float64)
 
 
@@ -115,14 +237,30 @@ def find_outline(mask: Gray, intrinsics: Intrinsics) -> Array:
     contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     if not contours:
         raise ExtractionError("no maze found: nothing in the frame looks like a white wall top")
-    contour = max(contours, key=cv2.contourArea)
-    area = cv2.contourArea(contour)
+    # By the area inside its hull: an outer wall lost for a stretch (in a sunlit patch)
+    # leaves the contour open there, its own area a thin strip's.
+    hulls = [cv2.convexHull(c) for c in contours]
+    pick = max(range(len(contours)), key=lambda k: cv2.contourArea(hulls[k]))
+    contour, area = contours[pick], cv2.contourArea(hulls[pick])
     if area < 0.02 * mask.size:
         raise ExtractionError(
             f"no maze found: the largest bright outline covers {100 * area / mask.size:.1f} % "
             "of the frame (a maze fills at least 2 %)"
         )
-    points = intrinsics.undistort(contour.reshape(-1, 2).astype(np.float64))
+    # Where the outer wall is lost for a stretch, a corner of the maze can come apart from
+    # the rest: pieces of wall top beside the largest one's hull are part of the outline.
+    reach = PIECE_REACH * math.sqrt(area)
+    main_hull = hulls[pick].astype(np.float32)
+    pieces = [contour]
+    for k, other in enumerate(contours):
+        if k == pick or len(other) < MIN_PIECE_PX:
+            continue
+        probe = other.reshape(-1, 2)[:: max(1, len(other) // 8)].astype(np.float32)
+        gap = max(cv2.pointPolygonTest(main_hull, (float(x), float(y)), True) for x, y in probe)
+        if gap > -reach:
+            pieces.append(other)
+    joined = np.concatenate([p.reshape(-1, 2) for p in pieces])
+    points = intrinsics.undistort(joined.astype(np.float64))
     hull = cv2.convexHull(points.astype(np.float32))
     perimeter = cv2.arcLength(hull, True)
     # A sunlit patch or glare beside an outer wall can bulge the hull: coarser fits drop it.
@@ -141,7 +279,8 @@ def find_outline(mask: Gray, intrinsics: Intrinsics) -> Array:
     # SW is the corner below-left of the centre: the one at an angle nearest -3pi/4.
     start = int(np.argmin(np.abs(np.angle(np.exp(1j * (np.sort(angle) + 3 * math.pi / 4))))))
     quad = np.roll(quad, -start, axis=0)
-    sides = [_fit_side(points, quad[k], quad[(k + 1) % 4]) for k in range(4)]
+    centre = quad.mean(axis=0)
+    sides = [_fit_side(points, quad[k], quad[(k + 1) % 4], centre) for k in range(4)]
     return np.array([_meet(sides[k - 1], sides[k]) for k in range(4)])
 
 
@@ -175,8 +314,26 @@ def _lattice_score(profile: Array, n: int) -> float:
     return float(np.interp(lines[1:-1], at, profile).mean() - np.interp(mids, at, profile).mean())
 
 
-def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, int]:
-    """The maze's width and height in cells: the wall-top mask, the outline's corners."""
+Maps = tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]
+
+
+def square_maps(intrinsics: Intrinsics, corners: Array) -> Maps:
+    """Maps that show the frame square-on: the outline's unit square at RECTIFIED_PX (rows
+    north first)."""
+    h = _homography(corners)
+
+    def to_px(cr: Array) -> Array:
+        uv = np.column_stack([cr[:, 0] / RECTIFIED_PX, 1 - cr[:, 1] / RECTIFIED_PX])
+        return intrinsics.distort(_apply(h, uv))
+
+    return smooth_maps(to_px, (RECTIFIED_PX, RECTIFIED_PX))
+
+
+def grid_size(
+    mask: Gray, intrinsics: Intrinsics, corners: Array, maps: Maps | None = None
+) -> tuple[int, int]:
+    """The maze's width and height in cells: the wall-top mask, the outline's corners (and
+    their ``square_maps``, when already made)."""
     h = _homography(corners)
     side_px = (
         float(
@@ -187,15 +344,18 @@ def grid_size(mask: Gray, intrinsics: Intrinsics, corners: Array) -> tuple[int, 
         ),
     )
 
-    # The mask seen square-on: the outline's unit square at RECTIFIED_PX (rows north first).
-    def to_px(cr: Array) -> Array:
-        uv = np.column_stack([cr[:, 0] / RECTIFIED_PX, 1 - cr[:, 1] / RECTIFIED_PX])
-        return intrinsics.distort(_apply(h, uv))
-
-    maps = smooth_maps(to_px, (RECTIFIED_PX, RECTIFIED_PX))
-    square = np.asarray(cv2.remap(mask, maps[0], maps[1], cv2.INTER_LINEAR), np.float64)
+    if maps is None:
+        maps = square_maps(intrinsics, corners)
+    square = cv2.remap(mask, maps[0], maps[1], cv2.INTER_LINEAR)
     inner = slice(RECTIFIED_PX // 50, RECTIFIED_PX - RECTIFIED_PX // 50)
-    profiles = (square[inner].mean(axis=0), square[:, inner].mean(axis=1)[::-1])
+    profiles: tuple[Array, Array] = (
+        np.asarray(
+            cv2.reduce(square[inner], 0, cv2.REDUCE_AVG, dtype=cv2.CV_64F), np.float64
+        ).ravel(),
+        np.asarray(
+            cv2.reduce(square[:, inner], 1, cv2.REDUCE_AVG, dtype=cv2.CV_64F), np.float64
+        ).ravel()[::-1],
+    )
     tops = [int(min(MAX_CELLS, side_px[axis] // 6)) for axis in (0, 1)]
     if min(tops) < 1:
         raise ExtractionError("no maze found: the outline is too small to hold a cell")
@@ -267,9 +427,11 @@ def _slot_samples(width: int, height: int) -> tuple[list[Array], list[Array], li
     return out_c, out_a, out_b
 
 
-def _values(gray: Gray, pose: CameraPose, intrinsics: Intrinsics, xy: Array) -> Array:
+def _values(
+    gray: Gray, pose: CameraPose, intrinsics: Intrinsics, xy: Array, z_m: float = WALL_HEIGHT_M
+) -> Array:
     flat = xy.reshape(-1, 2)
-    pts = np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)])
+    pts = np.column_stack([flat, np.full(len(flat), z_m)])
     return _sample(gray, project(pose, intrinsics, pts)).reshape(xy.shape[:-1])
 
 
@@ -280,11 +442,12 @@ def _sees_robot(
     robot: Pose,
     half_m: tuple[float, float],
     height_m: float,
+    z_m: float = WALL_HEIGHT_M,
 ) -> npt.NDArray[np.bool_]:
-    """Which wall-top-plane points (.., 2) look down onto a rectangle of the robot's top
-    (``half_m``: half its length and width, centred on the body)."""
+    """Which points (.., 2) of the plane at ``z_m`` (the wall tops') are seen through a
+    rectangle of the robot's top (``half_m``: half its length and width, centred on the body)."""
     flat = xy.reshape(-1, 2)
-    pts = np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)])
+    pts = np.column_stack([flat, np.full(len(flat), z_m)])
     on_top = ideal_to_plane(pose, intrinsics, project_ideal(pose, intrinsics, pts), height_m)
     c, s = math.cos(robot.theta_rad), math.sin(robot.theta_rad)
     dx, dy = on_top[:, 0] - robot.x_m, on_top[:, 1] - robot.y_m
@@ -307,7 +470,8 @@ def classify_slots(
     A slot's top is compared with the plane beside it on the side away from the camera:
     there the ray passes the partition and meets the floor, while on the near side it meets
     the partition's lit face (as bright as the top in a sunlit patch, where both saturate).
-    Where the far side looks onto the robot's dark body, the near side is used.
+    Where the far side looks onto the robot's dark body, the floor on the near side is used
+    (SIDE_M from the centre line on the floor itself, clear of the lit face).
     """
     centres, side_a, side_b = _slot_samples(width, height)
     camera_xy = pose.centre_m[:2]
@@ -319,7 +483,6 @@ def classify_slots(
         normal = a - mid  # toward side a
         a_is_far = np.einsum("sak,sak->sa", mid - camera_xy, normal) > 0
         far = np.where(a_is_far, value_a, value_b)
-        near = np.where(a_is_far, value_b, value_a)
         beside = far
         if robot is not None:
             body = (BODY_M[0] / 2 + 0.005, BODY_M[1] / 2 + 0.005)
@@ -328,8 +491,13 @@ def classify_slots(
             on_a |= _sees_robot(pose, intrinsics, a, robot, body, 0.0)
             on_b = _sees_robot(pose, intrinsics, b, robot, body, robot_height_m)
             on_b |= _sees_robot(pose, intrinsics, b, robot, body, 0.0)
-            far_on, near_on = np.where(a_is_far, on_a, on_b), np.where(a_is_far, on_b, on_a)
-            beside = np.where(far_on, np.where(near_on, np.nan, near), far)
+            far_on = np.where(a_is_far, on_a, on_b)
+            # The floor beside the near face: the camera sees it past this partition.
+            near_xy = np.where(a_is_far[..., None], b, a)
+            near_floor = _values(gray, pose, intrinsics, near_xy, 0.0)
+            floor_on = _sees_robot(pose, intrinsics, near_xy, robot, body, robot_height_m, 0.0)
+            floor_on |= _sees_robot(pose, intrinsics, near_xy, robot, body, 0.0, 0.0)
+            beside = np.where(far_on, np.where(floor_on, np.nan, near_floor), far)
         # Against the threshold: a saturated top (a sunlit wall) has lost its contrast.
         ratio = (
             top / np.maximum(beside, 1.0) / np.where(top < SATURATED, SLOT_RATIO, SATURATED_RATIO)
@@ -365,9 +533,7 @@ def extract(
         raise ExtractionError(f"expected a grey-level frame, got an array of shape {gray.shape}")
     if (gray.shape[1], gray.shape[0]) != (intrinsics.width_px, intrinsics.height_px):
         intrinsics = intrinsics.scaled_to(gray.shape[1], gray.shape[0])
-    mask = wall_mask(gray)
-    corners = find_outline(mask, intrinsics)
-    width, height = grid_size(mask, intrinsics, corners)
+    corners, (width, height) = outline_and_grid(gray, intrinsics)
     pose = camera_pose(corners, width, height, intrinsics)
     area = (0.0, 0.0, width * CELL_M, height * CELL_M)
     fix = MarkerLocator(pose, intrinsics, robot_height_m, area).locate(gray)
