@@ -24,9 +24,12 @@ def test_lab1_reaches_a_target_with_poses_from_frames(tmp_path: Path) -> None:
     assert summary["outcome"] == "reached_target"
     camera, truth = {}, {}
     with (tmp_path / "run.mcap").open("rb") as f:
-        for _, channel, message in make_reader(f).iter_messages(
-            topics=["/camera/pose", "/truth/pose"]
-        ):
+        reader = make_reader(f)
+        summary_record = reader.get_summary()
+        assert summary_record is not None
+        # The frames go into the log only when asked (sensors.camera.image_log_hz).
+        assert "/camera/image" not in {c.topic for c in summary_record.channels.values()}
+        for _, channel, message in reader.iter_messages(topics=["/camera/pose", "/truth/pose"]):
             (camera if channel.topic == "/camera/pose" else truth)[message.log_time] = json.loads(
                 message.data
             )

@@ -88,6 +88,12 @@ INERT: dict[str, tuple[str, str | None]] = {
         "expects, which no plan request of these runs meets",
         None,
     ),
+    "sensors.camera.image_log_hz": (
+        "frames are logged only when sensors.camera.mode=image renders them (0: none by "
+        "default); none of these runs does, and any other value is refused in truth mode; "
+        "tests/test_camera_image_log.py checks that it puts frames in the log",
+        None,
+    ),
     "lighting.window_elevation_rad": ("no window in standard lighting", "sunlight"),
     "lighting.direct_half_power_rad": ("no window in standard lighting", "sunlight"),
     "lighting.wall_height_m": ("a wall's shadow of the sun; no window here", "sunlight"),

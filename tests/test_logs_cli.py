@@ -150,6 +150,11 @@ def test_layout_shows_the_scene_sensors_thresholds_operation_and_events(tmp_path
     transitions = panels["StateTransitions!operation"]["paths"]
     assert transitions[0]["value"] == "/control/state.operation"
     assert panels["RosOut!events"]["topicToRender"] == "/events/log"
+    image = panels["Image!camera"]["imageMode"]
+    assert (image["imageTopic"], image["calibrationTopic"]) == (
+        "/camera/image",
+        "/camera/calibration",
+    )
 
     def leaves(node: object) -> list[str]:
         if isinstance(node, str):

@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import cv2
 import numpy as np
 import pytest
 from conftest import closed_mazes
@@ -26,6 +27,8 @@ from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import LogReader, RawMessage, load_log, read_metadata
 from mazebot_lab.logs.recorder import Recorder, epoch_ns, git_commit, install_signal_close
 from mazebot_lab.logs.topics import (
+    CAMERA_CALIBRATION,
+    CAMERA_IMAGE,
     CAMERA_POSE,
     CAMERA_POSE_IN_FRAME,
     CONTROL_STATE,
@@ -124,6 +127,13 @@ def frame(i: int, off: bool) -> SensorFrame:
     )
 
 
+def sample_jpeg() -> bytes:
+    """An 8x6 grey frame as JPEG (a camera frame's stand-in)."""
+    ok, data = cv2.imencode(".jpg", np.arange(48, dtype=np.uint8).reshape(6, 8) * 5)
+    assert ok
+    return bytes(data.tobytes())
+
+
 def record_sample_run(path: Path, n: int) -> Maze:
     """A short run that uses every topic and every helper."""
     maze = Maze.empty(3, 2, name="tiny")
@@ -147,6 +157,9 @@ def record_sample_run(path: Path, n: int) -> Maze:
         rec.write_link(0, "host_to_robot", "plan", {"actions": [0, 1, 4]})
         rec.write_link(1, "robot_to_host", "raw", "P?")
         rec.write_event(2, "border_detected", "cell (0, 1)")
+        rec.write_camera_image(
+            0, sample_jpeg(), (8, 6), [[10.0, 0, 3.5], [0, 10.0, 2.5], [0, 0, 1]], [0.1, 0, 0, 0, 0]
+        )
     return maze
 
 
@@ -186,6 +199,8 @@ def test_foxglove_topics_carry_the_well_known_schemas_in_protobuf() -> None:
         TF: "foxglove.FrameTransform",
         EVENT_LOG: "foxglove.Log",
         CAMERA_POSE_IN_FRAME: "foxglove.PoseInFrame",
+        CAMERA_IMAGE: "foxglove.CompressedImage",
+        CAMERA_CALIBRATION: "foxglove.CameraCalibration",
     }
     for topic, name in expected.items():
         assert TOPICS[topic].schema_name == name

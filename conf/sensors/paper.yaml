@@ -70,3 +70,6 @@ camera:
   # be there. A plan request comes just after the body's middle crossed the border, and a
   # 10 Hz frame can be 0.1 s (1.1 cm at 0.11 m/s) old, plus 3 sigma of noise (0.9 cm).
   cell_tolerance_m: 0.025
+  # With mode=image, the frames also go into the log (/camera/image, JPEG, with the lens on
+  # /camera/calibration) this many times a second, at most rate_hz; 0: none.
+  image_log_hz: 0

@@ -115,7 +115,10 @@ def drive_sim(
     frames = image_camera(maze, cfg, rng)  # sensors.camera.mode=image: poses from frames
     first_camera = sim.camera()
     if first_camera is not None and frames is not None:
-        first_camera = frames.see(first_camera.t_s, sim.truth())
+        t_frame_s = first_camera.t_s
+        first_camera = frames.see(t_frame_s, sim.truth())
+        if recorder is not None:
+            frames.log_frame(t_frame_s, recorder)  # sensors.camera.image_log_hz
     camera = first_camera.pose if first_camera is not None else sim.truth()
     send_to_robot(server.first_plan(task.start, task.heading), 0.0)
     if recorder is not None:
@@ -137,7 +140,10 @@ def drive_sim(
         true_cell = nearest_cell(truth.x_m, truth.y_m)
         seen = sim.camera()
         if seen is not None and frames is not None:
-            seen = frames.see(seen.t_s, truth)
+            t_frame_s = seen.t_s
+            seen = frames.see(t_frame_s, truth)
+            if recorder is not None:
+                frames.log_frame(t_frame_s, recorder)
         if seen is not None:
             camera = seen.pose
             if recorder is not None:

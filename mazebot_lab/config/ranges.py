@@ -86,6 +86,7 @@ RANGES: dict[str, Range] = {
     "sensors.camera.position_noise_m": NON_NEGATIVE,
     "sensors.camera.heading_noise_rad": NON_NEGATIVE,
     "sensors.camera.cell_tolerance_m": NON_NEGATIVE,
+    "sensors.camera.image_log_hz": NON_NEGATIVE,
     "lighting.ambient_td_us": POSITIVE,
     "lighting.sensor_spread": Range(0.0, 1.0, high_open=True),
     "lighting.direct_td_us": POSITIVE,

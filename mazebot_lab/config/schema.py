@@ -263,6 +263,8 @@ class CameraConfig:
     cell_tolerance_m: float = 0.025
     # truth: the true pose plus noise (fast); image: rendered frames through the extractor
     mode: CameraMode = CameraMode.truth
+    # image mode: the frames into the log (/camera/image, JPEG) this often; 0: none
+    image_log_hz: float = 0.0
 
 
 @dataclass

@@ -3,8 +3,9 @@
 A transform or a pose becomes ``x_m``, ``y_m``, ``z_m`` and its yaw ``theta_rad`` (the log's
 rotations are all about +z); a log message its level name, name and message; a scene update
 one row per primitive (cube or line) with its entity, place, size, colour and, for a line,
-its number of points (the path itself is ``/truth/pose``). Other protobuf messages are
-flattened generically: nested fields joined with ``_``.
+its number of points (the path itself is ``/truth/pose``); a compressed image its frame,
+format and size in bytes (the pixels, decoded, only when asked: ``images=True``). Other
+protobuf messages are flattened generically: nested fields joined with ``_``.
 """
 
 from __future__ import annotations
@@ -93,6 +94,22 @@ def _scene_update(m: Any) -> list[Row]:
     return rows
 
 
+def _compressed_image(m: Any) -> list[Row]:
+    return [{"frame_id": m.frame_id, "format": m.format, "bytes": len(m.data)}]
+
+
+def _decoded_image(m: Any) -> list[Row]:
+    """The image's metadata and its pixels (a numpy array; grey frames stay 2-D)."""
+    import cv2  # only a loader asked for pixels needs OpenCV
+
+    row = _compressed_image(m)[0]
+    pixels = cv2.imdecode(np.frombuffer(m.data, np.uint8), cv2.IMREAD_UNCHANGED)
+    if pixels is None:
+        raise DecodeError(f"its {m.format} data ({len(m.data)} bytes) is not an image")
+    row["image"] = pixels
+    return [row]
+
+
 def _generic(m: Message) -> list[Row]:
     def flat(prefix: str, value: Any, out: Row) -> None:
         if isinstance(value, dict):
@@ -113,6 +130,7 @@ FLATTENERS: dict[str, Callable[[Any], list[Row]]] = {
     "foxglove.PoseInFrame": _pose_in_frame,
     "foxglove.Log": _log,
     "foxglove.SceneUpdate": _scene_update,
+    "foxglove.CompressedImage": _compressed_image,
 }
 
 
@@ -122,9 +140,10 @@ def protobuf_rows(
     schema: Schema | None,
     times_s: npt.NDArray[np.float64],
     payloads: Sequence[bytes],
+    images: bool = False,
 ) -> tuple[list[float], list[Row]]:
     """The rows of a protobuf topic's messages, each with its time (a message may give
-    several rows, or none)."""
+    several rows, or none); ``images``: compressed images with their pixels."""
     where = f"messages on {topic!r} in {str(path)!r}"
     if schema is None:
         raise LogError(f"{where} have no schema to decode them with")
@@ -135,6 +154,8 @@ def protobuf_rows(
     if decode is None:
         raise LogError(f"{where}: schema {schema.name!r} is not a protobuf schema")
     flatten = FLATTENERS.get(schema.name, _generic)
+    if images and schema.name == "foxglove.CompressedImage":
+        flatten = _decoded_image
     times: list[float] = []
     rows: list[Row] = []
     for t_s, data in zip(times_s, payloads, strict=True):

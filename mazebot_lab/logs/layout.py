@@ -1,11 +1,12 @@
 """A Foxglove layout for mazebot_lab logs: open a log, import this, and everything is on.
 
 Left, the 3D panel seen from above with the maze, the robot, its trail and the camera's
-pose shown; right, plots of the side sensors with Table 4's bin edges as reference lines,
-the front sensors against the stop threshold, the magnetometer's y and z against the
-border threshold; a state-transitions panel of the operation and the Table 4 decision;
-and the event log. The edges and thresholds are the controller config's (a log's own, or
-the shipped paper controller's). The layout is Foxglove's exported JSON (``configById`` and
+pose shown, and below it the overhead camera's frames (in logs that carry them); right,
+plots of the side sensors with Table 4's bin edges as reference lines, the front sensors
+against the stop threshold, the magnetometer's y and z against the border threshold; a
+state-transitions panel of the operation and the Table 4 decision; and the event log. The
+edges and thresholds are the controller config's (a log's own, or the shipped paper
+controller's). The layout is Foxglove's exported JSON (``configById`` and
 a ``layout`` tree); numeric plot paths are Foxglove's horizontal reference lines.
 """
 
@@ -17,6 +18,8 @@ from typing import Any
 import yaml
 
 from mazebot_lab.logs.topics import (
+    CAMERA_CALIBRATION,
+    CAMERA_IMAGE,
     CAMERA_POSE_IN_FRAME,
     CONTROL_STATE,
     EVENT_LOG,
@@ -118,6 +121,10 @@ def layout(controller: Json) -> Json:
             "layers": {},
             "transforms": {},
         },
+        "Image!camera": {
+            "foxglovePanelTitle": "overhead camera (frames logged with image_log_hz)",
+            "imageMode": {"imageTopic": CAMERA_IMAGE, "calibrationTopic": CAMERA_CALIBRATION},
+        },
         "Plot!sides": _plot(
             "side sensors over Table 4's bins (us)",
             [
@@ -183,12 +190,18 @@ def layout(controller: Json) -> Json:
         },
         "splitPercentage": 70,
     }
+    left = {
+        "direction": "column",
+        "first": "3D!scene",
+        "second": "Image!camera",
+        "splitPercentage": 62,
+    }
     return {
         "configById": panels,
         "globalVariables": {},
         "userNodes": {},
         "playbackConfig": {"speed": 1},
-        "layout": {"direction": "row", "first": "3D!scene", "second": right, "splitPercentage": 45},
+        "layout": {"direction": "row", "first": left, "second": right, "splitPercentage": 45},
     }
 
 

@@ -234,14 +234,18 @@ def _read_topics(
 LOADABLE = (MESSAGE_ENCODING, PROTOBUF)
 
 
-def _frame(path: Path | str, topic: str, messages: _TopicMessages, epoch_ns: int) -> pd.DataFrame:
+def _frame(
+    path: Path | str, topic: str, messages: _TopicMessages, epoch_ns: int, images: bool = False
+) -> pd.DataFrame:
     # Imported here: pandas takes about 0.3 s to import, and a run that only records
     # (it imports this package for the recorder) never needs it.
     import pandas as pd
 
     times_s = (np.asarray(messages.log_times_ns, dtype=np.int64) - epoch_ns) / 1e9
     if messages.message_encoding == PROTOBUF:
-        times, rows = protobuf_rows(path, topic, messages.schema, times_s, messages.payloads)
+        times, rows = protobuf_rows(
+            path, topic, messages.schema, times_s, messages.payloads, images
+        )
         df = pd.DataFrame.from_records(rows, index=pd.Index(times, name="t_s"))
         return df if df.index.is_monotonic_increasing else df.sort_index(kind="stable")
     if messages.message_encoding != MESSAGE_ENCODING:
@@ -291,12 +295,16 @@ def _split_pair(df: pd.DataFrame, name: str) -> pd.DataFrame:
     return df
 
 
-def load_log(path: Path | str, topics: Iterable[str] | None = None) -> dict[str, pd.DataFrame]:
+def load_log(
+    path: Path | str, topics: Iterable[str] | None = None, images: bool = False
+) -> dict[str, pd.DataFrame]:
     """Every topic (or those named) as a DataFrame indexed by sim time ``t_s`` (s: log time
     less the log's epoch).
 
     JSON topics' columns are the message fields as recorded (units in their names); ``cell``
-    [x, y] becomes ``cell_x``, ``cell_y``. Foxglove's topics are flattened (``flatten.py``).
+    [x, y] becomes ``cell_x``, ``cell_y``. Foxglove's topics are flattened (``flatten.py``):
+    ``/camera/image`` has each frame's format and size in bytes, and with ``images`` also an
+    ``image`` column of its pixels (numpy arrays).
     Topics in other encodings are left out, and so, when no topics are named, are protobuf
     topics whose schema does not load.
     """
@@ -306,7 +314,7 @@ def load_log(path: Path | str, topics: Iterable[str] | None = None) -> dict[str,
         if messages.message_encoding not in LOADABLE:
             continue
         try:
-            frames[topic] = _frame(path, topic, messages, epoch)
+            frames[topic] = _frame(path, topic, messages, epoch, images)
         except LogError:
             if topics is not None or messages.message_encoding != PROTOBUF:
                 raise
@@ -315,7 +323,7 @@ def load_log(path: Path | str, topics: Iterable[str] | None = None) -> dict[str,
     return frames
 
 
-def load_topic(path: Path | str, topic: str) -> pd.DataFrame:
+def load_topic(path: Path | str, topic: str, images: bool = False) -> pd.DataFrame:
     """One topic as a DataFrame (see ``load_log``); LogError if the log does not have it."""
     found, epoch = _read_topics(path, [topic])
     if topic not in found:
@@ -324,7 +332,7 @@ def load_topic(path: Path | str, topic: str) -> pd.DataFrame:
             f"topic {topic!r} is not in {str(path)!r}; topics present: "
             f"{', '.join(present) if present else 'none'}"
         )
-    return _frame(path, topic, found[topic], epoch)
+    return _frame(path, topic, found[topic], epoch, images)
 
 
 # --------------------------------------------------------------------------- metadata and info

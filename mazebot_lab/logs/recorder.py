@@ -15,7 +15,7 @@ import signal
 import subprocess
 import threading
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
@@ -31,6 +31,8 @@ from mazebot_lab.geometry import CELL_M, Cell, Pose
 from mazebot_lab.logs import scene
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.topics import (
+    CAMERA_CALIBRATION,
+    CAMERA_IMAGE,
     CAMERA_POSE,
     CAMERA_POSE_IN_FRAME,
     CONTROL_STATE,
@@ -374,6 +376,24 @@ class Recorder:
             self.write_foxglove(SCENE_TRAIL, t_ns, update)
         self._trail_due_ns = t_ns + TRAIL_EVERY_NS
         self._trail_pending_ns = None
+
+    def write_camera_image(
+        self,
+        t_ns: int,
+        data: bytes,
+        size_px: tuple[int, int],
+        matrix: Sequence[Sequence[float]],
+        distortion: Sequence[float],
+        image_format: str = "jpeg",
+    ) -> None:
+        """One overhead frame (compressed) on ``/camera/image`` and, at the same time, the
+        lens it was taken with on ``/camera/calibration`` (so a seek finds both)."""
+        stamp_ns = self.epoch_ns + t_ns
+        calibration = scene.camera_calibration(stamp_ns, size_px, matrix, distortion)
+        self.write_foxglove(CAMERA_CALIBRATION, t_ns, calibration)
+        self.write_foxglove(
+            CAMERA_IMAGE, t_ns, scene.compressed_image(stamp_ns, data, image_format)
+        )
 
     def write_link(
         self,

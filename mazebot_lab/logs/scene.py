@@ -13,7 +13,9 @@ import math
 from collections.abc import Sequence
 
 from foxglove.messages import (
+    CameraCalibration,
     Color,
+    CompressedImage,
     CubePrimitive,
     FrameTransform,
     LinePrimitive,
@@ -31,7 +33,7 @@ from foxglove.messages import (
 from foxglove.messages import Pose as FoxglovePose
 
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, POST_M, WALL_HEIGHT_M, Pose
-from mazebot_lab.logs.topics import MAZE_FRAME, ROBOT_FRAME
+from mazebot_lab.logs.topics import CAMERA_FRAME, MAZE_FRAME, ROBOT_FRAME
 from mazebot_lab.maze.model import Maze
 
 Rgba = tuple[float, float, float, float]
@@ -179,4 +181,39 @@ def event_log(log_time_ns: int, event_type: str, detail: str) -> Log:
         level=level,
         name=event_type,
         message=detail or event_type,
+    )
+
+
+def compressed_image(log_time_ns: int, data: bytes, image_format: str = "jpeg") -> CompressedImage:
+    """One of the overhead camera's frames, already compressed (``jpeg`` or ``png``)."""
+    return CompressedImage(
+        timestamp=timestamp(log_time_ns), frame_id=CAMERA_FRAME, data=data, format=image_format
+    )
+
+
+def camera_calibration(
+    log_time_ns: int,
+    size_px: tuple[int, int],
+    matrix: Sequence[Sequence[float]],
+    distortion: Sequence[float],
+) -> CameraCalibration:
+    """The overhead camera's lens: OpenCV's camera matrix and (k1, k2, p1, p2, k3) distortion
+    (Foxglove's ``plumb_bob``) for frames of ``size_px`` (width, height)."""
+    k = [float(v) for row in matrix for v in row]
+    if len(k) != 9 or len(distortion) != 5:
+        raise ValueError(
+            f"a camera matrix is 3x3 and plumb_bob distortion 5 values, got {len(k)} and "
+            f"{len(distortion)}"
+        )
+    fx, cx, fy, cy = k[0], k[2], k[4], k[5]
+    return CameraCalibration(
+        timestamp=timestamp(log_time_ns),
+        frame_id=CAMERA_FRAME,
+        width=size_px[0],
+        height=size_px[1],
+        distortion_model="plumb_bob",
+        D=[float(v) for v in distortion],
+        K=k,
+        R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        P=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0],
     )

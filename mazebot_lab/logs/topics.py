@@ -1,7 +1,8 @@
 """The MCAP log's layout, in one place: topic names, their schemas and message fields.
 
 mazebot_lab's own topics are JSON with a JSON Schema from ``schemas/`` next to this module;
-Foxglove's topics (the 3D scene, the transform, the event log, the camera's pose) are
+Foxglove's topics (the 3D scene, the transform, the event log, the camera's pose, its
+frames and lens) are
 protobuf with Foxglove's official schemas, as foxglove-sdk ships and encodes them. Every
 log carries the schemas of its topics, so it describes itself. Units are in the JSON field
 names (DESIGN section 3).
@@ -37,6 +38,9 @@ CONTROL_STATE = "/control/state"
 TRUTH_POSE = "/truth/pose"
 CAMERA_POSE = "/camera/pose"
 CAMERA_POSE_IN_FRAME = "/camera/pose_in_frame"  # the same pose as foxglove.PoseInFrame
+# The overhead camera's frames (JPEG) and its lens, when sensors.camera.image_log_hz > 0.
+CAMERA_IMAGE = "/camera/image"
+CAMERA_CALIBRATION = "/camera/calibration"
 LINK = "/link"
 EVENTS = "/events"
 EVENT_LOG = "/events/log"  # the same events as foxglove.Log, for Foxglove's Log panel
@@ -49,6 +53,7 @@ SCENE_TRAIL = "/scene/trail"  # the robot's true path so far, once a second of s
 # Foxglove's frame names: poses are in the maze frame, the robot model is drawn in its own.
 MAZE_FRAME = "maze"
 ROBOT_FRAME = "robot"
+CAMERA_FRAME = "camera"  # the overhead camera's optical frame (its images and calibration)
 
 
 @dataclass(frozen=True)
@@ -101,6 +106,8 @@ TOPICS: dict[str, Topic] = {
         _topic(EVENTS, "event.json"),
         _topic(MAZE, "maze.json"),
         _foxglove_topic(CAMERA_POSE_IN_FRAME, foxglove_messages.PoseInFrame),
+        _foxglove_topic(CAMERA_IMAGE, foxglove_messages.CompressedImage),
+        _foxglove_topic(CAMERA_CALIBRATION, foxglove_messages.CameraCalibration),
         _foxglove_topic(EVENT_LOG, foxglove_messages.Log),
         _foxglove_topic(TF, foxglove_messages.FrameTransform),
         _foxglove_topic(SCENE_MAZE, foxglove_messages.SceneUpdate),
