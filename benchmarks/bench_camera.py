@@ -1,6 +1,7 @@
 """The overhead camera: render, pose and extraction times, and the extractor's accuracy.
 
-Times are for 1280x960 frames on one core (OpenCV's threads off). The accuracy runs the
+Times are for 1280x960 frames on one core (OpenCV's threads off): wall-clock, and this
+thread's CPU time, which a loaded machine inflates less. The accuracy runs the
 extractor on rendered random scenes (mazes 4x4 to 16x16, tilt and turn up to 10 degrees,
 lamp gradient, sunlit patch, glare, noise): a scene counts for the walls when every slot is
 right, for the pose when the robot is within 10 mm and 2 degrees. Scene k of a run is drawn
@@ -15,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import time
 from pathlib import Path
 
@@ -44,7 +46,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     cv2.setNumThreads(1)
+    load_before = os.getloadavg()[0]
     render_s, extract_s, pose_s = [], [], []
+    extract_cpu_s, pose_cpu_s = [], []  # this thread's CPU time: less of the machine's load
     walls_ok = pose_ok = robot_seen = 0
     failures: dict[str, int] = {}
     pos_err_mm, head_err_deg = [], []
@@ -56,15 +60,17 @@ def main() -> None:
         t0 = time.perf_counter()
         frame = renderer.render(trial.robot, rng)
         render_s.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         try:
             found = extract(frame, renderer.intrinsics)
         except BadInputError as err:
             extract_s.append(time.perf_counter() - t0)
+            extract_cpu_s.append(time.thread_time() - c0)
             key = str(err).split(":")[0]
             failures[key] = failures.get(key, 0) + 1
             continue
         extract_s.append(time.perf_counter() - t0)
+        extract_cpu_s.append(time.thread_time() - c0)
         m, truth = found.maze, trial.maze
         same = (m.width, m.height) == (truth.width, truth.height)
         walls_ok += bool(
@@ -87,9 +93,10 @@ def main() -> None:
         )
         moved = Pose(trial.robot.x_m + 0.01, trial.robot.y_m, trial.robot.theta_rad + 0.05)
         next_frame = renderer.render(moved, rng)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         locator.locate(next_frame, r)
         pose_s.append(time.perf_counter() - t0)
+        pose_cpu_s.append(time.thread_time() - c0)
     n = args.images
     result = {
         "images": n,
@@ -98,6 +105,9 @@ def main() -> None:
         "extract_ms_median": _median_ms(extract_s),
         "extract_ms_max": float(np.max(extract_s) * 1000),
         "pose_ms_median": _median_ms(pose_s) if pose_s else None,
+        "extract_cpu_ms_median": _median_ms(extract_cpu_s),
+        "pose_cpu_ms_median": _median_ms(pose_cpu_s) if pose_cpu_s else None,
+        "load_average": [load_before, os.getloadavg()[0]],
         "walls_right_rate": walls_ok / n,
         "pose_right_rate": pose_ok / n,
         "robot_seen_rate": robot_seen / n,
@@ -105,12 +115,14 @@ def main() -> None:
         "heading_error_deg_median": float(np.median(head_err_deg)) if head_err_deg else None,
         "failures": failures,
     }
-    print(f"{'quantity':<32}{'value':>12}  target")
+    print(f"{'quantity':<36}{'value':>10}  target")
     rows = [
         ("render, median (ms)", result["render_ms_median"], "< 100"),
         ("pose in a frame, median (ms)", result["pose_ms_median"], "<= 10"),
         ("whole extraction, median (ms)", result["extract_ms_median"], "<= 200"),
         ("whole extraction, max (ms)", result["extract_ms_max"], ""),
+        ("pose, CPU time, median (ms)", result["pose_cpu_ms_median"], "<= 10"),
+        ("extraction, CPU time, median (ms)", result["extract_cpu_ms_median"], "<= 200"),
         ("every wall right (rate)", result["walls_right_rate"], ">= 0.99"),
         ("pose within 10 mm, 2 deg (rate)", result["pose_right_rate"], ">= 0.95"),
         ("robot found (rate)", result["robot_seen_rate"], ""),
@@ -119,7 +131,8 @@ def main() -> None:
     ]
     for name, value, target in rows:
         shown = "-" if value is None else f"{value:.3f}"
-        print(f"{name:<32}{shown:>12}  {target}")
+        print(f"{name:<36}{shown:>10}  {target}")
+    print(f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after")
     for why, count in sorted(failures.items()):
         print(f"  failed: {count} x {why}")
     out = RESULTS if args.seed == 0 else RESULTS.with_name(f"camera_seed{args.seed}.json")

@@ -9,6 +9,7 @@ import pytest
 
 from mazebot_lab.camera.extract import Extraction, ExtractionError, extract
 from mazebot_lab.camera.render import KitRenderer
+from mazebot_lab.camera.trials import random_maze, random_trial
 from mazebot_lab.config.schema import OverheadCameraConfig, RobotConfig
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
@@ -94,6 +95,51 @@ def test_glare_on_a_wall_does_not_change_the_walls() -> None:
     cfg.scene.glare_gain, cfg.scene.glare_x_m, cfg.scene.glare_y_m = 0.4, 0.28, 0.55
     found = seen(LAB1, cfg, None)
     assert_same_walls(found.maze, LAB1)
+
+
+def test_a_slot_beside_the_robot_in_a_sunlit_patch_is_judged_by_the_floor_near_it() -> None:
+    # The camera over the maze's middle; the robot 7 mm west of the partition east of cell
+    # (0, 1), so the slot's far side looks onto the body, and the sun saturates the top
+    # and its lit face alike.
+    cfg = camera(0, 0)
+    cfg.exposure_dn = 215
+    scene = cfg.scene
+    scene.sun_gain, scene.sun_x_m, scene.sun_y_m, scene.sun_size_m = 1.8, 0.2, 0.28, [0.4, 0.4]
+    robot = Pose(CELL_M - 0.003 - 0.047 - 0.010, 1.5 * CELL_M, math.pi / 2)
+    found = seen(LAB1, cfg, robot)
+    assert found.maze.v_walls[1, 1]
+    assert_same_walls(found.maze, LAB1)
+    assert_pose_near(found.robot, robot)
+
+
+@pytest.mark.parametrize("angle_rad", [-0.4, 1.0])
+def test_a_sunlit_patch_narrower_than_a_large_mazes_cells_across_its_outer_wall(
+    angle_rad: float,
+) -> None:
+    # A 0.25 m wide patch over the south wall of a 5x13 maze: no wall top, and no outline.
+    maze = random_maze(5, 13, np.random.default_rng(4))
+    cfg = camera(5, 4)
+    scene = cfg.scene
+    scene.sun_gain, scene.sun_x_m, scene.sun_y_m = 1.6, 0.45, 0.1
+    scene.sun_size_m, scene.sun_angle_rad = [0.25, 0.7], angle_rad
+    found = seen(maze, cfg, Pose(1.5 * CELL_M, 6.5 * CELL_M, 0.3))
+    assert_same_walls(found.maze, maze)
+
+
+# Random scenes of the benchmark (seed, index) with a sunlit patch across an outer wall, a
+# patch's corner beside one, saturated tops or glare in a patch.
+HARD_SCENES = [(0, 4), (0, 23), (0, 26), (0, 61), (0, 73), (1, 10), (1, 57), (2, 19), (2, 94)]
+
+
+@pytest.mark.parametrize(("seed", "index"), HARD_SCENES)
+def test_random_sunlit_scenes_give_every_wall_and_the_robot(seed: int, index: int) -> None:
+    rng = np.random.default_rng([seed, index])
+    trial = random_trial(OverheadCameraConfig(), rng)
+    assert trial.camera.scene.sun_gain > 0
+    renderer = KitRenderer(trial.maze, trial.camera, SIZE_M)
+    found = extract(renderer.render(trial.robot, rng), renderer.intrinsics)
+    assert_same_walls(found.maze, trial.maze)
+    assert_pose_near(found.robot, trial.robot)
 
 
 def test_a_frame_without_a_maze_is_an_error_saying_so() -> None:

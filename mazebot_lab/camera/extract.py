@@ -42,7 +42,10 @@ Gray = npt.NDArray[np.uint8]
 
 WALL_RATIO = 1.5  # a wall top against the floor level: 2-3; the floor 1
 SLOT_RATIO = 1.35  # a partition's top against the plane beside it
-SATURATED_RATIO = 1.12  # the same where the top is saturated
+SATURATED_RATIO = 1.12  # a saturated pixel against the floor level, for the wall-top mask
+# A slot's saturated top against the plane beside it: clipped at 255 it has lost most of its
+# contrast where the floor beside it is lit to 230-240 (a sunlit patch with glare).
+SATURATED_SLOT_RATIO = 1.06
 SIDES_RATIO = 1.1  # a partition's top against both sides (the near one its lit face)
 SATURATED = 250  # grey level
 FLOOR_TURNS = 6  # headings of the floor opening's square, over a right angle
@@ -500,7 +503,9 @@ def classify_slots(
             beside = np.where(far_on, np.where(floor_on, np.nan, near_floor), far)
         # Against the threshold: a saturated top (a sunlit wall) has lost its contrast.
         ratio = (
-            top / np.maximum(beside, 1.0) / np.where(top < SATURATED, SLOT_RATIO, SATURATED_RATIO)
+            top
+            / np.maximum(beside, 1.0)
+            / np.where(top < SATURATED, SLOT_RATIO, SATURATED_SLOT_RATIO)
         )
         # A spot of glare or the edge of a sunlit patch lights the far side less than the
         # middle: a top is also brighter than both sides, unless it is saturated or the far
