@@ -9,9 +9,12 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from composed import compose_run
 from test_camera_extract import LAB1, SIZE_M
 
+from mazebot_lab.camera import calibration
 from mazebot_lab.camera.live import LivePoseSource
+from mazebot_lab.camera.pinhole import Intrinsics
 from mazebot_lab.camera.render import KitRenderer
 from mazebot_lab.config.schema import OverheadCameraConfig
 from mazebot_lab.errors import BadInputError
@@ -97,6 +100,20 @@ def test_poses_from_a_video_of_a_moving_robot_match_the_truth(
     # The robot moved 0.33 m through the readings: they are not one frame's pose repeated.
     ys = [seen[k].y_m for k in sorted(seen)]
     assert ys[-1] - ys[0] > 0.25
+
+
+def test_from_config_takes_the_source_the_calibration_and_the_body_height(
+    video: tuple[Path, list[Pose]], tmp_path: Path
+) -> None:
+    path, truth = video
+    lens = tmp_path / "lens.json"
+    calibration.save(calibration.Calibration(Intrinsics.from_config(_camera()), 0.1, 5), lens)
+    cfg = compose_run(["maze=lab1", f"camera.source={path}", f"camera.calibration={lens}"])
+    with LivePoseSource.from_config(cfg, LAB1) as src:
+        seen = _play(src)
+    assert len(seen) >= FRAMES // 2
+    for k, pose in seen.items():
+        assert math.hypot(pose.x_m - truth[k].x_m, pose.y_m - truth[k].y_m) < 0.010, k
 
 
 def test_readings_carry_the_callers_time_and_the_cell(video: tuple[Path, list[Pose]]) -> None:
