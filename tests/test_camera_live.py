@@ -201,3 +201,44 @@ def test_a_maze_of_another_size_than_the_runs_is_an_error(
         LivePoseSource(str(path), maze=Maze.empty(5, 5), pace=False) as src,
     ):
         _play(src)
+
+
+class _FlakyCamera:
+    """A camera (device:N) that drops frames: three misses, the video's frames, then none."""
+
+    def __init__(self, path: Path):
+        self._frames: list[object] = [None] * 3
+        capture = cv2.VideoCapture(str(path))
+        while True:
+            ok, frame = capture.read()
+            if not ok:
+                break
+            self._frames.append(frame)
+        capture.release()
+        self.released = False
+
+    def read(self) -> tuple[bool, object]:
+        time.sleep(0.01)
+        frame = self._frames.pop(0) if self._frames else None
+        return frame is not None, frame
+
+    def get(self, prop: int) -> float:
+        return 0.0
+
+    def release(self) -> None:
+        self.released = True
+
+
+def test_a_camera_that_drops_frames_keeps_going_and_ends_when_gone(
+    video: tuple[Path, list[Pose]], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path, truth = video
+    camera = _FlakyCamera(path)
+    monkeypatch.setattr("mazebot_lab.camera.live.source.open_source", lambda spec: camera)
+    with LivePoseSource("device:0") as src:
+        seen = _play(src)
+        assert src.frames_read == FRAMES
+    assert camera.released
+    assert len(seen) >= 3
+    for k, pose in seen.items():
+        assert math.hypot(pose.x_m - truth[k].x_m, pose.y_m - truth[k].y_m) < 0.010, k

@@ -38,6 +38,8 @@ Gray = npt.NDArray[np.uint8]
 
 FIRST_FRAME_TIMEOUT_S = 5.0  # a camera that has sent nothing by then is reported
 JOIN_TIMEOUT_S = 2.0
+DEVICE_MISSES = 20  # failed reads in a row after which a camera counts as gone
+DEVICE_RETRY_S = 0.05
 
 
 class LivePoseSource:
@@ -103,11 +105,18 @@ class LivePoseSource:
     def _read(self) -> None:
         start = time.monotonic()
         count = 0
+        misses = 0
         try:
             while not self._stop.is_set():
                 ok, frame = self._capture.read()
                 if not ok or frame is None:
-                    break
+                    # A file has ended; a camera may drop a frame (or a few while it starts).
+                    misses += 1
+                    if self._is_file or misses > DEVICE_MISSES:
+                        break
+                    self._stop.wait(DEVICE_RETRY_S)
+                    continue
+                misses = 0
                 gray = frame if frame.ndim == 2 else cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
                 with self._lock:
                     self._frame = np.asarray(gray, dtype=np.uint8)
