@@ -1,16 +1,20 @@
 """The maze and the robot from one overhead frame.
 
 1. Outline: the wall tops are the brightest thin things in view; dividing the frame by
-   its floor level (a grey opening wider than a wall, narrower than a cell) leaves them
-   at 2-3 times the floor. The outer contour of the largest bright region, in ideal
-   (distortion-free) pixels, gives four sides, each fitted as a line.
+   its floor level (a grey opening wider than a wall, narrower than a cell, at six
+   headings) leaves them at 2-3 times the floor; in a sunlit patch they are the saturated
+   pixels. The outer contour of the largest bright region (and pieces of it a stretch of
+   lost outer wall cut off), in ideal (distortion-free) pixels, gives four sides, each
+   fitted as a line along the outer edge most of its stretches share. The grid found
+   sets the opening's width (half a cell) and the walls are found again with it.
 2. Grid size: on the wall-top plane every cell corner has a post, so the lattice lines
    of the right width and height are brighter than the lines midway between them.
 3. Camera pose: the outline's corners are the outer faces of the corner partitions at the
    wall-top height (h = 0.100 m); with the lens known, solvePnP places the camera.
-4. Slots: a partition's top is brighter than the wall-top plane 16 mm to either side of
-   it. Where the robot's marker card hides the plane the slot is judged from the rest of
-   it, and a slot hidden whole runs under the robot, so it is open.
+4. Slots: a partition's top is brighter than the wall-top plane 16 mm beyond it (the
+   floor the ray meets past it), or than the floor on the near side where the far side
+   looks onto the robot. Where the robot's marker card hides the plane the slot is judged
+   from the rest of it, and a slot hidden whole runs under the robot, so it is open.
 5. The walls make a Maze, which validation checks to be closed (naming a bad cell).
 """
 
