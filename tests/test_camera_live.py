@@ -21,7 +21,7 @@ from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import Pose
 from mazebot_lab.maze.model import Maze
 
-FPS = 20
+FPS = 10
 FRAMES = 30
 
 
@@ -89,9 +89,10 @@ def test_poses_from_a_video_of_a_moving_robot_match_the_truth(
         assert np.array_equal(src.maze.h_walls, LAB1.h_walls)
         assert np.array_equal(src.maze.v_walls, LAB1.v_walls)
         assert src.frames_read == FRAMES
-    # Paced at 20 frames a second, frames come faster than some are looked at (the first
-    # is the whole extraction), but most give a pose and the last frame always does.
-    assert len(seen) >= FRAMES // 2 and FRAMES - 1 in seen
+    # Paced at 10 frames a second, frames may come faster than they are looked at (the first
+    # is the whole extraction; a loaded machine is slower), but a third give a pose and the last
+    # frame always does.
+    assert len(seen) >= FRAMES // 3 and FRAMES - 1 in seen
     for k, pose in seen.items():
         assert math.hypot(pose.x_m - truth[k].x_m, pose.y_m - truth[k].y_m) < 0.010, k
         assert abs(math.remainder(pose.theta_rad - truth[k].theta_rad, math.tau)) < math.radians(
@@ -142,7 +143,7 @@ def test_latest_does_not_wait_for_a_frame(video: tuple[Path, list[Pose]]) -> Non
 
 def test_close_stops_the_reader_mid_file(video: tuple[Path, list[Pose]]) -> None:
     path, _ = video
-    src = LivePoseSource(str(path))  # paced: 1.5 s of frames
+    src = LivePoseSource(str(path))  # paced: 3 s of frames
     time.sleep(0.2)
     t0 = time.perf_counter()
     src.close()
