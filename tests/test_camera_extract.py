@@ -157,3 +157,12 @@ def test_an_open_outer_wall_is_named_by_its_cell() -> None:
     gap = Maze(4, 4, h, LAB1.v_walls.copy(), name="gap")
     with pytest.raises(ExtractionError, match=r"south side of cell \(2, 0\)"):
         seen(gap, camera(), None)
+
+
+def test_a_maze_partly_out_of_view_is_an_error_naming_the_slot() -> None:
+    # Tilted 8 degrees east with the maze filling 95 % of the frame: the far (north-west)
+    # corner's partition tops run off the image's top edge.
+    cfg = camera(8, 3)
+    cfg.mount.fill_fraction, cfg.mount.tilt_azimuth_rad = 0.95, 0.0
+    with pytest.raises(ExtractionError, match=r"not all in view: the north side of cell \(0, 3\)"):
+        seen(LAB1, cfg, None)

@@ -61,7 +61,7 @@ SIDE_BINS = 24  # stretches of a side whose outermost points are fitted
 SIDE_TOLERANCE = 0.003  # of a side's length: a point on the side's line
 MIN_SIDE_STRETCHES = 6
 MAPS_REUSE_PX = 0.3  # outline corners this close share their square maps
-PIECE_REACH = 0.05  # of the outline's size: how far a piece of it may lie from the rest
+PIECE_REACH = 0.1  # of the outline's size: how far a piece of it may lie from the rest
 MIN_PIECE_PX = 20  # contour points of a piece of wall top (less: noise)
 CLEAR_RATIO = 1.6  # a slot's score beyond doubt
 SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
@@ -531,6 +531,31 @@ def classify_slots(
     return h_walls, v_walls, h_ratio, v_ratio
 
 
+def slot_out_of_view(
+    pose: CameraPose, intrinsics: Intrinsics, width: int, height: int
+) -> str | None:
+    """The first slot (as "south side of cell (x, y)") whose top is partly outside the
+    frame; None when every slot's top is in view."""
+    centres, _, _ = _slot_samples(width, height)
+    w, h = intrinsics.width_px, intrinsics.height_px
+    for horizontal, xy in zip((True, False), centres, strict=True):
+        flat = xy.reshape(-1, 2)
+        px = project(pose, intrinsics, np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)]))
+        ok = (px[:, 0] >= 0) & (px[:, 0] <= w - 1) & (px[:, 1] >= 0) & (px[:, 1] <= h - 1)
+        inside = ok.reshape(len(xy), -1).all(axis=1)
+        if inside.all():
+            continue
+        k = int(np.argmin(inside))
+        if horizontal:  # slot k = j * width + x: the south side of row j, or the maze's north
+            j, x = divmod(k, width)
+            if j < height:
+                return f"south side of cell ({x}, {j})"
+            return f"north side of cell ({x}, {j - 1})"
+        i, y = divmod(k, height)  # slot k = i * height + y
+        return f"west side of cell ({i}, {y})" if i < width else f"east side of cell ({i - 1}, {y})"
+    return None
+
+
 def extract(
     gray: Gray,
     intrinsics: Intrinsics,
@@ -545,6 +570,12 @@ def extract(
     corners, (width, height) = outline_and_grid(gray, intrinsics)
     pose = camera_pose(corners, width, height, intrinsics)
     area = (0.0, 0.0, width * CELL_M, height * CELL_M)
+    outside = slot_out_of_view(pose, intrinsics, width, height)
+    if outside is not None:
+        raise ExtractionError(
+            f"the maze is not all in view: the {outside} is outside the frame "
+            f"({width}x{height} cells found)"
+        )
     fix = MarkerLocator(pose, intrinsics, robot_height_m, area).locate(gray)
     robot = None if fix is None else fix.pose
     h_walls, v_walls, h_ratio, v_ratio = classify_slots(
