@@ -60,6 +60,7 @@ SIDE_BAND = 0.05  # of a side's length: how far from the outline's corners' line
 SIDE_BINS = 24  # stretches of a side whose outermost points are fitted
 SIDE_TOLERANCE = 0.003  # of a side's length: a point on the side's line
 MIN_SIDE_STRETCHES = 6
+MIN_ALONG_IN_VIEW = 3  # of a slot top's len(ALONG_M) samples, for it to be judged
 MAPS_REUSE_PX = 0.3  # outline corners this close share their square maps
 PIECE_REACH = 0.1  # of the outline's size: how far a piece of it may lie from the rest
 MIN_PIECE_PX = 20  # contour points of a piece of wall top (less: noise)
@@ -519,6 +520,9 @@ def classify_slots(
         if robot is not None:
             card = (CARD_M / 2, CARD_M / 2)
             ratio[_sees_robot(pose, intrinsics, mid, robot, card, robot_height_m)] = np.nan
+        # A sample off the frame's edge says nothing (the rest of the slot judges it; too
+        # few left is an error before this, see slot_out_of_view).
+        ratio[~_tops_in_view(pose, intrinsics, c)] = np.nan
         seen = np.isfinite(ratio).any(axis=1)
         score = np.full(len(ratio), np.nan)
         score[seen] = np.nanmedian(ratio[seen], axis=1)
@@ -531,21 +535,26 @@ def classify_slots(
     return h_walls, v_walls, h_ratio, v_ratio
 
 
+def _tops_in_view(pose: CameraPose, intrinsics: Intrinsics, centre: Array) -> npt.NDArray[np.bool_]:
+    """Which along-samples (S, A) of slots' tops ``centre`` (S, A, 3, 2) the frame holds."""
+    flat = centre.reshape(-1, 2)
+    px = project(pose, intrinsics, np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)]))
+    w, h = intrinsics.width_px, intrinsics.height_px
+    ok = (px[:, 0] >= 0) & (px[:, 0] <= w - 1) & (px[:, 1] >= 0) & (px[:, 1] <= h - 1)
+    return np.asarray(ok.reshape(centre.shape[:-1]).all(axis=2))
+
+
 def slot_out_of_view(
     pose: CameraPose, intrinsics: Intrinsics, width: int, height: int
 ) -> str | None:
-    """The first slot (as "south side of cell (x, y)") whose top is partly outside the
-    frame; None when every slot's top is in view."""
+    """The first slot (as "south side of cell (x, y)") with fewer than MIN_ALONG_IN_VIEW of
+    its top's samples inside the frame; None when every slot can be judged."""
     centres, _, _ = _slot_samples(width, height)
-    w, h = intrinsics.width_px, intrinsics.height_px
-    for horizontal, xy in zip((True, False), centres, strict=True):
-        flat = xy.reshape(-1, 2)
-        px = project(pose, intrinsics, np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)]))
-        ok = (px[:, 0] >= 0) & (px[:, 0] <= w - 1) & (px[:, 1] >= 0) & (px[:, 1] <= h - 1)
-        inside = ok.reshape(len(xy), -1).all(axis=1)
-        if inside.all():
+    for horizontal, centre in zip((True, False), centres, strict=True):
+        enough = _tops_in_view(pose, intrinsics, centre).sum(axis=1) >= MIN_ALONG_IN_VIEW
+        if enough.all():
             continue
-        k = int(np.argmin(inside))
+        k = int(np.argmin(enough))
         if horizontal:  # slot k = j * width + x: the south side of row j, or the maze's north
             j, x = divmod(k, width)
             if j < height:
