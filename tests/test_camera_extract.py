@@ -142,6 +142,17 @@ def test_random_sunlit_scenes_give_every_wall_and_the_robot(seed: int, index: in
     assert_pose_near(found.robot, trial.robot)
 
 
+def test_a_sparse_maze_is_not_taken_for_a_coarser_grid() -> None:
+    # The benchmark's scene (6, 7): a 14x6 maze with few inner walls, one long one down its
+    # middle, so the 2x1 lattice scores highest; 14x6 is 7 times as wide, 6 times as high.
+    rng = np.random.default_rng([6, 7])
+    trial = random_trial(OverheadCameraConfig(), rng)
+    assert (trial.maze.width, trial.maze.height) == (14, 6)
+    renderer = KitRenderer(trial.maze, trial.camera, SIZE_M)
+    found = extract(renderer.render(trial.robot, rng), renderer.intrinsics)
+    assert_same_walls(found.maze, trial.maze)
+
+
 def test_a_frame_without_a_maze_is_an_error_saying_so() -> None:
     renderer = KitRenderer(LAB1, camera(), SIZE_M)
     floor_only = np.full((960, 1280), 60, np.uint8) + np.random.default_rng(0).integers(

@@ -386,14 +386,22 @@ def grid_size(
         )
     # n / 3, n / 5, ... score about as high as n (a subset of its lines, its mid lines),
     # so the best pair's odd multiples that score nearly as high are candidates too;
-    # 2 n scores about half as high (half its lines are mid lines of n).
+    # 2 n scores about half as high (half its lines are mid lines of n). A single cell has
+    # no inner lines (score 0): any multiple of it is a candidate. Each way on its own.
     best = max(pairs, key=lambda p: pairs[p])
-    odd_multiples = [
-        (k * best[0], k * best[1])
-        for k in range(3, tops[0] // best[0] + 1, 2)
-        if pairs.get((k * best[0], k * best[1]), -math.inf) >= LATTICE_SHARE * pairs[best]
+
+    def multiple(n: int, of: int) -> bool:
+        return n % of == 0 and (of == 1 or (n // of) % 2 == 1)
+
+    candidates = [
+        pair
+        for pair, score in pairs.items()
+        if pair != best
+        and multiple(pair[0], best[0])
+        and multiple(pair[1], best[1])
+        and score >= LATTICE_SHARE * pairs[best]
     ]
-    return max(odd_multiples, default=best)
+    return max(candidates, default=best)
 
 
 def camera_pose(corners: Array, width: int, height: int, intrinsics: Intrinsics) -> CameraPose:
