@@ -24,12 +24,13 @@ from mazebot_lab.camera.extract import extract
 from mazebot_lab.camera.marker import MarkerLocator
 from mazebot_lab.camera.render import KitRenderer, maze_size_m
 from mazebot_lab.camera.trials import random_trial
-from mazebot_lab.config.schema import OverheadCameraConfig, RobotConfig
+from mazebot_lab.config.compose import compose_run
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import Pose
 
 RESULTS = Path(__file__).parent / "results" / "camera.json"
-BODY = RobotConfig()
+SHIPPED = compose_run()  # conf/camera/webcam.yaml's camera, conf/robot/paper.yaml's body
+BODY = SHIPPED.robot
 SIZE_M = (BODY.body_length_m, BODY.body_width_m, BODY.body_height_m)
 
 
@@ -49,7 +50,7 @@ def main() -> None:
     failures: dict[str, int] = {}
     pos_err_mm, head_err_deg = [], []
     for _ in range(args.images):
-        trial = random_trial(OverheadCameraConfig(), rng)
+        trial = random_trial(SHIPPED.camera, rng)
         renderer = KitRenderer(trial.maze, trial.camera, SIZE_M)
         t0 = time.perf_counter()
         frame = renderer.render(trial.robot, rng)

@@ -153,7 +153,7 @@ def main() -> None:
     parser.add_argument("--rates", type=float, nargs="+", default=[200, 400, 500, 1000])
     args = parser.parse_args()
     cfg = load_config()
-    maze = load_maze(cfg.maze, ROOT)
+    maze = load_maze(cfg.maze, ROOT, cfg.camera)
     rows = []
     for rate_hz in args.rates:
         rated = dataclasses.replace(

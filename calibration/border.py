@@ -19,7 +19,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from table3 import compose
+from table3 import compose, space_of
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.firmware.params import params_from_config
@@ -29,7 +29,6 @@ from mazebot_lab.robot.frames import ControlFrame, whole_uT
 from mazebot_lab.robot.localization import BOTH_POSTS, posts_in_frame, y_and_posts
 from mazebot_lab.sim.magnetometer import Magnetometer
 from mazebot_lab.sim.reflectance import ReflectanceArray
-from mazebot_lab.sim.world import build_space
 
 HERE = Path(__file__).resolve().parent
 LENGTH_CELLS = 6
@@ -128,7 +127,7 @@ def detections(cfg: RunConfig, passes: int, seed: int) -> list[dict[str, object]
     rows: list[dict[str, object]] = []
     for walled in (True, False):
         maze = corridor(walled)
-        space = build_space(maze)
+        space = space_of(maze, cfg)
         for north in (True, False):
             for lateral_range_cm in ((0.0, 1.0), (1.0, 2.0), (2.0, 3.0)):
                 fired: list[int] = []

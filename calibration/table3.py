@@ -5,10 +5,14 @@ and its sunlight failure, at the geometric positions the paper names.
 
 prints the tables and writes calibration/table3.json.
 
+Every model value, Table 3 itself (sensors.table3), the front-stop threshold and the
+partition thickness come from the composed config (conf/).
+
 Positions (side sensors looking at the middle of a partition, heading along the corridor
 within +-1.7 degrees, a new robot, i.e. new sensor gains, for every sample):
-RL: left gap uniform in [0.5, 2.0] cm; RC: the body within 1 cm of the corridor's middle
-(both gaps in [2.9, 4.9] cm, so >= 2.5 cm); RR: RL mirrored.
+RL: left gap uniform from 0.5 cm to 0.5 cm short of Table 3's close gap (2.5 cm: [0.5, 2.0]
+cm); RC: the body within 1 cm of the corridor's middle (both gaps in [2.9, 4.9] cm with the
+shipped robot and kit, so >= 2.5 cm); RR: RL mirrored.
 """
 
 from __future__ import annotations
@@ -19,28 +23,32 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pymunk
 
-from mazebot_lab.config.build import build_run_config
+from mazebot_lab.config.compose import compose_run
 from mazebot_lab.config.schema import RunConfig
-from mazebot_lab.config.store import register
-from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Pose
+from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.report.table3 import CORRIDOR_M, POSITIONS, TABLE3
+from mazebot_lab.report.table3 import POSITIONS, table3_intervals
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
 
 HERE = Path(__file__).resolve().parent
-FRONT_STOP_US = 60.0
 
 
 def compose(overrides: list[str]) -> RunConfig:
     """The run config for these overrides, as the command line would build it."""
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_module
+    return compose_run(overrides)
 
-    register()
-    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
-        return build_run_config(hydra_compose("config", overrides=overrides))
+
+def space_of(maze: Maze, cfg: RunConfig) -> pymunk.Space:
+    """The simulated world of ``maze`` with the config's partitions."""
+    return build_space(maze, cfg.maze.partition_thickness_m)
+
+
+def corridor_m(cfg: RunConfig) -> float:
+    """Between the partition faces of a corridor."""
+    return CELL_M - cfg.maze.partition_thickness_m
 
 
 def side_maze(left: bool, right: bool) -> Maze:
@@ -60,13 +68,15 @@ def position_pose(position: str, cfg: RunConfig, rng: np.random.Generator) -> Po
     """A robot pose in cell (1, 1) facing north at a Table 3 position."""
     half_body = cfg.robot.body_width_m / 2
     side_x = max(abs(m.x_m) for m in cfg.robot.sensors if abs(m.y_m) >= half_body - 1e-9)
-    wall_face_west = CELL_M + PARTITION_THICKNESS_M / 2
+    wall_face_west = CELL_M + cfg.maze.partition_thickness_m / 2
+    free_m = corridor_m(cfg) - 2 * half_body  # both gaps together
+    close_m = cfg.sensors.table3.close_gap_m
     if position == "RL":
-        left_gap = rng.uniform(0.005, 0.020)
+        left_gap = rng.uniform(0.005, close_m - 0.005)
     elif position == "RR":
-        left_gap = CORRIDOR_M - 2 * half_body - rng.uniform(0.005, 0.020)
+        left_gap = free_m - rng.uniform(0.005, close_m - 0.005)
     elif position == "RC":
-        left_gap = (CORRIDOR_M - 2 * half_body) / 2 + rng.uniform(-0.010, 0.010)
+        left_gap = free_m / 2 + rng.uniform(-0.010, 0.010)
     else:
         raise ValueError(f"position {position!r} is not one of {POSITIONS}")
     x = wall_face_west + left_gap + half_body
@@ -86,8 +96,8 @@ def table3(cfg: RunConfig, samples: int, seed: int) -> list[dict[str, object]]:
     rng = np.random.default_rng(seed)
     left_i, right_i = _sensor_index(cfg, "side_left"), _sensor_index(cfg, "side_right")
     rows: list[dict[str, object]] = []
-    for (p_left, p_right), by_position in TABLE3.items():
-        space = build_space(side_maze(bool(p_left), bool(p_right)))
+    for (p_left, p_right), by_position in table3_intervals(cfg.sensors.table3).items():
+        space = space_of(side_maze(bool(p_left), bool(p_right)), cfg)
         for position in POSITIONS:
             (l_lo, l_hi), (r_lo, r_hi) = by_position[position]
             td_left, td_right = [], []
@@ -118,8 +128,7 @@ def table3(cfg: RunConfig, samples: int, seed: int) -> list[dict[str, object]]:
 def front_at_cell_centre(cfg: RunConfig, samples: int, seed: int) -> dict[str, float]:
     """Front sensors at a cell centre facing a partition (the robot turns there)."""
     rng = np.random.default_rng(seed)
-    maze = Maze.empty(1, 1)
-    space = build_space(maze)
+    space = space_of(Maze.empty(1, 1), cfg)
     fl, fr = _sensor_index(cfg, "front_left"), _sensor_index(cfg, "front_right")
     readings = []
     for k in range(samples):
@@ -131,7 +140,7 @@ def front_at_cell_centre(cfg: RunConfig, samples: int, seed: int) -> dict[str, f
     return {
         "front_min_us": float(td.min()),
         "front_median_us": float(np.median(td)),
-        "above_stop_fraction": float(np.mean(td >= FRONT_STOP_US)),
+        "above_stop_fraction": float(np.mean(td >= cfg.controller.front_stop_us)),
     }
 
 
@@ -142,7 +151,7 @@ def open_space_front(
     median and the share of readings in which either one is below the stop threshold (the
     robot stops on either)."""
     rng = np.random.default_rng(seed)
-    space = build_space(Maze.empty(7, 7))
+    space = space_of(Maze.empty(7, 7), cfg)
     fl, fr = _sensor_index(cfg, "front_left"), _sensor_index(cfg, "front_right")
     readings = []
     for k in range(samples):
@@ -152,14 +161,14 @@ def open_space_front(
     td = np.array(readings)
     return {
         "front_median_us": float(np.median(td)),
-        "stop_fraction": float(np.mean(td.min(axis=1) < FRONT_STOP_US)),
+        "stop_fraction": float(np.mean(td.min(axis=1) < cfg.controller.front_stop_us)),
     }
 
 
 def lighting_comparison(cfg: RunConfig, samples: int, seed: int) -> list[dict[str, object]]:
     """Side sensors at RC between two partitions, under each profile, on and on_and_off."""
     rows: list[dict[str, object]] = []
-    space = build_space(side_maze(True, True))
+    space = space_of(side_maze(True, True), cfg)
     left_i, right_i = _sensor_index(cfg, "side_left"), _sensor_index(cfg, "side_right")
     for lighting in ("dark", "standard", "office", "sunlight"):
         for mode in ("on", "on_and_off"):

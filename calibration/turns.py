@@ -29,22 +29,27 @@ from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.geometry import CELL_M, Heading
 from mazebot_lab.link.messages import Plan
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.actions import Action
 from mazebot_lab.robot.controller import OnboardController
 from mazebot_lab.sim.simulator import Simulator
 
 HERE = Path(__file__).resolve().parent
-TURNS = {1: ("quarter (turn left)", math.pi / 2), 3: ("half (turn back)", math.pi)}
+# Table 1's turns and the angle each turns the robot (counter-clockwise)
+TURNS = {
+    Action.LEFT: ("quarter (turn left)", math.pi / 2),
+    Action.BACK: ("half (turn back)", math.pi),
+}
 MAX_TICKS = 400  # 20 s: one cell, a turn and the next cell take about 6
 
 
-def one_turn(cfg: RunConfig, action: int, seed: int) -> tuple[float, float] | None:
+def one_turn(cfg: RunConfig, action: Action, seed: int) -> tuple[float, float] | None:
     """(turn error in degrees, along-track offset from the centre in cm) or None when the
     run did not reach the turn's exit."""
     maze = Maze.empty(3, 4)
     sim = Simulator(maze, cfg, np.random.default_rng(seed))
     frame = sim.reset((1, 0), Heading.N)
     controller = OnboardController(params_from_config(cfg))
-    inbox = [Plan(1, (0, action, 4))]
+    inbox = [Plan(1, (int(Action.KEEP), int(action), int(Action.STOP)))]
     start: tuple[float, float] | None = None
     for _ in range(MAX_TICKS):
         out = controller.step(frame, inbox)
@@ -55,7 +60,7 @@ def one_turn(cfg: RunConfig, action: int, seed: int) -> tuple[float, float] | No
             start = (pose.theta_rad, (pose.y_m - 1.5 * CELL_M) * 100)
         if out.operation == "exit_cell" and start is not None:
             turned = math.remainder(sim.truth().theta_rad - start[0], math.tau)
-            if action == 3:  # a half turn: +-pi are the same heading, measure from pi
+            if action == Action.BACK:  # a half turn: +-pi are the same heading, measure from pi
                 turned = math.remainder(turned - math.pi, math.tau) + math.pi
             return math.degrees(turned - TURNS[action][1]), start[1]
         frame = sim.step_control(out.command)

@@ -9,15 +9,24 @@ from __future__ import annotations
 
 import math
 from enum import IntEnum
+from importlib import resources
 from typing import NamedTuple
+
+import yaml
 
 CELL_M = 0.184  # cell pitch: partition length 170 mm + post 12 mm + fitting play
 POST_M = 0.012  # posts are 12 x 12 mm
-# Assumed: the paper gives no thickness, but its partitions slide into a track on each side
-# of a 12 mm post (section 2.2), so they are thinner than the post: 6 mm leaves 3 mm of
-# aluminium each side of the track, and a 178 mm corridor between partition faces. The nominal
-# of maze.partition_thickness_m (its range: conf/assumptions/paper.yaml).
-PARTITION_THICKNESS_M = 0.006
+
+
+def _kit_nominal(key: str) -> float:
+    """A value of the kit as conf/maze/kit/paper.yaml gives it: the one source of the value,
+    composed into every maze's config and read here for what draws the nominal kit."""
+    text = resources.files("mazebot_lab.conf").joinpath("maze/kit/paper.yaml").read_text()
+    return float(yaml.safe_load(text)[key])
+
+
+# The partitions' nominal thickness (maze.partition_thickness_m is the run's value).
+PARTITION_THICKNESS_M = _kit_nominal("partition_thickness_m")
 WALL_HEIGHT_M = 0.100
 
 Cell = tuple[int, int]

@@ -59,7 +59,7 @@ def run(
         summary.wall_time_s = time.perf_counter() - wall_start
         summary.write(run_dir)
         return summary
-    maze = load_maze(cfg.maze, base_dir)
+    maze = load_maze(cfg.maze, base_dir, cfg.camera)
     tables = ControlTables.from_config(cfg.controller)  # bad tables fail before anything runs
     task = resolve_task(maze, cfg.maze, cfg.task)
     planner = RoutePlanner(maze, cfg.planner, base_dir, run_dir)

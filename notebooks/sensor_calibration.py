@@ -26,7 +26,7 @@ from mazebot_lab.errors import BadInputError
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.report.notebooks import is_run_dir
 from mazebot_lab.report.run_data import load_run
-from mazebot_lab.report.table3 import rebuild_table3, side_samples
+from mazebot_lab.report.table3 import logged_table3, rebuild_table3, side_samples
 
 # %% tags=["parameters"]
 input_dir = os.environ.get("MAZEBOT_REPORT_INPUT", "")  # a sweep directory (or one run)
@@ -35,16 +35,19 @@ input_dir = os.environ.get("MAZEBOT_REPORT_INPUT", "")  # a sweep directory (or 
 root = Path(input_dir)
 run_dirs = [root] if is_run_dir(root) else sorted(p.parent for p in root.glob("*/run.mcap"))
 samples = []
+paper_table = None  # Table 3 as the runs' logged config gives it (sensors.table3)
 for run_dir in run_dirs:
     try:
-        samples.append(side_samples(load_run(run_dir)))
+        run = load_run(run_dir)
+        samples.append(side_samples(run))
+        paper_table = paper_table or logged_table3(run)
     except (BadInputError, LogError) as exc:
         print(f"skipped {run_dir.name}: {exc}")
 samples = pd.concat(samples) if samples else pd.DataFrame(columns=["pL", "pR", "position"])
 print(f"{len(samples)} readings from {len(run_dirs)} runs")
 
 # %%
-table3 = rebuild_table3(samples) if len(samples) else pd.DataFrame()
+table3 = rebuild_table3(samples, paper_table) if paper_table and len(samples) else pd.DataFrame()
 table3.style.format(precision=2, na_rep="-") if len(table3) else "no usable readings"
 
 # %% [markdown]

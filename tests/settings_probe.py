@@ -34,7 +34,7 @@ def composed(overrides: list[str]) -> RunConfig:
 
 def log_digest(cfg: RunConfig, log: Path) -> str:
     """Drive ``cfg`` into ``log`` and hash every message (topic, time, data) it holds."""
-    maze = load_maze(cfg.maze, ROOT)
+    maze = load_maze(cfg.maze, ROOT, cfg.camera)
     task = resolve_task(maze, cfg.maze, cfg.task)
     planner = RoutePlanner(maze, cfg.planner, ROOT)
     tables = ControlTables.from_config(cfg.controller)

@@ -6,9 +6,12 @@ import json
 from pathlib import Path
 
 import cv2
+import pytest
+from composed import compose_run
 from subprocesses import ROOT, python_m
 
-from mazebot_lab.maze.load import load_maze_file
+from mazebot_lab.errors import BadInputError, MazeFormatError
+from mazebot_lab.maze.load import load_maze, load_maze_file
 
 PHOTO = ROOT / "docs" / "figures" / "camera_photo.png"
 LAB1 = """\
@@ -98,16 +101,14 @@ def test_watch_a_camera_that_is_not_there_is_exit_2_with_one_error_line() -> Non
     ]
 
 
-def test_the_default_lens_is_the_webcam_configs() -> None:
-    # extract, overlay and maze=image use the camera schema's defaults when no calibration is
-    # given: they must be conf/camera/webcam.yaml's values.
-    from hydra import compose, initialize_config_module
-
-    from mazebot_lab.config.build import build_run_config
-    from mazebot_lab.config.schema import OverheadCameraConfig
-    from mazebot_lab.config.store import register
-
-    register()
-    with initialize_config_module("mazebot_lab.conf", version_base="1.3"):
-        composed = build_run_config(compose("config", overrides=["camera=webcam"])).camera
-    assert composed == OverheadCameraConfig()
+def test_maze_image_reads_the_photo_through_the_runs_camera() -> None:
+    # maze=image takes the lens of the run's camera config (conf/camera/webcam.yaml unless
+    # overridden), not one of its own: a barrel-distorted lens misreads the same photo.
+    cfg = compose_run(["maze=image"])
+    maze = load_maze(cfg.maze, ROOT, cfg.camera)
+    assert (maze.width, maze.height, maze.start) == (4, 4, (0, 1))
+    wrong = compose_run(["maze=image", "camera.distortion=[0.6,0,0,0,0]"])
+    with pytest.raises(BadInputError, match="not closed"):
+        load_maze(wrong.maze, ROOT, wrong.camera)
+    with pytest.raises(MazeFormatError, match="no camera config"):
+        load_maze(cfg.maze, ROOT)

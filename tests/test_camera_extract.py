@@ -2,19 +2,22 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
 import pytest
+from composed import compose_run
 
 from mazebot_lab.camera.extract import Extraction, ExtractionError, extract
 from mazebot_lab.camera.render import KitRenderer
-from mazebot_lab.config.schema import OverheadCameraConfig, RobotConfig
+from mazebot_lab.config.schema import OverheadCameraConfig
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.text_format import parse_text
 
-BODY = RobotConfig()
+SHIPPED = compose_run()  # conf/camera/webcam.yaml's camera, conf/robot/paper.yaml's body
+BODY = SHIPPED.robot
 SIZE_M = (BODY.body_length_m, BODY.body_width_m, BODY.body_height_m)
 LAB1 = parse_text(
     """
@@ -33,7 +36,7 @@ o---o---o---o---o
 
 
 def camera(tilt_deg: float = 7.0, turn_deg: float = -6.0) -> OverheadCameraConfig:
-    cfg = OverheadCameraConfig()
+    cfg = copy.deepcopy(SHIPPED.camera)
     cfg.mount.tilt_rad = math.radians(tilt_deg)
     cfg.mount.tilt_azimuth_rad = 0.8
     cfg.mount.turn_rad = math.radians(turn_deg)

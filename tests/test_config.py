@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import typing
 from pathlib import Path
 
 import pytest
@@ -41,7 +42,7 @@ def test_every_option_composes_and_builds(group: str, option: str) -> None:
     assert isinstance(cfg, RunConfig)
     assert isinstance(getattr(cfg, group), GROUPS[group])
     # build what the group describes
-    maze = load_maze(cfg.maze, CONF.parent)
+    maze = load_maze(cfg.maze, CONF.parent, cfg.camera)
     maze.validate()
     tables = ControlTables.from_config(cfg.controller)
     assert tables is not None
@@ -50,7 +51,7 @@ def test_every_option_composes_and_builds(group: str, option: str) -> None:
 def test_maze_file_option_needs_a_path() -> None:
     cfg = compose_run(["maze=file"])
     with pytest.raises(ConfigError, match=r"maze\.path"):
-        load_maze(cfg.maze, CONF.parent)
+        load_maze(cfg.maze, CONF.parent, cfg.camera)
 
 
 def test_unknown_key_fails_at_composition_with_a_suggestion() -> None:
@@ -140,14 +141,65 @@ def test_a_worker_processs_traceback_is_left_out_of_the_one_line_message() -> No
     assert "Traceback" not in message and "x.py" not in message
 
 
+# The groups whose options give the paper's tables, thresholds and model values: none of
+# their fields has a value in the schema (a nested group is built from its own fields).
+MODEL_GROUPS = ("robot", "sensors", "lighting", "landmarks", "controller", "localization", "camera")
+
+
+def schema_classes(cls: type) -> list[type]:
+    """``cls`` and every dataclass its fields hold (directly, optionally or as list items)."""
+    found = [cls]
+    for hint in typing.get_type_hints(cls).values():
+        for inner in [*typing.get_args(hint), hint]:
+            if isinstance(inner, type) and dataclasses.is_dataclass(inner) and inner not in found:
+                found += [c for c in schema_classes(inner) if c not in found]
+    return found
+
+
 def test_the_yaml_is_the_only_source_of_the_papers_values() -> None:
-    """Tables and thresholds have no default in the schema: the YAML must give them."""
+    """Tables, thresholds and model values have no default in the schema: the YAML under
+    conf/ gives every one of them."""
     from omegaconf import MISSING
 
-    from mazebot_lab.config.schema import BorderConfig, ControllerConfig, LinearTable
+    classes = {c for group in MODEL_GROUPS for c in schema_classes(GROUPS[group])}
+    assert {c.__name__ for c in classes} >= {
+        "RobotConfig", "SensorMount", "MotorConfig", "EncoderConfig", "CameraConfig",
+        "Table3Config", "Table3Row", "LocalizationConfig", "SpotTurn", "CameraSceneConfig",
+    }  # fmt: skip
+    for cls in classes:
+        for f in dataclasses.fields(cls):
+            if f.default is not MISSING:
+                nested = f.default_factory  # a nested group: its own fields are MISSING
+                assert dataclasses.is_dataclass(nested) and nested in classes, (
+                    f"{cls.__name__}.{f.name} has a value of its own in the schema"
+                )
+    shipped = compose_run([])
+    assert shipped.controller.border.y_threshold_uT == -300
+    assert shipped.robot.wheel_track_m == 0.0905  # conf/robot/paper.yaml's, fitted to Table 2
+    assert shipped.sensors.table3.close_gap_m == 0.025
 
-    for cls in (BorderConfig, LinearTable):
-        assert all(f.default is MISSING for f in dataclasses.fields(cls)), cls.__name__
-    controller = {f.name: f.default for f in dataclasses.fields(ControllerConfig)}
-    assert controller["front_stop_us"] is MISSING and controller["entrance_pulses"] is MISSING
-    assert compose_run([]).controller.border.y_threshold_uT == -300
+
+def test_a_value_the_yaml_leaves_out_is_a_composition_error(tmp_path: Path) -> None:
+    """An option file without a value the schema needs does not compose: the key is named."""
+    (tmp_path / "robot").mkdir()
+    shipped = (CONF / "robot" / "paper.yaml").read_text()
+    lines = [line for line in shipped.splitlines() if not line.startswith("mass_kg:")]
+    assert len(lines) == len(shipped.splitlines()) - 1
+    (tmp_path / "robot" / "no_mass.yaml").write_text("\n".join(lines) + "\n")
+    with pytest.raises(config_errors(), match=r"missing mandatory value: mass_kg") as caught:
+        compose_run([f"hydra.searchpath=[file://{tmp_path}]", "robot=no_mass"])
+    assert "robot.mass_kg" in one_line(caught.value)
+
+
+@pytest.mark.parametrize(
+    "override,needle",
+    [
+        ("sensors.table3.rows.0.td_left_us=[50,10]", r"rows\[0\]\.td_left_us=\[50, 10\]"),
+        ("sensors.table3.rows.1.position=RL", r"rows\[1\]: a second row for partitions"),
+        ("sensors.table3.rows.2.partitions=[0,2]", r"rows\[2\]\.partitions=\[0, 2\]"),
+        ("sensors.table3.close_gap_m=0", r"close_gap_m=0\.0 is outside"),
+    ],
+)
+def test_a_broken_table3_is_refused_naming_the_row(override: str, needle: str) -> None:
+    with pytest.raises(ConfigError, match=needle):
+        compose_run([override])

@@ -137,6 +137,18 @@ INERT: dict[str, tuple[str, str | None]] = {
         None,
     ),
 }
+# Table 3 (sensors.table3): the paper's measurement, which the reflectance model is
+# calibrated against; calibration/table3.py and the sensor-calibration report read it.
+for key in [
+    "sensors.table3.close_gap_m",
+    *(
+        f"sensors.table3.rows[{row}].{field}[{end}]"
+        for row in range(12)
+        for field in ("partitions", "td_left_us", "td_right_us")
+        for end in (0, 1)
+    ),
+]:
+    INERT[key] = ("Table 3 is what the model is checked against; no run reads it", None)
 for side in ("left", "right"):  # 'keep' and 'stop' count no pulses: their drive is unused
     for action in (0, 4):
         for field in ("duty", "dir"):

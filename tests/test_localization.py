@@ -7,7 +7,6 @@ import dataclasses
 import pytest
 from test_tables import paper_run_config, paper_tables
 
-from mazebot_lab.config.schema import LocalizationConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware.params import controller_params, pulse_length_m
 from mazebot_lab.robot.frames import ControlFrame, SensorFrame
@@ -32,8 +31,9 @@ def frame(y_uT: float, side: tuple[int, int], z_uT: float = -45.0) -> ControlFra
 def detector(
     strategy: str, min_pulses: int = 0, pairing: str = "within_dip", combine: str = "either"
 ) -> BorderDetector:
-    localization = LocalizationConfig(
-        strategy=strategy,
+    localization = dataclasses.replace(
+        paper_run_config().localization,
+        strategy=strategy,  # plain strings: the detector's own checks see a bad one
         min_pulses_between_borders=min_pulses,
         post_pairing=pairing,
         combine=combine,

@@ -4,16 +4,15 @@ the kit, and the shipped lab mazes a teacher builds from it."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
-import yaml
-from conftest import REPO_ROOT, closed_mazes
+from composed import compose_run
+from conftest import closed_mazes
 from hypothesis import given, settings
 
 from mazebot_lab.config.schema import MazeConfig
-from mazebot_lab.geometry import CELL_M, Cell, Heading
+from mazebot_lab.geometry import CELL_M, Cell
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
 
@@ -80,10 +79,7 @@ def test_every_border_once_and_a_post_at_every_corner(width: int, height: int) -
 
 
 def lab_config(name: str) -> MazeConfig:
-    raw: dict[str, Any] = yaml.safe_load((REPO_ROOT / "conf" / "maze" / f"{name}.yaml").read_text())
-    assert raw.pop("defaults") == ["/schema/maze/base@_here_", "_self_"]
-    raw["heading"] = Heading.parse(raw["heading"])
-    return MazeConfig(**raw)
+    return compose_run([f"maze={name}"]).maze  # conf/maze/NAME.yaml, as a run composes it
 
 
 @pytest.mark.parametrize("name", LABS)

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from composed import compose_run
 from hypothesis import given
 from hypothesis import strategies as st
 from subprocesses import python_m
@@ -28,7 +29,7 @@ from mazebot_lab.report.sweep_summary import (
     runs_table_html,
     times_figure,
 )
-from mazebot_lab.report.table3 import TABLE3, rebuild_table3
+from mazebot_lab.report.table3 import rebuild_table3
 
 
 def pose_north(y_m: list[float], x_m: float = 0.5 * CELL_M) -> pd.DataFrame:
@@ -103,8 +104,9 @@ def test_table3_bins_readings_beside_the_paper_intervals() -> None:
             "position": ["RL", "RL", "RC"],
         }
     )
-    table = rebuild_table3(samples).set_index(["pL pR", "position"])
-    assert len(table) == 3 * len(TABLE3)
+    paper = compose_run().sensors.table3  # conf/sensors/paper.yaml's Table 3
+    table = rebuild_table3(samples, paper).set_index(["pL pR", "position"])
+    assert len(table) == len(paper.rows) == 3 * 4
     rl = table.loc[("1 1", "RL")]
     assert rl["n"] == 2 and rl["tdL paper"] == "0-38" and rl["tdL inside"] == 1.0
     assert rl["tdR paper"] == "81-140" and rl["tdR inside"] == 1.0

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
+from composed import compose_run
 
-from mazebot_lab.config.schema import RobotConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, POST_M, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
@@ -14,7 +15,7 @@ from mazebot_lab.maze.text_format import parse_text
 from mazebot_lab.sim.body import CONTACT_SLOP_M, RobotBody
 from mazebot_lab.sim.world import build_space
 
-ROBOT = RobotConfig()  # the schema's defaults are the paper's robot
+ROBOT = compose_run().robot  # conf/robot/paper.yaml's
 DT_S = 0.002
 
 # 3 x 3 cells, a partition north of the middle cell.
@@ -101,4 +102,4 @@ def test_a_post_is_a_collision_too() -> None:
 
 def test_a_robot_without_a_track_is_refused_by_value() -> None:
     with pytest.raises(ConfigError, match=r"robot\.wheel_track_m 0\.0"):
-        RobotBody(build_space(Maze.empty(1, 1)), RobotConfig(wheel_track_m=0.0))
+        RobotBody(build_space(Maze.empty(1, 1)), dataclasses.replace(ROBOT, wheel_track_m=0.0))

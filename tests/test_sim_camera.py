@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
+from composed import compose_run
 
-from mazebot_lab.config.schema import CameraConfig
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.sim.camera import observe
 
-CFG = CameraConfig(rate_hz=10.0, position_noise_m=0.003, heading_noise_rad=0.02)
+# the shipped rate and tolerance; the noise this test measures set here
+CFG = dataclasses.replace(
+    compose_run().sensors.camera, rate_hz=10.0, position_noise_m=0.003, heading_noise_rad=0.02
+)
 
 
 def test_camera_noise_has_the_configured_sd() -> None:

@@ -9,7 +9,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mazebot_lab.config.schema import EncoderConfig
 from mazebot_lab.sim.encoders import (
     EncoderState,
     disc_pins,
@@ -21,7 +20,7 @@ from mazebot_lab.sim.encoders import (
 PULSE_M = pulse_m(0.061, 19)
 
 
-def count(travel_m: np.ndarray, cfg: EncoderConfig) -> int:
+def count(travel_m: np.ndarray) -> int:
     pins = disc_pins(travel_m, 1.0 / PULSE_M)
     return poll(EncoderState(int(pins[0])), pins[1:]).count
 
@@ -39,20 +38,20 @@ def test_a_pulse_is_about_1_cm_of_travel() -> None:
 
 def test_15_cm_of_travel_polled_fast_is_15_pulses() -> None:
     travel = wheel_at(0.15, 1.0, 1000.0)
-    assert count(travel, EncoderConfig()) == math.floor(travel[-1] / PULSE_M)
-    assert count(travel, EncoderConfig()) in (14, 15)
+    assert count(travel) == math.floor(travel[-1] / PULSE_M)
+    assert count(travel) in (14, 15)
 
 
 def test_the_count_rises_whichever_way_the_wheel_turns() -> None:
     forward = wheel_at(0.1, 1.0, 1000.0)
     backward = 2 * forward[0] - forward
-    assert count(backward, EncoderConfig()) == count(forward, EncoderConfig()) > 0
+    assert count(backward) == count(forward) > 0
 
 
 def test_a_slow_poll_misses_pulses() -> None:
     # At 0.4 m/s a 25 Hz loop sees 1.6 cm, more than one segment, between polls.
-    fast = count(wheel_at(0.4, 1.0, 1000.0), EncoderConfig(poll_rate_hz=1000.0))
-    slow = count(wheel_at(0.4, 1.0, 25.0), EncoderConfig(poll_rate_hz=25.0))
+    fast = count(wheel_at(0.4, 1.0, 1000.0))
+    slow = count(wheel_at(0.4, 1.0, 25.0))
     assert fast == math.floor((0.003 + 0.4) / PULSE_M)
     assert slow < 0.8 * fast
 
@@ -98,4 +97,4 @@ def test_polled_fast_enough_the_count_is_every_segment_edge_passed(
     travel = start_m + np.concatenate([[0.0], np.cumsum(steps_m)])
     per_m = 1.0 / PULSE_M
     edges = np.abs(np.diff(np.floor(travel * per_m))).sum()
-    assert count(travel, EncoderConfig()) == edges
+    assert count(travel) == edges

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
+from composed import compose_run
 
 from mazebot_lab.config.schema import MotorConfig
 from mazebot_lab.errors import ConfigError
@@ -17,12 +19,7 @@ from mazebot_lab.sim.motors import (
     target_speed_mps,
 )
 
-PAPER = MotorConfig(
-    max_wheel_speed_mps=0.40,
-    dead_zone_duty=25,
-    time_constant_s=0.05,
-    coast_time_constant_s=0.10,
-)
+PAPER = compose_run().robot.motors  # conf/robot/paper.yaml's
 
 
 def run(state: MotorState, cmd: MotorCommand, seconds: float, cfg: MotorConfig) -> MotorState:
@@ -65,18 +62,19 @@ def test_one_long_step_equals_many_short_ones() -> None:
 
 def test_after_duty_0_the_wheel_coasts_slower_than_it_brakes_in_the_dead_zone() -> None:
     moving = run(MotorState(), MotorCommand(90, 90, 1, 1), 1.0, PAPER)
-    coasting = run(moving, STOP, 0.1, PAPER)
-    held = run(moving, MotorCommand(10, 10, 1, 1), 0.1, PAPER)
+    coasting = run(moving, STOP, PAPER.coast_time_constant_s, PAPER)
+    held = run(moving, MotorCommand(10, 10, 1, 1), PAPER.coast_time_constant_s, PAPER)
     assert 0 < held.left_mps < coasting.left_mps < moving.left_mps
     assert coasting.left_mps == pytest.approx(moving.left_mps * math.exp(-1), rel=1e-6)
     assert run(coasting, STOP, 2.0, PAPER).left_mps < 1e-4
 
 
 def test_left_right_gain_asymmetry_and_battery_level() -> None:
-    cfg = MotorConfig(left_gain=0.95, right_gain=1.0, battery_level=0.8)
+    full_battery = dataclasses.replace(PAPER, battery_level=1.0)
+    cfg = dataclasses.replace(full_battery, left_gain=0.95, right_gain=1.0, battery_level=0.8)
     left = target_speed_mps(90, 1, cfg.left_gain, cfg)
     right = target_speed_mps(90, 1, cfg.right_gain, cfg)
-    full = target_speed_mps(90, 1, 1.0, MotorConfig())
+    full = target_speed_mps(90, 1, 1.0, full_battery)
     assert left == pytest.approx(0.95 * right)
     assert right == pytest.approx(0.8 * full)
 
@@ -96,4 +94,4 @@ def test_a_command_the_pins_cannot_carry_is_refused_by_value(cmd: MotorCommand, 
 
 def test_a_motor_time_constant_of_zero_is_refused_by_value() -> None:
     with pytest.raises(ConfigError, match=r"coast_time_constant_s 0\.0"):
-        check_motor_config(MotorConfig(coast_time_constant_s=0.0))
+        check_motor_config(dataclasses.replace(PAPER, coast_time_constant_s=0.0))

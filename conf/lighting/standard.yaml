@@ -9,5 +9,10 @@ name: standard
 ambient_td_us: 1.0e5      # us: emitter-off decay time in the diffuse light
 sensor_spread: 0.1        # relative spread of the diffuse level between sensors (lognormal sigma)
 window_azimuth_rad: null  # no window
+# The window's light (unused without a window: lighting=sunlight gives its reasons).
+window_elevation_rad: 0.6
+direct_td_us: null
+direct_half_power_rad: 0.5
+wall_height_m: 0.100
 flicker_hz: 0
 flicker_depth: 0

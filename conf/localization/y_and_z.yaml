@@ -15,3 +15,5 @@ z_threshold_uT: 150
 # reports (mazebot_lab/robot/localization.py).
 combine: either
 min_pulses_between_borders: 0  # see y_and_posts.yaml
+post_pairing: within_dip     # unused by this strategy (y_and_posts')
+border_at: midpoint          # unused by this strategy (y_and_posts')

@@ -3,6 +3,7 @@
 # after the file unless maze.name is set.
 defaults:
   - /schema/maze/base@_here_
+  - /maze/kit/paper@_here_  # the kit's partitions
   - _self_
 
 name: file

@@ -1,6 +1,7 @@
 # lab1: 4 x 4 cells of the kit; S marks the start, G the target.
 defaults:
   - /schema/maze/base@_here_
+  - /maze/kit/paper@_here_  # the kit's partitions
   - _self_
 
 name: lab1

@@ -1,6 +1,7 @@
 # lab2: 5 x 5 cells of the kit; S marks the start, G the target.
 defaults:
   - /schema/maze/base@_here_
+  - /maze/kit/paper@_here_  # the kit's partitions
   - _self_
 
 name: lab2

@@ -1,6 +1,7 @@
 # lab3: 6 x 6 cells of the kit; S marks the start, G the target.
 defaults:
   - /schema/maze/base@_here_
+  - /maze/kit/paper@_here_  # the kit's partitions
   - _self_
 
 name: lab3

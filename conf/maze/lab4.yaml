@@ -1,6 +1,7 @@
 # lab4: 7 x 7 cells of the kit; S marks the start, G the target.
 defaults:
   - /schema/maze/base@_here_
+  - /maze/kit/paper@_here_  # the kit's partitions
   - _self_
 
 name: lab4

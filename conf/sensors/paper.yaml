@@ -70,3 +70,26 @@ camera:
   # be there. A plan request comes just after the body's middle crossed the border, and a
   # 10 Hz frame can be 0.1 s (1.1 cm at 0.11 m/s) old, plus 3 sigma of noise (0.9 cm).
   cell_tolerance_m: 0.025
+  # truth: the true pose plus the noise above (fast); image: frames rendered from the kit
+  # (conf/camera) and read back by the extractor
+  mode: truth
+# The paper's Table 3: the side sensors' readings (us) by the partitions beside the robot
+# (pL, pR: 1 present) and its place across the corridor (RL: close to the left partition,
+# RC: in the middle, RR: close to the right one). "Middle" is both gaps at least 2.5 cm.
+# The model above is calibrated against it (calibration/table3.py), and the sensor
+# calibration report rebuilds it from a sweep's logs; no run reads it.
+table3:
+  close_gap_m: 0.025
+  rows:
+    - {partitions: [0, 0], position: RL, td_left_us: [151, 2000], td_right_us: [141, 2000]}
+    - {partitions: [0, 0], position: RC, td_left_us: [151, 2000], td_right_us: [141, 2000]}
+    - {partitions: [0, 0], position: RR, td_left_us: [151, 2000], td_right_us: [141, 2000]}
+    - {partitions: [0, 1], position: RL, td_left_us: [151, 2000], td_right_us: [81, 140]}
+    - {partitions: [0, 1], position: RC, td_left_us: [151, 2000], td_right_us: [40, 80]}
+    - {partitions: [0, 1], position: RR, td_left_us: [151, 2000], td_right_us: [0, 39]}
+    - {partitions: [1, 0], position: RL, td_left_us: [0, 38], td_right_us: [141, 2000]}
+    - {partitions: [1, 0], position: RC, td_left_us: [39, 80], td_right_us: [141, 2000]}
+    - {partitions: [1, 0], position: RR, td_left_us: [81, 150], td_right_us: [141, 2000]}
+    - {partitions: [1, 1], position: RL, td_left_us: [0, 38], td_right_us: [81, 140]}
+    - {partitions: [1, 1], position: RC, td_left_us: [39, 80], td_right_us: [40, 80]}
+    - {partitions: [1, 1], position: RR, td_left_us: [81, 150], td_right_us: [0, 39]}

@@ -31,7 +31,7 @@ from mazebot_lab.camera.extract import ROBOT_HEIGHT_M, extract
 from mazebot_lab.camera.marker import MarkerLocator
 from mazebot_lab.camera.pinhole import Intrinsics
 from mazebot_lab.camera.render import KitRenderer
-from mazebot_lab.config.schema import OverheadCameraConfig, RobotConfig
+from mazebot_lab.config.compose import compose_run
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import CELL_M, Pose, nearest_cell
 from mazebot_lab.maze.load import load_maze_file
@@ -51,7 +51,7 @@ def read_gray(path: Path) -> npt.NDArray[np.uint8]:
 def _intrinsics(path: Path | None) -> Intrinsics:
     if path is not None:
         return calibration.load(path)
-    return Intrinsics.from_config(OverheadCameraConfig())
+    return Intrinsics.from_config(compose_run().camera)  # conf/camera's shipped lens
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -141,8 +141,9 @@ def _board(text: str) -> tuple[int, int]:
 
 
 def _render(args: argparse.Namespace) -> None:
-    maze = load_maze_file(args.maze)
-    cfg = OverheadCameraConfig()
+    shipped = compose_run()  # the shipped camera and robot (conf/camera, conf/robot)
+    cfg = shipped.camera
+    maze = load_maze_file(args.maze, camera=cfg)
     cfg.mount.tilt_rad = math.radians(args.tilt_deg)
     cfg.mount.turn_rad = math.radians(args.turn_deg)
     if args.sun:
@@ -155,7 +156,7 @@ def _render(args: argparse.Namespace) -> None:
         except ValueError:
             raise BadInputError(f"--robot {args.robot!r} is not x_m,y_m,theta_rad") from None
         robot = Pose(x_m, y_m, theta)
-    body = RobotConfig()
+    body = shipped.robot
     size = (body.body_length_m, body.body_width_m, body.body_height_m)
     frame = KitRenderer(maze, cfg, size).render(robot, np.random.default_rng(args.seed))
     if not cv2.imwrite(str(args.output), frame):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.config.schema import RunConfig, Table3Config, Table3Position
 from mazebot_lab.errors import ConfigError
 
 INF = math.inf
@@ -86,6 +86,7 @@ RANGES: dict[str, Range] = {
     "sensors.camera.position_noise_m": NON_NEGATIVE,
     "sensors.camera.heading_noise_rad": NON_NEGATIVE,
     "sensors.camera.cell_tolerance_m": NON_NEGATIVE,
+    "sensors.table3.close_gap_m": POSITIVE,
     "lighting.ambient_td_us": POSITIVE,
     "lighting.sensor_spread": Range(0.0, 1.0, high_open=True),
     "lighting.direct_td_us": POSITIVE,
@@ -133,3 +134,30 @@ def check_ranges(cfg: RunConfig) -> None:
         assert isinstance(value, (int, float)), key  # the schema types these keys
         if value not in valid:
             raise ConfigError(f"{key}={value!r} is outside its range {valid}")
+    check_table3(cfg.sensors.table3)
+
+
+def check_table3(table: Table3Config, key: str = "sensors.table3") -> None:
+    """One row for each pair of partitions and each position, its intervals [low, high]
+    within a reading's 0..2000 us."""
+    seen: set[tuple[int, int, str]] = set()
+    for i, row in enumerate(table.rows):
+        where = f"{key}.rows[{i}]"
+        if len(row.partitions) != 2 or any(p not in (0, 1) for p in row.partitions):
+            raise ConfigError(f"{where}.partitions={row.partitions} is not [pL, pR] of 0 or 1")
+        for side in ("td_left_us", "td_right_us"):
+            interval = getattr(row, side)
+            if (
+                len(interval) != 2
+                or interval[0] > interval[1]
+                or not all(v in TD_US for v in interval)
+            ):
+                raise ConfigError(f"{where}.{side}={interval} is not [low, high] within {TD_US} us")
+        cell = (row.partitions[0], row.partitions[1], str(row.position))
+        if cell in seen:
+            raise ConfigError(f"{where}: a second row for partitions {row.partitions} {cell[2]}")
+        seen.add(cell)
+    wanted = {(pl, pr, str(pos)) for pl in (0, 1) for pr in (0, 1) for pos in Table3Position}
+    if seen != wanted:
+        absent = sorted(wanted - seen)[0]
+        raise ConfigError(f"{key}.rows has no row for partitions {list(absent[:2])} {absent[2]}")

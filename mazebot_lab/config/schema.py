@@ -12,7 +12,7 @@ from enum import StrEnum
 
 from omegaconf import MISSING
 
-from mazebot_lab.geometry import PARTITION_THICKNESS_M, Heading
+from mazebot_lab.geometry import Heading
 
 # --------------------------------------------------------------------------- choices
 # A key whose values are a fixed set is an Enum: composition refuses any other value. Each
@@ -109,9 +109,9 @@ class MazeConfig:
     start: list[int] | None = None
     heading: Heading | None = None
     target: list[int] | None = None
-    # The kit's partitions (assumed: conf/assumptions/paper.yaml); the walls of the simulated
-    # world. Drawings and the run report use the nominal thickness (geometry.py).
-    partition_thickness_m: float = PARTITION_THICKNESS_M
+    # The kit's partitions (conf/maze/kit/paper.yaml; assumed: conf/assumptions/paper.yaml);
+    # the walls of the simulated world. Drawings use the nominal thickness (geometry.py).
+    partition_thickness_m: float = MISSING
 
 
 @dataclass
@@ -154,49 +154,51 @@ class PlannerConfig:
 class SensorMount:
     """A reflective sensor in the robot frame (x forward, y left, origin at the body centre)."""
 
-    name: str = ""
-    x_m: float = 0.0
-    y_m: float = 0.0
-    angle_rad: float = 0.0  # beam direction, counter-clockwise from +x
-    height_m: float = 0.02  # above the floor: a wall shadows the sensor from low sunlight
+    name: str = MISSING
+    x_m: float = MISSING
+    y_m: float = MISSING
+    angle_rad: float = MISSING  # beam direction, counter-clockwise from +x
+    height_m: float = MISSING  # above the floor: a wall shadows the sensor from low sunlight
 
 
 @dataclass
 class MotorConfig:
     """Duty to wheel speed: v = max_speed * (D - dead_zone) / (255 - dead_zone), first order lag."""
 
-    max_wheel_speed_mps: float = 0.40
-    dead_zone_duty: int = 25
-    time_constant_s: float = 0.05
-    left_gain: float = 1.0
-    right_gain: float = 1.0
-    battery_level: float = 1.0  # 1.0 full; scales both sides (the paper neglects it)
-    coast_time_constant_s: float = 0.10
+    max_wheel_speed_mps: float = MISSING
+    dead_zone_duty: int = MISSING
+    time_constant_s: float = MISSING
+    left_gain: float = MISSING
+    right_gain: float = MISSING
+    battery_level: float = MISSING  # 1.0 full; scales both sides (the paper neglects it)
+    coast_time_constant_s: float = MISSING
 
 
 @dataclass
 class RobotConfig:
-    name: str = "paper"
-    body_length_m: float = 0.110
-    body_width_m: float = 0.094
-    body_height_m: float = 0.083
-    body_corner_radius_m: float = 0.0  # the body's plan is a rectangle with these rounded corners
-    mass_kg: float = 0.45
-    wheel_diameter_m: float = 0.061
-    wheel_track_m: float = 0.090  # from Table 2 (conf/robot/paper.yaml)
-    axle_x_m: float = 0.0  # axle position along x in the robot frame
-    encoder_counts_per_rev: int = 19
-    sensors: list[SensorMount] = field(default_factory=list)
-    magnetometer_x_m: float = 0.045
-    magnetometer_y_m: float = 0.0
-    magnetometer_height_m: float = 0.03
+    """The robot's body, drive and sensor mounts (conf/robot/*.yaml gives every value)."""
+
+    name: str = MISSING
+    body_length_m: float = MISSING
+    body_width_m: float = MISSING
+    body_height_m: float = MISSING
+    body_corner_radius_m: float = MISSING  # the body's plan: a rectangle with rounded corners
+    mass_kg: float = MISSING
+    wheel_diameter_m: float = MISSING
+    wheel_track_m: float = MISSING  # fitted to Table 2 (conf/robot/paper.yaml)
+    axle_x_m: float = MISSING  # axle position along x in the robot frame
+    encoder_counts_per_rev: int = MISSING
+    sensors: list[SensorMount] = MISSING
+    magnetometer_x_m: float = MISSING
+    magnetometer_y_m: float = MISSING
+    magnetometer_height_m: float = MISSING
     # The magnetometer's axes as robot-frame axes (x forward, y left, z up), in the sensor's
     # x, y, z order: ["-y", "x", "z"] means the sensor's x points right, its y forward (the
     # paper's frame: a landmark shows on y) and its z up.
-    magnetometer_axes: list[str] = field(default_factory=lambda: ["-y", "x", "z"])
+    magnetometer_axes: list[str] = MISSING
     motors: MotorConfig = field(default_factory=MotorConfig)
-    max_force_n: float = 3.5  # tyre traction, about mu m g
-    max_torque_nm: float = 0.16  # traction at half the track
+    max_force_n: float = MISSING  # tyre traction, about mu m g
+    max_torque_nm: float = MISSING  # traction at half the track
 
 
 # --------------------------------------------------------------------------- sensors
@@ -250,19 +252,49 @@ class MagnetometerConfig:
 
 @dataclass
 class EncoderConfig:
-    poll_rate_hz: float = 1000.0
-    slip: float = 0.0  # fraction of the wheel's rim travel the ground does not see
+    poll_rate_hz: float = MISSING
+    slip: float = MISSING  # fraction of the wheel's rim travel the ground does not see
 
 
 @dataclass
 class CameraConfig:
-    rate_hz: float = 10.0
-    position_noise_m: float = 0.003
-    heading_noise_rad: float = 0.02
+    """The host's view of the robot through the overhead camera: rate, noise, tolerance."""
+
+    rate_hz: float = MISSING
+    position_noise_m: float = MISSING
+    heading_noise_rad: float = MISSING
     # The host takes a robot seen this close to the cell its plan expects as being there.
-    cell_tolerance_m: float = 0.025
+    cell_tolerance_m: float = MISSING
     # truth: the true pose plus noise (fast); image: rendered frames through the extractor
-    mode: CameraMode = CameraMode.truth
+    mode: CameraMode = MISSING
+
+
+class Table3Position(StrEnum):
+    """Table 3's places across the corridor."""
+
+    RL = "RL"  # close to the left partition: the left gap below close_gap_m
+    RC = "RC"  # in the middle: both gaps at least close_gap_m
+    RR = "RR"  # close to the right partition
+
+
+@dataclass
+class Table3Row:
+    """One cell of Table 3: the partitions beside the robot (pL, pR; 1: present), its place
+    across the corridor and the paper's intervals of the side readings (us, both ends in)."""
+
+    partitions: list[int] = MISSING  # [pL, pR]
+    position: Table3Position = MISSING
+    td_left_us: list[int] = MISSING  # [low, high] of tdL
+    td_right_us: list[int] = MISSING  # [low, high] of tdR
+
+
+@dataclass
+class Table3Config:
+    """The paper's Table 3, what the reflectance model is calibrated against (no run reads
+    it: calibration/table3.py and the sensor-calibration report compare readings to it)."""
+
+    close_gap_m: float = MISSING  # "close" to a partition: a gap below this
+    rows: list[Table3Row] = MISSING
 
 
 @dataclass
@@ -272,6 +304,7 @@ class SensorsConfig:
     magnetometer: MagnetometerConfig = field(default_factory=MagnetometerConfig)
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
+    table3: Table3Config = field(default_factory=Table3Config)
 
 
 # --------------------------------------------------------------------------- overhead camera
@@ -281,57 +314,57 @@ class SensorsConfig:
 class CameraMountConfig:
     """Where the overhead camera hangs (conf/camera/*.yaml gives the ranges and reasons)."""
 
-    height_m: float | None = None  # lens above the floor; None: the maze fills fill_fraction
-    fill_fraction: float = 0.8  # of the frame the maze spans (the tighter way), height_m None
-    x_m: float | None = None  # None: the optical axis meets the floor at the maze's centre
-    y_m: float | None = None
-    tilt_rad: float = 0.0  # optical axis from the vertical
-    tilt_azimuth_rad: float = 0.0  # maze-frame direction the axis leans toward
-    turn_rad: float = 0.0  # about the vertical: image rows against the maze's x axis
+    height_m: float | None = MISSING  # lens above the floor; None: the maze fills fill_fraction
+    fill_fraction: float = MISSING  # of the frame the maze spans (the tighter way), height_m None
+    x_m: float | None = MISSING  # None: the optical axis meets the floor at the maze's centre
+    y_m: float | None = MISSING
+    tilt_rad: float = MISSING  # optical axis from the vertical
+    tilt_azimuth_rad: float = MISSING  # maze-frame direction the axis leans toward
+    turn_rad: float = MISSING  # about the vertical: image rows against the maze's x axis
 
 
 @dataclass
 class CameraSceneConfig:
     """How the kit looks to the camera: reflectances and the room's light."""
 
-    floor_albedo: float = 0.3
-    wall_albedo: float = 0.85
-    post_albedo: float = 0.6
-    robot_albedo: float = 0.12
-    card_albedo: float = 0.9
-    marker_card_m: float = 0.052  # white card the marker is printed on
-    side_light: float = 0.55  # a vertical face's light relative to a top face's
-    gradient: float = 0.3  # relative fall-off of the lamp light across the maze
-    gradient_azimuth_rad: float = 0.0
-    sun_gain: float = 0.0  # extra light in the sunlit patch, relative to the lamps (0: none)
-    sun_x_m: float = 0.0
-    sun_y_m: float = 0.0
-    sun_size_m: list[float] = field(default_factory=lambda: [0.5, 0.3])
-    sun_angle_rad: float = 0.0
-    sun_edge_m: float = 0.03  # penumbra width
-    glare_gain: float = 0.0  # a lamp's specular spot on the floor, relative to the lamps
-    glare_x_m: float = 0.0
-    glare_y_m: float = 0.0
-    glare_radius_m: float = 0.05
+    floor_albedo: float = MISSING
+    wall_albedo: float = MISSING
+    post_albedo: float = MISSING
+    robot_albedo: float = MISSING
+    card_albedo: float = MISSING
+    marker_card_m: float = MISSING  # white card the marker is printed on
+    side_light: float = MISSING  # a vertical face's light relative to a top face's
+    gradient: float = MISSING  # relative fall-off of the lamp light across the maze
+    gradient_azimuth_rad: float = MISSING
+    sun_gain: float = MISSING  # extra light in the sunlit patch, relative to the lamps (0: none)
+    sun_x_m: float = MISSING
+    sun_y_m: float = MISSING
+    sun_size_m: list[float] = MISSING
+    sun_angle_rad: float = MISSING
+    sun_edge_m: float = MISSING  # penumbra width
+    glare_gain: float = MISSING  # a lamp's specular spot on the floor, relative to the lamps
+    glare_x_m: float = MISSING
+    glare_y_m: float = MISSING
+    glare_radius_m: float = MISSING
 
 
 @dataclass
 class OverheadCameraConfig:
     """The overhead camera: lens, mounting, exposure, noise, and the rendered scene."""
 
-    name: str = "webcam"
-    source: str = "sim"  # sim (rendered) | device:N | a video file (camera watch)
-    calibration: str | None = None  # a calibration file (python -m mazebot_lab.camera calibrate)
-    width_px: int = 1280
-    height_px: int = 960
-    focal_px: float = 1000.0
-    principal_px: list[float] | None = None  # None: the image centre
-    distortion: list[float] = field(default_factory=lambda: [-0.03, 0.0, 0.0, 0.0, 0.0])
+    name: str = MISSING
+    source: str = MISSING  # sim (rendered) | device:N | a video file (camera watch)
+    calibration: str | None = MISSING  # a calibration file (python -m mazebot_lab.camera calibrate)
+    width_px: int = MISSING
+    height_px: int = MISSING
+    focal_px: float = MISSING
+    principal_px: list[float] | None = MISSING  # None: the image centre
+    distortion: list[float] = MISSING
     mount: CameraMountConfig = field(default_factory=CameraMountConfig)
-    exposure_dn: float = 200.0  # grey level of a white (albedo 1) top face in the lamp light
-    read_noise_dn: float = 2.0
-    shot_noise_dn: float = 0.05  # variance per grey level
-    blur_px: float = 0.6  # lens blur, Gaussian sigma
+    exposure_dn: float = MISSING  # grey level of a white (albedo 1) top face in the lamp light
+    read_noise_dn: float = MISSING
+    shot_noise_dn: float = MISSING  # variance per grey level
+    blur_px: float = MISSING  # lens blur, Gaussian sigma
     scene: CameraSceneConfig = field(default_factory=CameraSceneConfig)
 
 
@@ -350,10 +383,10 @@ class LightingConfig:
     ambient_td_us: float = MISSING  # emitter-off td in the diffuse light
     sensor_spread: float = MISSING  # relative spread of the diffuse level between sensors
     window_azimuth_rad: float | None = MISSING  # maze-frame direction the light comes from
-    window_elevation_rad: float = 0.6  # the sun's height above the horizon
-    direct_td_us: float | None = None  # emitter-off td of a sensor facing the window
-    direct_half_power_rad: float = 0.5  # off-axis angle where a sensor gets half the direct light
-    wall_height_m: float = 0.100
+    window_elevation_rad: float = MISSING  # the sun's height above the horizon
+    direct_td_us: float | None = MISSING  # emitter-off td of a sensor facing the window
+    direct_half_power_rad: float = MISSING  # off-axis angle: half the direct light
+    wall_height_m: float = MISSING  # partitions and posts: their shadows of the sun
     flicker_hz: float = MISSING  # mains lamps: 100 Hz
     flicker_depth: float = MISSING  # relative modulation of the diffuse level
 
@@ -399,10 +432,10 @@ class LandmarksConfig:
 class SpotTurn:
     """Table 2: one action's driver settings; pairs are (left, right)."""
 
-    action: int = 0
-    duty: list[int] = field(default_factory=lambda: [0, 0])
-    dir: list[int] = field(default_factory=lambda: [1, 1])
-    pulses: list[int] = field(default_factory=lambda: [0, 0])
+    action: int = MISSING
+    duty: list[int] = MISSING
+    dir: list[int] = MISSING
+    pulses: list[int] = MISSING
 
 
 @dataclass
@@ -455,19 +488,19 @@ class ControllerConfig:
 class LocalizationConfig:
     """Border detection (section 6.3); thresholds shared with the controller in its ``border``."""
 
-    strategy: Strategy = Strategy.y_and_posts
-    z_threshold_uT: float = 150.0  # y_and_z: z above this shows a landmark
-    combine: Combine = Combine.either  # y_and_z: either axis confirms a landmark, or both
+    strategy: Strategy = MISSING
+    z_threshold_uT: float = MISSING  # y_and_z: z above this shows a landmark
+    combine: Combine = MISSING  # y_and_z: either axis confirms a landmark, or both
     # Mean wheel pulses since the exit began before a border may be seen. The side sensors
     # start 9.2 - 5.5 = 3.7 cm before the next border's posts.
-    min_pulses_between_borders: int = 0
+    min_pulses_between_borders: int = MISSING
     # y_and_posts: same_frame (both posts in the dip's same reading) | within_dip (each post
     # seen while y is below the threshold)
-    post_pairing: PostPairing = PostPairing.within_dip
+    post_pairing: PostPairing = MISSING
     # Where the entrance's pulses count from: detection (the reading that completes the
     # signal) | midpoint (within_dip: halfway between the readings that saw the first post
     # and the second, where the middle of a yawed robot's front crossed the border)
-    border_at: BorderAt = BorderAt.midpoint
+    border_at: BorderAt = MISSING
 
 
 # --------------------------------------------------------------------------- backend

@@ -89,7 +89,7 @@ class LabSession:
         self.cfg = cfg
         self.base_dir = base_dir
         self.hub = hub
-        self.maze = load_maze(cfg.maze, base_dir)
+        self.maze = load_maze(cfg.maze, base_dir, cfg.camera)
         self.maze.validate()
         self.task = resolve_task(self.maze, cfg.maze, cfg.task)
         self.planners = planner_choices(cfg)

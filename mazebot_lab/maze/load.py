@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from mazebot_lab.camera.photo import IMAGE_EXTENSIONS, maze_from_photo
-from mazebot_lab.config.schema import MazeConfig
+from mazebot_lab.config.schema import MazeConfig, OverheadCameraConfig
 from mazebot_lab.errors import ConfigError, MazeFormatError
 from mazebot_lab.maze.maz_format import parse_maz
 from mazebot_lab.maze.model import Maze
@@ -58,12 +58,14 @@ def load_maze_file(
     format: str = "auto",
     byte_order: str = "auto",
     name: str | None = None,
+    camera: OverheadCameraConfig | None = None,
 ) -> Maze:
     """Read a maze file (.txt/.map text, .num, 256-byte .maz) and check that it is closed.
 
     ``format`` is ``auto`` (by extension, else by content; a photo by its image extension)
     or one of text, num, maz;
-    ``byte_order`` applies to .maz only. The maze's name is ``name`` or the file's stem.
+    ``byte_order`` applies to .maz only. The maze's name is ``name`` or the file's stem. A
+    photo is read through ``camera``'s lens (the run's ``camera`` config).
     """
     path = Path(path)
     if format != "auto" and format not in FORMATS:
@@ -85,7 +87,9 @@ def load_maze_file(
         raise MazeFormatError(f"cannot read maze file '{path}': {err.strerror}") from None
 
     if format == "auto" and path.suffix.lower() in IMAGE_EXTENSIONS:
-        return maze_from_photo(data, path, name or path.stem)  # an overhead photo of the kit
+        if camera is None:
+            raise MazeFormatError(f"maze photo '{path}': no camera config to read it with")
+        return maze_from_photo(data, path, name or path.stem, camera)  # an overhead photo
     if format == "auto":
         format = EXTENSIONS.get(path.suffix.lower()) or _sniff(data, path)
     maze_name = name or path.stem
@@ -99,10 +103,11 @@ def load_maze_file(
     return maze
 
 
-def load_maze(cfg: MazeConfig, base_dir: Path) -> Maze:
+def load_maze(cfg: MazeConfig, base_dir: Path, camera: OverheadCameraConfig | None = None) -> Maze:
     """The maze a config describes: its inline ``layout`` or the file at ``path``.
 
-    A relative path is taken from ``base_dir``. The maze is checked to be closed.
+    A relative path is taken from ``base_dir``; a photo is read through ``camera``'s lens.
+    The maze is checked to be closed.
     """
     if cfg.layout is not None and cfg.path is None:
         maze = parse_text(cfg.layout, cfg.name)
@@ -113,7 +118,7 @@ def load_maze(cfg: MazeConfig, base_dir: Path) -> Maze:
         if not path.is_absolute():
             path = base_dir / path
         name = None if cfg.name in PLACEHOLDER_NAMES else cfg.name
-        return load_maze_file(path, cfg.format, cfg.byte_order, name)
+        return load_maze_file(path, cfg.format, cfg.byte_order, name, camera)
     got = "both" if cfg.layout is not None else "neither"
     raise ConfigError(
         f"maze {cfg.name!r}: set exactly one of maze.layout (inline text) and "

@@ -9,37 +9,71 @@ partitions).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pandas as pd
 
-from mazebot_lab.geometry import CELL_M, PARTITION_THICKNESS_M, Heading
+from mazebot_lab.config.ranges import check_table3
+from mazebot_lab.config.schema import Table3Config, Table3Position, Table3Row
+from mazebot_lab.errors import BadInputError, ConfigError
+from mazebot_lab.geometry import CELL_M, Heading
 from mazebot_lab.logs.topics import CONTROL_STATE, REFLECTANCE, TRUTH_POSE
 from mazebot_lab.report.run_data import RunData
 
-# The paper's Table 3: (pL, pR) -> position -> (tdL interval, tdR interval), us.
-TABLE3: dict[tuple[int, int], dict[str, tuple[tuple[int, int], tuple[int, int]]]] = {
-    (0, 0): {
-        "RL": ((151, 2000), (141, 2000)),
-        "RC": ((151, 2000), (141, 2000)),
-        "RR": ((151, 2000), (141, 2000)),
-    },
-    (0, 1): {
-        "RL": ((151, 2000), (81, 140)),
-        "RC": ((151, 2000), (40, 80)),
-        "RR": ((151, 2000), (0, 39)),
-    },
-    (1, 0): {
-        "RL": ((0, 38), (141, 2000)),
-        "RC": ((39, 80), (141, 2000)),
-        "RR": ((81, 150), (141, 2000)),
-    },
-    (1, 1): {"RL": ((0, 38), (81, 140)), "RC": ((39, 80), (40, 80)), "RR": ((81, 150), (0, 39))},
-}
-POSITIONS = ("RL", "RC", "RR")
-CLOSE_GAP_M = 0.025  # Table 3: "middle" means both side gaps are at least 2.5 cm
-CORRIDOR_M = CELL_M - PARTITION_THICKNESS_M  # between partition faces
+# (pL, pR) -> position -> (tdL interval, tdR interval), us: Table 3 as the analyses read it.
+Intervals = dict[tuple[int, int], dict[str, tuple[tuple[int, int], tuple[int, int]]]]
+POSITIONS = tuple(str(p) for p in Table3Position)  # RL, RC, RR
 LINEAR_OPERATIONS = ("exit_cell", "enter_cell")
 HEADINGS = (Heading.E, Heading.N, Heading.W, Heading.S)  # by quarter turns from east
+
+
+def table3_intervals(table: Table3Config) -> Intervals:
+    """The config's Table 3 rows as (pL, pR) -> position -> (tdL, tdR) intervals."""
+    out: Intervals = {}
+    for row in table.rows:
+        pair = (int(row.partitions[0]), int(row.partitions[1]))
+        left = (int(row.td_left_us[0]), int(row.td_left_us[1]))
+        right = (int(row.td_right_us[0]), int(row.td_right_us[1]))
+        out.setdefault(pair, {})[str(row.position)] = (left, right)
+    return out
+
+
+def logged_table3(run: RunData) -> Table3Config:
+    """Table 3 as the run's logged config gives it (``sensors.table3``)."""
+    try:
+        data: Any = run.config["sensors"]["table3"]
+        table = Table3Config(
+            close_gap_m=float(data["close_gap_m"]),
+            rows=[
+                Table3Row(
+                    partitions=[int(v) for v in row["partitions"]],
+                    position=Table3Position(row["position"]),
+                    td_left_us=[int(v) for v in row["td_left_us"]],
+                    td_right_us=[int(v) for v in row["td_right_us"]],
+                )
+                for row in data["rows"]
+            ],
+        )
+    except (KeyError, TypeError, ValueError) as exc:
+        raise BadInputError(
+            f"run '{run.run_dir}': its logged config has no usable sensors.table3 ({exc!r})"
+        ) from None
+    try:
+        check_table3(table)
+    except ConfigError as exc:
+        raise BadInputError(f"run '{run.run_dir}': logged {exc}") from None
+    return table
+
+
+def logged_corridor_m(run: RunData) -> float:
+    """The corridor between partition faces in the run's maze (its logged thickness)."""
+    try:
+        return CELL_M - float(run.config["maze"]["partition_thickness_m"])
+    except (KeyError, TypeError, ValueError):
+        raise BadInputError(
+            f"run '{run.run_dir}': its logged config has no maze.partition_thickness_m"
+        ) from None
 
 
 def side_samples(
@@ -85,12 +119,14 @@ def side_samples(
     )
     keep &= inside
     half_body = float(run.config["robot"]["body_width_m"]) / 2
+    corridor_m = logged_corridor_m(run)
+    close_gap_m = logged_table3(run).close_gap_m
     out = pd.DataFrame(
         {
             "tdL_us": frame["side_left_us"].to_numpy(),
             "tdR_us": frame["side_right_us"].to_numpy(),
-            "gap_left_m": CORRIDOR_M / 2 - half_body - offset_m,
-            "gap_right_m": CORRIDOR_M / 2 - half_body + offset_m,
+            "gap_left_m": corridor_m / 2 - half_body - offset_m,
+            "gap_right_m": corridor_m / 2 - half_body + offset_m,
             "cell_x": cell_x,
             "cell_y": cell_y,
             "quarter": quarter,
@@ -107,18 +143,18 @@ def side_samples(
     out["pL"] = [w[0] for w in walls]
     out["pR"] = [w[1] for w in walls]
     out["position"] = np.where(
-        out["gap_left_m"] < CLOSE_GAP_M,
+        out["gap_left_m"] < close_gap_m,
         "RL",
-        np.where(out["gap_right_m"] < CLOSE_GAP_M, "RR", "RC"),
+        np.where(out["gap_right_m"] < close_gap_m, "RR", "RC"),
     )
     return out[[*columns, "cell_x", "cell_y"]]
 
 
-def rebuild_table3(samples: pd.DataFrame) -> pd.DataFrame:
+def rebuild_table3(samples: pd.DataFrame, table: Table3Config) -> pd.DataFrame:
     """Per Table 3 cell: readings, the observed 5-95 % range and median of tdL and tdR (us),
-    the paper's intervals and the share of readings inside them."""
+    the paper's intervals (``table``, the config's) and the share of readings inside them."""
     rows = []
-    for (p_left, p_right), by_position in TABLE3.items():
+    for (p_left, p_right), by_position in table3_intervals(table).items():
         for position in POSITIONS:
             (l_lo, l_hi), (r_lo, r_hi) = by_position[position]
             cell = samples[
