@@ -32,11 +32,13 @@ hydra:
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
     subdir: ${hydra.job.num}_${path_safe:${hydra.job.override_dirname}}
+  # Hydra ends callbacks in reverse order: the progress bar closes, with the last count,
+  # before the results table is announced.
   callbacks:
-    progress:
-      _target_: mazebot_lab.sweep.callback.SweepProgress
     aggregate:
       _target_: mazebot_lab.sweep.callback.AggregateResults
+    progress:
+      _target_: mazebot_lab.sweep.callback.SweepProgress
   job:
     name: mazebot_lab
     chdir: false

@@ -1,8 +1,10 @@
 """A progress bar of a run's simulated time, on a terminal only.
 
 It appears (on stderr) once a run has taken two wall seconds, and never when stderr is not
-a terminal (a test, a pipe, a sweep job's log). While it is shown, the console's log lines
-are written above it instead of through it.
+a terminal (a test, a pipe, a sweep job's log), in a sweep's jobs (the sweep's own bar counts
+them: mazebot_lab.sweep.bar) or when logging is configured off (``hydra/job_logging=disabled``:
+the progress logger says nothing). While it is shown, the console's log lines are written
+above it instead of through it.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ class RunProgress:
             unit="s",
             desc="sim time",
             delay=SHOW_AFTER_S,
-            disable=None,  # None: only on a terminal
+            disable=None if bar_wanted() else True,  # None: only on a terminal
             leave=False,
             bar_format="{desc}: {n:.0f}/{total:.0f} s |{bar}| {elapsed} wall",
         )
@@ -42,3 +44,13 @@ class RunProgress:
     def close(self) -> None:
         self._bar.close()
         self._stack.close()
+
+
+def bar_wanted() -> bool:
+    """Whether a run may show its bar: its progress logger speaks, and it is not a sweep's job."""
+    if not logging.getLogger(PROGRESS_LOGGER).isEnabledFor(logging.INFO):
+        return False
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
+    return not (HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -15,6 +16,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from mazebot_lab.sweep.aggregate import RESULTS_CSV, aggregate
+from mazebot_lab.sweep.bar import SweepBar, WorkerStreams, bar_is_shown
 from mazebot_lab.sweep.progress import sweep_progress, write_total
 
 # Sweepers whose jobs are the product of the sweep lists (Hydra's basic one and ours).
@@ -76,8 +78,28 @@ def sweep_job_count(sweeper_params: dict[str, str], task_overrides: Iterable[str
     return math.prod(lengths.values())
 
 
+def logging_is_off(hydra_cfg: DictConfig) -> bool:
+    """Hydra's or the job's logging configured to say nothing below a warning (for example
+    ``hydra/hydra_logging=disabled`` or ``hydra/job_logging=disabled``)."""
+    for name in ("hydra_logging", "job_logging"):
+        level = OmegaConf.select(hydra_cfg, f"{name}.root.level", default=None)
+        if level is None:
+            continue
+        number = logging.getLevelName(level) if isinstance(level, str) else level
+        if isinstance(number, int) and number > logging.INFO:
+            return True
+    return False
+
+
+# The bars of this process's sweeps, by sweep directory: not on the callback, which the joblib
+# launcher pickles into every job it sends to a worker.
+_BARS: dict[str, SweepBar] = {}
+_WORKER_STREAMS = WorkerStreams()
+
+
 class SweepProgress(Callback):
-    """Prints ``[done/total] n reached (rate %)`` each time a sweep job ends.
+    """Prints ``[done/total] n reached (rate %)`` each time a sweep job ends, and on a
+    terminal shows a bar of the jobs finished (mazebot_lab.sweep.bar).
 
     The total is written into the sweep directory at the start, and the count is read from
     the job directories, because jobs end in other processes (joblib) or on other machines.
@@ -100,8 +122,21 @@ class SweepProgress(Callback):
         print(
             f"sweep: {total if total is not None else 'an unknown number of'} jobs -> {sweep_dir}"
         )
+        if not logging_is_off(hydra_cfg):
+            _BARS[str(sweep_dir)] = SweepBar(sweep_dir, total)
+
+    def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
+        in_worker = str(Path(config.hydra.sweep.dir)) not in _BARS
+        if config.hydra.mode == RunMode.MULTIRUN and bar_is_shown() and in_worker:
+            _WORKER_STREAMS.enter()
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
-        if config.hydra.mode != RunMode.MULTIRUN:
-            return
+        _WORKER_STREAMS.exit()
+        if config.hydra.mode != RunMode.MULTIRUN or bar_is_shown():
+            return  # the bar writes the lines
         print(sweep_progress(Path(config.hydra.sweep.dir)).line(), flush=True)
+
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        bar = _BARS.pop(str(Path(config.hydra.sweep.dir)), None)
+        if bar is not None:
+            bar.close()
