@@ -5,8 +5,10 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
+from composed import compose_run
 from test_tables import paper_run_config, paper_tables
 
+from mazebot_lab.config.build import config_errors, one_line
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware.params import controller_params, pulse_length_m
 from mazebot_lab.robot.frames import ControlFrame, SensorFrame
@@ -97,9 +99,25 @@ def test_y_and_z_with_combine_both_needs_both_axes_in_one_reading() -> None:
     assert sees_border(both, frame(-350.0, (2000, 2000), z_uT=400.0))
 
 
-def test_an_unknown_combine_is_refused_by_name() -> None:
-    with pytest.raises(ConfigError, match=r"localization\.combine 'any'"):
-        detector("y_and_z", combine="any")
+@pytest.mark.parametrize(
+    "override,message",
+    [
+        ("localization.combine=any", "Invalid value 'any', expected one of [either, both]"),
+        ("localization.strategy=y_and_x", "Invalid value 'y_and_x', expected one of [y_and_posts"),
+        ("localization.post_pairing=together", "Invalid value 'together', expected one of"),
+        ("localization.border_at=first_post", "Invalid value 'first_post', expected one of"),
+        (
+            "localization.min_pulses_between_borders=-1",
+            "localization.min_pulses_between_borders=-1 is outside its range [0, inf)",
+        ),
+    ],
+)
+def test_a_bad_choice_or_a_negative_debounce_does_not_compose(override: str, message: str) -> None:
+    # The choices are the schema's Enums and the debounce has its range: composition refuses
+    # them by name, so the detector's parameters take them as they are.
+    with pytest.raises((ConfigError, *config_errors())) as caught:
+        compose_run(["localization=y_and_z", override])
+    assert message in one_line(caught.value)
 
 
 def test_no_border_before_the_debounce_pulses_since_the_exit_began() -> None:
@@ -122,16 +140,6 @@ def test_the_shipped_debounce_does_not_suppress_a_real_border() -> None:
         assert sees_border(shipped, frame(-500.0, (8, 4)), pulse_sum=0)
 
 
-def test_an_unknown_strategy_is_refused_by_name() -> None:
-    with pytest.raises(ConfigError, match="'y_and_x' is not one of y_and_posts, y_and_z"):
-        detector("y_and_x")
-
-
-def test_a_negative_debounce_is_refused() -> None:
-    with pytest.raises(ConfigError, match="min_pulses_between_borders -1"):
-        detector("y_and_posts", min_pulses=-1)
-
-
 # A yawed robot passes its left post and its right post at different moments.
 YAWED_CROSSING = [
     frame(-350.0, (300, 20)),  # the dip has begun; the leading right sensor sees its post
@@ -152,14 +160,3 @@ def test_same_frame_needs_both_posts_in_one_reading() -> None:
 def test_posts_seen_in_different_dips_do_not_pair() -> None:
     frames = [frame(-350.0, (300, 20)), frame(20.0, (60, 60)), frame(-350.0, (10, 60))]
     assert first_border(detector("y_and_posts"), frames) is None
-
-
-def test_an_unknown_post_pairing_is_refused_by_name() -> None:
-    with pytest.raises(ConfigError, match="'together' is not one of same_frame, within_dip"):
-        detector("y_and_posts", pairing="together")
-
-
-def test_an_unknown_border_reference_is_refused_by_name() -> None:
-    loaded = dataclasses.replace(paper_run_config().localization, border_at="first_post")
-    with pytest.raises(ConfigError, match="'first_post' is not one of detection, midpoint"):
-        BorderDetector(controller_params(paper_tables(), loaded, ROBOT))

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import copy
+import re
 from functools import cache
 
 import numpy as np
 import pytest
 from hydra import compose, initialize_config_module
 
-from mazebot_lab.config.build import build_run_config
+from mazebot_lab.config.build import build_run_config, config_errors, one_line
+from mazebot_lab.config.compose import compose_run
 from mazebot_lab.config.schema import ControllerConfig, RunConfig
 from mazebot_lab.config.store import register
 from mazebot_lab.errors import ConfigError
@@ -152,10 +154,6 @@ def _broken(edit: str) -> ControllerConfig:
         config.spot_turns[4].action = 3
     elif edit == "negative_pulses":
         config.spot_turns[3].pulses = [13, -1]
-    elif edit == "front_stop":
-        config.front_stop_us = 2500
-    elif edit == "fraction":
-        config.plan_request_body_fraction = 1.5
     elif edit == "y_threshold":
         config.border.y_threshold_uT = -900.0
     elif edit == "posts":
@@ -179,8 +177,6 @@ def _broken(edit: str) -> ControllerConfig:
         ("missing_action", r"no entry for action \[3\]"),
         ("twice", r"spot_turns\[4\].action 3 appears twice"),
         ("negative_pulses", r"spot_turns\[3\].pulses right -1 is out of range 0.."),
-        ("front_stop", r"front_stop_us 2500 is out of range 0..2000"),
-        ("fraction", r"plan_request_body_fraction 1.5 must be between 0 and 1"),
         ("y_threshold", r"y_threshold_uT -900.0 is outside the magnetometer's range"),
         ("posts", r"post_left_us \[38, 0\] has low > high"),
     ],
@@ -188,6 +184,28 @@ def _broken(edit: str) -> ControllerConfig:
 def test_a_broken_table_is_refused_naming_the_bad_value(edit: str, message: str) -> None:
     with pytest.raises(ConfigError, match=message):
         ControlTables.from_config(_broken(edit))
+
+
+@pytest.mark.parametrize(
+    "override,message",
+    [
+        ("controller.front_stop_us=2500", r"front_stop_us=2500 is outside its range \[0, 2000\]"),
+        (
+            "controller.plan_request_body_fraction=1.0",
+            r"fraction=1\.0 is outside its range \(0, 1\)",
+        ),
+        ("controller.entrance_pulses=0", r"entrance_pulses=0 is outside its range \[1, inf\)"),
+        ("controller.turn_settle_quiet_ticks=0", r"quiet_ticks=0 is outside its range \[1, inf\)"),
+        ("controller.implementation=avr", r"Invalid value 'avr'"),
+    ],
+)
+def test_a_scalar_out_of_range_or_choice_is_refused_when_the_config_is_built(
+    override: str, message: str
+) -> None:
+    # The tables leave these to the config's ranges and Enums (config/ranges.py, the schema).
+    with pytest.raises((ConfigError, *config_errors())) as caught:
+        compose_run([override])
+    assert re.search(message, one_line(caught.value)), one_line(caught.value)
 
 
 def test_the_tables_are_frozen() -> None:

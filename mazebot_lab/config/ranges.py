@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from mazebot_lab.config.schema import RunConfig, Table3Config, Table3Position
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.geometry import CELL_M
 
 INF = math.inf
 
@@ -95,7 +96,7 @@ RANGES: dict[str, Range] = {
     "lighting.flicker_hz": NON_NEGATIVE,
     "lighting.flicker_depth": FRACTION,
     "landmarks.depth_m": NON_NEGATIVE,
-    "landmarks.length_m": NON_NEGATIVE,
+    "landmarks.length_m": Range(0.0, CELL_M, high_open=True),  # within a border's length
     "landmarks.segments": AT_LEAST_ONE,
     "landmarks.clutter.sources_per_cell": NON_NEGATIVE,
     "landmarks.clutter.moment_Am2": NON_NEGATIVE,
@@ -103,13 +104,13 @@ RANGES: dict[str, Range] = {
     "landmarks.clutter.tilt_rad": NON_NEGATIVE,
     "controller.loop_rate_hz": POSITIVE,
     "controller.front_stop_us": TD_US,
-    "controller.entrance_pulses": NON_NEGATIVE,
-    "controller.plan_request_body_fraction": FRACTION,
+    "controller.entrance_pulses": AT_LEAST_ONE,
+    "controller.plan_request_body_fraction": Range(0.0, 1.0, low_open=True, high_open=True),
     "controller.detection_lead_m": NON_NEGATIVE,
     "controller.correction_deg_per_tick": POSITIVE,
     "controller.max_correction_ticks": NON_NEGATIVE,
     "controller.turn_settle_ticks": NON_NEGATIVE,
-    "controller.turn_settle_quiet_ticks": NON_NEGATIVE,
+    "controller.turn_settle_quiet_ticks": AT_LEAST_ONE,
     "localization.min_pulses_between_borders": NON_NEGATIVE,
     "backend.physics_rate_hz": POSITIVE,
     "backend.max_sim_time_s": POSITIVE,

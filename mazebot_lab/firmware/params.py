@@ -17,9 +17,6 @@ from mazebot_lab.robot.tables import FLUX_RANGE_UT, ControlTables
 
 SIDE_SENSORS = ("side_left", "side_right")
 STRATEGIES = {"y_and_posts": Strategy.Y_AND_POSTS, "y_and_z": Strategy.Y_AND_Z}
-COMBINE = ("either", "both")
-POST_PAIRINGS = ("same_frame", "within_dip")
-BORDER_AT = ("detection", "midpoint")
 UINT16_MAX = 65535
 
 
@@ -108,27 +105,20 @@ def _uint16(name: str, value: int) -> int:
     return value
 
 
-def _choice(name: str, value: str, choices: tuple[str, ...]) -> str:
-    if value not in choices:
-        raise ConfigError(f"{name} {value!r} is not one of {', '.join(choices)}")
-    return value
-
-
 def controller_params(
     tables: ControlTables, localization: LocalizationConfig, robot: RobotConfig
 ) -> ControllerParams:
     """The integer parameters of the onboard controller; ConfigError names a bad value."""
-    strategy_name = _choice("localization.strategy", localization.strategy, tuple(STRATEGIES))
+    # The choices are the schema's Enums and min_pulses_between_borders has its range
+    # (config/ranges.py): composition has checked them. The magnetometer's range is the
+    # firmware's int16 limit, which no config range states.
+    strategy_name = str(localization.strategy)
     z = localization.z_threshold_uT
     _flux_limit("localization.z_threshold_uT", z)
-    min_pulses = localization.min_pulses_between_borders
-    if isinstance(min_pulses, bool) or not isinstance(min_pulses, int) or min_pulses < 0:
-        raise ConfigError(
-            f"localization.min_pulses_between_borders {min_pulses!r} must be an integer >= 0"
-        )
-    pairing = _choice("localization.post_pairing", localization.post_pairing, POST_PAIRINGS)
-    border_at = _choice("localization.border_at", localization.border_at, BORDER_AT)
-    combine = _choice("localization.combine", localization.combine, COMBINE)
+    min_pulses = int(localization.min_pulses_between_borders)
+    pairing = str(localization.post_pairing)
+    border_at = str(localization.border_at)
+    combine = str(localization.combine)
     request = plan_request_pulses(robot, tables.plan_request_body_fraction, tables.detection_lead_m)
     if request > tables.entrance_pulses:
         raise ConfigError(

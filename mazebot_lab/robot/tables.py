@@ -1,7 +1,10 @@
 """The paper's control tables (Tables 2, 4 and 5) and thresholds, validated and typed.
 
-``ControlTables.from_config`` is the one place a ``ControllerConfig`` is checked: the app
-calls it at startup (dry runs too), so a broken table fails before anything moves.
+``ControlTables.from_config`` checks what composition cannot: the tables' shapes, that the
+bins cover 0..2000 us, the duties and pulses inside the lists, the border's thresholds. The
+scalar ranges and the choices are the config's own (mazebot_lab/config/ranges.py and the
+schema's Enums), checked whenever a config is built, from the command line or from a log.
+The app calls it at startup (dry runs too), so a broken table fails before anything moves.
 """
 
 from __future__ import annotations
@@ -68,26 +71,12 @@ class ControlTables:
 
     @classmethod
     def from_config(cls, controller: ControllerConfig) -> ControlTables:
-        """Validate ``controller`` and build the tables; ConfigError names the bad value."""
-        if controller.implementation not in IMPLEMENTATIONS:
-            raise ConfigError(
-                f"controller.implementation {controller.implementation!r} is not one of "
-                f"{', '.join(IMPLEMENTATIONS)}"
-            )
-        if not controller.loop_rate_hz > 0:
-            raise ConfigError(f"controller.loop_rate_hz {controller.loop_rate_hz} must be > 0")
+        """Validate ``controller``'s tables and build them; ConfigError names the bad value."""
         linear = controller.linear
         left_bins = _bins("controller.linear.td_left_bins_us", linear.td_left_bins_us)
         right_bins = _bins("controller.linear.td_right_bins_us", linear.td_right_bins_us)
         duty = _duty_table(linear.duty)
         decisions = _decision_table(linear.table, len(left_bins), len(right_bins), duty)
-        front_stop_us = _int_in("controller.front_stop_us", controller.front_stop_us, 0, TD_MAX_US)
-        entrance_pulses = _int_in("controller.entrance_pulses", controller.entrance_pulses, 1, None)
-        fraction = controller.plan_request_body_fraction
-        if not 0.0 < fraction < 1.0:
-            raise ConfigError(
-                f"controller.plan_request_body_fraction {fraction} must be between 0 and 1"
-            )
         return cls(
             spot_turns=_spot_turns(controller),
             td_left_bins_us=left_bins,
@@ -95,26 +84,18 @@ class ControlTables:
             decisions=decisions,
             duty=MappingProxyType(duty),
             forward_dir=_dir_pair("controller.forward_dir", controller.forward_dir),
-            front_stop_us=front_stop_us,
-            entrance_pulses=entrance_pulses,
-            plan_request_body_fraction=float(fraction),
+            front_stop_us=int(controller.front_stop_us),
+            entrance_pulses=int(controller.entrance_pulses),
+            plan_request_body_fraction=float(controller.plan_request_body_fraction),
             detection_lead_m=float(controller.detection_lead_m),
             border=_border(controller.border),
-            turn_settle_ticks=_int_in(
-                "controller.turn_settle_ticks", controller.turn_settle_ticks, 0, None
-            ),
-            turn_settle_quiet_ticks=_int_in(
-                "controller.turn_settle_quiet_ticks", controller.turn_settle_quiet_ticks, 1, None
-            ),
+            turn_settle_ticks=int(controller.turn_settle_ticks),
+            turn_settle_quiet_ticks=int(controller.turn_settle_quiet_ticks),
             hold_at_borders=bool(controller.hold_at_borders),
             hold_below_uT=_hold_threshold(controller.hold_below_uT),
             heading_from_posts=bool(controller.heading_from_posts),
-            correction_deg_per_tick=_positive(
-                "controller.correction_deg_per_tick", controller.correction_deg_per_tick
-            ),
-            max_correction_ticks=_int_in(
-                "controller.max_correction_ticks", controller.max_correction_ticks, 0, None
-            ),
+            correction_deg_per_tick=float(controller.correction_deg_per_tick),
+            max_correction_ticks=int(controller.max_correction_ticks),
         )
 
     def lookup(self, td_left_us: int, td_right_us: int) -> Decision:
@@ -162,12 +143,6 @@ def _int_in(name: str, value: object, low: int, high: int | None) -> int:
         bounds = f"{low}..{'' if high is None else high}"
         raise ConfigError(f"{name} {number} is out of range {bounds}")
     return number
-
-
-def _positive(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-        raise ConfigError(f"{name} {value!r} must be a number > 0")
-    return float(value)
 
 
 def _pair(name: str, value: object) -> tuple[object, object]:
