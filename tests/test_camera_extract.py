@@ -2,20 +2,23 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
 import pytest
+from composed import compose_run
 
 from mazebot_lab.camera.extract import Extraction, ExtractionError, extract
 from mazebot_lab.camera.render import KitRenderer
 from mazebot_lab.camera.trials import random_maze, random_trial
-from mazebot_lab.config.schema import OverheadCameraConfig, RobotConfig
+from mazebot_lab.config.schema import OverheadCameraConfig
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.maze.text_format import parse_text
 
-BODY = RobotConfig()
+SHIPPED = compose_run()  # conf/camera/webcam.yaml's camera, conf/robot/paper.yaml's body
+BODY = SHIPPED.robot
 SIZE_M = (BODY.body_length_m, BODY.body_width_m, BODY.body_height_m)
 LAB1 = parse_text(
     """
@@ -34,7 +37,7 @@ o---o---o---o---o
 
 
 def camera(tilt_deg: float = 7.0, turn_deg: float = -6.0) -> OverheadCameraConfig:
-    cfg = OverheadCameraConfig()
+    cfg = copy.deepcopy(SHIPPED.camera)
     cfg.mount.tilt_rad = math.radians(tilt_deg)
     cfg.mount.tilt_azimuth_rad = 0.8
     cfg.mount.turn_rad = math.radians(turn_deg)
@@ -134,7 +137,7 @@ HARD_SCENES = [(0, 4), (0, 23), (0, 26), (0, 61), (0, 73), (1, 10), (1, 57), (2,
 @pytest.mark.parametrize(("seed", "index"), HARD_SCENES)
 def test_random_sunlit_scenes_give_every_wall_and_the_robot(seed: int, index: int) -> None:
     rng = np.random.default_rng([seed, index])
-    trial = random_trial(OverheadCameraConfig(), rng)
+    trial = random_trial(SHIPPED.camera, rng)
     assert trial.camera.scene.sun_gain > 0
     renderer = KitRenderer(trial.maze, trial.camera, SIZE_M)
     found = extract(renderer.render(trial.robot, rng), renderer.intrinsics)
@@ -146,7 +149,7 @@ def test_a_sparse_maze_is_not_taken_for_a_coarser_grid() -> None:
     # The benchmark's scene (6, 7): a 14x6 maze with few inner walls, one long one down its
     # middle, so the 2x1 lattice scores highest; 14x6 is 7 times as wide, 6 times as high.
     rng = np.random.default_rng([6, 7])
-    trial = random_trial(OverheadCameraConfig(), rng)
+    trial = random_trial(SHIPPED.camera, rng)
     assert (trial.maze.width, trial.maze.height) == (14, 6)
     renderer = KitRenderer(trial.maze, trial.camera, SIZE_M)
     found = extract(renderer.render(trial.robot, rng), renderer.intrinsics)

@@ -8,13 +8,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from composed import compose_run
 from mcap.reader import make_reader
 from subprocesses import python_m
 from test_camera_extract import LAB1
 
 from mazebot_lab.camera.extract import extract
 from mazebot_lab.camera.pinhole import Intrinsics
-from mazebot_lab.config.schema import OverheadCameraConfig
 from mazebot_lab.logs.errors import LogError
 from mazebot_lab.logs.loader import load_log, load_topic
 from mazebot_lab.logs.recorder import Recorder
@@ -55,7 +55,7 @@ def test_frames_and_the_lens_are_foxglove_messages_at_the_rate_asked(log: Path) 
     lens = load_topic(log, "/camera/calibration")
     assert np.allclose(lens.index.to_numpy(), times)  # each frame with its lens
     first = lens.iloc[0]
-    expected = Intrinsics.from_config(OverheadCameraConfig())
+    expected = Intrinsics.from_config(compose_run().camera)
     assert (first["width"], first["height"]) == (expected.width_px, expected.height_px)
     assert first["distortion_model"] == "plumb_bob"
     assert np.allclose(np.reshape(first["K"], (3, 3)), expected.matrix)
@@ -75,7 +75,7 @@ def test_the_logged_frames_are_the_cameras_view_of_the_run(log: Path) -> None:
     first = frames["image"].iloc[0]
     assert first.shape == (960, 1280) and first.dtype == np.uint8
     # The extractor finds lab1 and the robot in its start cell in the logged JPEG.
-    found = extract(first, Intrinsics.from_config(OverheadCameraConfig()))
+    found = extract(first, Intrinsics.from_config(compose_run().camera))
     assert np.array_equal(found.maze.h_walls, LAB1.h_walls)
     assert np.array_equal(found.maze.v_walls, LAB1.v_walls)
     truth = load_topic(log, "/truth/pose")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from pathlib import Path
@@ -27,7 +28,7 @@ FRAMES = 30
 
 def _camera() -> OverheadCameraConfig:
     # Half the default sensor (the lens scaled with it), tilted and turned.
-    cfg = OverheadCameraConfig()
+    cfg = copy.deepcopy(compose_run().camera)
     cfg.width_px, cfg.height_px, cfg.focal_px = 640, 480, 500.0
     cfg.mount.tilt_rad = math.radians(6)
     cfg.mount.tilt_azimuth_rad = 0.5

@@ -25,7 +25,7 @@ from mazebot_lab.camera import calibration, source
 from mazebot_lab.camera.extract import ROBOT_HEIGHT_M, ExtractionError, extract
 from mazebot_lab.camera.marker import MarkerLocator
 from mazebot_lab.camera.pinhole import Intrinsics
-from mazebot_lab.config.schema import OverheadCameraConfig
+from mazebot_lab.config.compose import compose_run
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import CELL_M, Pose, nearest_cell
 from mazebot_lab.maze.model import Maze
@@ -64,7 +64,8 @@ class LivePoseSource:
         first_frame_timeout_s: float = FIRST_FRAME_TIMEOUT_S,
     ):
         self.spec = spec
-        self._intrinsics = intrinsics or Intrinsics.from_config(OverheadCameraConfig())
+        # No lens given: the shipped camera's (conf/camera), as the command line composes it.
+        self._intrinsics = intrinsics or Intrinsics.from_config(compose_run().camera)
         self._height_m = robot_height_m
         self._expected = maze
         self._maze_timeout_s = maze_timeout_s

@@ -6,8 +6,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.config.schema import RunConfig, Table3Config, Table3Position
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.geometry import CELL_M
 
 INF = math.inf
 
@@ -87,6 +88,7 @@ RANGES: dict[str, Range] = {
     "sensors.camera.heading_noise_rad": NON_NEGATIVE,
     "sensors.camera.cell_tolerance_m": NON_NEGATIVE,
     "sensors.camera.image_log_hz": NON_NEGATIVE,
+    "sensors.table3.close_gap_m": POSITIVE,
     "lighting.ambient_td_us": POSITIVE,
     "lighting.sensor_spread": Range(0.0, 1.0, high_open=True),
     "lighting.direct_td_us": POSITIVE,
@@ -95,7 +97,7 @@ RANGES: dict[str, Range] = {
     "lighting.flicker_hz": NON_NEGATIVE,
     "lighting.flicker_depth": FRACTION,
     "landmarks.depth_m": NON_NEGATIVE,
-    "landmarks.length_m": NON_NEGATIVE,
+    "landmarks.length_m": Range(0.0, CELL_M, high_open=True),  # within a border's length
     "landmarks.segments": AT_LEAST_ONE,
     "landmarks.clutter.sources_per_cell": NON_NEGATIVE,
     "landmarks.clutter.moment_Am2": NON_NEGATIVE,
@@ -103,13 +105,13 @@ RANGES: dict[str, Range] = {
     "landmarks.clutter.tilt_rad": NON_NEGATIVE,
     "controller.loop_rate_hz": POSITIVE,
     "controller.front_stop_us": TD_US,
-    "controller.entrance_pulses": NON_NEGATIVE,
-    "controller.plan_request_body_fraction": FRACTION,
+    "controller.entrance_pulses": AT_LEAST_ONE,
+    "controller.plan_request_body_fraction": Range(0.0, 1.0, low_open=True, high_open=True),
     "controller.detection_lead_m": NON_NEGATIVE,
     "controller.correction_deg_per_tick": POSITIVE,
     "controller.max_correction_ticks": NON_NEGATIVE,
     "controller.turn_settle_ticks": NON_NEGATIVE,
-    "controller.turn_settle_quiet_ticks": NON_NEGATIVE,
+    "controller.turn_settle_quiet_ticks": AT_LEAST_ONE,
     "localization.min_pulses_between_borders": NON_NEGATIVE,
     "backend.physics_rate_hz": POSITIVE,
     "backend.max_sim_time_s": POSITIVE,
@@ -134,3 +136,30 @@ def check_ranges(cfg: RunConfig) -> None:
         assert isinstance(value, (int, float)), key  # the schema types these keys
         if value not in valid:
             raise ConfigError(f"{key}={value!r} is outside its range {valid}")
+    check_table3(cfg.sensors.table3)
+
+
+def check_table3(table: Table3Config, key: str = "sensors.table3") -> None:
+    """One row for each pair of partitions and each position, its intervals [low, high]
+    within a reading's 0..2000 us."""
+    seen: set[tuple[int, int, str]] = set()
+    for i, row in enumerate(table.rows):
+        where = f"{key}.rows[{i}]"
+        if len(row.partitions) != 2 or any(p not in (0, 1) for p in row.partitions):
+            raise ConfigError(f"{where}.partitions={row.partitions} is not [pL, pR] of 0 or 1")
+        for side in ("td_left_us", "td_right_us"):
+            interval = getattr(row, side)
+            if (
+                len(interval) != 2
+                or interval[0] > interval[1]
+                or not all(v in TD_US for v in interval)
+            ):
+                raise ConfigError(f"{where}.{side}={interval} is not [low, high] within {TD_US} us")
+        cell = (row.partitions[0], row.partitions[1], str(row.position))
+        if cell in seen:
+            raise ConfigError(f"{where}: a second row for partitions {row.partitions} {cell[2]}")
+        seen.add(cell)
+    wanted = {(pl, pr, str(pos)) for pl in (0, 1) for pr in (0, 1) for pos in Table3Position}
+    if seen != wanted:
+        absent = sorted(wanted - seen)[0]
+        raise ConfigError(f"{key}.rows has no row for partitions {list(absent[:2])} {absent[2]}")
