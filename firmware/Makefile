@@ -5,10 +5,13 @@
 #                   flash and static RAM gates
 #   make header     only regenerate generated/tables.h (python -m mazebot_lab.firmware header)
 #   make flash PORT=/dev/ttyACM0   upload over the UNO's bootloader with avrdude
+#   make simavr     build/mazebot.elf and build/libmazebot_simavr.so, the harness that runs
+#                   it in simavr (simavr/harness.c against Debian's libsimavr-dev)
 #   make clean
 #
 # OVERRIDES='controller=paper localization=y_and_z' generates the header for another
-# composed config.
+# composed config. GENERATED=DIR builds against DIR/tables.h written by the caller (nothing
+# is regenerated then), BUILD=DIR puts the objects elsewhere.
 
 ARDUINO ?= /usr/share/arduino/hardware/arduino/avr
 PYTHON ?= $(firstword $(wildcard ../.venv/bin/python) python3)
@@ -22,7 +25,8 @@ RAM_MAX := 1536      # of 2048 bytes: the rest is stack
 CORE_DIR := $(ARDUINO)/cores/arduino
 VARIANT_DIR := $(ARDUINO)/variants/standard
 WIRE_DIR := $(ARDUINO)/libraries/Wire/src
-BUILD := build
+BUILD ?= build
+GENERATED ?= generated
 
 CC := avr-gcc
 CXX := avr-g++
@@ -34,7 +38,7 @@ SIZE := avr-size
 # most 20 bytes (64 by default) and keeps its 64-byte receive buffer (link_serial.h).
 DEFS := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR \
 	-DDECIMAL_DIG=9 -DTWI_BUFFER_LENGTH=8 -DSERIAL_TX_BUFFER_SIZE=32
-INCLUDES := -Icore -Igenerated -Imazebot -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(WIRE_DIR) \
+INCLUDES := -Icore -I$(GENERATED) -Imazebot -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(WIRE_DIR) \
 	-I$(WIRE_DIR)/utility
 COMMON := $(DEFS) $(INCLUDES) -Os -ffunction-sections -fdata-sections -MMD -MP
 CFLAGS := $(COMMON) -std=gnu11
@@ -55,7 +59,7 @@ OBJS := $(patsubst %.c,$(BUILD)/own/%.o,$(OWN_C)) \
 	$(patsubst $(ARDUINO)/%.cpp,$(BUILD)/arduino/%.o,$(ARDUINO_CXX)) \
 	$(patsubst $(ARDUINO)/%.S,$(BUILD)/arduino/%.o,$(ARDUINO_S))
 
-.PHONY: all header size flash clean
+.PHONY: all header size flash clean simavr simavr-tools
 
 all: $(BUILD)/mazebot.hex size
 
@@ -63,18 +67,20 @@ header:
 	$(PYTHON) -m mazebot_lab.firmware header -o generated/tables.h $(OVERRIDES)
 
 # Regenerated on every build; the file is rewritten only when its text changes.
+ifeq ($(GENERATED),generated)
 generated/tables.h: header
+endif
 
-$(BUILD)/own/%.o: %.c | generated/tables.h
+$(BUILD)/own/%.o: %.c | $(GENERATED)/tables.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(WARN) -c $< -o $@
 
-$(BUILD)/own/%.o: %.cpp | generated/tables.h
+$(BUILD)/own/%.o: %.cpp | $(GENERATED)/tables.h
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) $(WARN) -c $< -o $@
 
 # The sketch is C++ with Arduino.h in front, as the IDE compiles it.
-$(BUILD)/own/mazebot/mazebot.ino.o: mazebot/mazebot.ino | generated/tables.h
+$(BUILD)/own/mazebot/mazebot.ino.o: mazebot/mazebot.ino | $(GENERATED)/tables.h
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) $(WARN) -x c++ -include Arduino.h -c $< -o $@
 
@@ -102,6 +108,24 @@ size: $(BUILD)/mazebot.elf
 		flash = $$1 + $$2; ram = $$2 + $$3; \
 		printf "flash %d of %d bytes, static RAM %d of %d bytes\n", flash, fmax, ram, rmax; \
 		if (flash > fmax || ram > rmax) { print "size gate failed"; exit 1 } }'
+
+# The simavr harness: a shared library the simavr backend loads with ctypes.
+SIMAVR_INCLUDE ?= /usr/include/simavr
+HOST_CC ?= cc
+simavr: simavr-tools $(BUILD)/mazebot.elf $(BUILD)/libmazebot_simavr.so size
+
+simavr-tools:
+	@command -v $(CC) >/dev/null || { echo "error: $(CC) is not on the PATH" \
+		"(apt-get install gcc-avr avr-libc arduino-core-avr)" >&2; exit 1; }
+	@test -d $(CORE_DIR) || { echo "error: the Arduino core $(CORE_DIR) is missing" \
+		"(apt-get install arduino-core-avr)" >&2; exit 1; }
+
+$(BUILD)/libmazebot_simavr.so: simavr/harness.c
+	@test -f $(SIMAVR_INCLUDE)/sim_avr.h || { echo "error: libsimavr-dev is not installed" \
+		"($(SIMAVR_INCLUDE)/sim_avr.h is missing; apt-get install simavr libsimavr-dev" \
+		"libsimavrparts1)" >&2; exit 1; }
+	@mkdir -p $(dir $@)
+	$(HOST_CC) -std=gnu11 -O2 -fPIC -shared -Wall -Wextra -o $@ $< -lsimavr -lutil -lm
 
 flash: $(BUILD)/mazebot.hex
 	avrdude -p $(MCU) -c arduino -P $(PORT) -b 115200 -D -U flash:w:$<:i
