@@ -160,12 +160,15 @@ def drive(
     observer: Observer | None = None,
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
-    if cfg.backend.name != "sim":
+    if cfg.backend.name not in ("sim", "simavr"):
         raise BadInputError(
             f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "
             "(or dry_run=true to plan only)"
         )
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
+
+    if cfg.backend.name == "simavr":
+        from mazebot_lab.backends.simavr import drive_simavr as drive_sim
 
     rng = np.random.default_rng(cfg.seed)
     run_dir.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,449 @@
+"""The simavr backend: the robot's firmware (.elf) on an emulated ATmega328P, its pins driven by
+the simulated world in lock step, the host on the other end of its UART.
+
+Lock step (``LockStep``): one physics step of the pymunk world (``backend.physics_rate_hz``,
+200 Hz: 80 000 AVR cycles at 16 MHz) per slice of emulated cycles. Before a slice, the motor
+pins (timer 1's duty on 9 and 10, direction on 12 and 13) set the motor model's command for
+the step and the wheels' rim speeds over it; the harness turns each wheel's travel into
+encoder pin edges at the cycle they fall (the sim backend's disc: the same phase at power-on,
+the same segments). While the slice runs, the firmware's QTR-RC read asks the reflectance
+model for the four td values at its start (each line falls td after the firmware releases it)
+and its magnetometer read asks the magnetometer model for the field (the HMC5883L's data
+registers, in counts at the gain the firmware set). Both see the body's pose at the start of
+the slice (at most one physics step, 5 ms, old). Then the body takes its step.
+
+Each control tick is seen through a probe at the entry of the firmware's ``motors_apply``
+(the tick's end): the frame the firmware read and its tick output are read from its RAM and
+recorded on ``/sensors/*``, ``/control/state`` and ``/events``, as a simulated run records them.
+
+The host: the robot's UART at 9600 baud (bytes to the firmware one byte-time apart), carrying
+the link's frames. The host plans, answers plan requests from the camera's pose and decides
+the outcome as the sim backend's host does; its messages reach the firmware only through
+the bytes. The same config and seed give the same log: the emulation is cycle-exact and every
+random draw comes from the run's generator in the order the firmware asks.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import logging
+import math
+import time
+
+import numpy as np
+
+from mazebot_lab.backends.sim import DriveResult, Observer, TickView
+from mazebot_lab.backends.simavr_harness import F_CPU_HZ, Harness, harness_for
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import ConfigError
+from mazebot_lab.firmware.controller import NO_DECISION
+from mazebot_lab.geometry import Cell, nearest_cell
+from mazebot_lab.host.plan_server import PlanServer
+from mazebot_lab.host.route import RoutePlanner
+from mazebot_lab.host.task import Task
+from mazebot_lab.link import codec
+from mazebot_lab.link.messages import (
+    HostMessage,
+    PlanFinished,
+    PlanRequest,
+    Stopped,
+    to_payload,
+)
+from mazebot_lab.logs.recorder import Recorder
+from mazebot_lab.logs.topics import CAMERA_POSE
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.actions import DECISIONS
+from mazebot_lab.robot.events import ARITY, ControllerEvent, EventCode
+from mazebot_lab.robot.frames import MotorCommand, SensorFrame
+from mazebot_lab.robot.operation import OPERATIONS
+from mazebot_lab.robot.supervisor import TickOutput
+from mazebot_lab.robot.tables import ControlTables
+from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
+from mazebot_lab.sim.camera import CameraReading, observe
+from mazebot_lab.sim.motors import MotorState, motor_steps
+from mazebot_lab.sim.simulator import Simulator
+
+progress_log = logging.getLogger(PROGRESS_LOGGER)
+PROGRESS_EVERY_S = 5.0
+
+# The firmware's symbols (mazebot.ino's statics, C++ names): the tick's end and what it read
+# and decided.
+TICK_END_SYMBOL = "_Z12motors_applyPK12mb_command_tPK10encoders_t"
+FRAME_SYMBOL = "_ZL5frame"
+OUTPUT_SYMBOL = "_ZL3out"
+MAX_EVENTS = 8  # MB_MAX_EVENTS
+MAX_OUTBOX = 4  # MB_MAX_OUTBOX
+EVENT_ARGS = 5  # MB_EVENT_ARGS
+
+
+# The core's structs as avr-gcc lays them out: no padding, 16-bit pointers.
+class AvrFrame(ctypes.LittleEndianStructure):
+    _pack_ = 1
+    _fields_ = [
+        ("td_us", ctypes.c_uint16 * 4),
+        ("mag_uT", ctypes.c_int16 * 3),
+        ("enc_left", ctypes.c_int32),
+        ("enc_right", ctypes.c_int32),
+    ]
+
+
+class AvrCommand(ctypes.LittleEndianStructure):
+    _pack_ = 1
+    _fields_ = [
+        ("duty_left", ctypes.c_uint8),
+        ("duty_right", ctypes.c_uint8),
+        ("dir_left", ctypes.c_uint8),
+        ("dir_right", ctypes.c_uint8),
+        ("stop_left_at", ctypes.c_int32),
+        ("stop_right_at", ctypes.c_int32),
+        ("stop_sum_at", ctypes.c_int32),
+    ]
+
+
+class AvrEvent(ctypes.LittleEndianStructure):
+    _pack_ = 1
+    _fields_ = [("code", ctypes.c_uint8), ("args", ctypes.c_int32 * EVENT_ARGS)]
+
+
+class AvrMessage(ctypes.LittleEndianStructure):
+    _pack_ = 1
+    _fields_ = [
+        ("kind", ctypes.c_uint8),
+        ("reason", ctypes.c_uint8),
+        ("plan_id", ctypes.c_uint16),
+        ("action_index", ctypes.c_uint16),
+        ("n_actions", ctypes.c_uint16),
+        ("actions", ctypes.c_uint16),
+    ]
+
+
+class AvrOutput(ctypes.LittleEndianStructure):
+    _pack_ = 1
+    _fields_ = [
+        ("command", AvrCommand),
+        ("operation", ctypes.c_uint8),
+        ("decision", ctypes.c_uint8),
+        ("action_code", ctypes.c_int16),
+        ("action_index", ctypes.c_int32),
+        ("enc_left_since_reset", ctypes.c_int32),
+        ("enc_right_since_reset", ctypes.c_int32),
+        ("n_events", ctypes.c_uint8),
+        ("n_outbox", ctypes.c_uint8),
+        ("events", AvrEvent * MAX_EVENTS),
+        ("outbox", AvrMessage * MAX_OUTBOX),
+    ]
+
+
+def tick_output(out: AvrOutput) -> TickOutput:
+    """The firmware's tick output as the Python controller's (its messages go by the UART)."""
+    c = out.command
+    events = []
+    for e in out.events[: min(out.n_events, MAX_EVENTS)]:
+        code = EventCode(e.code)
+        events.append(ControllerEvent(code, tuple(e.args[: ARITY[code]])))
+    return TickOutput(
+        command=MotorCommand(
+            c.duty_left,
+            c.duty_right,
+            c.dir_left,
+            c.dir_right,
+            c.stop_left_at,
+            c.stop_right_at,
+            c.stop_sum_at,
+        ),
+        outbox=(),
+        operation=OPERATIONS[out.operation].value,
+        action_index=out.action_index,
+        action_code=None if out.action_code < 0 else out.action_code,
+        decision=None if out.decision == NO_DECISION else DECISIONS[out.decision].value,
+        enc_left_since_reset=out.enc_left_since_reset,
+        enc_right_since_reset=out.enc_right_since_reset,
+        events=tuple(events),
+    )
+
+
+class LockStep:
+    """The simulated world and the emulated robot, advanced together one physics step at a time."""
+
+    def __init__(
+        self,
+        maze: Maze,
+        cfg: RunConfig,
+        rng: np.random.Generator,
+        harness: Harness,
+        task: Task,
+    ) -> None:
+        if cfg.sensors.reflectance.mode != "on":
+            raise ConfigError(
+                f"backend=simavr drives the QTR lines with emitters-on readings only: "
+                f"sensors.reflectance.mode={cfg.sensors.reflectance.mode} is not supported"
+            )
+        cycles = F_CPU_HZ / cfg.backend.physics_rate_hz
+        if cycles != int(cycles) or cycles < 1:
+            raise ConfigError(
+                f"backend.physics_rate_hz {cfg.backend.physics_rate_hz} must divide the AVR's "
+                f"{F_CPU_HZ} Hz clock"
+            )
+        self.cfg = cfg
+        self.rng = rng
+        self.harness = harness
+        self.cycles_per_step = int(cycles)
+        self.dt_s = 1.0 / cfg.backend.physics_rate_hz
+        self.sim = Simulator(maze, cfg, rng)
+        self.sim.reset(task.start, task.heading)  # the body, the models, the discs' phases
+        # The firmware counts rising edges of a disc with two divisions per count
+        # (encoders.h: 38 divisions, 19 counts a turn); the sim backend counts every change
+        # of a disc with one division per count. Both count encoder_counts_per_rev a turn.
+        left_m, right_m = self.sim._travel_m  # noqa: SLF001 - the discs' power-on phase
+        harness.set_encoders(2.0 * self.sim.segments_per_m, left_m, right_m)
+        harness.set_baud(cfg.backend.baudrate)
+        self.motor = MotorState()
+        self.steps = 0
+        self.share = 1.0 - cfg.sensors.encoders.slip
+        harness.on_qtr(self._qtr)
+        harness.on_mag(self._mag)
+        harness.on_probe(self._probe)
+        harness.add_probe(harness.symbol(TICK_END_SYMBOL))
+        self._frame_at = harness.symbol(FRAME_SYMBOL)
+        self._output_at = harness.symbol(OUTPUT_SYMBOL)
+        self.ticks: list[tuple[SensorFrame, TickOutput]] = []
+        self.command = MotorCommand(0, 0, 1, 1)
+        self._camera_frames = 1
+        self._camera: CameraReading | None = self.sim.camera()
+
+    @property
+    def t_s(self) -> float:
+        return self.steps * self.dt_s
+
+    def _qtr(self, cycle: int, emitters_on: bool) -> tuple[float, float, float, float]:
+        sim = self.sim
+        reading = sim.reflectance.read(sim.body.space, sim.body.pose(), cycle / F_CPU_HZ, self.rng)
+        # A reading at the timeout saw no light: that line does not fall within the read.
+        timeout = self.cfg.sensors.reflectance.timeout_us
+        a, b, c, d = (10.0 * timeout if td >= timeout else td for td in reading.td_us)
+        return (a, b, c, d)
+
+    def _mag(self, _cycle: int) -> tuple[float, float, float]:
+        return self.sim.magnetometer.read(self.sim.body.pose(), self.rng)
+
+    def _probe(self, cycle: int, _probe: int) -> None:
+        frame = AvrFrame.from_buffer_copy(self.harness.read_ram(self._frame_at, ctypes.sizeof(AvrFrame)))
+        out = AvrOutput.from_buffer_copy(self.harness.read_ram(self._output_at, ctypes.sizeof(AvrOutput)))
+        td = frame.td_us
+        mag = frame.mag_uT
+        sensed = SensorFrame(
+            t_s=cycle / F_CPU_HZ,
+            td_us=(td[0], td[1], td[2], td[3]),
+            mag_uT=(float(mag[0]), float(mag[1]), float(mag[2])),
+            enc_left=frame.enc_left,
+            enc_right=frame.enc_right,
+        )
+        self.ticks.append((sensed, tick_output(out)))
+
+    def step(self) -> None:
+        """One physics step: the motor pins drive the wheels, the AVR runs its cycles."""
+        duty_l, duty_r, dir_l, dir_r = self.harness.motors()
+        self.command = MotorCommand(duty_l, duty_r, dir_l, dir_r)
+        (left,), (right,) = motor_steps(
+            self.motor, self.command, self.dt_s, 1, self.cfg.robot.motors
+        )
+        self.harness.set_wheel_speeds(left, right)
+        self.harness.run((self.steps + 1) * self.cycles_per_step)
+        body = self.sim.body
+        body.t_s = self.t_s
+        body.drive([left * self.share], [right * self.share], self.dt_s)
+        self.motor = MotorState(left, right)
+        self.steps += 1
+        due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
+        if due > self._camera_frames:
+            self._camera = observe(body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
+            self._camera_frames = due
+
+    def camera(self) -> CameraReading | None:
+        """The camera's newest frame if one was taken since the last call."""
+        reading, self._camera = self._camera, None
+        return reading
+
+    def take_ticks(self) -> list[tuple[SensorFrame, TickOutput]]:
+        ticks, self.ticks = self.ticks, []
+        return ticks
+
+
+def _ns(t_s: float) -> int:
+    return round(t_s * 1e9)
+
+
+def drive_simavr(
+    maze: Maze,
+    cfg: RunConfig,
+    task: Task,
+    planner: RoutePlanner,
+    tables: ControlTables,
+    rng: np.random.Generator,
+    recorder: Recorder | None,
+    observer: Observer | None = None,
+) -> DriveResult:
+    """Run the firmware in simavr until the target is reached, or a stop, timeout or crash."""
+    del tables  # the firmware carries its tables: built from the same config (tables.h)
+    harness = harness_for(cfg)
+    try:
+        return _drive(maze, cfg, task, planner, rng, recorder, observer, harness)
+    finally:
+        harness.close()
+
+
+def _drive(
+    maze: Maze,
+    cfg: RunConfig,
+    task: Task,
+    planner: RoutePlanner,
+    rng: np.random.Generator,
+    recorder: Recorder | None,
+    observer: Observer | None,
+    harness: Harness,
+) -> DriveResult:
+    world = LockStep(maze, cfg, rng, harness, task)
+    server = PlanServer(
+        planner,
+        task.target,
+        list(cfg.task.target_changes),
+        cell_tolerance_m=cfg.sensors.camera.cell_tolerance_m,
+    )
+    result = DriveResult("timeout", 0.0, task.start, 0, 0, 0)
+    decoder = codec.Decoder()
+    first = world.camera()
+    camera = first.pose if first is not None else world.sim.truth()
+    first_plan = server.first_plan(task.start, task.heading)
+    if recorder is not None:
+        recorder.write_maze(maze)
+        recorder.write_robot_model(
+            (cfg.robot.body_length_m, cfg.robot.body_width_m, cfg.robot.body_height_m)
+        )
+        recorder.write_event(0, "plan", f"initial plan {server.current.route.cells}")
+
+    def send(message: HostMessage | None, t_s: float) -> None:
+        if message is None:
+            return
+        harness.uart_write(codec.encode(message))
+        if recorder is not None:
+            recorder.write_link(_ns(t_s), "host_to_robot", message.kind, to_payload(message))
+
+    plan_sent = False
+    max_steps = int(round(cfg.backend.max_sim_time_s / world.dt_s))
+    progress = RunProgress(cfg.backend.max_sim_time_s)
+    wall_next = time.perf_counter() + PROGRESS_EVERY_S
+    n_collisions = 0
+    outcome: str | None = None
+    true_cell: Cell = task.start
+    for _step in range(max_steps):
+        world.step()
+        t_s = world.t_s
+        t_ns = _ns(t_s)
+        truth = world.sim.truth()
+        true_cell = nearest_cell(truth.x_m, truth.y_m)
+        for frame, out in world.take_ticks():
+            tick_ns = _ns(frame.t_s)
+            result.frames += 1
+            result.trajectory.append(truth)
+            if recorder is not None:
+                recorder.write_frame(
+                    tick_ns, frame, (out.enc_left_since_reset, out.enc_right_since_reset)
+                )
+                recorder.write_control_state(
+                    tick_ns,
+                    out.operation,
+                    out.action_index,
+                    -1 if out.action_code is None else out.action_code,
+                    out.decision,
+                    out.command,
+                )
+                recorder.write_pose(tick_ns, truth, true_cell)
+            for event in out.events:
+                if event.type == "border_detected":
+                    result.borders.append(truth)
+                    result.border_times_s.append(frame.t_s)
+                if recorder is not None:
+                    recorder.write_event(tick_ns, event.type, event.detail)
+            if observer is not None:
+                view = TickView(
+                    frame.t_s, truth, true_cell, frame, out, server.current, server.target,
+                    n_collisions,
+                )  # fmt: skip
+                picked = observer(view)
+                if picked is not None and picked != server.target:
+                    server.change_target(picked)
+                    if recorder is not None:
+                        recorder.write_event(tick_ns, "target_changed", str(list(picked)))
+            if not plan_sent:  # the firmware is up (its first tick ran): the plan goes down
+                send(first_plan, t_s)
+                plan_sent = True
+        seen = world.camera()
+        if seen is not None:
+            camera = seen.pose
+            if recorder is not None:
+                recorder.write_pose(_ns(seen.t_s), seen.pose, seen.cell, CAMERA_POSE, False)
+        server.update_target(t_s, true_cell)
+
+        for message in decoder.feed(harness.uart_read()):
+            if recorder is not None:
+                recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
+            if isinstance(message, PlanRequest):
+                result.plan_requests.append(truth)
+                before = server.replans
+                send(server.answer(message, camera), t_s)
+                if server.replans > before and recorder is not None:
+                    recorder.write_event(t_ns, "replan", server.current.reason)
+            elif isinstance(message, Stopped):
+                outcome, result.detail = "front_stop", "a front sensor read below the threshold"
+            elif isinstance(message, PlanFinished):
+                if true_cell == server.target and message.reason == "stop":
+                    outcome = "reached_target"
+                    if recorder is not None:
+                        recorder.write_event(t_ns, "target_reached", str(list(true_cell)))
+                elif server.replans >= cfg.task.max_replans:
+                    outcome = "lost"
+                    result.detail = f"stopped in {list(true_cell)} after {server.replans} replans"
+                else:
+                    plan = server.restart(camera, f"stopped in {list(true_cell)}, not at target")
+                    if recorder is not None:
+                        recorder.write_event(t_ns, "replan", server.current.reason)
+                    send(plan, t_s)
+            if server.failure is not None and outcome is None:
+                outcome, result.detail = "lost", server.failure
+        if outcome is None and server.replans > cfg.task.max_replans:
+            outcome = "lost"
+            result.detail = f"{server.replans} replans: the host cannot mend the disagreement"
+
+        collisions = world.sim.collisions
+        if len(collisions) > n_collisions:
+            for hit in collisions[n_collisions:]:
+                result.collision_points.append((hit.x_m, hit.y_m))
+                if recorder is not None:
+                    where = f"{hit.hit} at ({hit.x_m:.3f}, {hit.y_m:.3f}) m"
+                    recorder.write_event(_ns(hit.t_s), "collision", where)
+            n_collisions = len(collisions)
+            if outcome is None:
+                hit = collisions[0]
+                outcome = "collision"
+                result.detail = f"hit a {hit.hit} at ({hit.x_m:.3f}, {hit.y_m:.3f}) m"
+        if outcome is not None:
+            break
+        progress.advance(t_s)
+        if time.perf_counter() > wall_next:
+            wall_next += PROGRESS_EVERY_S
+            progress_log.info("  ... sim %6.1f s, cell %s (simavr)", t_s, list(true_cell))
+
+    progress.close()
+    truth = world.sim.truth()
+    dropped = sum(decoder.dropped.values())
+    if dropped and recorder is not None:
+        recorder.write_event(_ns(world.t_s), "link_dropped", dict(decoder.dropped).__repr__())
+    result.outcome = outcome or "timeout"
+    result.sim_time_s = world.t_s
+    result.final_cell = nearest_cell(truth.x_m, truth.y_m)
+    result.replans = server.replans
+    result.collisions = len(world.sim.collisions)
+    result.plans = [p.route.cells for p in server.plans]
+    result.link_lost = dropped
+    return result
+
