@@ -191,6 +191,9 @@ def drive(
             recorder.close()
         if live is not None:
             live.close()
+    if cfg.backend.name == "simavr":  # the firmware's .elf ran the controller, on the AVR
+        summary.implementation = "firmware"
+        summary.extra["controller_on"] = "simavr atmega328p"
     summary.outcome = result.outcome
     summary.reached_target = result.outcome == "reached_target"
     summary.collisions = result.collisions

@@ -47,7 +47,7 @@
 #include <simavr/sim_irq.h>
 #include <simavr/sim_cycle_timers.h>
 
-#define MBH_VERSION 1
+#define MBH_VERSION 2
 #define F_CPU_HZ 16000000UL
 #define QUEUE_BYTES 4096
 #define MAX_PROBES 8
@@ -123,6 +123,7 @@ typedef struct mbh {
     uint64_t dropped_to_avr;
     int pty_master;
     char pty_path[128];
+    uint64_t pty_in, pty_out; /* bytes read from / written to the pty's master end */
     /* probes */
     uint32_t probe_pc[MAX_PROBES];
     int n_probes;
@@ -410,6 +411,7 @@ static void pty_pump(mbh_t *h)
     while (h->to_avr.count < QUEUE_BYTES - sizeof(buf) &&
            (n = read(h->pty_master, buf, sizeof(buf))) > 0) {
         queue_put(&h->to_avr, buf, (size_t)n);
+        h->pty_in += (uint64_t)n;
     }
     while (h->from_avr.count) {
         size_t k = h->from_avr.count < sizeof(buf) ? h->from_avr.count : sizeof(buf);
@@ -422,8 +424,17 @@ static void pty_pump(mbh_t *h)
             break; /* nobody reads the slave end yet: keep the bytes */
         }
         queue_take(&h->from_avr, buf, (size_t)n);
+        h->pty_out += (uint64_t)n;
     }
     uart_arm(h);
+}
+
+/* Move bytes between the pty and the queues now; the byte counts so far (in, out). */
+void mbh_pty_pump(mbh_t *h, uint64_t *counts)
+{
+    pty_pump(h);
+    counts[0] = h->pty_in;
+    counts[1] = h->pty_out;
 }
 
 /* ------------------------------------------------------------------------ API */

@@ -194,7 +194,7 @@ class LockStep:
         # The firmware counts rising edges of a disc with two divisions per count
         # (encoders.h: 38 divisions, 19 counts a turn); the sim backend counts every change
         # of a disc with one division per count. Both count encoder_counts_per_rev a turn.
-        left_m, right_m = self.sim._travel_m  # noqa: SLF001 - the discs' power-on phase
+        left_m, right_m = self.sim._travel_m  # the discs' power-on phase
         harness.set_encoders(2.0 * self.sim.segments_per_m, left_m, right_m)
         harness.set_baud(cfg.backend.baudrate)
         self.motor = MotorState()
@@ -227,8 +227,12 @@ class LockStep:
         return self.sim.magnetometer.read(self.sim.body.pose(), self.rng)
 
     def _probe(self, cycle: int, _probe: int) -> None:
-        frame = AvrFrame.from_buffer_copy(self.harness.read_ram(self._frame_at, ctypes.sizeof(AvrFrame)))
-        out = AvrOutput.from_buffer_copy(self.harness.read_ram(self._output_at, ctypes.sizeof(AvrOutput)))
+        frame = AvrFrame.from_buffer_copy(
+            self.harness.read_ram(self._frame_at, ctypes.sizeof(AvrFrame))
+        )
+        out = AvrOutput.from_buffer_copy(
+            self.harness.read_ram(self._output_at, ctypes.sizeof(AvrOutput))
+        )
         td = frame.td_us
         mag = frame.mag_uT
         sensed = SensorFrame(
@@ -269,6 +273,70 @@ class LockStep:
         return ticks
 
 
+class QueuePort:
+    """The firmware's UART in-process: what the host writes enters at the link's rate."""
+
+    path: str | None = None
+
+    def __init__(self, harness: Harness) -> None:
+        self.harness = harness
+
+    def write(self, data: bytes) -> None:
+        if self.harness.uart_write(data) < len(data):
+            raise RuntimeError("the UART's input queue is full: the firmware takes no bytes")
+
+    def read_available(self) -> bytes:
+        return self.harness.uart_read()
+
+    def close(self) -> None:
+        pass
+
+
+class PtyPort:
+    """The firmware's UART on a pseudo-terminal, opened with pyserial as the robot's port.
+
+    Its path is the kernel's ``/dev/pts/N``, unique to the run. Every exchange waits until
+    its bytes are through the kernel (the harness counts what crosses), so a run repeats
+    exactly as with the queues; ``timeout_s`` of wall time bounds each wait.
+    """
+
+    def __init__(self, harness: Harness, baudrate: int, timeout_s: float = 5.0) -> None:
+        import serial  # type: ignore[import-untyped]
+
+        self.harness = harness
+        self.path = harness.open_pty()
+        self.timeout_s = timeout_s
+        self.port = serial.serial_for_url(self.path, baudrate=baudrate, timeout=timeout_s)
+        self.written = 0
+        self.taken = 0
+
+    def write(self, data: bytes) -> None:
+        self.port.write(data)
+        self.port.flush()
+        self.written += len(data)
+        deadline = time.perf_counter() + self.timeout_s
+        while self.harness.pty_pump()[0] < self.written:
+            if time.perf_counter() > deadline:
+                raise RuntimeError(f"the pty {self.path} did not pass the host's bytes on")
+            time.sleep(0.0001)
+
+    def read_available(self) -> bytes:
+        sent = self.harness.pty_pump()[1]
+        need = sent - self.taken
+        if need <= 0:
+            return b""
+        data = bytes(self.port.read(need))
+        self.taken += len(data)
+        if len(data) < need:
+            raise RuntimeError(
+                f"the pty {self.path} passed {len(data)} of the firmware's {need} bytes"
+            )
+        return data
+
+    def close(self) -> None:
+        self.port.close()
+
+
 def _ns(t_s: float) -> int:
     return round(t_s * 1e9)
 
@@ -303,6 +371,26 @@ def _drive(
     harness: Harness,
 ) -> DriveResult:
     world = LockStep(maze, cfg, rng, harness, task)
+    port: QueuePort | PtyPort = (
+        PtyPort(harness, cfg.backend.baudrate) if cfg.backend.uart == "pty" else QueuePort(harness)
+    )
+    try:
+        return _host(maze, cfg, task, planner, recorder, observer, world, port)
+    finally:
+        port.close()
+
+
+def _host(
+    maze: Maze,
+    cfg: RunConfig,
+    task: Task,
+    planner: RoutePlanner,
+    recorder: Recorder | None,
+    observer: Observer | None,
+    world: LockStep,
+    port: QueuePort | PtyPort,
+) -> DriveResult:
+    """The host's side of the run: plans, answers and the outcome, through the UART's bytes."""
     server = PlanServer(
         planner,
         task.target,
@@ -315,6 +403,8 @@ def _drive(
     camera = first.pose if first is not None else world.sim.truth()
     first_plan = server.first_plan(task.start, task.heading)
     if recorder is not None:
+        if port.path is not None:
+            recorder.write_event(0, "uart", f"the firmware's UART is on {port.path}")
         recorder.write_maze(maze)
         recorder.write_robot_model(
             (cfg.robot.body_length_m, cfg.robot.body_width_m, cfg.robot.body_height_m)
@@ -324,12 +414,12 @@ def _drive(
     def send(message: HostMessage | None, t_s: float) -> None:
         if message is None:
             return
-        harness.uart_write(codec.encode(message))
+        port.write(codec.encode(message))
         if recorder is not None:
             recorder.write_link(_ns(t_s), "host_to_robot", message.kind, to_payload(message))
 
     plan_sent = False
-    max_steps = int(round(cfg.backend.max_sim_time_s / world.dt_s))
+    max_steps = round(cfg.backend.max_sim_time_s / world.dt_s)
     progress = RunProgress(cfg.backend.max_sim_time_s)
     wall_next = time.perf_counter() + PROGRESS_EVERY_S
     n_collisions = 0
@@ -384,7 +474,7 @@ def _drive(
                 recorder.write_pose(_ns(seen.t_s), seen.pose, seen.cell, CAMERA_POSE, False)
         server.update_target(t_s, true_cell)
 
-        for message in decoder.feed(harness.uart_read()):
+        for message in decoder.feed(port.read_available()):
             if recorder is not None:
                 recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
             if isinstance(message, PlanRequest):
@@ -446,4 +536,3 @@ def _drive(
     result.plans = [p.route.cells for p in server.plans]
     result.link_lost = dropped
     return result
-

@@ -18,7 +18,6 @@ from __future__ import annotations
 import ctypes
 import fcntl
 import hashlib
-import os
 import shutil
 import subprocess
 import sys
@@ -32,7 +31,7 @@ from mazebot_lab.firmware.header import render_header
 from mazebot_lab.firmware.params import params_from_config
 
 F_CPU_HZ = 16_000_000
-HARNESS_VERSION = 1
+HARNESS_VERSION = 2
 FIRMWARE_DIR = Path(__file__).resolve().parents[2] / "firmware"
 LIBRARY_NAME = "libmazebot_simavr.so"
 ELF_NAME = "mazebot.elf"
@@ -63,7 +62,9 @@ def _missing_tools() -> str | None:
     if not Path("/usr/share/arduino/hardware/arduino/avr/cores/arduino").is_dir():
         return "the Arduino core is missing (apt-get install arduino-core-avr)"
     if not Path("/usr/include/simavr/sim_avr.h").is_file():
-        return "libsimavr-dev is not installed (apt-get install simavr libsimavr-dev libsimavrparts1)"
+        return (
+            "libsimavr-dev is not installed (apt-get install simavr libsimavr-dev libsimavrparts1)"
+        )
     return None
 
 
@@ -77,7 +78,7 @@ def build_firmware(cfg: RunConfig) -> tuple[Path, Path]:
     missing = _missing_tools()
     if missing is not None:
         raise SimavrUnavailable(f"backend=simavr: {missing}")
-    header = render_header(params_from_config(cfg), cfg, [])
+    header = render_header(params_from_config(cfg), cfg, ["(the run's composed config)"])
     digest = hashlib.sha256(header.encode()).hexdigest()[:16]
     where = cache_dir() / "simavr" / digest
     generated = where / "generated"
@@ -130,6 +131,7 @@ def _load(path: Path) -> ctypes.CDLL:
         "mbh_uart_read": ([p, ctypes.c_char_p, ctypes.c_size_t], ctypes.c_size_t),
         "mbh_uart_pending": ([p], ctypes.c_size_t),
         "mbh_open_pty": ([p, ctypes.c_char_p, ctypes.c_size_t], ctypes.c_int),
+        "mbh_pty_pump": ([p, ctypes.POINTER(ctypes.c_uint64)], None),
         "mbh_symbol": ([p, ctypes.c_char_p], ctypes.c_uint32),
         "mbh_add_probe": ([p, ctypes.c_uint32], ctypes.c_int),
         "mbh_read_ram": ([p, ctypes.c_uint32, u8p, ctypes.c_size_t], ctypes.c_int),
@@ -182,12 +184,14 @@ class Harness:
     def on_probe(self, fn: ProbeCallback) -> None:
         self._probe = fn
 
-    def _on_qtr(self, _ctx: object, cycle: int, emitters: int, td: ctypes.Array[ctypes.c_double]) -> None:
+    def _on_qtr(
+        self, _ctx: object, cycle: int, emitters: int, td: ctypes.Array[ctypes.c_double]
+    ) -> None:
         if self._qtr is None or self._error is not None:
             return
         try:
             values = self._qtr(cycle, bool(emitters))
-        except BaseException as exc:  # noqa: BLE001 - carried across the C frames
+        except BaseException as exc:  # carried across the C frames to run()
             self._error = exc
             return
         for i in range(4):
@@ -198,7 +202,7 @@ class Harness:
             return
         try:
             values = self._mag(cycle)
-        except BaseException as exc:  # noqa: BLE001
+        except BaseException as exc:
             self._error = exc
             return
         for i in range(3):
@@ -209,7 +213,7 @@ class Harness:
             return
         try:
             self._probe(cycle, probe)
-        except BaseException as exc:  # noqa: BLE001
+        except BaseException as exc:
             self._error = exc
 
     # -- the chip
@@ -233,7 +237,9 @@ class Harness:
         m = self._motors
         return (m[0], m[1], m[2], m[3])
 
-    def set_encoders(self, segments_per_m: float, travel_left_m: float, travel_right_m: float) -> None:
+    def set_encoders(
+        self, segments_per_m: float, travel_left_m: float, travel_right_m: float
+    ) -> None:
         self._lib.mbh_set_encoders(self._h, segments_per_m, travel_left_m, travel_right_m)
 
     def set_wheel_speeds(self, left_mps: float, right_mps: float) -> None:
@@ -268,6 +274,13 @@ class Harness:
         if self._lib.mbh_open_pty(self._h, path, len(path)) != 0:
             raise OSError(self._lib.mbh_error(self._h).decode())
         return path.value.decode()
+
+    def pty_pump(self) -> tuple[int, int]:
+        """Move bytes between the pty and the UART's queues now; the bytes read from the pty
+        (host to robot) and written to it (robot to host) so far."""
+        counts = (ctypes.c_uint64 * 2)()
+        self._lib.mbh_pty_pump(self._h, counts)
+        return (counts[0], counts[1])
 
     def symbol(self, name: str) -> int:
         address = int(self._lib.mbh_symbol(self._h, name.encode()))
@@ -306,4 +319,3 @@ def harness_for(cfg: RunConfig) -> Harness:
     """A fresh harness running the firmware built for ``cfg``."""
     library, elf = build_firmware(cfg)
     return Harness(library, elf)
-

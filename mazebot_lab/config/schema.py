@@ -93,6 +93,11 @@ class BackendName(StrEnum):
     replay = "replay"
 
 
+class SimavrUart(StrEnum):
+    queue = "queue"  # the UART's bytes in-process (deterministic by construction)
+    pty = "pty"  # on a new pseudo-terminal, opened with pyserial as the robot's port
+
+
 # --------------------------------------------------------------------------- maze / task
 
 
@@ -487,6 +492,7 @@ class BackendConfig:
     link: LinkConfig = field(default_factory=LinkConfig)
     port: str | None = None
     baudrate: int = 9600
+    uart: SimavrUart = SimavrUart.queue  # backend=simavr: where the firmware's UART goes
     log: str | None = None
     record: bool = True
     # Log time = this date + sim time (Foxglove shows a date; the same seed, the same log).

@@ -1,0 +1,291 @@
+"""backend=simavr: the firmware's .elf on the emulated ATmega328P, its pins driven by the
+simulated world (firmware/simavr/harness.c, mazebot_lab/backends/simavr.py).
+
+The harness tests drive the pins with set values and read back what the firmware made of
+them from its RAM; the run tests drive lab1 and compare the log with the same run on the sim
+backend with the firmware's control core (controller.implementation=firmware)."""
+
+from __future__ import annotations
+
+import ctypes
+import math
+from collections.abc import Iterator
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from composed import compose_run
+
+from mazebot_lab.backends import simavr_harness
+from mazebot_lab.backends.simavr import (
+    FRAME_SYMBOL,
+    OUTPUT_SYMBOL,
+    TICK_END_SYMBOL,
+    AvrFrame,
+    AvrOutput,
+    tick_output,
+)
+from mazebot_lab.backends.simavr_harness import (
+    F_CPU_HZ,
+    Harness,
+    SimavrUnavailable,
+    build_firmware,
+    unavailable_reason,
+)
+from mazebot_lab.config.build import one_line
+from mazebot_lab.link import codec
+from mazebot_lab.link.messages import Plan
+from mazebot_lab.logs.loader import load_log
+from mazebot_lab.runner import run
+
+REASON = unavailable_reason()
+needs_simavr = pytest.mark.skipif(REASON is not None, reason=f"backend=simavr: {REASON}")
+ROOT = Path(__file__).resolve().parents[1]
+MAZES = ROOT.parent / "shared" / "mazes"
+TICK_S = 0.05
+
+
+class Probe:
+    """A harness whose firmware's ticks are collected: (frame, output) at each tick's end."""
+
+    def __init__(self, harness: Harness) -> None:
+        self.harness = harness
+        self.frames: list[tuple[float, AvrFrame, AvrOutput]] = []
+        frame_at = harness.symbol(FRAME_SYMBOL)
+        output_at = harness.symbol(OUTPUT_SYMBOL)
+
+        def at_tick(cycle: int, _probe: int) -> None:
+            frame = AvrFrame.from_buffer_copy(harness.read_ram(frame_at, ctypes.sizeof(AvrFrame)))
+            out = AvrOutput.from_buffer_copy(harness.read_ram(output_at, ctypes.sizeof(AvrOutput)))
+            self.frames.append((cycle / F_CPU_HZ, frame, out))
+
+        harness.on_probe(at_tick)
+        harness.add_probe(harness.symbol(TICK_END_SYMBOL))
+
+    def run_s(self, t_s: float) -> None:
+        self.harness.run(self.harness.cycle + round(t_s * F_CPU_HZ))
+
+
+@pytest.fixture(scope="module")
+def firmware() -> tuple[Path, Path]:
+    if REASON is not None:
+        pytest.skip(f"backend=simavr: {REASON}")
+    return build_firmware(compose_run(["maze=lab1"]))
+
+
+@pytest.fixture
+def probe(firmware: tuple[Path, Path]) -> Iterator[Probe]:
+    harness = Harness(*firmware)
+    harness.set_encoders(100.0, 0.0, 0.0)
+    yield Probe(harness)
+    harness.close()
+
+
+def test_a_missing_tool_is_one_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    real_which = shutil.which
+    monkeypatch.setattr(
+        simavr_harness.shutil, "which", lambda t: None if t == "avr-gcc" else real_which(t)
+    )
+    with pytest.raises(SimavrUnavailable) as error:
+        build_firmware(compose_run(["maze=lab1"]))
+    message = one_line(error.value)
+    assert "avr-gcc is not on the PATH" in message and "gcc-avr" in message
+    assert "\n" not in message
+
+
+@needs_simavr
+def test_the_struct_layouts_match_the_avr_build(firmware: tuple[Path, Path]) -> None:
+    """avr-nm's sizes of the firmware's frame and tick output are the ctypes mirrors'."""
+    import subprocess
+
+    _, elf = firmware
+    listing = subprocess.run(
+        ["avr-nm", "-S", str(elf)], capture_output=True, text=True, check=True
+    ).stdout
+    sizes = {line.split()[-1]: int(line.split()[1], 16) for line in listing.splitlines()
+             if len(line.split()) == 4}  # fmt: skip
+    assert sizes[FRAME_SYMBOL] == ctypes.sizeof(AvrFrame) == 22
+    assert sizes[OUTPUT_SYMBOL] == ctypes.sizeof(AvrOutput) == 242
+
+
+@needs_simavr
+def test_the_firmware_ticks_at_20_hz_and_reads_each_sensor_once_a_tick(probe: Probe) -> None:
+    probe.run_s(2.0)
+    times = [t for t, _, _ in probe.frames]
+    assert 39 <= len(times) <= 41
+    gaps = pd.Series(times).diff().dropna()
+    assert gaps.between(TICK_S - 0.001, TICK_S + 0.001).all(), gaps.describe()
+    counters = probe.harness.counters()
+    assert abs(counters["qtr_reads"] - len(times)) <= 1
+    assert abs(counters["mag_samples"] - len(times)) <= 1
+
+
+@needs_simavr
+@pytest.mark.parametrize("td_us", [(0.0, 40.0, 130.0, 600.0), (900.0, 1500.0, 9.0, 1999.0)])
+def test_the_qtr_lines_fall_when_the_model_says(probe: Probe, td_us: tuple[float, ...]) -> None:
+    """The firmware's td is the model's within its clock's 4 us ticks and its timing loop's
+    passes (about 6 us, more for the pass that polls the encoders and the timer 0 interrupt).
+    Over 60 random sets of four td: mean -5.6 us, sd 7.9 us, from -18.6 to +21.8 us; a
+    partition reads about 15 us per cm."""
+    probe.harness.on_qtr(lambda _cycle, emitters: (td_us[0], td_us[1], td_us[2], td_us[3]))
+    probe.run_s(1.0)
+    assert len(probe.frames) >= 19
+    errors = []
+    for _t, frame, _out in probe.frames[1:]:
+        for want, got in zip(td_us, frame.td_us, strict=True):
+            assert want - 22 <= got <= want + 24, (td_us, list(frame.td_us))
+            errors.append(got - want)
+    assert abs(sum(errors) / len(errors)) <= 10.0, errors
+
+
+@needs_simavr
+def test_a_line_that_never_falls_reads_the_timeout(probe: Probe) -> None:
+    probe.harness.on_qtr(lambda _cycle, emitters: (1e5, 1e5, 50.0, 1e5))
+    probe.run_s(0.5)
+    _t, frame, _out = probe.frames[-1]
+    assert list(frame.td_us)[:2] == [2000, 2000] and frame.td_us[3] == 2000
+    assert 50 - 22 <= frame.td_us[2] <= 50 + 24
+
+
+@needs_simavr
+def test_the_hmc5883l_gives_the_models_field_in_whole_uT(probe: Probe) -> None:
+    probe.harness.on_mag(lambda _cycle: (123.4, -456.7, 89.1))
+    probe.run_s(0.5)
+    _t, frame, _out = probe.frames[-1]
+    # 0.43 uT a count at the firmware's gain (230 counts per gauss): within a count
+    for want, got in zip((123.4, -456.7, 89.1), frame.mag_uT, strict=True):
+        assert abs(got - want) <= 0.8, list(frame.mag_uT)
+
+
+@needs_simavr
+def test_an_axis_beyond_the_range_keeps_its_last_reading(probe: Probe) -> None:
+    field = [(10.0, -300.0, 20.0)]
+    probe.harness.on_mag(lambda _cycle: field[0])
+    probe.run_s(0.3)
+    field[0] = (10.0, -950.0, 20.0)  # past 2047 counts: the register reads overflow
+    probe.run_s(0.3)
+    _t, frame, _out = probe.frames[-1]
+    assert list(frame.mag_uT) == [10, -300, 20]
+
+
+@needs_simavr
+def test_the_encoder_edges_follow_the_wheels_travel(probe: Probe) -> None:
+    """Counts are rising edges of a disc with 2 divisions a count: the travel's counts."""
+    per_m = 100.0  # divisions per metre (the fixture's disc)
+    probe.harness.set_wheel_speeds(0.30, -0.12)  # the count has no direction
+    probe.run_s(2.0)
+    assert len(probe.frames) >= 39
+    for t_s, frame, _out in probe.frames:
+        # a rising edge at each odd division: 1, 3, 5, ... (the disc's phase is 0 here)
+        left = math.floor((0.30 * t_s * per_m + 1) / 2)
+        right = math.floor((0.12 * t_s * per_m + 1) / 2)
+        assert left - 1 <= frame.enc_left <= left, (t_s, frame.enc_left, left)
+        assert right - 1 <= frame.enc_right <= right, (t_s, frame.enc_right, right)
+    assert probe.frames[-1][1].enc_left >= 29 and probe.frames[-1][1].enc_right >= 11
+
+
+@needs_simavr
+def test_a_plan_over_the_uart_drives_the_motor_pins(probe: Probe) -> None:
+    """The plan's bytes reach the firmware at 9600 baud; its first command shows on the
+    PWM (timer 1, pins 9 and 10) and direction pins (12, 13)."""
+    harness = probe.harness
+    harness.on_qtr(lambda _cycle, emitters: (2000.0, 2000.0, 60.0, 60.0))
+    probe.run_s(0.2)
+    harness.uart_write(codec.encode(Plan(3, (0, 0, 4))))
+    seen = []
+    for _ in range(40):
+        probe.run_s(TICK_S)
+        seen.append(harness.motors())
+    outputs = [tick_output(out) for _t, _frame, out in probe.frames]
+    driving = [o for o in outputs if o.command.duty_left or o.command.duty_right]
+    assert driving, "the firmware never drove"
+    command = driving[0].command
+    assert (command.duty_left, command.duty_right, command.dir_left, command.dir_right) in seen
+    assert any(e.type == "plan_received" for o in outputs for e in o.events)
+
+
+def _run(tmp_path: Path, name: str, *overrides: str) -> tuple[dict[str, object], Path]:
+    cfg = compose_run(["maze=lab1", *overrides])
+    run_dir = tmp_path / name
+    summary = run(cfg, run_dir, ROOT, show_maze=False)
+    return summary.to_dict(), run_dir / "run.mcap"
+
+
+def operations(log: Path) -> list[tuple[str, int]]:
+    """The run's operations in order: (operation, action index), each run of ticks once."""
+    state = load_log(log, ["/control/state"])["/control/state"]
+    ops: list[tuple[str, int]] = []
+    for op, index in zip(state["operation"], state["action_index"], strict=True):
+        if not ops or ops[-1] != (op, int(index)):
+            ops.append((op, int(index)))
+    return ops
+
+
+def cells(log: Path) -> list[tuple[int, int]]:
+    """The cells the robot's body centre passed through, in order (ground truth)."""
+    pose = load_log(log, ["/truth/pose"])["/truth/pose"]
+    out: list[tuple[int, int]] = []
+    for x, y in zip(pose["cell_x"], pose["cell_y"], strict=True):
+        if not out or out[-1] != (int(x), int(y)):
+            out.append((int(x), int(y)))
+    return out
+
+
+def operation_starts_s(log: Path) -> list[float]:
+    state = load_log(log, ["/control/state"])["/control/state"]
+    changed = (state["operation"] != state["operation"].shift()) | (
+        state["action_index"] != state["action_index"].shift()
+    )
+    return list(state.index[changed])
+
+
+@needs_simavr
+def test_lab1_on_simavr_reaches_the_target_as_the_firmware_core_does_in_sim(
+    tmp_path: Path,
+) -> None:
+    avr, avr_log = _run(tmp_path, "simavr", "backend=simavr")
+    sim, sim_log = _run(tmp_path, "sim", "backend=sim", "controller.implementation=firmware")
+    assert avr["outcome"] == sim["outcome"] == "reached_target"
+    assert avr["collisions"] == 0 and avr["final_cell"] == [3, 3]
+    assert cells(avr_log) == cells(sim_log)
+    assert operations(avr_log) == operations(sim_log)
+    # The same operations start at nearly the same times: the emulated robot's ticks fall
+    # a few ms after the sim's (its loop runs on its own clock) and its reads see the world
+    # up to one physics step earlier; over the run that shifts each start by under a second.
+    shifts = [a - b for a, b in zip(operation_starts_s(avr_log), operation_starts_s(sim_log))]
+    assert max(abs(s) for s in shifts) < 1.0, shifts
+    assert abs(float(avr["sim_time_s"]) - float(sim["sim_time_s"])) < 1.0  # type: ignore[arg-type]
+
+
+def _topics(log: Path) -> dict[str, pd.DataFrame]:
+    topics = ["/control/state", "/sensors/reflectance", "/sensors/magnetometer",
+              "/sensors/encoders", "/truth/pose", "/link"]  # fmt: skip
+    return load_log(log, topics)
+
+
+@needs_simavr
+def test_the_same_seed_gives_the_same_log_through_the_queues_and_the_pty(
+    tmp_path: Path,
+) -> None:
+    overrides = ("backend=simavr", "backend.max_sim_time_s=6", "seed=3")
+    first, first_log = _run(tmp_path, "a", *overrides)
+    again, again_log = _run(tmp_path, "b", *overrides)
+    pty, pty_log = _run(tmp_path, "c", *overrides, "backend.uart=pty")
+    a, b, c = _topics(first_log), _topics(again_log), _topics(pty_log)
+    assert len(a["/control/state"]) > 100 and len(a["/link"]) >= 2
+    for topic, frame in a.items():
+        pd.testing.assert_frame_equal(frame, b[topic])
+        pd.testing.assert_frame_equal(frame, c[topic])
+    events = load_log(pty_log, ["/events"])["/events"]
+    assert any(str(d).startswith("the firmware's UART is on /dev/pts/") for d in events["detail"])
+
+
+@needs_simavr
+def test_an_unsupported_setting_is_a_clear_error(tmp_path: Path) -> None:
+    from mazebot_lab.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="sensors.reflectance.mode=on_and_off"):
+        _run(tmp_path, "x", "backend=simavr", "sensors.reflectance.mode=on_and_off")
+    with pytest.raises(ConfigError, match="backend.physics_rate_hz 300"):
+        _run(tmp_path, "y", "backend=simavr", "backend.physics_rate_hz=300")
