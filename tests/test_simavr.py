@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import ctypes
 import math
-from collections.abc import Iterator
 import shutil
+from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
@@ -253,7 +253,8 @@ def test_lab1_on_simavr_reaches_the_target_as_the_firmware_core_does_in_sim(
     # The same operations start at nearly the same times: the emulated robot's ticks fall
     # a few ms after the sim's (its loop runs on its own clock) and its reads see the world
     # up to one physics step earlier; over the run that shifts each start by under a second.
-    shifts = [a - b for a, b in zip(operation_starts_s(avr_log), operation_starts_s(sim_log))]
+    starts = zip(operation_starts_s(avr_log), operation_starts_s(sim_log), strict=True)
+    shifts = [a - b for a, b in starts]
     assert max(abs(s) for s in shifts) < 1.0, shifts
     assert abs(float(avr["sim_time_s"]) - float(sim["sim_time_s"])) < 1.0  # type: ignore[arg-type]
 
@@ -269,9 +270,9 @@ def test_the_same_seed_gives_the_same_log_through_the_queues_and_the_pty(
     tmp_path: Path,
 ) -> None:
     overrides = ("backend=simavr", "backend.max_sim_time_s=6", "seed=3")
-    first, first_log = _run(tmp_path, "a", *overrides)
-    again, again_log = _run(tmp_path, "b", *overrides)
-    pty, pty_log = _run(tmp_path, "c", *overrides, "backend.uart=pty")
+    _, first_log = _run(tmp_path, "a", *overrides)
+    _, again_log = _run(tmp_path, "b", *overrides)
+    _, pty_log = _run(tmp_path, "c", *overrides, "backend.uart=pty")
     a, b, c = _topics(first_log), _topics(again_log), _topics(pty_log)
     assert len(a["/control/state"]) > 100 and len(a["/link"]) >= 2
     for topic, frame in a.items():
@@ -285,7 +286,7 @@ def test_the_same_seed_gives_the_same_log_through_the_queues_and_the_pty(
 def test_an_unsupported_setting_is_a_clear_error(tmp_path: Path) -> None:
     from mazebot_lab.errors import ConfigError
 
-    with pytest.raises(ConfigError, match="sensors.reflectance.mode=on_and_off"):
+    with pytest.raises(ConfigError, match=r"sensors\.reflectance\.mode=on_and_off"):
         _run(tmp_path, "x", "backend=simavr", "sensors.reflectance.mode=on_and_off")
-    with pytest.raises(ConfigError, match="backend.physics_rate_hz 300"):
+    with pytest.raises(ConfigError, match=r"backend\.physics_rate_hz 300"):
         _run(tmp_path, "y", "backend=simavr", "backend.physics_rate_hz=300")
