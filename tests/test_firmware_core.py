@@ -72,7 +72,7 @@ def test_each_controller_makes_the_golden_decisions_on_every_tick(
 ) -> None:
     controller = MAKERS[implementation](params_from_fields(scenario["params"]))
     for i, tick in enumerate(scenario["ticks"]):
-        inbox = [m for m in decoded(tick["inbox"]) if isinstance(m, Plan | NoChange | Resume)]
+        inbox = host_messages(tick["inbox"])
         out = controller.step(sensor_frame(tick["frame"]), inbox)
         expected = {k: tick[k] for k in ("out", "outbox", "events")}
         assert output_record(out) == expected, f"{scenario['name']} tick {i}"

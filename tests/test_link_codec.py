@@ -1,173 +1,285 @@
-"""The serial link's line framing: golden frames, round trips, and garbage that never crashes."""
+"""The link's binary framing: golden frames, round trips, and garbage that never crashes."""
 
 from __future__ import annotations
 
 import json
 
 import pytest
+from fuzz import fuzz, mutated
 from hypothesis import given
 from hypothesis import strategies as st
 
 from mazebot_lab.link.codec import (
-    BAD_CHECKSUM,
+    COBS,
+    CRC,
+    LENGTH,
     MALFORMED,
-    MAX_FRAME_BYTES,
-    MAX_PLAN_ACTIONS,
-    NO_CHECKSUM,
+    MAX_BODY,
+    MAX_WIRE,
     OVERSIZE,
-    TRUNCATED,
+    SHORT,
     Decoder,
+    Frame,
+    cobs_encode,
+    crc16,
     encode,
 )
 from mazebot_lab.link.messages import (
-    Message,
+    CHUNK_ACTIONS,
+    Ack,
+    Heartbeat,
+    Hello,
+    HelloReply,
     NoChange,
     Plan,
+    PlanChunk,
     PlanFinished,
     PlanRequest,
     Resume,
+    RobotEvent,
+    Stop,
     Stopped,
+    Telemetry,
+    WireMessage,
     from_payload,
+    plan_chunks,
     to_payload,
 )
 
-# The frames the firmware must produce and parse byte for byte.
-GOLDEN: list[tuple[Message, bytes]] = [
-    (Plan(7, (0, 1, 2, 0, 3, 0, 4)), b"$P,7,0120304*53\n"),
-    (NoChange(7), b"$N,7*55\n"),
-    (Resume(), b"$R*52\n"),
-    (PlanRequest(7, 3), b"$Q,7,3*55\n"),
-    (PlanFinished(7, 6, "stop"), b"$F,7,6,S*38\n"),
-    (PlanFinished(7, 1, "actions_ran_out"), b"$F,7,1,E*29\n"),
-    (Stopped("front_stop"), b"$X,F*32\n"),
+TELEMETRY = Telemetry(
+    tick=513,
+    td_us=(2000, 48, 61, 0),
+    mag_uT=(-12, -301, 400),
+    enc_left=123456,
+    enc_right=-5,
+    operation=2,
+    action_index=-1,
+    action_code=-1,
+    decision=255,
+    duty_left=120,
+    duty_right=50,
+    dir_left=1,
+    dir_right=0,
+    enc_left_since_reset=-32768,
+    enc_right_since_reset=32767,
+    skipped=1,
+)
+
+# The frames the firmware must produce and parse byte for byte (docs/link_protocol.md).
+GOLDEN: list[tuple[int, WireMessage, str]] = [
+    (1, Hello(), "070101010154e600"),
+    (2, PlanChunk(7, 7, 0, (0, 1, 2, 0, 3, 0, 4)), "050b020207020701010807100203045cdc00"),
+    (3, NoChange(7), "050203030703940e00"),
+    (4, Resume(), "01050404dc4000"),
+    (5, Stop(), "01050505cc6300"),
+    (0, Ack(3, 0), "020203100303bf4300"),
+    (0, Heartbeat(), "010104118cce00"),
+    (0, HelloReply(1, 1, 0, 0xDEADBEEF, 286), "02090481010109efbeadde1e01308900"),
+    (9, PlanRequest(7, 3), "0504098207020303c71a00"),
+    (10, PlanFinished(7, 6, "stop"), "05050a8307020601037a4500"),
+    (11, Stopped("front_stop"), "04010b8403d9d500"),
+    (
+        0,
+        RobotEvent(0, (1, -300, 20, 30, 31)),
+        "02160286030501010106d4feffff140101021e0101021f010103c0ce00",
+    ),
 ]
 
 
-def decode_all(data: bytes) -> tuple[list[Message], Decoder]:
-    decoder = Decoder()
-    return decoder.feed(data), decoder
+def test_the_golden_frames_match_what_the_encoder_writes_and_decode_back() -> None:
+    for seq, message, wire in GOLDEN:
+        assert encode(seq, message).hex() == wire, message
+        assert Decoder().feed(bytes.fromhex(wire)) == [Frame(seq, message)]
 
 
-@pytest.mark.parametrize("message,frame", GOLDEN)
-def test_golden_frames(message: Message, frame: bytes) -> None:
-    assert encode(message) == frame
-    assert decode_all(frame)[0] == [message]
+def test_a_frame_holds_no_zero_but_its_last_byte() -> None:
+    for seq, message, _ in GOLDEN:
+        data = encode(seq, message)
+        assert data[-1] == 0 and 0 not in data[:-1]
 
 
-def test_every_kind_has_a_kind_string() -> None:
-    kinds = [message.kind for message, _ in GOLDEN]
-    assert kinds[:4] == ["plan", "no_change", "resume", "plan_request"]
-    assert kinds[4:] == ["plan_finished", "plan_finished", "stopped"]
+def test_cobs_and_crc_by_their_textbook_examples() -> None:
+    assert cobs_encode(b"\x00") == b"\x01\x01"
+    assert cobs_encode(b"\x11\x22\x00\x33") == b"\x03\x11\x22\x02\x33"
+    assert cobs_encode(bytes(range(1, 255))) == b"\xff" + bytes(range(1, 255)) + b"\x01"
+    assert crc16(b"123456789") == 0x29B1  # CRC-16/CCITT-FALSE's check value
 
 
 uint16 = st.integers(0, 65535)
-messages = st.one_of(
-    st.builds(
-        Plan, uint16, st.lists(st.integers(0, 4), min_size=1, max_size=MAX_PLAN_ACTIONS).map(tuple)
-    ),
+int32 = st.integers(-(2**31), 2**31 - 1)
+
+
+@st.composite
+def chunks(draw: st.DrawFn) -> PlanChunk:
+    codes = draw(st.lists(st.integers(0, 4), min_size=1, max_size=CHUNK_ACTIONS).map(tuple))
+    offset = draw(st.integers(0, 300))
+    return PlanChunk(draw(uint16), offset + len(codes) + draw(st.integers(0, 9)), offset, codes)
+
+
+telemetry = st.builds(
+    Telemetry,
+    tick=uint16,
+    td_us=st.tuples(uint16, uint16, uint16, uint16),
+    mag_uT=st.tuples(*[st.integers(-32768, 32767)] * 3),
+    enc_left=int32,
+    enc_right=int32,
+    operation=st.integers(0, 4),
+    action_index=st.integers(-32768, 32767),
+    action_code=st.integers(-1, 4),
+    decision=st.sampled_from([0, 1, 2, 255]),
+    duty_left=st.integers(0, 255),
+    duty_right=st.integers(0, 255),
+    dir_left=st.integers(0, 1),
+    dir_right=st.integers(0, 1),
+    enc_left_since_reset=st.integers(-32768, 32767),
+    enc_right_since_reset=st.integers(-32768, 32767),
+    skipped=st.integers(0, 255),
+)
+messages: st.SearchStrategy[WireMessage] = st.one_of(
+    st.builds(Hello, st.integers(0, 255)),
+    chunks(),
     st.builds(NoChange, uint16),
     st.just(Resume()),
+    st.just(Stop()),
+    st.builds(Ack, st.integers(0, 255), st.integers(0, 2)),
+    st.just(Heartbeat()),
+    st.builds(
+        HelloReply,
+        st.integers(0, 255),
+        st.integers(0, 255),
+        st.integers(0, 255),
+        st.integers(0, 2**32 - 1),
+        uint16,
+    ),
     st.builds(PlanRequest, uint16, uint16),
     st.builds(PlanFinished, uint16, uint16, st.sampled_from(["stop", "actions_ran_out"])),
     st.just(Stopped("front_stop")),
+    telemetry,
+    st.builds(RobotEvent, st.integers(0, 255), st.lists(int32, max_size=5).map(tuple)),
 )
+frames = st.lists(st.tuples(st.integers(0, 255), messages), max_size=8)
 
 
-@given(st.lists(messages, max_size=8))
-def test_round_trip_of_random_messages(sent: list[Message]) -> None:
-    data = b"".join(encode(m) for m in sent)
-    assert all(len(encode(m)) <= MAX_FRAME_BYTES for m in sent)
-    received, decoder = decode_all(data)
-    assert received == sent
+@fuzz(300)
+@given(frames)
+def test_round_trip_of_random_messages(sent: list[tuple[int, WireMessage]]) -> None:
+    data = b"".join(encode(seq, m) for seq, m in sent)
+    assert all(len(encode(seq, m)) <= MAX_WIRE for seq, m in sent)
+    decoder = Decoder()
+    assert decoder.feed(data) == [Frame(seq, m) for seq, m in sent]
     assert sum(decoder.dropped.values()) == 0
 
 
-@given(st.lists(messages, max_size=4), st.integers(1, 7))
-def test_byte_by_byte_feeding_gives_the_same_messages(sent: list[Message], chunk: int) -> None:
-    data = b"".join(encode(m) for m in sent)
-    decoder = Decoder()
-    received = [m for i in range(0, len(data), chunk) for m in decoder.feed(data[i : i + chunk])]
-    assert received == sent
-
-
-# Garbage that looks like frames now and then: '$', '*', '\n', digits, kind letters.
-noise = st.binary(max_size=400) | st.lists(
-    st.sampled_from([b"$", b"*", b"\n", b"\r", b",", b"P", b"Q", b"7", b"0", b"4F", b"\xff"]),
-    max_size=200,
-).map(b"".join)
-
-
-@given(noise)
-def test_random_bytes_never_crash_and_never_yield_a_frame_with_a_bad_checksum(
-    data: bytes,
+@fuzz(100)
+@given(frames, st.integers(1, 7))
+def test_byte_by_byte_feeding_gives_the_same_frames(
+    sent: list[tuple[int, WireMessage]], chunk: int
 ) -> None:
-    received, _ = decode_all(data)
-    for message in received:
-        # Every number has one spelling, so a decoded message's frame is in the input.
-        assert encode(message).rstrip(b"\n") in data
+    data = b"".join(encode(seq, m) for seq, m in sent)
+    decoder = Decoder()
+    got = [f for i in range(0, len(data), chunk) for f in decoder.feed(data[i : i + chunk])]
+    assert got == [Frame(seq, m) for seq, m in sent]
 
 
-@given(noise, messages)
-def test_a_valid_frame_after_garbage_is_still_decoded(garbage: bytes, message: Message) -> None:
-    received, _ = decode_all(garbage + encode(message))
-    assert received[-1:] == [message]
+@fuzz(300)
+@given(st.binary(max_size=600))
+def test_random_bytes_never_crash_and_stay_bounded(data: bytes) -> None:
+    decoder = Decoder()
+    for i in range(0, len(data), 13):
+        decoder.feed(data[i : i + 13])
+        assert decoder.buffered <= MAX_BODY
+
+
+@fuzz(300)
+@given(st.data())
+def test_a_mutated_stream_keeps_the_frames_it_did_not_touch(data: st.DataObject) -> None:
+    sent = data.draw(frames)
+    wires = [encode(seq, m) for seq, m in sent]
+    broken = data.draw(mutated(b"".join(wires)))
+    decoder = Decoder()
+    received = decoder.feed(broken + b"\x00" + wires[-1] if wires else broken)
+    # Every frame that came out whole was sent (the CRC lets through only 1 in 65536 of
+    # corrupted frames; these cases are fixed and found none), and the stream resynchronises.
+    for frame in received[:-1] if wires else received:
+        assert frame in [Frame(seq, m) for seq, m in sent]
+    if wires:
+        assert received[-1] == Frame(*sent[-1])
 
 
 @pytest.mark.parametrize(
-    "data,reason",
+    "wire,reason",
     [
-        (b"$N,7*56\n", BAD_CHECKSUM),
-        (b"$N,7*5\n", NO_CHECKSUM),
-        (b"$N,7\n", NO_CHECKSUM),
-        (b"$r*72\n", MALFORMED),  # unknown kind
-        (b"$P,7,0125*61\n", MALFORMED),  # action code 5
-        (b"$P,7,*67\n", MALFORMED),  # no actions
-        (b"$N,07*65\n", MALFORMED),  # not the canonical spelling
-        (b"$N,65536*51\n", MALFORMED),  # beyond uint16
-        (b"$N,7,1*48\n", MALFORMED),  # one field too many
+        (encode(3, NoChange(7))[:-3] + b"\x00", COBS),  # bytes lost inside a block
+        (b"\x03\x01\x02\x00", SHORT),
+        (cobs_encode(b"\x05\x01\x03\x07\x00") + b"\x00", LENGTH),
+        (bytes([encode(3, NoChange(7))[0] ^ 0]) + encode(3, NoChange(7))[1:-2] + b"\x55\x00", CRC),
+        (b"\x01" * 60 + b"\x00", OVERSIZE),
     ],
 )
-def test_a_bad_frame_is_dropped_and_counted_with_its_reason(data: bytes, reason: str) -> None:
-    received, decoder = decode_all(data)
-    assert received == []
+def test_a_bad_frame_is_dropped_with_its_reason_and_the_next_one_read(
+    wire: bytes, reason: str
+) -> None:
+    decoder = Decoder()
+    assert decoder.feed(wire + encode(1, Resume())) == [Frame(1, Resume())]
     assert decoder.dropped == {reason: 1}
-    assert decoder.last_error is not None and decoder.last_error.startswith(reason)
 
 
-def test_a_new_dollar_resynchronises_and_drops_the_truncated_frame() -> None:
-    received, decoder = decode_all(b"$P,7,01" + b"$N,7*55\n")
-    assert received == [NoChange(7)]
-    assert decoder.dropped == {TRUNCATED: 1}
+def _frame(seq: int, kind: int, payload: bytes) -> bytes:
+    body = bytes([len(payload), seq, kind]) + payload
+    return cobs_encode(body + crc16(body).to_bytes(2, "little")) + b"\x00"
 
 
-def test_an_oversize_frame_is_dropped_and_the_next_one_decoded() -> None:
-    received, decoder = decode_all(b"$P,1," + b"0" * 2 * MAX_FRAME_BYTES + b"\n$R*52\n")
-    assert received == [Resume()]
+@pytest.mark.parametrize(
+    "wire",
+    [
+        _frame(1, 0x7F, b""),  # unknown type
+        _frame(1, 0x03, b"\x07"),  # no_change one byte short
+        _frame(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 2, 0x50])),  # action code 5
+        _frame(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 1, 0x10])),  # an odd count's spare nibble
+        _frame(1, 0x02, bytes([7, 0, 1, 0, 0, 0, 2, 0x10])),  # runs past its total
+        _frame(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 0])),  # no codes
+        _frame(0, 0x83, bytes([7, 0, 6, 0, 2])),  # finish reason 2
+        _frame(0, 0x84, b"\x01"),  # stop reason 1
+        _frame(0, 0x86, bytes([1, 6]) + bytes(24)),  # six event arguments
+        _frame(0, 0x10, bytes([1, 3])),  # ack status 3
+    ],
+)
+def test_a_payload_that_makes_no_message_is_malformed(wire: bytes) -> None:
+    decoder = Decoder()
+    assert decoder.feed(wire) == []
+    assert decoder.dropped == {MALFORMED: 1}
+
+
+def test_an_oversize_run_is_skipped_to_its_zero_and_counted_once() -> None:
+    decoder = Decoder()
+    assert decoder.feed(b"\x07" * 500 + b"\x00" + encode(2, Stop())) == [Frame(2, Stop())]
     assert decoder.dropped == {OVERSIZE: 1}
-    assert decoder.skipped_bytes > MAX_FRAME_BYTES  # the rest of the long frame
+    assert decoder.dropped_bytes == 500
 
 
-def test_carriage_return_line_endings_are_accepted() -> None:
-    assert decode_all(b"$R*52\r\n")[0] == [Resume()]
+def test_empty_frames_are_ignored() -> None:
+    decoder = Decoder()
+    assert decoder.feed(b"\x00\x00" + encode(2, Stop()) + b"\x00") == [Frame(2, Stop())]
+    assert not decoder.dropped
 
 
-def test_lowercase_checksum_digits_are_refused() -> None:
-    received, decoder = decode_all(b"$F,7,1,E*29\n".replace(b"*29", b"*2a"))
-    assert received == [] and decoder.dropped == {BAD_CHECKSUM: 1}
+def test_a_plan_crosses_in_chunks_of_32_codes() -> None:
+    plan = Plan(9, tuple(i % 5 for i in range(70)))
+    parts = plan_chunks(plan)
+    assert [(c.offset, len(c.actions)) for c in parts] == [(0, 32), (32, 32), (64, 6)]
+    assert tuple(a for c in parts for a in c.actions) == plan.actions
+    assert max(len(encode(255, c)) for c in parts) == 30
 
 
-def test_bytes_between_frames_are_counted() -> None:
-    received, decoder = decode_all(b"hello\n$R*52\nxx")
-    assert received == [Resume()]
-    assert decoder.skipped_bytes == 8
+def test_telemetry_is_44_bytes_on_the_wire_and_round_trips() -> None:
+    wire = encode(0, TELEMETRY)
+    assert len(wire) == 44
+    assert Decoder().feed(wire) == [Frame(0, TELEMETRY)]
 
 
-def test_the_longest_plan_fits_the_frame_and_a_longer_one_is_refused() -> None:
-    longest = Plan(65535, (4,) * MAX_PLAN_ACTIONS)
-    assert len(encode(longest)) + 1 <= MAX_FRAME_BYTES  # room for a '\r' as well
-    assert decode_all(encode(longest))[0] == [longest]
-    with pytest.raises(ValueError, match=f"longer than the link's {MAX_PLAN_ACTIONS}"):
-        encode(Plan(1, (0,) * (MAX_PLAN_ACTIONS + 1)))
+def test_plans_have_no_frame_of_their_own() -> None:
+    with pytest.raises(TypeError, match="plan_chunks"):
+        encode(1, Plan(1, (4,)))  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(
@@ -178,6 +290,10 @@ def test_the_longest_plan_fits_the_frame_and_a_longer_one_is_refused() -> None:
         (lambda: Plan(70000, (4,)), "plan_id 70000"),
         (lambda: PlanFinished(1, 0, "done"), "finish reason 'done'"),  # type: ignore[arg-type]
         (lambda: Stopped("tired"), "stop reason 'tired'"),  # type: ignore[arg-type]
+        (lambda: PlanChunk(1, 3, 2, (0, 0)), "runs past"),
+        (lambda: Ack(256), "seq 256"),
+        (lambda: RobotEvent(1, (0,) * 6), "at most 5"),
+        (lambda: encode(256, Stop()), "sequence number 256"),
     ],
 )
 def test_messages_refuse_values_the_link_cannot_carry(build: object, match: str) -> None:

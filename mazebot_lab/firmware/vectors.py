@@ -2,8 +2,9 @@
 generator, the Python and C tests and the AVR run (firmware/simavr/run_vectors.py).
 
 A scenario is ``{"name", "params": ControllerParams fields, "ticks": [...]}``; a tick is
-``{"frame": [td x4, flux x3 (whole uT), enc_left, enc_right], "inbox": [host frames],
-"out": [13 values], "outbox": [robot frames], "events": [[code, args...]]}``.
+``{"frame": [td x4, flux x3 (whole uT), enc_left, enc_right], "inbox": [host messages],
+"out": [13 values], "outbox": [robot messages], "events": [[code, args...]]}``, a message as
+``{"kind", fields...}`` (``message_record``).
 """
 
 from __future__ import annotations
@@ -14,7 +15,18 @@ from collections.abc import Mapping
 from typing import Any
 
 from mazebot_lab.link.codec import encode
-from mazebot_lab.link.messages import HostMessage
+from mazebot_lab.link.messages import (
+    HostMessage,
+    Message,
+    NoChange,
+    Plan,
+    PlanFinished,
+    PlanRequest,
+    Resume,
+    Stopped,
+    from_payload,
+    to_payload,
+)
 from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.events import MAX_ARGS
 from mazebot_lab.robot.frames import ControlFrame, SensorFrame
@@ -23,6 +35,25 @@ from mazebot_lab.robot.params import ControllerParams
 from mazebot_lab.robot.supervisor import TickOutput
 
 NO_DECISION = 255
+KINDS: dict[str, type[Message]] = {
+    cls.kind: cls for cls in (Plan, NoChange, Resume, PlanRequest, PlanFinished, Stopped)
+}
+
+
+def message_record(message: Message) -> dict[str, Any]:
+    return {"kind": message.kind, **to_payload(message)}
+
+
+def message_of(record: Mapping[str, Any]) -> Message:
+    """The message of a ``message_record``."""
+    fields = {k: v for k, v in record.items() if k != "kind"}
+    return from_payload(KINDS[record["kind"]], fields)
+
+
+def host_messages(records: list[Mapping[str, Any]]) -> list[HostMessage]:
+    """A tick's ``inbox`` as the controller takes it."""
+    messages = [message_of(r) for r in records]
+    return [m for m in messages if isinstance(m, Plan | NoChange | Resume)]
 
 
 def _tuples(value: Any) -> Any:
@@ -63,7 +94,7 @@ def output_record(out: TickOutput) -> dict[str, Any]:
             out.enc_left_since_reset,
             out.enc_right_since_reset,
         ],
-        "outbox": [encode(m).decode() for m in out.outbox],
+        "outbox": [message_record(m) for m in out.outbox],
         "events": [[int(e.code), *e.args] for e in out.events],
     }
 
@@ -71,17 +102,21 @@ def output_record(out: TickOutput) -> dict[str, Any]:
 def tick_record(frame: ControlFrame, inbox: list[HostMessage], out: TickOutput) -> dict[str, Any]:
     return {
         "frame": frame_values(frame),
-        "inbox": [encode(m).decode() for m in inbox],
+        "inbox": [message_record(m) for m in inbox],
         **output_record(out),
     }
 
 
 def tick_crc(tick: Mapping[str, Any]) -> int:
     """CRC-16 (CCITT, init 0xFFFF) of a tick's outputs: the 13 values as little-endian
-    int32, the sent frames' bytes, each event's code and MAX_ARGS arguments (zero-padded)
-    as int32, as firmware/simavr/vectors_main.c serializes ``mb_output_t``."""
+    int32, the sent messages' link frames (sequence number 0), each event's code and
+    MAX_ARGS arguments (zero-padded) as int32, as firmware/simavr/vectors_main.c serializes
+    ``mb_output_t``."""
     data = b"".join(struct.pack("<i", v) for v in tick["out"])
-    data += b"".join(frame.encode() for frame in tick["outbox"])
+    for record in tick["outbox"]:
+        message = message_of(record)
+        if isinstance(message, PlanRequest | PlanFinished | Stopped):
+            data += encode(0, message)
     for code, *args in tick["events"]:
         data += struct.pack(f"<{1 + MAX_ARGS}i", code, *args, *[0] * (MAX_ARGS - len(args)))
     return binascii.crc_hqx(data, 0xFFFF)

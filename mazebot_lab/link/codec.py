@@ -1,177 +1,382 @@
-"""Bytes on the serial link: one ASCII line per message, NMEA-like, for a tiny parser.
+"""Bytes on the serial link: COBS-framed binary frames with a CRC-16 (docs/link_protocol.md).
 
-Frame: ``$<K>[,<field>...]*<HH>\\n`` where ``K`` is one letter for the kind, fields are
-decimal integers or a one-letter code, and ``HH`` is the XOR of every byte between ``$``
-and ``*``, two uppercase hex digits. A ``\\r`` before the ``\\n`` is accepted.
+A frame on the wire is ``COBS(body) 0x00``; the body is
 
-  host -> robot   ``$P,<plan_id>,<codes>``  codes one digit per action, e.g. ``$P,7,0120304``
-                  ``$N,<plan_id>``          no change
-                  ``$R``                    resume after a front stop
-  robot -> host   ``$Q,<plan_id>,<action_index>``            plan request
-                  ``$F,<plan_id>,<action_index>,<S|E>``      finished: stop | actions ran out
-                  ``$X,<F>``                                 stopped: front stop
+    LEN  SEQ  TYPE  PAYLOAD[LEN]  CRC16 (little-endian)
 
-The decoder never raises on bad input: a malformed, oversize, truncated or bad-checksum
-frame is dropped and counted by reason, and decoding resynchronises on the next ``$``.
+with the CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF) of LEN..PAYLOAD. COBS
+leaves no zero byte inside a frame, so every 0x00 ends one: a receiver that lost bytes
+is back in step at the next 0x00, whatever it received before.
+
+The decoder never raises on bad input: a frame that is oversize, badly stuffed, short, of
+the wrong length, with a bad CRC or a payload that makes no message is dropped and counted
+by reason; its memory is bounded by MAX_BODY. ``firmware/core/mb_codec.c`` speaks the same
+bytes (the golden vectors in tests/data/golden/link_frames.json hold both to them).
 """
 
 from __future__ import annotations
 
+import binascii
+import struct
 from collections import Counter
+from dataclasses import dataclass
 
 from mazebot_lab.link.messages import (
-    FinishReason,
-    Message,
+    ACK_STATUSES,
+    CHUNK_ACTIONS,
+    FINISH_REASONS,
+    MAX_EVENT_ARGS,
+    Ack,
+    Heartbeat,
+    Hello,
+    HelloReply,
     NoChange,
-    Plan,
+    PlanChunk,
     PlanFinished,
     PlanRequest,
     Resume,
+    RobotEvent,
+    Stop,
     Stopped,
-    StopReason,
+    Telemetry,
+    WireMessage,
+)
+from mazebot_lab.robot.plan import PLAN_CAPACITY
+
+MAX_PAYLOAD = 40
+MAX_BODY = MAX_PAYLOAD + 5  # LEN SEQ TYPE ... CRC CRC
+MAX_ENCODED = MAX_BODY + 1  # COBS adds one byte per 254 (a body is shorter)
+MAX_WIRE = MAX_ENCODED + 1  # and the 0x00 that ends the frame
+MAX_PLAN_ACTIONS = PLAN_CAPACITY  # the robot's plan buffer; longer plans are refused
+
+# Message types (the TYPE byte).
+HELLO = 0x01
+PLAN_CHUNK = 0x02
+NO_CHANGE = 0x03
+RESUME = 0x04
+STOP = 0x05
+ACK = 0x10
+HEARTBEAT = 0x11
+HELLO_REPLY = 0x81
+PLAN_REQUEST = 0x82
+PLAN_FINISHED = 0x83
+STOPPED = 0x84
+TELEMETRY = 0x85
+EVENT = 0x86
+HOST_TYPES = frozenset({HELLO, PLAN_CHUNK, NO_CHANGE, RESUME, STOP, ACK, HEARTBEAT})
+ROBOT_TYPES = frozenset(
+    {ACK, HEARTBEAT, HELLO_REPLY, PLAN_REQUEST, PLAN_FINISHED, STOPPED, TELEMETRY, EVENT}
 )
 
-MAX_FRAME_BYTES = 300  # '$' to '\n' inclusive: the firmware's line buffer
-MAX_PLAN_ACTIONS = MAX_FRAME_BYTES - len("$P,65535,*HH\r\n")
+# Why a frame was dropped (keys of Decoder.dropped); the first five are the framing's,
+# counted alike by the C decoder (enum mb_drop).
+OVERSIZE = "oversize"  # more than MAX_ENCODED bytes before a 0x00 (the rest is skipped)
+COBS = "cobs"  # a 0x00 inside a COBS block: bytes were lost
+SHORT = "short"  # fewer than 5 bytes: no room for LEN, SEQ, TYPE and the CRC
+LENGTH = "length"  # LEN does not match the body
+CRC = "crc"  # the CRC-16 does not match
+MALFORMED = "malformed"  # an unknown type, or a payload of the wrong size or values
+FRAMING_DROPS = (OVERSIZE, COBS, SHORT, LENGTH, CRC)
 
-_FINISH_CODES: dict[FinishReason, str] = {"stop": "S", "actions_ran_out": "E"}
-_FINISH_REASONS: dict[str, FinishReason] = {v: k for k, v in _FINISH_CODES.items()}
-_STOP_CODES: dict[StopReason, str] = {"front_stop": "F"}
-_STOP_REASONS: dict[str, StopReason] = {v: k for k, v in _STOP_CODES.items()}
-
-# Why a frame was dropped (keys of Decoder.dropped).
-OVERSIZE = "oversize"  # longer than MAX_FRAME_BYTES before its '\n'
-TRUNCATED = "truncated"  # a new '$' before the '\n'
-NO_CHECKSUM = "no_checksum"  # no '*HH' before the '\n'
-BAD_CHECKSUM = "bad_checksum"
-MALFORMED = "malformed"  # unknown kind, wrong fields, out-of-range values
+TELEMETRY_FORMAT = "<H4H3hiiBhbBBBBhhB"
+TELEMETRY_BYTES = struct.calcsize(TELEMETRY_FORMAT)  # 37
 
 
-def checksum(body: bytes) -> int:
-    """XOR of the bytes between '$' and '*'."""
-    value = 0
-    for byte in body:
-        value ^= byte
-    return value
+def crc16(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR."""
+    return binascii.crc_hqx(data, 0xFFFF)
 
 
-def _body(message: Message) -> str:
-    if isinstance(message, Plan):
-        if len(message.actions) > MAX_PLAN_ACTIONS:
-            raise ValueError(
-                f"plan of {len(message.actions)} actions is longer than the link's "
-                f"{MAX_PLAN_ACTIONS}"
+def cobs_encode(data: bytes) -> bytes:
+    """``data`` with its zero bytes stuffed away (no 0x00 in the result)."""
+    out = bytearray()
+    block = bytearray()
+    for byte in data:
+        if byte == 0:
+            out.append(len(block) + 1)
+            out += block
+            block.clear()
+        else:
+            block.append(byte)
+            if len(block) == 254:
+                out.append(255)
+                out += block
+                block.clear()
+    out.append(len(block) + 1)
+    out += block
+    return bytes(out)
+
+
+@dataclass(frozen=True, slots=True)
+class Frame:
+    """A whole frame: its sequence number and message."""
+
+    seq: int
+    message: WireMessage
+
+
+@dataclass(frozen=True, slots=True)
+class RawFrame:
+    """A frame that passed the framing checks: type and payload not yet parsed."""
+
+    seq: int
+    type: int
+    payload: bytes
+
+
+def _pack_codes(actions: tuple[int, ...]) -> bytes:
+    out = bytearray((len(actions) + 1) // 2)
+    for i, code in enumerate(actions):
+        out[i // 2] |= code << (4 * (i % 2))
+    return bytes(out)
+
+
+def payload(message: WireMessage) -> tuple[int, bytes]:
+    """The type byte and payload of ``message``."""
+    match message:
+        case Hello():
+            return HELLO, bytes([message.protocol])
+        case PlanChunk():
+            head = struct.pack(
+                "<HHHB", message.plan_id, message.total, message.offset, len(message.actions)
             )
-        return f"P,{message.plan_id},{''.join(str(a) for a in message.actions)}"
-    if isinstance(message, NoChange):
-        return f"N,{message.plan_id}"
-    if isinstance(message, Resume):
-        return "R"
-    if isinstance(message, PlanRequest):
-        return f"Q,{message.plan_id},{message.action_index}"
-    if isinstance(message, PlanFinished):
-        return f"F,{message.plan_id},{message.action_index},{_FINISH_CODES[message.reason]}"
-    return f"X,{_STOP_CODES[message.reason]}"
+            return PLAN_CHUNK, head + _pack_codes(message.actions)
+        case NoChange():
+            return NO_CHANGE, struct.pack("<H", message.plan_id)
+        case Resume():
+            return RESUME, b""
+        case Stop():
+            return STOP, b""
+        case Ack():
+            return ACK, bytes([message.seq, message.status])
+        case Heartbeat():
+            return HEARTBEAT, b""
+        case HelloReply():
+            return HELLO_REPLY, struct.pack(
+                "<BBBIH",
+                message.protocol,
+                message.firmware_major,
+                message.firmware_minor,
+                message.tables_hash,
+                message.plan_capacity,
+            )
+        case PlanRequest():
+            return PLAN_REQUEST, struct.pack("<HH", message.plan_id, message.action_index)
+        case PlanFinished():
+            reason = FINISH_REASONS.index(message.reason)
+            return PLAN_FINISHED, struct.pack("<HHB", message.plan_id, message.action_index, reason)
+        case Stopped():
+            return STOPPED, bytes([0])
+        case Telemetry():
+            m = message
+            return TELEMETRY, struct.pack(
+                TELEMETRY_FORMAT,
+                m.tick,
+                *m.td_us,
+                *m.mag_uT,
+                m.enc_left,
+                m.enc_right,
+                m.operation,
+                m.action_index,
+                m.action_code,
+                m.decision,
+                m.duty_left,
+                m.duty_right,
+                m.dir_left | (m.dir_right << 1),
+                m.enc_left_since_reset,
+                m.enc_right_since_reset,
+                m.skipped,
+            )
+        case RobotEvent():
+            args = struct.pack(f"<{len(message.args)}i", *message.args)
+            return EVENT, bytes([message.code, len(message.args)]) + args
+    raise TypeError(f"{message!r} has no frame (a Plan crosses as plan_chunks)")
 
 
-def encode(message: Message) -> bytes:
-    """One frame, '\\n'-terminated."""
-    body = _body(message).encode("ascii")
-    return b"$" + body + b"*" + f"{checksum(body):02X}".encode("ascii") + b"\n"
+def encode(seq: int, message: WireMessage) -> bytes:
+    """The frame of ``message`` with sequence number ``seq`` (0..255), 0x00-terminated."""
+    if not 0 <= seq <= 255:
+        raise ValueError(f"sequence number {seq} is not 0..255")
+    kind, data = payload(message)
+    body = bytes([len(data), seq, kind]) + data
+    body += crc16(body).to_bytes(2, "little")
+    return cobs_encode(body) + b"\x00"
 
 
-def _uint16(field: bytes) -> int:
-    # Canonical decimal only (no sign, no leading zeros), so a frame has one spelling.
-    if not field.isdigit() or len(field) > 5 or (len(field) > 1 and field[0:1] == b"0"):
-        raise ValueError(f"bad number {field!r}")
-    value = int(field)
-    if value > 65535:
-        raise ValueError(f"number {value} out of range")
-    return value
+def _unpack_codes(data: bytes, count: int) -> tuple[int, ...] | None:
+    codes = []
+    for i in range(count):
+        codes.append((data[i // 2] >> (4 * (i % 2))) & 15)
+    if count % 2 and data[-1] >> 4:
+        return None  # the unused nibble must be zero: one spelling per chunk
+    return tuple(codes)
 
 
-def _parse_body(body: bytes) -> Message:
-    """A message from the bytes between '$' and '*'; ValueError if they do not make one."""
-    kind, *fields = body.split(b",")
-    if kind == b"P" and len(fields) == 2:
-        codes = fields[1]
-        if not codes.isdigit():
-            raise ValueError(f"bad action codes {codes!r}")
-        return Plan(_uint16(fields[0]), tuple(c - ord("0") for c in codes))
-    if kind == b"N" and len(fields) == 1:
-        return NoChange(_uint16(fields[0]))
-    if kind == b"R" and not fields:
-        return Resume()
-    if kind == b"Q" and len(fields) == 2:
-        return PlanRequest(_uint16(fields[0]), _uint16(fields[1]))
-    if kind == b"F" and len(fields) == 3 and fields[2].decode("ascii") in _FINISH_REASONS:
-        reason = _FINISH_REASONS[fields[2].decode("ascii")]
-        return PlanFinished(_uint16(fields[0]), _uint16(fields[1]), reason)
-    if kind == b"X" and len(fields) == 1 and fields[0].decode("ascii") in _STOP_REASONS:
-        return Stopped(_STOP_REASONS[fields[0].decode("ascii")])
-    raise ValueError(f"unknown frame {body!r}")
+def parse(kind: int, data: bytes) -> WireMessage | None:
+    """The message of a type and payload; None if they make none (the ValueErrors of the
+    messages' own checks included)."""
+    n = len(data)
+    try:
+        if kind == HELLO and n == 1:
+            return Hello(data[0])
+        if kind == PLAN_CHUNK and n >= 8:
+            plan_id, total, offset, count = struct.unpack_from("<HHHB", data)
+            if not 1 <= count <= CHUNK_ACTIONS or n != 7 + (count + 1) // 2:
+                return None
+            codes = _unpack_codes(data[7:], count)
+            return None if codes is None else PlanChunk(plan_id, total, offset, codes)
+        if kind == NO_CHANGE and n == 2:
+            return NoChange(struct.unpack("<H", data)[0])
+        if kind == RESUME and n == 0:
+            return Resume()
+        if kind == STOP and n == 0:
+            return Stop()
+        if kind == ACK and n == 2 and data[1] < len(ACK_STATUSES):
+            return Ack(data[0], data[1])
+        if kind == HEARTBEAT and n == 0:
+            return Heartbeat()
+        if kind == HELLO_REPLY and n == 9:
+            return HelloReply(*struct.unpack("<BBBIH", data))
+        if kind == PLAN_REQUEST and n == 4:
+            return PlanRequest(*struct.unpack("<HH", data))
+        if kind == PLAN_FINISHED and n == 5:
+            plan_id, index, reason = struct.unpack("<HHB", data)
+            if reason >= len(FINISH_REASONS):
+                return None
+            return PlanFinished(plan_id, index, FINISH_REASONS[reason])
+        if kind == STOPPED and n == 1 and data[0] == 0:
+            return Stopped("front_stop")
+        if kind == TELEMETRY and n == TELEMETRY_BYTES:
+            v = struct.unpack(TELEMETRY_FORMAT, data)
+            dirs = v[16]
+            if dirs > 3:
+                return None
+            return Telemetry(
+                tick=v[0],
+                td_us=(v[1], v[2], v[3], v[4]),
+                mag_uT=(v[5], v[6], v[7]),
+                enc_left=v[8],
+                enc_right=v[9],
+                operation=v[10],
+                action_index=v[11],
+                action_code=v[12],
+                decision=v[13],
+                duty_left=v[14],
+                duty_right=v[15],
+                dir_left=dirs & 1,
+                dir_right=dirs >> 1,
+                enc_left_since_reset=v[17],
+                enc_right_since_reset=v[18],
+                skipped=v[19],
+            )
+        if kind == EVENT and n >= 2 and data[1] <= MAX_EVENT_ARGS and n == 2 + 4 * data[1]:
+            args = struct.unpack(f"<{data[1]}i", data[2:])
+            return RobotEvent(data[0], tuple(args))
+    except ValueError:
+        return None
+    return None
 
 
-_HEX = b"0123456789ABCDEF"
-
-
-class Decoder:
-    """A streaming decoder: feed it whatever arrives, get the whole messages back."""
+class FrameDecoder:
+    """The framing alone (COBS, LEN, CRC), a byte at a time, as ``mb_decoder_feed`` does."""
 
     def __init__(self) -> None:
-        self._frame = bytearray()  # from '$' on, while inside a frame
-        self._in_frame = False
-        self.dropped: Counter[str] = Counter()  # dropped frames by reason
-        self.skipped_bytes = 0  # bytes outside any frame
-        self.last_error: str | None = None  # why the last frame was dropped
+        self._body = bytearray()
+        self._encoded = 0  # bytes of the frame so far
+        self._remaining = 0  # data bytes left in the current COBS block
+        self._code = 0  # the current block's code byte
+        self._discarding = False  # an oversize frame: skip to its 0x00
+        self.dropped: Counter[str] = Counter()
+        self.dropped_bytes = 0  # bytes of dropped frames
+        self.frames = 0  # frames that passed the framing checks
 
-    def feed(self, data: bytes) -> list[Message]:
-        """The messages completed by ``data``; never raises on bad bytes."""
-        messages: list[Message] = []
-        for byte in data:
-            if byte == 0x24:  # '$' always starts a frame, whatever came before
-                if self._in_frame:
-                    self._drop(TRUNCATED, "a new '$' before the end of the frame")
-                self._frame.clear()
-                self._frame.append(byte)
-                self._in_frame = True
-            elif not self._in_frame:
-                self.skipped_bytes += 1
-            elif byte == 0x0A:  # '\n'
-                message = self._finish()
-                if message is not None:
-                    messages.append(message)
-            elif len(self._frame) + 1 >= MAX_FRAME_BYTES:  # no room left for the '\n'
-                self._drop(OVERSIZE, f"no end of frame within {MAX_FRAME_BYTES} bytes")
-            else:
-                self._frame.append(byte)
-        return messages
+    @property
+    def buffered(self) -> int:
+        return len(self._body)
 
-    def _drop(self, reason: str, detail: str) -> None:
+    def _reset(self) -> None:
+        self._body.clear()
+        self._encoded = 0
+        self._remaining = 0
+        self._code = 0
+
+    def _drop(self, reason: str) -> None:
         self.dropped[reason] += 1
-        self.last_error = f"{reason}: {detail}"
-        self._frame.clear()
-        self._in_frame = False
+        self.dropped_bytes += self._encoded
+        self._reset()
 
-    def _finish(self) -> Message | None:
-        frame = bytes(self._frame)
-        if frame.endswith(b"\r"):
-            frame = frame[:-1]
-        if len(frame) < 4 or frame[-3] != 0x2A:  # '*'
-            self._drop(NO_CHECKSUM, f"no '*HH' in {frame[:40]!r}")
+    def feed_raw(self, data: bytes) -> list[RawFrame]:
+        """The frames completed by ``data`` that pass the framing checks; never raises."""
+        out: list[RawFrame] = []
+        body = self._body
+        for byte in data:
+            if byte == 0:
+                if self._discarding:
+                    self._discarding = False
+                    self._reset()
+                elif self._encoded == 0:
+                    pass  # an empty frame: a 0x00 after a 0x00 (a sender may flush with one)
+                elif self._remaining:
+                    self._drop(COBS)
+                else:
+                    frame = self._finish()
+                    if frame is not None:
+                        out.append(frame)
+                continue
+            if self._discarding:
+                self.dropped_bytes += 1
+                continue
+            self._encoded += 1
+            if self._encoded > MAX_ENCODED:
+                self._drop(OVERSIZE)
+                self._discarding = True
+                continue
+            if self._remaining == 0:  # a code byte
+                if self._encoded > 1 and self._code != 255:
+                    body.append(0)
+                self._code = byte
+                self._remaining = byte - 1
+            else:
+                body.append(byte)
+                self._remaining -= 1
+        return out
+
+    def _finish(self) -> RawFrame | None:
+        body = bytes(self._body)
+        if len(body) < 5:
+            self._drop(SHORT)
             return None
-        body, sent = frame[1:-3], frame[-2:]
-        if sent[0] not in _HEX or sent[1] not in _HEX:
-            self._drop(BAD_CHECKSUM, f"checksum {sent!r} is not two uppercase hex digits")
+        if body[0] != len(body) - 5:
+            self._drop(LENGTH)
             return None
-        if int(sent, 16) != checksum(body):
-            self._drop(BAD_CHECKSUM, f"checksum {sent.decode()} != {checksum(body):02X}")
+        if crc16(body[:-2]) != int.from_bytes(body[-2:], "little"):
+            self._drop(CRC)
             return None
-        try:
-            message = _parse_body(body)
-        except (ValueError, UnicodeDecodeError) as error:
-            self._drop(MALFORMED, str(error))
-            return None
-        self._frame.clear()
-        self._in_frame = False
-        return message
+        self._reset()
+        self.frames += 1
+        return RawFrame(body[1], body[2], body[3:-2])
+
+
+class Decoder(FrameDecoder):
+    """Frames in, messages out: feed it whatever arrives."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.last_error: str | None = None
+
+    def feed(self, data: bytes) -> list[Frame]:
+        """The frames completed by ``data``, parsed; never raises on bad bytes."""
+        out: list[Frame] = []
+        before = sum(self.dropped.values())
+        for raw in self.feed_raw(data):
+            message = parse(raw.type, raw.payload)
+            if message is None:
+                self.dropped[MALFORMED] += 1
+                self.last_error = (
+                    f"{MALFORMED}: type 0x{raw.type:02x} with {len(raw.payload)} payload bytes"
+                )
+            else:
+                out.append(Frame(raw.seq, message))
+        if sum(self.dropped.values()) > before and self.last_error is None:
+            self.last_error = ", ".join(sorted(self.dropped))
+        return out

@@ -1,16 +1,14 @@
 """The plan buffer: the action codes of the current plan, in a fixed block of memory.
 
-Its capacity is the longest plan one link frame carries, so every plan the host can send
-fits (the firmware's ``mb_plan_t`` holds the same bytes).
+Its capacity (MB_PLAN_CAPACITY in the firmware, whose state holds the same bytes) is more
+than the longest path of a 16 x 16 maze; the link refuses longer plans.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from mazebot_lab.link.codec import MAX_PLAN_ACTIONS
-
-PLAN_CAPACITY = MAX_PLAN_ACTIONS
+PLAN_CAPACITY = 286
 
 
 class PlanBuffer:
