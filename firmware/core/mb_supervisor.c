@@ -48,6 +48,7 @@ static void send(mb_output_t *out, uint8_t kind, uint16_t plan_id, uint16_t acti
     m->action_index = action_index;
     m->n_actions = 0;
     m->actions = 0;
+    m->packed = 0;
 }
 
 static void reset(mb_state_t *s, const mb_frame_t *f)
@@ -97,7 +98,14 @@ static void adopt(mb_state_t *s, const mb_params_t *p, const mb_frame_t *f, cons
         emit(out, MB_EV_PLAN_REJECTED, 3, m->plan_id, m->n_actions, MB_PLAN_CAPACITY, 0, 0);
         return;
     }
-    memcpy(s->plan, m->actions, m->n_actions);
+    if (m->packed) {
+        uint16_t i;
+        for (i = 0; i < m->n_actions; i++) {
+            s->plan[i] = (uint8_t)((m->actions[i >> 1] >> ((i & 1u) * 4u)) & 15u);
+        }
+    } else {
+        memcpy(s->plan, m->actions, m->n_actions);
+    }
     s->plan_length = m->n_actions;
     s->plan_id = m->plan_id;
     if (s->operation == MB_IDLE || s->operation == MB_STOPPED) {

@@ -13,8 +13,7 @@
 #define MB_MAX_BINS 8      /* Table 4: at most this many tdL and tdR bins */
 #define MB_N_DECISIONS 3   /* Table 5: KD, TL, TR */
 #define MB_NO_LIMIT (-1L)  /* a pulse limit that is not set */
-#define MB_MAX_FRAME_BYTES 300 /* a link frame, '$' to '\n' inclusive */
-#define MB_PLAN_CAPACITY (MB_MAX_FRAME_BYTES - 14) /* minus "$P,65535,*HH\r\n" */
+#define MB_PLAN_CAPACITY 286 /* action codes in the plan buffer (mazebot_lab/robot/plan.py) */
 #define MB_MAX_EVENTS 8    /* events kept per tick */
 #define MB_MAX_OUTBOX 4    /* messages sent per tick (a tick sends at most 3) */
 #define MB_EVENT_ARGS 5
@@ -31,7 +30,8 @@ enum mb_operation {
 /* y_and_z: either axis (combine=either) or both in one reading (combine=both) */
 enum mb_strategy { MB_Y_AND_POSTS = 0, MB_Y_AND_Z = 1, MB_Y_AND_Z_BOTH = 2 };
 
-/* Link message kinds: the frame's letter (mazebot_lab/link/codec.py). */
+/* The controller's message kinds (a letter each; on the link they cross as the frames of
+ * docs/link_protocol.md, mb_link.c). */
 enum mb_kind {
     MB_MSG_PLAN = 'P',
     MB_MSG_NO_CHANGE = 'N',
@@ -112,7 +112,8 @@ typedef struct {
     int32_t stop_sum_at;
 } mb_command_t;
 
-/* A link message of any kind; a plan's codes are not copied, ``actions`` points at them. */
+/* A controller message of any kind; a plan's codes are not copied, ``actions`` points at
+ * them: one code a byte, or two (``packed``: code i in byte i / 2, the low nibble first). */
 typedef struct {
     uint8_t kind;   /* mb_kind */
     uint8_t reason; /* PLAN_FINISHED: mb_finish_reason; STOPPED: mb_stop_reason */
@@ -120,6 +121,7 @@ typedef struct {
     uint16_t action_index;
     uint16_t n_actions;
     const uint8_t *actions;
+    uint8_t packed;
 } mb_message_t;
 
 typedef struct {

@@ -90,6 +90,9 @@ def from_message(c: MbMessage) -> HostMessage | RobotMessage:
     """A C message as the link message it is; ValueError for one that is not."""
     kind = chr(c.kind)
     if kind == "P":
+        if c.packed:
+            codes = (c.actions[i // 2] >> (4 * (i % 2)) & 15 for i in range(c.n_actions))
+            return Plan(c.plan_id, tuple(codes))
         return Plan(c.plan_id, tuple(c.actions[i] for i in range(c.n_actions)))
     if kind == "N":
         return NoChange(c.plan_id)

@@ -21,12 +21,17 @@ from pathlib import Path
 
 from mazebot_lab.robot.params import MAX_BINS, N_ACTIONS, N_DECISIONS, ControllerParams
 
-MAX_FRAME_BYTES = 300
-PLAN_CAPACITY = MAX_FRAME_BYTES - 14
+PLAN_CAPACITY = 286
 MAX_EVENTS = 8
 MAX_OUTBOX = 4
 EVENT_ARGS = 5
 N_DROPS = 5
+MAX_BODY = 45
+LINK_MAX_ACKS = 4
+LINK_MAX_RELIABLE = 4
+LINK_MAX_EVENTS = 3
+LINK_EVENT_ARGS = 3
+N_LINK_COUNTS = 15
 
 Pair8 = c_uint8 * 2
 Pair16 = c_uint16 * 2
@@ -93,6 +98,7 @@ class MbMessage(Structure):
         ("action_index", c_uint16),
         ("n_actions", c_uint16),
         ("actions", POINTER(c_uint8)),
+        ("packed", c_uint8),
     ]
 
 
@@ -145,11 +151,90 @@ class MbOutput(Structure):
 
 class MbDecoder(Structure):
     _fields_ = [
-        ("line", c_uint8 * MAX_FRAME_BYTES),
-        ("length", c_uint16),
-        ("in_frame", c_uint8),
+        ("body", c_uint8 * MAX_BODY),
+        ("length", c_uint8),
+        ("encoded", c_uint8),
+        ("remaining", c_uint8),
+        ("code", c_uint8),
+        ("discarding", c_uint8),
         ("dropped", c_uint16 * N_DROPS),
-        ("skipped_bytes", c_uint32),
+        ("frames", c_uint16),
+    ]
+
+
+class MbHostFrame(Structure):
+    _fields_ = [
+        ("type", c_uint8),
+        ("seq", c_uint8),
+        ("value", c_uint8),
+        ("status", c_uint8),
+        ("plan_id", c_uint16),
+        ("total", c_uint16),
+        ("offset", c_uint16),
+        ("codes", POINTER(c_uint8)),
+    ]
+
+
+class MbLinkParams(Structure):
+    _fields_ = [
+        ("tables_hash", c_uint32),
+        ("watchdog_ms", c_uint16),
+        ("tx_budget", c_uint16),
+        ("heartbeat_ms", c_uint16),
+        ("resend_ms", c_uint16),
+        ("telemetry_every", c_uint8),
+        ("max_resends", c_uint8),
+    ]
+
+
+class MbLinkMsg(Structure):
+    _fields_ = [
+        ("type", c_uint8),
+        ("reason", c_uint8),
+        ("plan_id", c_uint16),
+        ("action_index", c_uint16),
+    ]
+
+
+class MbLinkEv(Structure):
+    _fields_ = [("code", c_uint8), ("n", c_uint8), ("args", c_int32 * LINK_EVENT_ARGS)]
+
+
+class MbLink(Structure):
+    _fields_ = [
+        ("decoder", MbDecoder),
+        ("params", POINTER(MbLinkParams)),
+        ("counts", c_uint16 * N_LINK_COUNTS),
+        ("last_rx_ms", c_uint32),
+        ("last_tx_ms", c_uint32),
+        ("rx_last_seq", c_uint8),
+        ("heard", c_uint8),
+        ("watchdog", c_uint8),
+        ("host_stop", c_uint8),
+        ("hello_pending", c_uint8),
+        ("n_acks", c_uint8),
+        ("ack_seq", c_uint8 * LINK_MAX_ACKS),
+        ("ack_status", c_uint8 * LINK_MAX_ACKS),
+        ("n_events", c_uint8),
+        ("events", MbLinkEv * LINK_MAX_EVENTS),
+        ("assembling", c_uint8),
+        ("plan_id", c_uint16),
+        ("plan_total", c_uint16),
+        ("plan_received", c_uint16),
+        ("codes", c_uint8 * ((PLAN_CAPACITY + 1) // 2)),
+        ("waiting", c_uint8),
+        ("waiting_plan_id", c_uint16),
+        ("taken", MbMessage),
+        ("tx_seq", c_uint8),
+        ("n_queue", c_uint8),
+        ("queue", MbLinkMsg * LINK_MAX_RELIABLE),
+        ("in_flight", c_uint8),
+        ("flight_seq", c_uint8),
+        ("flight_resends", c_uint8),
+        ("flight_sent_ms", c_uint32),
+        ("flight", MbLinkMsg),
+        ("tick", c_uint16),
+        ("since_telemetry", c_uint8),
     ]
 
 
@@ -162,6 +247,9 @@ STRUCTS: dict[str, type[Structure]] = {
     "state": MbState,
     "output": MbOutput,
     "decoder": MbDecoder,
+    "host_frame": MbHostFrame,
+    "link_params": MbLinkParams,
+    "link": MbLink,
 }
 
 
@@ -203,11 +291,46 @@ class CoreLibrary:
         self.decoder_init = lib.mb_decoder_init
         self.decoder_init.argtypes, self.decoder_init.restype = [POINTER(MbDecoder)], None
         self.decoder_feed = lib.mb_decoder_feed
-        self.decoder_feed.argtypes = [POINTER(MbDecoder), c_uint8, POINTER(MbMessage)]
+        self.decoder_feed.argtypes = [POINTER(MbDecoder), c_uint8]
         self.decoder_feed.restype = c_uint8
-        self.encode = lib.mb_encode
-        self.encode.argtypes = [POINTER(MbMessage), POINTER(c_uint8), c_size_t]
-        self.encode.restype = c_size_t
+        self.is_host_type = lib.mb_is_host_type
+        self.is_host_type.argtypes, self.is_host_type.restype = [c_uint8], c_uint8
+        self.parse_host = lib.mb_parse_host
+        self.parse_host.argtypes = [POINTER(c_uint8), POINTER(MbHostFrame)]
+        self.parse_host.restype = c_uint8
+        self.encode_frame = lib.mb_encode_frame
+        self.encode_frame.argtypes = [
+            c_uint8,
+            c_uint8,
+            POINTER(c_uint8),
+            c_uint8,
+            POINTER(c_uint8),
+            c_size_t,
+        ]
+        self.encode_frame.restype = c_size_t
+        self.params_hash = lib.mb_params_hash
+        self.params_hash.argtypes, self.params_hash.restype = [POINTER(MbParams)], c_uint32
+        self.link_init = lib.mb_link_init
+        self.link_init.argtypes = [POINTER(MbLink), POINTER(MbLinkParams)]
+        self.link_init.restype = None
+        self.link_rx_bytes = lib.mb_link_rx_bytes
+        self.link_rx_bytes.argtypes = [POINTER(MbLink), POINTER(c_uint8), c_size_t, c_uint32]
+        self.link_rx_bytes.restype = None
+        self.link_take = lib.mb_link_take
+        self.link_take.argtypes, self.link_take.restype = [POINTER(MbLink)], POINTER(MbMessage)
+        self.link_hold = lib.mb_link_hold
+        self.link_hold.argtypes, self.link_hold.restype = [POINTER(MbLink), c_uint32], c_uint8
+        self.link_tx_buffer = lib.mb_link_tx_buffer
+        self.link_tx_buffer.argtypes = [
+            POINTER(MbLink),
+            POINTER(MbOutput),
+            POINTER(MbFrame),
+            c_uint32,
+            c_uint16,
+            POINTER(c_uint8),
+            c_size_t,
+        ]
+        self.link_tx_buffer.restype = c_size_t
 
 
 def to_struct(params: ControllerParams) -> MbParams:

@@ -56,8 +56,26 @@ FIRMWARE_VERSION = (1, 0)  # MB_FIRMWARE_MAJOR, MB_FIRMWARE_MINOR in firmware/co
 TELEMETRY_WIRE = TELEMETRY_BYTES + 7  # LEN SEQ TYPE CRC CRC, the COBS code byte and the 0x00
 MAX_ACKS = 4
 MAX_RELIABLE = 4
-MAX_LINK_EVENTS = 4
+MAX_LINK_EVENTS = 3
 NO_DECISION = 255
+# The robot end's counters, in the order of mb_link_t.counts (enum mb_link_count).
+COUNTS = (
+    "frames_in",
+    "wrong_direction",
+    MALFORMED,
+    "duplicates",
+    "busy",
+    "rejected",
+    "stale_acks",
+    "acks_lost",
+    "events_lost",
+    "outbox_lost",
+    "resends",
+    "gave_up",
+    "telemetry_sent",
+    "telemetry_deferred",
+    "watchdog_stops",
+)
 
 
 @dataclass(frozen=True)
@@ -132,6 +150,11 @@ class RobotLink:
         self._tick = 0
         self._since_telemetry = 0
         self._last_tx_ms = 0
+
+    @property
+    def dropped(self) -> Counter[str]:
+        """Frames the decoder dropped, by reason."""
+        return self.decoder.dropped
 
     # ------------------------------------------------------------------ bytes in
 
@@ -301,7 +324,6 @@ class RobotLink:
         if data:
             self._last_tx_ms = now_ms
         self._tick = (self._tick + 1) & 0xFFFF
-        self.counters["bytes_out"] += len(data)
         return bytes(data)
 
     def _telemetry(self, out: TickOutput, frame: ControlFrame) -> Telemetry:
