@@ -30,10 +30,13 @@ OBJCOPY := avr-objcopy
 SIZE := avr-size
 
 # Debian 12's Arduino core does not compile with gcc-avr 5.4 without DECIMAL_DIG. The
-# I2C buffers hold the magnetometer's 6 bytes (32 by default); the UART sends frames of at
-# most 20 bytes (64 by default) and keeps its 64-byte receive buffer (link_serial.h).
+# I2C buffers hold the magnetometer's 6 bytes (32 by default). The UART's send buffer holds
+# one tick's budget (48 bytes at 9600 baud: a 44-byte telemetry frame plus an ack) without
+# blocking; its receive buffer is read every loop pass, and at 9600 baud the longest pass
+# (the QTR reads, 8 ms at most) brings 8 bytes: 32 is ample (both 64 by default).
 DEFS := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR \
-	-DDECIMAL_DIG=9 -DTWI_BUFFER_LENGTH=8 -DSERIAL_TX_BUFFER_SIZE=32
+	-DDECIMAL_DIG=9 -DTWI_BUFFER_LENGTH=8 -DSERIAL_TX_BUFFER_SIZE=64 \
+	-DSERIAL_RX_BUFFER_SIZE=32
 INCLUDES := -Icore -Igenerated -Imazebot -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(WIRE_DIR) \
 	-I$(WIRE_DIR)/utility
 COMMON := $(DEFS) $(INCLUDES) -Os -ffunction-sections -fdata-sections -MMD -MP

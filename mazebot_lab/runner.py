@@ -197,6 +197,7 @@ def drive(
     summary.frames = result.frames
     summary.reason = result.detail or None
     summary.extra["link_lost"] = result.link_lost
+    summary.extra["link"] = result.link
     summary.border_detections = len(result.border_times_s)
     match = match_to_truth(cfg, result)
     summary.false_borders, summary.missed_borders = len(match.false_s), len(match.missed_s)

@@ -23,21 +23,44 @@ from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware import build
 from mazebot_lab.firmware.build import FirmwareBuildError
 from mazebot_lab.firmware.controller import FirmwareController
-from mazebot_lab.firmware.link import CoreDecoder, core_encode
+from mazebot_lab.firmware.link import CoreFrameDecoder, core_encode, core_parse_host
 from mazebot_lab.firmware.params import controller_params, params_from_config
 from mazebot_lab.firmware.select import Controller, build_controller
-from mazebot_lab.firmware.vectors import output_record, params_from_fields, sensor_frame
-from mazebot_lab.link.codec import MAX_FRAME_BYTES, Decoder, encode
+from mazebot_lab.firmware.vectors import (
+    host_messages,
+    output_record,
+    params_from_fields,
+    sensor_frame,
+)
+from mazebot_lab.link.codec import (
+    HOST_TYPES,
+    MAX_BODY,
+    Decoder,
+    FrameDecoder,
+    RawFrame,
+    cobs_encode,
+    crc16,
+    encode,
+    parse,
+    payload,
+)
 from mazebot_lab.link.messages import (
+    Ack,
+    Heartbeat,
+    Hello,
+    HelloReply,
     HostMessage,
-    Message,
     NoChange,
     Plan,
     PlanFinished,
     PlanRequest,
     Resume,
+    RobotEvent,
+    Stop,
     Stopped,
-    from_payload,
+    WireMessage,
+    plan_chunks,
+    to_payload,
 )
 from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.controller import OnboardController
@@ -46,17 +69,10 @@ from mazebot_lab.robot.operation import Operation
 from mazebot_lab.robot.params import ControllerParams
 from mazebot_lab.robot.plan import PLAN_CAPACITY
 
-KINDS = {cls.kind: cls for cls in (Plan, NoChange, Resume, PlanRequest, PlanFinished, Stopped)}
-
 
 @pytest.fixture(scope="module", autouse=True)
 def _compiler() -> None:
     needs_compiler()
-
-
-def decoded(frames: list[str]) -> list[Message]:
-    decoder = Decoder()
-    return [m for f in frames for m in decoder.feed(f.encode())]
 
 
 MAKERS: dict[str, Callable[[ControllerParams], Controller]] = {
@@ -99,91 +115,105 @@ def test_a_plan_longer_than_the_buffer_is_rejected_by_both_alike() -> None:
 
 
 @pytest.mark.parametrize("case", link_cases(), ids=lambda c: c["bytes_hex"][:24])
-@pytest.mark.parametrize("decoder_class", [Decoder, CoreDecoder])
-def test_each_decoder_reads_the_golden_frames(
-    case: dict[str, Any], decoder_class: type[Decoder] | type[CoreDecoder]
-) -> None:
-    decoder = decoder_class()
-    messages = decoder.feed(bytes.fromhex(case["bytes_hex"]))
-    expected = [
-        from_payload(KINDS[m["kind"]], {k: v for k, v in m.items() if k != "kind"})
-        for m in case["messages"]
-    ]
-    assert messages == expected
+def test_both_decoders_read_the_golden_frames(case: dict[str, Any]) -> None:
+    data = bytes.fromhex(case["bytes_hex"])
+    decoder = Decoder()
+    frames = decoder.feed(data)
+    assert [{"seq": f.seq, "kind": f.message.kind, **to_payload(f.message)} for f in frames] == (
+        case["messages"]
+    )
     assert dict(decoder.dropped) == case["dropped"]
-    assert decoder.skipped_bytes == case["skipped_bytes"]
+    core = CoreFrameDecoder()
+    raw = core.feed_raw(data)
+    assert [{"seq": r.seq, "type": r.type, "payload_hex": r.payload.hex()} for r in raw] == (
+        case["frames"]
+    )
+    framing = {k: v for k, v in case["dropped"].items() if k != "malformed"}
+    assert dict(core.dropped) == framing
+    # The C parses what the robot takes (host types), and agrees with the Python on each.
+    for r in raw:
+        if r.type in HOST_TYPES:
+            assert core_parse_host(r) == parse(r.type, r.payload)
 
 
-@pytest.mark.parametrize(
-    "message",
-    [
-        Plan(7, (0, 1, 2, 0, 3, 0, 4)),
-        Plan(65535, (4,) * PLAN_CAPACITY),
-        NoChange(0),
-        Resume(),
-        PlanRequest(65535, 0),
-        PlanFinished(1, 2, "stop"),
-        PlanFinished(1, 2, "actions_ran_out"),
-        Stopped("front_stop"),
-    ],
-)
-def test_the_c_encoder_writes_the_python_encoders_bytes(message: Message) -> None:
-    assert core_encode(message) == encode(message)
+ROBOT_SENDS: list[tuple[int, WireMessage]] = [
+    (0, Ack(3, 1)),
+    (0, Heartbeat()),
+    (0, HelloReply(1, 1, 0, 0xDEADBEEF, 286)),
+    (9, PlanRequest(65535, 0)),
+    (10, PlanFinished(1, 2, "stop")),
+    (11, PlanFinished(1, 2, "actions_ran_out")),
+    (255, Stopped("front_stop")),
+    (0, RobotEvent(0, (1, -300, 20, 30, 31))),
+    (0, RobotEvent(7, (-(2**31), 2**31 - 1))),
+    *[(i + 1, c) for i, c in enumerate(plan_chunks(Plan(3, (1,) * 70)))],
+    (2, Hello()),
+    (4, NoChange(0)),
+    (5, Resume()),
+    (6, Stop()),
+]
 
 
-ALPHABET = b"$*,\r\n0123456789ABCDEFPNRQFXSE"
+@pytest.mark.parametrize("seq,message", ROBOT_SENDS, ids=lambda v: getattr(v, "kind", str(v)))
+def test_the_c_encoder_writes_the_python_encoders_bytes(seq: int, message: WireMessage) -> None:
+    kind, data = payload(message)
+    assert core_encode(seq, kind, data) == encode(seq, message)
 
 
 def fuzz_bytes(rng: np.random.Generator) -> bytes:
-    """Valid frames with a few bytes changed, frames of random fields, and raw noise."""
-    valid = [
-        encode(Plan(7, (0, 1, 2, 0, 3, 0, 4))),
-        encode(Plan(3, (1,) * PLAN_CAPACITY)),
-        encode(NoChange(65535)),
-        encode(Resume()),
-        encode(PlanRequest(3, 0)),
-        encode(PlanFinished(1, 2, "actions_ran_out")),
-        encode(Stopped("front_stop")),
-    ]
+    """Valid frames with a few bytes changed, frames of random types and payloads, noise."""
+    valid = [encode(seq, m) for seq, m in ROBOT_SENDS]
     parts = []
     for _ in range(30):
         r = rng.random()
         if r < 0.4:
             frame = bytearray(valid[rng.integers(len(valid))])
             for _ in range(rng.integers(0, 3)):
-                frame[rng.integers(len(frame))] = ALPHABET[rng.integers(len(ALPHABET))]
+                frame[rng.integers(len(frame))] = int(rng.integers(0, 256))
             parts.append(bytes(frame))
         elif r < 0.7:
-            body = bytes(ALPHABET[i] for i in rng.integers(5, len(ALPHABET), rng.integers(0, 14)))
-            parts.append(b"$" + body + b"*" + f"{_xor(body):02X}".encode() + b"\n")
+            kind = int(rng.choice([1, 2, 3, 4, 5, 0x10, 0x11, 0x85, 0x7F]))
+            body = rng.integers(0, 256, rng.integers(0, 24)).astype(np.uint8).tobytes()
+            if kind == 2 and len(body) >= 7:  # a plausible chunk head, random codes
+                body = bytes([7, 0, 40, 0, 0, 0, len(body) * 2 - 14]) + bytes(
+                    int(b) & 0x44 for b in body[7:]
+                )
+            head = bytes([len(body), int(rng.integers(0, 256)), kind]) + body
+            parts.append(cobs_encode(head + crc16(head).to_bytes(2, "little")) + b"\x00")
         else:
             parts.append(rng.integers(0, 256, rng.integers(0, 400)).astype(np.uint8).tobytes())
     return b"".join(parts)
 
 
-def _xor(body: bytes) -> int:
-    value = 0
-    for byte in body:
-        value ^= byte
-    return value
-
-
 def test_both_decoders_agree_on_random_and_mutated_bytes_in_bounded_memory() -> None:
     rng = np.random.default_rng(2026)
-    messages = 0
+    frames = parsed = 0
     for _ in range(150):
         data = fuzz_bytes(rng)
-        python, core = Decoder(), CoreDecoder()
+        python, core = FrameDecoder(), CoreFrameDecoder()
         # Fed in random pieces: a frame split across reads decodes the same.
         cuts = sorted(rng.integers(0, len(data), 4).tolist())
         for a, b in zip([0, *cuts], [*cuts, len(data)], strict=True):
-            got = python.feed(data[a:b])
-            assert core.feed(data[a:b]) == got
-            messages += len(got)
-            assert core.buffered < MAX_FRAME_BYTES
+            got = python.feed_raw(data[a:b])
+            assert core.feed_raw(data[a:b]) == got
+            frames += len(got)
+            assert core.buffered <= MAX_BODY
+            for raw in got:
+                if raw.type in HOST_TYPES:
+                    message = parse(raw.type, raw.payload)
+                    assert core_parse_host(raw) == message
+                    parsed += message is not None
         assert core.dropped == python.dropped
-        assert core.skipped_bytes == python.skipped_bytes
-    assert messages > 500  # the mutations leave many frames whole
+    assert frames > 1000 and parsed > 300  # the mutations leave many frames whole
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(sorted(HOST_TYPES)), st.binary(max_size=40))
+def test_the_c_parser_takes_exactly_the_host_payloads_the_python_one_takes(
+    kind: int, data: bytes
+) -> None:
+    raw = RawFrame(1, kind, data)
+    assert core_parse_host(raw) == parse(kind, data)
 
 
 def test_the_build_hash_follows_the_sources(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -82,7 +82,6 @@ void mb_link_init(mb_link_t *l, const mb_link_params_t *params)
     }
     mb_decoder_init(&l->decoder);
     l->params = params;
-    l->hello_pending = 1; /* a robot announces itself at power-on */
 }
 
 static int32_t clip_ms(uint32_t ms)
@@ -235,9 +234,8 @@ void mb_link_rx(mb_link_t *l, uint8_t byte, uint32_t now_ms)
 
 /* ------------------------------------------------------------------ the tick */
 
-const mb_message_t *mb_link_take(mb_link_t *l)
+uint8_t mb_link_take(mb_link_t *l, mb_message_t *m)
 {
-    mb_message_t *m = &l->taken;
     if (!l->waiting) {
         return 0;
     }
@@ -254,7 +252,7 @@ const mb_message_t *mb_link_take(mb_link_t *l)
         m->packed = 1;
     }
     l->waiting = 0;
-    return m;
+    return 1;
 }
 
 uint8_t mb_link_hold(mb_link_t *l, uint32_t now_ms)

@@ -103,7 +103,6 @@ typedef struct {
     uint8_t codes[(MB_PLAN_CAPACITY + 1) / 2];
     uint8_t waiting; /* the mb_kind waiting for the tick, 0: none */
     uint16_t waiting_plan_id;
-    mb_message_t taken;
     /* reliable messages to the host */
     uint8_t tx_seq;
     uint8_t n_queue;
@@ -124,7 +123,9 @@ typedef void (*mb_write_fn)(void *ctx, const uint8_t *frame, uint8_t n);
 uint32_t mb_params_hash(const mb_params_t *p);
 void mb_link_init(mb_link_t *l, const mb_link_params_t *params);
 void mb_link_rx(mb_link_t *l, uint8_t byte, uint32_t now_ms);
-const mb_message_t *mb_link_take(mb_link_t *l);
+/* 1 when a host message waits for this tick: then it is in ``*m`` (a plan's codes point
+ * into the link's buffer, packed; use them before the next mb_link_rx). */
+uint8_t mb_link_take(mb_link_t *l, mb_message_t *m);
 uint8_t mb_link_hold(mb_link_t *l, uint32_t now_ms);
 /* The tick's frames, given the controller's output and frame, the time and the bytes still
  * waiting in the send buffer; returns the bytes written. */

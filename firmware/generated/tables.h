@@ -41,4 +41,15 @@
     .max_correction_ticks = 3, \
 }
 
+#define MB_LINK_BAUD 9600L /* backend.baudrate */
+#define MB_LINK_PARAMS_INIT { \
+    .tables_hash = 0, \
+    .watchdog_ms = 2000u, /* backend.link.watchdog_s */ \
+    .tx_budget = 48u, /* bytes a tick at backend.baudrate */ \
+    .heartbeat_ms = 500u, \
+    .resend_ms = 400u, \
+    .telemetry_every = 2u, \
+    .max_resends = 20u, \
+}
+
 #endif /* MB_GENERATED_TABLES_H */

@@ -1,9 +1,8 @@
-/* Which robot this build is for: its calibration header. */
+/* Which robot this build is for: its calibration header. The link's rate is the generated
+ * header's MB_LINK_BAUD (backend.baudrate, the HC-05's factory data-mode rate 9600). */
 #ifndef MB_CONFIG_H
 #define MB_CONFIG_H
 
 #include "robot_paper.h"
-
-#define MB_LINK_BAUD 9600L /* the HC-05's factory data-mode rate */
 
 #endif

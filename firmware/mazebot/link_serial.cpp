@@ -2,48 +2,29 @@
 
 #include <Arduino.h>
 
-#include "config.h"
+#include "tables.h"
 
-#define ROBOT_FRAME_MAX 24 /* "$F,65535,65535,E*HH\n" is 20 bytes */
-
-void link_begin(link_t *link)
+void link_begin(mb_link_t *link, const mb_link_params_t *params)
 {
     Serial.begin(MB_LINK_BAUD);
-    mb_decoder_init(&link->decoder);
-    link->waiting = 0;
+    mb_link_init(link, params);
 }
 
-void link_poll(link_t *link)
+void link_poll(mb_link_t *link)
 {
-    while (!link->waiting && Serial.available() > 0) {
-        uint8_t byte = (uint8_t)Serial.read();
-        if (mb_decoder_feed(&link->decoder, byte, &link->message)) {
-            /* The robot takes host messages only; anything else is dropped here. */
-            uint8_t kind = link->message.kind;
-            link->waiting =
-                kind == MB_MSG_PLAN || kind == MB_MSG_NO_CHANGE || kind == MB_MSG_RESUME;
-        }
+    while (Serial.available() > 0) {
+        mb_link_rx(link, (uint8_t)Serial.read(), millis());
     }
 }
 
-const mb_message_t *link_message(const link_t *link)
+uint16_t link_backlog(void)
 {
-    return link->waiting ? &link->message : 0;
+    /* The ring buffer holds at most SERIAL_TX_BUFFER_SIZE - 1 bytes. */
+    return (uint16_t)(SERIAL_TX_BUFFER_SIZE - 1 - Serial.availableForWrite());
 }
 
-void link_taken(link_t *link)
+void link_write(void *ctx, const uint8_t *frame, uint8_t n)
 {
-    link->waiting = 0;
-}
-
-void link_send(const mb_message_t *messages, uint8_t count)
-{
-    uint8_t frame[ROBOT_FRAME_MAX];
-    uint8_t i;
-    for (i = 0; i < count; i++) {
-        size_t n = mb_encode(&messages[i], frame, sizeof(frame));
-        if (n) {
-            Serial.write(frame, n);
-        }
-    }
+    (void)ctx;
+    Serial.write(frame, n);
 }

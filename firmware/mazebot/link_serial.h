@@ -1,27 +1,18 @@
 /* The HC-05 on the hardware serial port (pins 0 and 1, USART0 and its interrupts, owned
- * by the Arduino core's Serial): link frames in and out.
+ * by the Arduino core's Serial): the link's bytes in and out (docs/link_protocol.md).
  *
- * link_poll moves received bytes into the decoder until a whole host message is waiting;
- * then it stops reading (the UART's 64-byte buffer holds what comes meanwhile, about 48
- * bytes a tick at 9600 baud) until the control tick has taken the message, because a
- * plan's codes stay in the decoder's line buffer (no copy). */
+ * link_poll hands every received byte to the robot end (mb_link_rx) as it comes, with the
+ * time; a plan's chunks are copied into the link's own buffer, so reading never waits for
+ * the tick. link_write is mb_link_tx's writer; link_backlog the bytes still in the send
+ * buffer, which the telemetry's budget counts. */
 #ifndef MB_LINK_SERIAL_H
 #define MB_LINK_SERIAL_H
 
-#include "mb_codec.h"
-#include "mb_types.h"
+#include "mb_link.h"
 
-typedef struct {
-    mb_decoder_t decoder;
-    mb_message_t message;
-    uint8_t waiting; /* ``message`` holds a host message the tick has not taken yet */
-} link_t;
-
-void link_begin(link_t *link);
-void link_poll(link_t *link);
-/* The waiting host message, or 0; link_taken when the tick is done with it. */
-const mb_message_t *link_message(const link_t *link);
-void link_taken(link_t *link);
-void link_send(const mb_message_t *messages, uint8_t count);
+void link_begin(mb_link_t *link, const mb_link_params_t *params);
+void link_poll(mb_link_t *link);
+uint16_t link_backlog(void);
+void link_write(void *ctx, const uint8_t *frame, uint8_t n);
 
 #endif

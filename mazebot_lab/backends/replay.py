@@ -26,6 +26,7 @@ from mazebot_lab.firmware.select import build_controller
 from mazebot_lab.geometry import Cell, Heading
 from mazebot_lab.host.task import resolve_task
 from mazebot_lab.link.messages import (
+    LINK_KINDS,
     HostMessage,
     NoChange,
     Plan,
@@ -320,6 +321,8 @@ def _link_by_time(
     payloads = link["payload"] if "payload" in link.columns else [None] * len(link)
     rows = zip(link.index.tolist(), link["direction"], link["kind"], payloads, strict=True)
     for t_s, direction, kind, payload in rows:
+        if kind in LINK_KINDS:
+            continue  # the link's own frames: no controller input or output
         where = f"/link {kind!r} message at {t_s:.3f} s in {str(path)!r}"
         if direction == "host_to_robot":
             inboxes.setdefault(t_s, []).append(decode_message(where, kind, payload, _HOST_MESSAGES))

@@ -6,6 +6,7 @@ import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -17,19 +18,26 @@ from mazebot_lab.geometry import Cell, Pose, nearest_cell
 from mazebot_lab.host.plan_server import PlanRecord, PlanServer
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
-from mazebot_lab.link.channel import LinkChannel
+from mazebot_lab.link.channel import ByteChannel
+from mazebot_lab.link.host_link import HostLink
 from mazebot_lab.link.messages import (
+    LINK_EVENTS,
+    LINK_KINDS,
+    PROTOCOL_VERSION,
+    HelloReply,
     HostMessage,
     PlanFinished,
     PlanRequest,
-    RobotMessage,
+    RobotEvent,
     Stopped,
     to_payload,
 )
+from mazebot_lab.link.robot_link import FIRMWARE_VERSION, RobotLink
+from mazebot_lab.link.settings import describe, host_timing, robot_link_params, tx_budget
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.robot.frames import SensorFrame
+from mazebot_lab.robot.frames import STOP, ControlFrame, SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
@@ -54,7 +62,8 @@ class DriveResult:
     plan_requests: list[Pose] = field(default_factory=list)  # true pose at each plan request
     collision_points: list[tuple[float, float]] = field(default_factory=list)
     plans: list[list[Cell]] = field(default_factory=list)
-    link_lost: int = 0
+    link_lost: int = 0  # frames the simulated link lost, both ways
+    link: dict[str, Any] = field(default_factory=dict)  # the link's counters (summary.json)
 
 
 @dataclass(frozen=True)
@@ -95,8 +104,17 @@ def drive_sim(
     params = controller_params(tables, cfg.localization, cfg.robot)
     controller = build_controller(params, cfg.controller.implementation)
     link = cfg.backend.link
-    to_robot: LinkChannel[HostMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
-    to_host: LinkChannel[RobotMessage] = LinkChannel(link.latency_s, link.loss_rate, rng)
+    # The link carries the protocol's bytes at the baud rate (docs/link_protocol.md): the host
+    # end is HostLink, the robot end the implementation's own (Python, or the C mb_link_t).
+    to_robot = ByteChannel(
+        cfg.backend.baudrate, link.latency_s, link.loss_rate, link.corruption_rate, rng
+    )
+    to_host = ByteChannel(
+        cfg.backend.baudrate, link.latency_s, link.loss_rate, link.corruption_rate, rng
+    )
+    host = HostLink(host_timing(cfg))
+    robot_params = robot_link_params(cfg, params)
+    robot_link = _robot_end(robot_params, cfg.controller.implementation)
     server = PlanServer(
         planner,
         task.target,
@@ -106,10 +124,8 @@ def drive_sim(
     result = DriveResult("timeout", 0.0, task.start, 0, 0, 0)
 
     def send_to_robot(message: HostMessage | None, t_s: float) -> None:
-        if message is None:
-            return
-        if not to_robot.send(message, t_s) and recorder is not None:
-            recorder.write_event(_ns(t_s), "link_lost", f"host_to_robot {message.kind}")
+        if message is not None:
+            host.send(message, t_s)
 
     # The host sees the robot with the camera, plans, and sends the first plan.
     frames = image_camera(maze, cfg, rng)  # sensors.camera.mode=image: poses from frames
@@ -117,8 +133,10 @@ def drive_sim(
     if first_camera is not None and frames is not None:
         first_camera = frames.see(first_camera.t_s, sim.truth())
     camera = first_camera.pose if first_camera is not None else sim.truth()
+    host.connect(0.0)
     send_to_robot(server.first_plan(task.start, task.heading), 0.0)
     if recorder is not None:
+        recorder.write_event(0, "link_config", describe(cfg))
         recorder.write_maze(maze)
         recorder.write_robot_model(
             (cfg.robot.body_length_m, cfg.robot.body_width_m, cfg.robot.body_height_m)
@@ -129,6 +147,8 @@ def drive_sim(
     wall_next = time.perf_counter() + PROGRESS_EVERY_S
     progress = RunProgress(cfg.backend.max_sim_time_s)
     n_collisions = 0
+    n_failures = 0
+    was_silent = False
     outcome: str | None = None
     for _tick in range(max_ticks):
         t_s = frame.t_s
@@ -145,12 +165,18 @@ def drive_sim(
         server.update_target(t_s, true_cell)
 
         # /link holds what the robot received at the tick it received it, and what it sent:
-        # exactly the controller's inputs and outputs, so a replay can feed them back.
-        inbox = to_robot.deliver(t_s)
+        # exactly the controller's inputs and outputs, so a replay can feed them back; and
+        # the link's own frames (LINK_KINDS) as the host wrote and read them.
+        now_ms = round(t_s * 1000)
+        robot_link.receive(to_robot.deliver(t_s), now_ms)
+        inbox = robot_link.take()
         if recorder is not None:
             for received in inbox:
                 recorder.write_link(t_ns, "host_to_robot", received.kind, to_payload(received))
         out = controller.step(frame, inbox)
+        held = robot_link.hold(now_ms)  # a host stop or the watchdog stands the motors
+        up = robot_link.transmit(out, ControlFrame.of(frame), now_ms, to_host.backlog(t_s))
+        to_host.send(up, t_s)
         result.frames += 1
         result.trajectory.append(truth)
         if recorder is not None:
@@ -170,16 +196,25 @@ def drive_sim(
                 result.border_times_s.append(t_s)
             if recorder is not None:
                 recorder.write_event(t_ns, event.type, event.detail)
-        for message in out.outbox:
-            if isinstance(message, PlanRequest):
+        for sent_message in out.outbox:
+            if isinstance(sent_message, PlanRequest):
                 result.plan_requests.append(truth)
             if recorder is not None:
-                recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
-            if not to_host.send(message, t_s) and recorder is not None:
-                recorder.write_event(t_ns, "link_lost", f"robot_to_host {message.kind}")
+                payload = to_payload(sent_message)
+                recorder.write_link(t_ns, "robot_to_host", sent_message.kind, payload)
 
-        for message in to_host.deliver(t_s):
-            if isinstance(message, PlanRequest):
+        for message in host.feed(to_host.deliver(t_s), t_s):
+            if message.kind in LINK_KINDS and recorder is not None:
+                recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
+            if isinstance(message, HelloReply):
+                mismatch = _handshake_mismatch(message, robot_params.tables_hash)
+                if mismatch and recorder is not None:
+                    recorder.write_event(t_ns, "handshake_mismatch", mismatch)
+            elif isinstance(message, RobotEvent) and message.code in LINK_EVENTS:
+                if recorder is not None:
+                    detail = ", ".join(str(a) for a in message.args)
+                    recorder.write_event(t_ns, LINK_EVENTS[message.code], detail)
+            elif isinstance(message, PlanRequest):
                 before = server.replans
                 send_to_robot(server.answer(message, camera), t_s)
                 if server.replans > before and recorder is not None:
@@ -204,6 +239,22 @@ def drive_sim(
         if outcome is None and server.replans > cfg.task.max_replans:
             outcome = "lost"
             result.detail = f"{server.replans} replans: the host cannot mend the disagreement"
+        silent = host.silent(t_s)
+        if silent and not was_silent and recorder is not None:
+            recorder.write_event(t_ns, "link_silent", f"{host.silence_s(t_s):.2f} s")
+        was_silent = silent
+        while len(host.failures) > n_failures:
+            if recorder is not None:
+                recorder.write_event(t_ns, "link_failure", host.failures[n_failures])
+            n_failures += 1
+        to_robot.send(host.poll(t_s), t_s)
+        if recorder is not None:
+            for sent in host.drain_sent():
+                if sent.message.kind in LINK_KINDS:
+                    payload = {**to_payload(sent.message), "seq": sent.seq}
+                    recorder.write_link(t_ns, "host_to_robot", sent.message.kind, payload)
+        else:
+            host.drain_sent()
 
         if len(sim.collisions) > n_collisions:
             for hit in sim.collisions[n_collisions:]:
@@ -227,7 +278,7 @@ def drive_sim(
                     recorder.write_event(t_ns, "target_changed", str(list(picked)))
         if outcome is not None:
             break
-        frame = sim.step_control(out.command)
+        frame = sim.step_control(STOP if held else out.command)
         progress.advance(t_s)
         if time.perf_counter() > wall_next:
             wall_next += PROGRESS_EVERY_S
@@ -241,5 +292,69 @@ def drive_sim(
     result.replans = server.replans
     result.collisions = len(sim.collisions)
     result.plans = [p.route.cells for p in server.plans]
-    result.link_lost = to_robot.lost + to_host.lost
+    result.link_lost = to_robot.frames_lost + to_host.frames_lost
+    result.link = _link_counters(cfg, host, robot_link, to_robot, to_host)
+    if recorder is not None:
+        robot = result.link["robot"]
+        recorder.write_event(
+            _ns(sim.t_s),
+            "link_stats",
+            f"telemetry {robot.get('telemetry_sent', 0)} sent, "
+            f"{robot.get('telemetry_deferred', 0)} deferred by the bandwidth; "
+            f"{to_host.bytes_sent} bytes up, {to_robot.bytes_sent} down; "
+            f"{result.link_lost} frames lost",
+        )
     return result
+
+
+RobotEnd = RobotLink | Any  # the C one (mazebot_lab.firmware.link.CoreRobotLink) alike
+
+
+def _robot_end(params: Any, implementation: str) -> RobotEnd:
+    if implementation == "firmware":
+        from mazebot_lab.firmware.link import CoreRobotLink
+
+        return CoreRobotLink(params)
+    return RobotLink(params)
+
+
+def _handshake_mismatch(reply: HelloReply, tables_hash: int) -> str:
+    """What in the robot's handshake reply differs from the host's config ("" if nothing)."""
+    problems = []
+    if reply.protocol != PROTOCOL_VERSION:
+        problems.append(f"protocol {reply.protocol}, the host speaks {PROTOCOL_VERSION}")
+    if (reply.firmware_major, reply.firmware_minor) != FIRMWARE_VERSION:
+        problems.append(
+            f"firmware {reply.firmware_major}.{reply.firmware_minor}, the host expects "
+            f"{FIRMWARE_VERSION[0]}.{FIRMWARE_VERSION[1]}"
+        )
+    if reply.tables_hash != tables_hash:
+        problems.append(f"tables hash {reply.tables_hash:08x}, the config's is {tables_hash:08x}")
+    return "; ".join(problems)
+
+
+def _link_counters(
+    cfg: RunConfig,
+    host: HostLink,
+    robot: RobotEnd,
+    to_robot: ByteChannel,
+    to_host: ByteChannel,
+) -> dict[str, Any]:
+    def channel(c: ByteChannel) -> dict[str, int]:
+        return {
+            "bytes": c.bytes_sent,
+            "frames_lost": c.frames_lost,
+            "bytes_corrupted": c.bytes_corrupted,
+        }
+
+    return {
+        "baudrate": cfg.backend.baudrate,
+        "tx_budget": tx_budget(cfg),
+        "telemetry_every": cfg.backend.link.telemetry_every,
+        "host_to_robot": channel(to_robot),
+        "robot_to_host": channel(to_host),
+        "host": dict(sorted(host.counters.items())),
+        "host_dropped": dict(sorted(host.decoder.dropped.items())),
+        "robot": dict(sorted(robot.counters.items())),
+        "robot_dropped": dict(sorted(robot.dropped.items())),
+    }

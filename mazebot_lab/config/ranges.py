@@ -114,6 +114,14 @@ RANGES: dict[str, Range] = {
     "backend.max_sim_time_s": POSITIVE,
     "backend.link.latency_s": NON_NEGATIVE,
     "backend.link.loss_rate": FRACTION,
+    "backend.link.corruption_rate": FRACTION,
+    "backend.link.telemetry_every": Range(0.0, 255.0),
+    "backend.link.tx_budget": Range(0.0, 65535.0),
+    "backend.link.watchdog_s": Range(0.0, 65.0),
+    "backend.link.silence_s": POSITIVE,
+    "backend.link.heartbeat_s": Range(0.0, 65.0, low_open=True),
+    "backend.link.resend_s": Range(0.0, 65.0, low_open=True),
+    "backend.link.max_resends": Range(0.0, 255.0),
     "backend.baudrate": AT_LEAST_ONE,
 }
 

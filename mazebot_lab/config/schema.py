@@ -475,8 +475,18 @@ class LocalizationConfig:
 
 @dataclass
 class LinkConfig:
-    latency_s: float = 0.02
-    loss_rate: float = 0.0
+    """The link (docs/link_protocol.md); its rate is ``backend.baudrate``."""
+
+    latency_s: float = 0.02  # sim: from the last bit sent to the bytes' arrival
+    loss_rate: float = 0.0  # sim: the share of frames lost whole (drawn per frame)
+    corruption_rate: float = 0.0  # sim: the share of bytes with one bit flipped (per byte)
+    telemetry_every: int = 2  # control ticks per telemetry frame (0: no telemetry)
+    tx_budget: int = 0  # bytes the robot sends in a tick at most; 0: baudrate / 10 per tick
+    watchdog_s: float = 2.0  # robot: the host unheard this long stops the motors (0: off)
+    silence_s: float = 3.0  # host: the robot unheard this long is silent
+    heartbeat_s: float = 0.5  # either side: nothing else sent this long, a heartbeat
+    resend_s: float = 0.4  # either side: an unacknowledged frame is sent again after this
+    max_resends: int = 20  # then given up (0: never)
 
 
 @dataclass

@@ -1,8 +1,9 @@
 """``firmware/generated/tables.h``: the controller's parameters written out for the firmware.
 
 The header holds one C99 initializer of ``mb_params_t`` (the same ``ControllerParams`` the
-Python controller runs on) and the few robot settings the Arduino layer needs: the control
-period and whether the QTR reader also takes an emitters-off reading. It is generated from
+Python controller runs on), one of the link's ``mb_link_params_t`` (``backend.link``) and the
+few robot settings the Arduino layer needs: the control period, whether the QTR reader also
+takes an emitters-off reading, the link's baud rate. It is generated from
 the composed config (``conf/controller``, ``conf/localization``, ``conf/sensors``), never
 edited by hand: ``python -m mazebot_lab.firmware header`` writes it, ``make -C firmware``
 runs that first, and a test fails when the committed one is stale.
@@ -14,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import fields
 
 from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.link.settings import robot_link_params
 from mazebot_lab.robot.params import ControllerParams
 from mazebot_lab.robot.tables import TD_MAX_US
 
@@ -40,6 +42,21 @@ def params_initializer(params: ControllerParams) -> list[str]:
     return lines
 
 
+def link_initializer(params: ControllerParams, cfg: RunConfig) -> list[str]:
+    """The designated initializer of mb_link_params_t (the tables hash is computed at boot
+    from the parameters themselves, mb_params_hash)."""
+    link = robot_link_params(cfg, params)
+    return [
+        "    .tables_hash = 0, \\",
+        f"    .watchdog_ms = {link.watchdog_ms}u, /* backend.link.watchdog_s */ \\",
+        f"    .tx_budget = {link.tx_budget}u, /* bytes a tick at backend.baudrate */ \\",
+        f"    .heartbeat_ms = {link.heartbeat_ms}u, \\",
+        f"    .resend_ms = {link.resend_ms}u, \\",
+        f"    .telemetry_every = {link.telemetry_every}u, \\",
+        f"    .max_resends = {link.max_resends}u, \\",
+    ]
+
+
 def render_header(params: ControllerParams, cfg: RunConfig, overrides: Sequence[str]) -> str:
     """The header's text for ``params`` derived from ``cfg`` (composed with ``overrides``)."""
     period_ms = round(1000 / cfg.controller.loop_rate_hz)
@@ -64,6 +81,11 @@ def render_header(params: ControllerParams, cfg: RunConfig, overrides: Sequence[
             "",
             "#define MB_PARAMS_INIT { \\",
             *(line + " \\" for line in params_initializer(params)),
+            "}",
+            "",
+            f"#define MB_LINK_BAUD {cfg.backend.baudrate}L /* backend.baudrate */",
+            "#define MB_LINK_PARAMS_INIT { \\",
+            *link_initializer(params, cfg),
             "}",
             "",
             f"#endif /* {GUARD} */",

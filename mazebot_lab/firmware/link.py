@@ -17,6 +17,7 @@ from mazebot_lab.firmware.structs import (
     MbHostFrame,
     MbLink,
     MbLinkParams,
+    MbMessage,
     MbOutput,
 )
 from mazebot_lab.link import codec
@@ -184,10 +185,10 @@ class CoreRobotLink:
             self._lib.link_rx_bytes(ctypes.byref(self._link), buffer, len(data), now_ms)
 
     def take(self) -> list[HostMessage]:
-        pointer = self._lib.link_take(ctypes.byref(self._link))
-        if not pointer:
+        taken = MbMessage()
+        if not self._lib.link_take(ctypes.byref(self._link), ctypes.byref(taken)):
             return []
-        message = from_message(pointer.contents)
+        message = from_message(taken)
         if not isinstance(message, Plan | NoChange | Resume):
             raise ValueError(f"the core's link handed the controller {message!r}")
         return [message]

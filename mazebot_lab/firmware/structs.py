@@ -224,7 +224,6 @@ class MbLink(Structure):
         ("codes", c_uint8 * ((PLAN_CAPACITY + 1) // 2)),
         ("waiting", c_uint8),
         ("waiting_plan_id", c_uint16),
-        ("taken", MbMessage),
         ("tx_seq", c_uint8),
         ("n_queue", c_uint8),
         ("queue", MbLinkMsg * LINK_MAX_RELIABLE),
@@ -317,7 +316,8 @@ class CoreLibrary:
         self.link_rx_bytes.argtypes = [POINTER(MbLink), POINTER(c_uint8), c_size_t, c_uint32]
         self.link_rx_bytes.restype = None
         self.link_take = lib.mb_link_take
-        self.link_take.argtypes, self.link_take.restype = [POINTER(MbLink)], POINTER(MbMessage)
+        self.link_take.argtypes = [POINTER(MbLink), POINTER(MbMessage)]
+        self.link_take.restype = c_uint8
         self.link_hold = lib.mb_link_hold
         self.link_hold.argtypes, self.link_hold.restype = [POINTER(MbLink), c_uint32], c_uint8
         self.link_tx_buffer = lib.mb_link_tx_buffer

@@ -82,7 +82,6 @@ class HostLink:
         self.decoder = Decoder()
         self.plan_capacity = plan_capacity  # the robot's, once the handshake told it
         self.hello: HelloReply | None = None  # the robot's handshake reply
-        self.robot_resets = 0  # unasked hello replies after the handshake: the robot restarted
         self.counters: Counter[str] = Counter()
         self.failures: list[str] = []  # messages given up or refused, in words
         self._seq = 0
@@ -145,8 +144,6 @@ class HostLink:
             if isinstance(message, Ack):
                 self._on_ack(message)
             elif isinstance(message, HelloReply):
-                if self.hello is not None and not self._hello_in_flight():
-                    self.robot_resets += 1
                 self.hello = message
                 self.plan_capacity = message.plan_capacity
                 self._last_robot_seq = None  # the robot numbers afresh after a hello

@@ -113,7 +113,7 @@ Message = HostMessage | RobotMessage
 M = TypeVar("M", bound=Message)
 
 
-def to_payload(message: Message) -> dict[str, Any]:
+def to_payload(message: Message | WireMessage) -> dict[str, Any]:
     """The message's fields as JSON values (tuples as lists): the log's /link payload."""
     fields = dataclasses.asdict(message)
     return {k: list(v) if isinstance(v, tuple) else v for k, v in fields.items()}

@@ -2,8 +2,10 @@
 
     python tests/data/golden/generate.py
 
-link_frames.json: byte strings and what the link codec makes of them (messages, dropped
-frames by reason, skipped bytes), from mazebot_lab/link/codec.py. control_steps.json:
+link_frames.json: byte strings and what the link codec makes of them (the frames that pass
+the framing checks, the messages parsed from them, dropped frames by reason), from
+mazebot_lab/link/codec.py (``python tests/data/golden/generate.py link`` writes this file
+alone). control_steps.json:
 scenarios of control ticks (parameters, then per tick the frame in whole units, the host's
 frames received and the expected outputs), from mazebot_lab/robot/ on the frames of short
 recorded runs and of seeded random inputs. Regenerate only when the behaviour is meant to
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -25,15 +28,23 @@ from mazebot_lab.config.from_log import run_config_from_yaml
 from mazebot_lab.firmware.conformance import CLUTTER, LITERAL, record
 from mazebot_lab.firmware.params import params_from_config
 from mazebot_lab.firmware.vectors import frame_values, params_from_fields, sensor_frame, tick_record
-from mazebot_lab.link.codec import Decoder, checksum, encode
+from mazebot_lab.link.codec import Decoder, FrameDecoder, cobs_encode, crc16, encode
 from mazebot_lab.link.messages import (
+    Ack,
+    Heartbeat,
+    Hello,
+    HelloReply,
     HostMessage,
     NoChange,
     Plan,
+    PlanChunk,
     PlanFinished,
     PlanRequest,
     Resume,
+    RobotEvent,
+    Stop,
     Stopped,
+    Telemetry,
     to_payload,
 )
 from mazebot_lab.logs.loader import require_mazebot_log
@@ -56,60 +67,81 @@ RUNS = {
 }
 
 
-def frame_bytes(body: bytes, check: int | None = None, end: bytes = b"\n") -> bytes:
-    value = checksum(body) if check is None else check
-    return b"$" + body + b"*" + f"{value:02X}".encode() + end
+def frame_bytes(seq: int, kind: int, payload: bytes, length: int | None = None) -> bytes:
+    """A frame built by hand: any type, payload and LEN, with a right CRC."""
+    body = bytes([len(payload) if length is None else length, seq, kind]) + payload
+    return cobs_encode(body + crc16(body).to_bytes(2, "little")) + b"\x00"
 
 
+TELEMETRY = Telemetry(
+    513, (2000, 48, 61, 0), (-12, -301, 400), 123456, -5, 2, -1, -1, 255, 120, 50, 1, 0, -32768,
+    32767, 1
+)  # fmt: skip
+GOOD = encode(3, NoChange(7))
 LINK_CASES: list[bytes] = [
-    encode(Plan(7, (0, 1, 2, 0, 3, 0, 4))),
-    encode(Plan(65535, (4,) * 286)),
-    encode(NoChange(0)),
-    encode(Resume()),
-    encode(PlanRequest(3, 65535)),
-    encode(PlanFinished(1, 2, "stop")),
-    encode(PlanFinished(1, 2, "actions_ran_out")),
-    encode(Stopped("front_stop")),
-    frame_bytes(b"N,12", end=b"\r\n"),
-    b"noise" + encode(Resume()) + b"tail",
-    frame_bytes(b"P,0," + b"0" * 291),  # a longer plan than one frame can carry from a host
-    frame_bytes(b"P,0," + b"0" * 292),  # oversize
-    frame_bytes(b"N,12").lower(),  # lower-case checksum and kind
-    frame_bytes(b"N,12", check=0),
-    b"$N,12\n",
-    b"$N,1" + encode(Resume()),  # truncated by the next '$'
-    frame_bytes(b"N,012"),  # leading zero
-    frame_bytes(b"N,65536"),
-    frame_bytes(b"N,-1"),
-    frame_bytes(b"N,1,2"),
-    frame_bytes(b"P,1,"),
-    frame_bytes(b"P,1,0125"),  # 5 is no action code
-    frame_bytes(b"P,1,01,"),
-    frame_bytes(b"R,"),
-    frame_bytes(b"RR"),
-    frame_bytes(b""),
-    frame_bytes(b"F,1,2,Z"),
-    frame_bytes(b"F,1,2,SE"),
-    frame_bytes(b"X,G"),
-    frame_bytes(b"Q,1"),
-    frame_bytes(b",1"),
-    b"$*\n",
-    b"$" + bytes(range(0x80, 0x90)) + b"*00\n",
-    b"\x00\xff$\r\n",
+    encode(1, Hello()),
+    encode(2, PlanChunk(7, 7, 0, (0, 1, 2, 0, 3, 0, 4))),
+    encode(255, PlanChunk(65535, 286, 256, (4,) * 30)),
+    encode(9, PlanChunk(1, 40, 32, (1, 2, 3, 4, 0, 1, 2, 3))),
+    GOOD,
+    encode(4, Resume()),
+    encode(5, Stop()),
+    encode(0, Ack(3, 0)),
+    encode(0, Ack(255, 2)),
+    encode(0, Heartbeat()),
+    encode(0, HelloReply(1, 1, 0, 0xDEADBEEF, 286)),
+    encode(9, PlanRequest(7, 3)),
+    encode(10, PlanFinished(7, 6, "stop")),
+    encode(11, PlanFinished(1, 2, "actions_ran_out")),
+    encode(12, Stopped("front_stop")),
+    encode(0, TELEMETRY),
+    encode(0, RobotEvent(0, (1, -300, 20, 30, 31))),
+    encode(0, RobotEvent(102, ())),
+    b"\x00\x00" + encode(1, Resume()) + b"\x00",  # empty frames around one
+    GOOD[:-3] + b"\x00",  # bytes lost inside a COBS block
+    b"\x02\x01\x00",  # short
+    b"\x07" * 60 + b"\x00" + GOOD,  # oversize, then a good frame
+    frame_bytes(3, 0x03, bytes([7, 0]), length=3),  # LEN one too many
+    GOOD[:-2] + bytes([GOOD[-2] ^ 1]) + b"\x00",  # CRC
+    frame_bytes(1, 0x7F, b""),  # unknown type
+    frame_bytes(1, 0x03, b"\x07"),  # no_change one byte short
+    frame_bytes(1, 0x01, b""),  # hello without its version
+    frame_bytes(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 2, 0x50])),  # action code 5
+    frame_bytes(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 1, 0x10])),  # an odd count's spare nibble
+    frame_bytes(1, 0x02, bytes([7, 0, 1, 0, 0, 0, 2, 0x10])),  # runs past its total
+    frame_bytes(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 0])),  # no codes
+    frame_bytes(1, 0x02, bytes([7, 0, 99, 0, 0, 0, 33]) + bytes(17)),  # 33 codes
+    frame_bytes(1, 0x02, bytes([7, 0, 7, 0, 0, 0, 2])),  # its codes missing
+    frame_bytes(1, 0x04, b"\x00"),  # resume with a payload
+    frame_bytes(0, 0x10, bytes([1, 3])),  # ack status 3
+    frame_bytes(0, 0x83, bytes([7, 0, 6, 0, 2])),  # finish reason 2
+    frame_bytes(0, 0x84, b"\x01"),  # stop reason 1
+    frame_bytes(0, 0x85, bytes(36)),  # telemetry one byte short
+    frame_bytes(0, 0x85, bytes(31) + b"\x04" + bytes(5)),  # telemetry with a bad dirs byte
+    frame_bytes(0, 0x86, bytes([1, 6]) + bytes(24)),  # six event arguments
+    frame_bytes(0, 0x86, bytes([1, 2]) + bytes(4)),  # two arguments announced, one given
+    bytes(range(1, 200)) + b"\x00",  # noise, oversize
+    b"\xff" * 10 + b"\x00",  # a code byte past the end
 ]
 
 
 def link_frames() -> list[dict[str, Any]]:
     cases = []
     for data in LINK_CASES:
+        framing = FrameDecoder()
+        raw = framing.feed_raw(data)
         decoder = Decoder()
-        messages = decoder.feed(data)
+        frames = decoder.feed(data)
         cases.append(
             {
                 "bytes_hex": data.hex(),
-                "messages": [{"kind": m.kind, **to_payload(m)} for m in messages],
+                "frames": [
+                    {"seq": r.seq, "type": r.type, "payload_hex": r.payload.hex()} for r in raw
+                ],
+                "messages": [
+                    {"seq": f.seq, "kind": f.message.kind, **to_payload(f.message)} for f in frames
+                ],
                 "dropped": dict(sorted(decoder.dropped.items())),
-                "skipped_bytes": decoder.skipped_bytes,
             }
         )
     return cases
@@ -168,8 +200,10 @@ def random_inputs(
     return ticks
 
 
-def main() -> None:
+def main(argv: list[str]) -> None:
     (HERE / "link_frames.json").write_text(json.dumps(link_frames(), indent=1) + "\n")
+    if argv == ["link"]:
+        return
     with tempfile.TemporaryDirectory() as tmp:
         scenarios = [recorded(name, overrides, Path(tmp)) for name, overrides in RUNS.items()]
     base = params_from_fields(scenarios[0]["params"])
@@ -186,4 +220,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])
