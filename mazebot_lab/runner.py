@@ -160,10 +160,10 @@ def drive(
     observer: Observer | None = None,
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
-    if cfg.backend.name != "sim":
+    if cfg.backend.name not in ("sim", "serial"):
         raise BadInputError(
-            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "
-            "(or dry_run=true to plan only)"
+            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim and "
+            "backend=serial can (or dry_run=true to plan only)"
         )
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
 
@@ -182,12 +182,22 @@ def drive(
         recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
     try:
         with install_signal_close(recorder):
-            result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
+            if cfg.backend.name == "serial":
+                from mazebot_lab.backends.serial import drive_serial
+
+                run = drive_serial(maze, cfg, task, planner, tables, rng, recorder)
+            else:
+                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
     finally:
         if recorder is not None:
             recorder.close()
         if live is not None:
             live.close()
+    if cfg.backend.name == "serial":
+        from mazebot_lab.backends.serial import fill_summary
+
+        fill_summary(summary, run, maze, task, run_dir, cfg.seed)
+        return
     summary.outcome = result.outcome
     summary.reached_target = result.outcome == "reached_target"
     summary.collisions = result.collisions

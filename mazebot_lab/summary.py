@@ -17,6 +17,9 @@ OUTCOMES = (
     "lost",
     "invalid_plan",
     "planned",
+    "disconnected",  # backend=serial: the robot's port went away mid-run
+    "link_silent",  # backend=serial: no word from the robot, or its watchdog stopped it
+    "robot_reset",  # backend=serial: the robot restarted more often than allowed
     "interrupted",  # stopped by SIGINT or SIGTERM; sim_time_s and frames say how far it got
     "error",  # a sweep job with bad input or an internal fault (see `error`)
     "unknown",  # a replayed log that does not record how its run ended (truncated)

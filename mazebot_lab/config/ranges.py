@@ -115,6 +115,12 @@ RANGES: dict[str, Range] = {
     "backend.link.latency_s": NON_NEGATIVE,
     "backend.link.loss_rate": FRACTION,
     "backend.baudrate": AT_LEAST_ONE,
+    "backend.connect_timeout_s": POSITIVE,
+    "backend.connect_attempts": AT_LEAST_ONE,
+    "backend.retry_delay_s": NON_NEGATIVE,
+    "backend.silence_timeout_s": POSITIVE,
+    "backend.max_robot_resets": NON_NEGATIVE,
+    "backend.standin_speed": POSITIVE,
 }
 
 

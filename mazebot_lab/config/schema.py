@@ -493,6 +493,21 @@ class BackendConfig:
     log_epoch: str = "2026-01-01T00:00:00Z"
     live_port: int = 8765  # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)
     live_speed: float = 1.0  # live=true: sim seconds per wall second (0: as fast as it runs)
+    # backend=serial (docs/real_robot.md): port is a device path or a pyserial URL (loop://,
+    # socket://HOST:PORT). Opening is tried connect_attempts times, retry_delay_s apart; each
+    # handshake attempt waits connect_timeout_s for the robot's reply.
+    connect_timeout_s: float = 5.0
+    connect_attempts: int = 3
+    retry_delay_s: float = 1.0
+    # Nothing from the robot for this long: the host sends a stop and the run ends link_silent.
+    silence_timeout_s: float = 2.0
+    # A robot that resets mid-run is handshaken again and replanned from the camera's cell,
+    # this many times; one more reset ends the run robot_reset.
+    max_robot_resets: int = 1
+    # The robot stand-in (sim world + onboard controller + the robot's link end) on a local
+    # socket:// in place of the robot, with the simulated camera as the pose source.
+    standin: bool = False
+    standin_speed: float = 1.0  # the stand-in's and the host's clock, times real time
 
 
 # --------------------------------------------------------------------------- console

@@ -1,0 +1,91 @@
+"""Where the host gets the robot's pose from: ``latest(t_s)``, the camera's newest reading.
+
+A run on the robot (``backend=serial``) answers plan requests with the pose its pose source
+reports: the real overhead camera (``camera.source=device:N`` or a video file), or, with the
+robot simulated (the stand-in, simavr), the simulated camera watching the simulated world.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from typing import Protocol
+
+import numpy as np
+
+from mazebot_lab.config.schema import CameraConfig
+from mazebot_lab.errors import BadInputError, ConfigError
+from mazebot_lab.geometry import Pose
+from mazebot_lab.sim.camera import CameraReading, observe
+
+
+class PoseSource(Protocol):
+    """The robot's pose as the host sees it."""
+
+    def latest(self, t_s: float) -> CameraReading | None:
+        """The newest reading taken since the previous call, or None when there is none."""
+        ...
+
+
+class SimulatedPoseSource:
+    """The simulated camera on a simulated world: the true pose plus the camera's noise,
+    one reading per camera period of the caller's clock (``sensors.camera``).
+
+    ``truth`` returns the world's current true pose; it may be called from another thread
+    than the one stepping the world (the stand-in's), so it must return a snapshot.
+    """
+
+    def __init__(
+        self, truth: Callable[[], Pose], cfg: CameraConfig, rng: np.random.Generator
+    ) -> None:
+        if not cfg.rate_hz > 0:
+            raise ConfigError(f"sensors.camera.rate_hz {cfg.rate_hz} must be positive")
+        self._truth = truth
+        self._cfg = cfg
+        self._rng = rng
+        self._period_s = 1.0 / cfg.rate_hz
+        self._next_s: float | None = None
+
+    def latest(self, t_s: float) -> CameraReading | None:
+        if self._next_s is not None and t_s < self._next_s:
+            return None
+        if self._next_s is None:
+            self._next_s = t_s
+        while self._next_s <= t_s:
+            self._next_s += self._period_s
+        return observe(self._truth(), t_s, self._cfg, self._rng)
+
+
+class PoseBoard:
+    """A pose one thread publishes and another reads (the stand-in's world -> the host)."""
+
+    def __init__(self, pose: Pose) -> None:
+        self._lock = threading.Lock()
+        self._pose = pose
+
+    def publish(self, pose: Pose) -> None:
+        with self._lock:
+            self._pose = pose
+
+    def read(self) -> Pose:
+        with self._lock:
+            return self._pose
+
+
+def camera_pose_source(source: str, maze_size: tuple[int, int]) -> PoseSource:
+    """The real camera's pose source for ``camera.source`` (``device:N`` or a video file)."""
+    if source == "sim":
+        raise BadInputError(
+            "backend=serial needs the robot's pose from the overhead camera: set "
+            "camera.source=device:N (or a video file), or backend.standin=true to drive "
+            "the simulated stand-in"
+        )
+    try:
+        from mazebot_lab.camera.live import LivePoseSource  # type: ignore[import-not-found]
+    except ImportError:
+        raise BadInputError(
+            f"camera.source={source!r}: this installation has no live camera pose source "
+            "(mazebot_lab.camera.live); backend=serial cannot see the robot"
+        ) from None
+    pose_source: PoseSource = LivePoseSource(source, maze_size)
+    return pose_source

@@ -1,0 +1,448 @@
+"""backend=serial: the port, the handshake, and whole runs against the robot stand-in (the
+simulated world, the onboard controller and the robot's end of the link on a socket://),
+with the link's faults: corrupted bytes, dropped frames, a hang-up, a host that stops
+answering, a robot that falls silent, a robot that restarts."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+from composed import compose_run
+from mazebot_lab.link.host_link import HostLink, HostTiming
+
+from mazebot_lab.backends.serial import (
+    RobotIdentity,
+    SerialResult,
+    SerialSession,
+    SessionSettings,
+    expected_identity,
+    identity_mismatch,
+    new_session,
+)
+from mazebot_lab.backends.serial_port import (
+    PortClosed,
+    PySerialPort,
+    SerialLinkError,
+    open_port,
+)
+from mazebot_lab.backends.standin import LinkFaults, RobotStandIn
+from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.errors import BadInputError
+from mazebot_lab.host.plan_server import PlanServer
+from mazebot_lab.host.pose_source import SimulatedPoseSource
+from mazebot_lab.host.route import RoutePlanner
+from mazebot_lab.host.task import Task, resolve_task
+from mazebot_lab.link.codec import encode
+from mazebot_lab.link.messages import PROTOCOL_VERSION, HelloReply
+from mazebot_lab.logs.loader import load_log
+from mazebot_lab.logs.recorder import Recorder
+from mazebot_lab.maze.load import load_maze
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.tables import ControlTables
+from mazebot_lab.runner import run
+
+REPO = Path(__file__).resolve().parents[1]
+SPEED = 8.0  # the stand-in's and the host's clock, times real time
+WALL_LIMIT_S = 60.0  # a test run that has not ended by then hangs: fail
+
+
+# --------------------------------------------------------------------------- the port
+
+
+def test_loop_url_opens_reads_nothing_then_what_was_written() -> None:
+    port = open_port("loop://", 9600, attempts=1, retry_delay_s=0.0)
+    assert port.read() == b""
+    port.write(b"\x01\x02\x00")
+    assert port.read() == b"\x01\x02\x00"
+    port.close()
+    with pytest.raises(PortClosed):
+        port.read()
+
+
+def test_a_missing_device_is_tried_again_then_named_in_one_line() -> None:
+    sleeps: list[float] = []
+    with pytest.raises(SerialLinkError) as error:
+        open_port("/dev/no-such-robot", 9600, attempts=3, retry_delay_s=0.5, sleep=sleeps.append)
+    assert sleeps == [0.5, 0.5]
+    message = str(error.value)
+    assert "/dev/no-such-robot" in message and "3 attempts" in message
+    assert "\n" not in message
+
+
+def test_an_unknown_url_scheme_is_bad_input() -> None:
+    with pytest.raises(SerialLinkError, match="nosuch://x"):
+        open_port("nosuch://x", 9600, attempts=2, retry_delay_s=0.0)
+
+
+def test_a_socket_that_closes_is_a_closed_port() -> None:
+    import socket
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(1)
+    port = open_port(f"socket://127.0.0.1:{server.getsockname()[1]}", 9600, 1, 0.0)
+    conn, _ = server.accept()
+    conn.sendall(b"abc")
+    deadline = time.monotonic() + 5
+    got = b""
+    while got != b"abc" and time.monotonic() < deadline:
+        got += port.read()
+    assert got == b"abc"
+    conn.close()
+    server.close()
+    with pytest.raises(PortClosed):
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline:
+            port.read()
+            time.sleep(0.01)
+
+
+# --------------------------------------------------------------------------- handshake
+
+
+def _reply(**changes: int) -> HelloReply:
+    fields = {
+        "protocol": PROTOCOL_VERSION,
+        "firmware_major": 1,
+        "firmware_minor": 0,
+        "tables_hash": 0x12345678,
+        "plan_capacity": 200,
+    }
+    fields.update(changes)
+    return HelloReply(**fields)
+
+
+EXPECTED = RobotIdentity(PROTOCOL_VERSION, (1, 0), 0x12345678)
+
+
+def test_identity_matches() -> None:
+    assert identity_mismatch(_reply(), EXPECTED) is None
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [
+        ({"tables_hash": 0x0BADF00D}, "tables hash 0x0badf00d differs from the host's 0x12345678"),
+        ({"firmware_minor": 3}, "firmware 1.3, the host expects 1.0"),
+        ({"protocol": PROTOCOL_VERSION + 1}, "link protocol"),
+    ],
+)
+def test_identity_mismatch_says_what_differs(change: dict[str, int], words: str) -> None:
+    message = identity_mismatch(_reply(**change), EXPECTED)
+    assert message is not None and words in message
+
+
+class ScriptedPort:
+    """A port whose incoming bytes the test supplies; it keeps what the host wrote."""
+
+    name = "scripted://"
+
+    def __init__(self) -> None:
+        self.incoming = bytearray()
+        self.written = bytearray()
+        self.closed = False
+
+    def read(self) -> bytes:
+        data, self.incoming = bytes(self.incoming), bytearray()
+        return data
+
+    def write(self, data: bytes) -> None:
+        self.written += data
+
+    def close(self) -> None:
+        self.closed = True
+
+
+@pytest.fixture(scope="module")
+def lab1() -> tuple[RunConfig, Maze, Task, ControlTables]:
+    cfg = compose_run(["maze=lab1", "backend=serial", "backend.port=null"])
+    maze = load_maze(cfg.maze, REPO)
+    return (
+        cfg,
+        maze,
+        resolve_task(maze, cfg.maze, cfg.task),
+        ControlTables.from_config(cfg.controller),
+    )
+
+
+def _session(
+    setup: tuple[RunConfig, Maze, Task, ControlTables],
+    port: object,
+    expected: RobotIdentity,
+    settings: SessionSettings | None = None,
+) -> SerialSession:
+    cfg, maze, task, _ = setup
+    planner = RoutePlanner(maze, cfg.planner, REPO)
+    server = PlanServer(planner, task.target)
+    pose = SimulatedPoseSource(
+        lambda: _start_pose(task), cfg.sensors.camera, np.random.default_rng(0)
+    )
+    return SerialSession(
+        port,  # type: ignore[arg-type]
+        HostLink(HostTiming()),
+        server,
+        task,
+        pose,
+        expected,
+        settings or SessionSettings(connect_timeout_s=1.0, connect_attempts=2),
+    )
+
+
+def _start_pose(task: Task) -> object:
+    from mazebot_lab.geometry import Pose, cell_centre_m
+
+    x, y = cell_centre_m(task.start)
+    return Pose(x, y, task.heading.theta_rad)
+
+
+def test_a_robot_with_other_tables_is_refused_naming_both_hashes(lab1) -> None:  # type: ignore[no-untyped-def]
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    assert session.step(0.0)
+    assert port.written  # the hello went out
+    port.incoming += encode(0, _reply(tables_hash=0xDEADBEEF))
+    with pytest.raises(SerialLinkError, match="0xdeadbeef differs from the host's 0x12345678"):
+        session.step(0.1)
+
+
+def test_the_plan_goes_out_after_a_matching_handshake(lab1) -> None:  # type: ignore[no-untyped-def]
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    session.step(0.0)
+    port.written.clear()
+    port.incoming += encode(0, _reply())
+    session.step(0.1)
+    assert session.state == "running"
+    assert session.server.plans  # the first plan, now on its way as chunks
+    assert len(port.written) > 0
+
+
+def test_no_handshake_reply_is_retried_then_a_one_line_error(lab1) -> None:  # type: ignore[no-untyped-def]
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    t = 0.0
+    with pytest.raises(SerialLinkError, match=r"no handshake reply .*\(2 attempts of 1.0 s\)"):
+        while t < 10:
+            session.step(t)
+            t += 0.05
+    assert 1.9 < t < 2.2
+
+
+def test_loop_url_hears_only_itself_and_fails_the_handshake(lab1) -> None:  # type: ignore[no-untyped-def]
+    port = open_port("loop://", 9600, 1, 0.0)
+    session = _session(
+        lab1, port, EXPECTED, SessionSettings(connect_timeout_s=0.5, connect_attempts=1)
+    )
+    t = 0.0
+    with pytest.raises(SerialLinkError, match="no handshake reply from the robot on loop://"):
+        while t < 5:
+            session.step(t)
+            t += 0.05
+    assert session.link.counters["wrong_direction"] > 0  # its own hello came back
+
+
+# --------------------------------------------------------------------------- runs on the stand-in
+
+
+class Rig:
+    """A stand-in robot and the host's session on its socket://, on one scaled clock."""
+
+    def __init__(
+        self,
+        tmp_path: Path,
+        overrides: list[str],
+        faults: LinkFaults | None = None,
+        record: bool = True,
+    ) -> None:
+        self.cfg = compose_run(["backend=serial", "backend.port=null", *overrides])
+        cfg = self.cfg
+        self.maze = load_maze(cfg.maze, REPO)
+        self.task = resolve_task(self.maze, cfg.maze, cfg.task)
+        tables = ControlTables.from_config(cfg.controller)
+        planner = RoutePlanner(self.maze, cfg.planner, REPO)
+        expected = expected_identity(tables, cfg)
+        rng = np.random.default_rng(cfg.seed)
+        world_rng, camera_rng = rng.spawn(2)
+        self.standin = RobotStandIn(
+            self.maze, cfg, self.task, tables, expected.tables_hash, world_rng, SPEED, faults
+        ).start()
+        self.log = tmp_path / "run.mcap"
+        self.recorder = Recorder(self.log, {}) if record else None
+        if self.recorder is not None:
+            self.recorder.write_maze(self.maze)
+        self.port: PySerialPort = open_port(self.standin.url, 9600, 3, 0.1)
+        self.session = new_session(
+            cfg,
+            self.task,
+            planner,
+            self.port,
+            self.standin.pose_source(camera_rng),
+            expected,
+            self.recorder,
+        )
+        self._wall0 = time.monotonic()
+
+    def now(self) -> float:
+        return (time.monotonic() - self._wall0) * SPEED
+
+    def drive(
+        self, hook: Callable[[float, Rig], None] | None = None, after_s: float = 0.0
+    ) -> SerialResult:
+        """Step the session to its end; ``hook`` is called each pass; then let the
+        stand-in run ``after_s`` more (scaled) seconds, to see what the robot does."""
+        wall_end = time.monotonic() + WALL_LIMIT_S
+        try:
+            while self.session.step(self.now()):
+                assert time.monotonic() < wall_end, "the session did not end"
+                if hook is not None:
+                    hook(self.now(), self)
+                time.sleep(0.002)
+            end = time.monotonic() + after_s / SPEED
+            while time.monotonic() < end:
+                time.sleep(0.01)
+        finally:
+            self.standin.stop()
+            if self.recorder is not None:
+                self.recorder.close()
+            self.port.close()
+        assert self.standin.error is None, self.standin.error
+        return self.session.result
+
+    def truth_cell(self) -> tuple[int, int]:
+        from mazebot_lab.geometry import nearest_cell
+
+        pose = self.standin.sim.truth()
+        return nearest_cell(pose.x_m, pose.y_m)
+
+
+QUIET = ["backend.silence_timeout_s=6"]  # a loaded machine does not end a run by silence
+
+
+def test_a_lab_run_on_the_stand_in_reaches_its_target(tmp_path: Path) -> None:
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET])
+    result = rig.drive()
+    assert result.outcome == "reached_target", result.detail
+    assert result.final_cell == rig.task.target == rig.truth_cell()
+    assert result.frames > 100 and result.plan_requests > 0 and result.border_detections > 0
+    assert not rig.standin.sim.collisions
+    assert rig.session.link.counters["resends"] == 0  # a clean link needs none
+
+
+def test_a_run_through_the_cli_pipeline_keeps_the_sim_runs_topics(tmp_path: Path) -> None:
+    """runner.run with backend=serial backend.standin=true: the stand-in serves the port; the
+    log holds the simulated run's topics but the ground truth's."""
+    overrides = ["maze=lab3", f"backend.standin_speed={SPEED}", "backend.silence_timeout_s=6"]
+    cfg = compose_run(["backend=serial", "backend.port=null", "backend.standin=true", *overrides])
+    summary = run(cfg, tmp_path / "serial", REPO, show_maze=False)
+    assert summary.outcome == "reached_target", summary.reason
+    assert summary.extra["standin"]["final_cell"] == summary.target == summary.final_cell
+    assert summary.frames > 100 and summary.plan_requests and summary.planned_cells
+    sim_cfg = compose_run(["maze=lab3", "backend.max_sim_time_s=3"])
+    run(sim_cfg, tmp_path / "sim", REPO, show_maze=False)
+    serial_log = load_log(tmp_path / "serial" / "run.mcap")
+    sim_log = load_log(tmp_path / "sim" / "run.mcap")
+    truth_only = {"/truth/pose", "/scene/trail"}  # drawn from the true pose
+    assert set(sim_log) - truth_only <= set(serial_log)
+    assert not truth_only & set(serial_log)
+    for topic in (
+        "/sensors/reflectance",
+        "/sensors/magnetometer",
+        "/sensors/encoders",
+        "/control/state",
+    ):
+        assert list(serial_log[topic].columns) == list(sim_log[topic].columns), topic
+    assert (tmp_path / "serial" / "trajectory.png").is_file()
+
+
+def test_corrupted_bytes_and_dropped_frames_are_survived(tmp_path: Path) -> None:
+    faults = LinkFaults(corrupt_rate=0.002, drop_rate=0.05)
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET], faults)
+    result = rig.drive()
+    mangled = rig.standin.mangled
+    assert mangled["corrupted_bytes_to_host"] > 0 and mangled["dropped_frames_to_robot"] > 0
+    assert result.outcome == "reached_target", result.detail
+    assert result.final_cell == rig.task.target == rig.truth_cell()
+    assert result.link["resends"] > 0  # lost plan frames were sent again
+    assert result.link.get("crc", 0) + result.link.get("cobs", 0) > 0  # and bad ones dropped
+
+
+def test_a_hang_up_mid_run_ends_disconnected_and_the_robot_stops(tmp_path: Path) -> None:
+    def hang_up(t_s: float, rig: Rig) -> None:
+        if t_s > 6 and not rig.standin.hung_up:
+            rig.standin.hang_up()
+
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET])
+    result = rig.drive(hang_up, after_s=4)
+    assert result.outcome == "disconnected", result.detail
+    assert not rig.standin.moving and rig.standin.held_ticks > 0  # its watchdog held it
+    log = load_log(rig.log)
+    assert len(log["/sensors/reflectance"]) == result.frames > 20  # all received, kept
+    assert log["/events"]["type"].iloc[-1] == "run_end"
+
+
+def test_a_host_that_stops_answering_is_stopped_by_the_robots_watchdog(tmp_path: Path) -> None:
+    def go_quiet(t_s: float, rig: Rig) -> None:
+        if t_s > 6:
+            rig.port.write = lambda data: None  # type: ignore[method-assign]
+
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET])
+    result = rig.drive(go_quiet, after_s=1)
+    assert result.outcome == "link_silent", result.detail
+    assert "watchdog" in result.detail
+    assert not rig.standin.moving and rig.standin.held_ticks > 0
+    events = load_log(rig.log)["/events"]
+    assert "watchdog_stop" in set(events["type"])
+
+
+def test_a_robot_that_falls_silent_is_sent_a_stop(tmp_path: Path) -> None:
+    def mute(t_s: float, rig: Rig) -> None:
+        if t_s > 6:
+            rig.standin.mute = True
+
+    rig = Rig(tmp_path, ["maze=lab1", "backend.silence_timeout_s=2"])
+    result = rig.drive(mute, after_s=1)
+    assert result.outcome == "link_silent", result.detail
+    assert "nothing heard from the robot" in result.detail
+    assert not rig.standin.moving  # it heard the stop
+
+
+def test_a_robot_reset_is_handshaken_again_and_the_run_goes_on(tmp_path: Path) -> None:
+    def reset(t_s: float, rig: Rig) -> None:
+        if t_s > 6 and not rig.standin.resets:
+            rig.standin.reset_robot()
+
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET])
+    result = rig.drive(reset)
+    assert rig.standin.resets == 1
+    assert result.robot_resets == 1
+    assert result.outcome == "reached_target", result.detail
+    assert result.final_cell == rig.task.target == rig.truth_cell()
+    events = load_log(rig.log)["/events"]
+    assert "robot_reset" in set(events["type"])
+
+
+def test_one_reset_too_many_ends_the_run_robot_reset(tmp_path: Path) -> None:
+    def reset(t_s: float, rig: Rig) -> None:
+        if t_s > 6 and not rig.standin.resets:
+            rig.standin.reset_robot()
+
+    rig = Rig(tmp_path, ["maze=lab1", "backend.max_robot_resets=0", *QUIET])
+    result = rig.drive(reset, after_s=1)
+    assert result.outcome == "robot_reset", result.detail
+    assert not rig.standin.moving
+
+
+def test_the_serial_backend_without_a_port_is_a_one_line_error(tmp_path: Path) -> None:
+    cfg = compose_run(["backend=serial", "backend.port=null", "maze=lab1"])
+    with pytest.raises(SerialLinkError, match=r"backend\.port=/dev/rfcomm0"):
+        run(cfg, tmp_path, REPO, show_maze=False)
+
+
+def test_a_real_robot_run_needs_a_camera(tmp_path: Path) -> None:
+    cfg = compose_run(["backend=serial", "backend.port=loop://", "maze=lab1"])
+    with pytest.raises(BadInputError, match=r"camera\.source"):
+        run(cfg, tmp_path, REPO, show_maze=False)
