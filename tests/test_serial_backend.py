@@ -410,9 +410,12 @@ def test_a_robot_that_falls_silent_is_sent_a_stop(tmp_path: Path) -> None:
     assert not rig.standin.moving  # it heard the stop
 
 
-def test_a_robot_reset_is_handshaken_again_and_the_run_goes_on(tmp_path: Path) -> None:
+def test_a_robot_reset_at_a_cell_centre_is_handshaken_again_and_the_run_goes_on(
+    tmp_path: Path,
+) -> None:
     def reset(t_s: float, rig: Rig) -> None:
-        if t_s > 6 and not rig.standin.resets:
+        turning = rig.standin.last_operation == "change_orientation"
+        if t_s > 6 and turning and not rig.standin.resets:
             rig.standin.reset_robot()
 
     rig = Rig(tmp_path, ["maze=lab1", *QUIET])
@@ -422,7 +425,30 @@ def test_a_robot_reset_is_handshaken_again_and_the_run_goes_on(tmp_path: Path) -
     assert result.outcome == "reached_target", result.detail
     assert result.final_cell == rig.task.target == rig.truth_cell()
     events = load_log(rig.log)["/events"]
-    assert "robot_reset" in set(events["type"])
+    assert list(events["type"]).count("handshake") == 1  # the reset's reply is the answer
+    assert "robot_reset" in set(events["type"]) and result.replans >= 1
+
+
+def test_a_robot_reset_mid_corridor_ends_with_an_outcome_and_the_robot_standing(
+    tmp_path: Path,
+) -> None:
+    """Reset between two cells the fresh controller starts from where it stands, off the
+    centre: the run goes on from a new plan and ends however that goes, recorded."""
+
+    def reset(t_s: float, rig: Rig) -> None:
+        linear = rig.standin.last_operation in ("exit_cell", "enter_cell")
+        if t_s > 6 and linear and not rig.standin.resets:
+            rig.standin.reset_robot()
+
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET])
+    result = rig.drive(reset, after_s=1)
+    assert rig.standin.resets == 1 and result.robot_resets == 1
+    assert result.outcome in ("reached_target", "front_stop", "lost", "timeout"), result.detail
+    assert not rig.standin.moving
+    log = load_log(rig.log)
+    assert len(log["/sensors/reflectance"]) == result.frames
+    plans = log["/link"].query("kind == 'plan_chunk' and direction == 'host_to_robot'")
+    assert plans.index.max() > log["/events"].query("type == 'robot_reset'").index.min()
 
 
 def test_one_reset_too_many_ends_the_run_robot_reset(tmp_path: Path) -> None:

@@ -137,6 +137,7 @@ class RobotStandIn:
         self.hung_up = False
         self.error: str | None = None
         self.last_command: MotorCommand = STOP
+        self.last_operation = "idle"  # the controller's operation at the last tick
         self.held_ticks = 0  # ticks the robot's link held the motors (stop or watchdog)
         self.truth_log: list[Pose] = []
 
@@ -254,6 +255,7 @@ class RobotStandIn:
             if conn is not None and send:
                 conn = self._write(conn, send)
             self.last_command = command
+            self.last_operation = out.operation
             self._frame = self.sim.step_control(command)
             self.ticks += 1
             truth = self.sim.truth()
