@@ -642,7 +642,7 @@ def drive_serial(
                 "/dev/cu.HC-05-DevB, socket://HOST:PORT), or backend.standin=true"
             )
         url = backend.port
-        pose_source = camera_pose_source(cfg.camera.source, (maze.width, maze.height))
+        pose_source = camera_pose_source(cfg, maze)
     try:
         port = open_port(url, backend.baudrate, backend.connect_attempts, backend.retry_delay_s)
         if recorder is not None:
@@ -661,6 +661,7 @@ def drive_serial(
         finally:
             port.close()
     finally:
+        pose_source.close()
         if standin is not None:
             standin.stop()
     return SerialRun(result, None if standin is None else standin_report(standin))

@@ -13,9 +13,10 @@ from typing import Protocol
 
 import numpy as np
 
-from mazebot_lab.config.schema import CameraConfig
+from mazebot_lab.config.schema import CameraConfig, RunConfig
 from mazebot_lab.errors import BadInputError, ConfigError
 from mazebot_lab.geometry import Pose
+from mazebot_lab.maze.model import Maze
 from mazebot_lab.sim.camera import CameraReading, observe
 
 
@@ -24,6 +25,10 @@ class PoseSource(Protocol):
 
     def latest(self, t_s: float) -> CameraReading | None:
         """The newest reading taken since the previous call, or None when there is none."""
+        ...
+
+    def close(self) -> None:
+        """Release what it holds (a camera); a second call does nothing."""
         ...
 
 
@@ -55,6 +60,9 @@ class SimulatedPoseSource:
             self._next_s += self._period_s
         return observe(self._truth(), t_s, self._cfg, self._rng)
 
+    def close(self) -> None:
+        pass  # holds nothing
+
 
 class PoseBoard:
     """A pose one thread publishes and another reads (the stand-in's world -> the host)."""
@@ -72,8 +80,9 @@ class PoseBoard:
             return self._pose
 
 
-def camera_pose_source(source: str, maze_size: tuple[int, int]) -> PoseSource:
+def camera_pose_source(cfg: RunConfig, maze: Maze) -> PoseSource:
     """The real camera's pose source for ``camera.source`` (``device:N`` or a video file)."""
+    source = cfg.camera.source
     if source == "sim":
         raise BadInputError(
             "backend=serial needs the robot's pose from the overhead camera: set "
@@ -87,5 +96,5 @@ def camera_pose_source(source: str, maze_size: tuple[int, int]) -> PoseSource:
             f"camera.source={source!r}: this installation has no live camera pose source "
             "(mazebot_lab.camera.live); backend=serial cannot see the robot"
         ) from None
-    pose_source: PoseSource = LivePoseSource(source, maze_size)
+    pose_source: PoseSource = LivePoseSource.from_config(cfg, maze)
     return pose_source
