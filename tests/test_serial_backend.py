@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from composed import compose_run
-from mazebot_lab.link.host_link import HostLink, HostTiming
 
 from mazebot_lab.backends.serial import (
     RobotIdentity,
@@ -22,6 +21,7 @@ from mazebot_lab.backends.serial import (
     expected_identity,
     identity_mismatch,
     new_session,
+    run_session,
 )
 from mazebot_lab.backends.serial_port import (
     PortClosed,
@@ -37,6 +37,7 @@ from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.link.codec import encode
+from mazebot_lab.link.host_link import HostLink, HostTiming
 from mazebot_lab.link.messages import PROTOCOL_VERSION, HelloReply
 from mazebot_lab.logs.loader import load_log
 from mazebot_lab.logs.recorder import Recorder
@@ -460,6 +461,35 @@ def test_one_reset_too_many_ends_the_run_robot_reset(tmp_path: Path) -> None:
     result = rig.drive(reset, after_s=1)
     assert result.outcome == "robot_reset", result.detail
     assert not rig.standin.moving
+
+
+def test_an_interrupted_run_stops_the_robot_past_what_is_in_flight(tmp_path: Path) -> None:
+    def interrupt(t_s: float, rig: Rig) -> None:
+        if t_s > 6 and rig.standin.moving:
+            rig.session.abort(rig.now())
+
+    rig = Rig(tmp_path, ["maze=lab1", *QUIET])
+    result = rig.drive(interrupt, after_s=0.5)  # well inside the robot's 2 s watchdog
+    assert result.outcome == "interrupted"
+    assert not rig.standin.moving and rig.standin.robot_link.counters["frames_in"] > 0
+
+
+def test_a_stand_in_with_other_tables_is_refused_end_to_end(tmp_path: Path) -> None:
+    cfg = compose_run(["backend=serial", "backend.port=null", "maze=lab1"])
+    maze = load_maze(cfg.maze, REPO)
+    task = resolve_task(maze, cfg.maze, cfg.task)
+    tables = ControlTables.from_config(cfg.controller)
+    expected = expected_identity(tables, cfg)
+    other = expected.tables_hash ^ 0x1
+    rng = np.random.default_rng(0)
+    with RobotStandIn(maze, cfg, task, tables, other, rng, SPEED) as standin:
+        port = open_port(standin.url, 9600, 3, 0.1)
+        planner = RoutePlanner(maze, cfg.planner, REPO)
+        session = new_session(cfg, task, planner, port, standin.pose_source(rng), expected, None)
+        wall0 = time.monotonic()
+        with pytest.raises(SerialLinkError, match=f"0x{other:08x} differs from the host's"):
+            run_session(session, clock=lambda: (time.monotonic() - wall0) * SPEED)
+        assert not standin.moving and not session.server.plans  # no plan went down
 
 
 def test_the_serial_backend_without_a_port_is_a_one_line_error(tmp_path: Path) -> None:

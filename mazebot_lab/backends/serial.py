@@ -25,9 +25,9 @@ answer the handshake is a ``SerialLinkError`` (exit status 2), naming what diffe
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import logging
-import math
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -46,6 +46,7 @@ from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.pose_source import PoseSource, camera_pose_source
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
+from mazebot_lab.link.codec import encode
 from mazebot_lab.link.host_link import HostLink, HostTiming
 from mazebot_lab.link.messages import (
     LINK_EVENTS,
@@ -82,7 +83,8 @@ TICK_MODULUS = 65536
 # A telemetry tick this far below the previous one is a restart, not a wrap of the counter.
 TICK_WRAP_SLACK = 1024
 HELLO_ECHO_S = 1.0  # a second handshake reply this soon after the first is no restart
-STOP_GRACE_S = 2.0  # after the end: how long to wait for the stop's acknowledgement
+STOP_GRACE_S = 2.0
+ABORT_SEQS = (254, 255)  # after the end: how long to wait for the stop's acknowledgement
 
 
 @dataclass(frozen=True)
@@ -504,6 +506,21 @@ class SerialSession:
             self._counters["stop_unacknowledged"] += 1
         self._close(rel_s)
 
+    def abort(self, t_s: float) -> None:
+        """Stop the robot now and close, recording nothing more (the run was interrupted
+        and its log is closed): one stop frame, written at once, best effort."""
+        if self.state == "done":
+            return
+        self.recorder = None
+        rel_s = t_s - (self._t0_s if self._t0_s is not None else t_s)
+        if self.result.outcome == "timeout" and self.state != "stopping":
+            self.result.outcome, self.result.detail = "interrupted", "stopped by a signal"
+        # Past whatever the link has in flight: two stops with the top two sequence numbers,
+        # so that at least one differs from the last the robot took (a repeat is dropped).
+        with contextlib.suppress(PortClosed):
+            self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
+        self._close(rel_s)
+
     def _close(self, rel_s: float) -> None:
         self.state = "done"
         result = self.result
@@ -528,22 +545,21 @@ def run_session(
     """Step ``session`` on ``clock`` until it is over (the real robot's wall clock)."""
     progress_every_s = 5.0
     next_progress = clock() + progress_every_s
-    while session.step(clock()):
-        sleep(period_s)
-        now = clock()
-        if now >= next_progress:
-            next_progress = now + progress_every_s
-            progress_log.info(
-                "  ... %s, camera cell %s, %d frames",
-                session.state,
-                list(
-                    session.result.final_cell
-                    or nearest_cell(session.camera.x_m, session.camera.y_m)
-                ),
-                session.result.frames,
-            )
-    if not math.isfinite(session.result.duration_s):
-        session.result.duration_s = 0.0
+    try:
+        while session.step(clock()):
+            sleep(period_s)
+            now = clock()
+            if now >= next_progress:
+                next_progress = now + progress_every_s
+                progress_log.info(
+                    "  ... %s, camera cell %s, %d frames",
+                    session.state,
+                    list(nearest_cell(session.camera.x_m, session.camera.y_m)),
+                    session.result.frames,
+                )
+    except BaseException:  # a signal (the log is closed) or a fault: stop the robot first
+        session.abort(clock())
+        raise
     return session.result
 
 
