@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable
 from typing import Protocol
 
-import serial
+import serial  # type: ignore[import-untyped]
 
 from mazebot_lab.errors import BadInputError
 
