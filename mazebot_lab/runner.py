@@ -160,10 +160,10 @@ def drive(
     observer: Observer | None = None,
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
-    if cfg.backend.name not in ("sim", "simavr"):
+    if cfg.backend.name not in ("sim", "serial", "simavr"):
         raise BadInputError(
-            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "
-            "(or dry_run=true to plan only)"
+            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim, "
+            "backend=serial and backend=simavr can (or dry_run=true to plan only)"
         )
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
 
@@ -185,12 +185,22 @@ def drive(
         recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
     try:
         with install_signal_close(recorder):
-            result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
+            if cfg.backend.name == "serial":
+                from mazebot_lab.backends.serial import drive_serial
+
+                run = drive_serial(maze, cfg, task, planner, tables, rng, recorder)
+            else:
+                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
     finally:
         if recorder is not None:
             recorder.close()
         if live is not None:
             live.close()
+    if cfg.backend.name == "serial":
+        from mazebot_lab.backends.serial import fill_summary
+
+        fill_summary(summary, run, maze, task, run_dir, cfg.seed)
+        return
     if cfg.backend.name == "simavr":  # the firmware's .elf ran the controller, on the AVR
         summary.implementation = "firmware"
         summary.extra["controller_on"] = "simavr atmega328p"

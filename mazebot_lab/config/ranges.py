@@ -123,6 +123,12 @@ RANGES: dict[str, Range] = {
     "backend.link.resend_s": Range(0.0, 65.0, low_open=True),
     "backend.link.max_resends": Range(0.0, 255.0),
     "backend.baudrate": AT_LEAST_ONE,
+    "backend.connect_timeout_s": POSITIVE,
+    "backend.connect_attempts": AT_LEAST_ONE,
+    "backend.retry_delay_s": NON_NEGATIVE,
+    "backend.silence_timeout_s": POSITIVE,
+    "backend.max_robot_resets": NON_NEGATIVE,
+    "backend.standin_speed": POSITIVE,
 }
 
 
