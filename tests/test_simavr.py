@@ -18,6 +18,7 @@ import pytest
 from composed import compose_run
 
 from mazebot_lab.backends import simavr_harness
+from mazebot_lab.backends.serial import expected_identity
 from mazebot_lab.backends.simavr import (
     FRAME_SYMBOL,
     OUTPUT_SYMBOL,
@@ -34,9 +35,10 @@ from mazebot_lab.backends.simavr_harness import (
     unavailable_reason,
 )
 from mazebot_lab.config.build import one_line
-from mazebot_lab.link import codec
-from mazebot_lab.link.messages import Plan
+from mazebot_lab.link.host_link import HostLink, HostTiming
+from mazebot_lab.link.messages import Plan, Telemetry
 from mazebot_lab.logs.loader import load_log
+from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.runner import run
 
 REASON = unavailable_reason()
@@ -106,7 +108,7 @@ def test_the_struct_layouts_match_the_avr_build(firmware: tuple[Path, Path]) -> 
     sizes = {line.split()[-1]: int(line.split()[1], 16) for line in listing.splitlines()
              if len(line.split()) == 4}  # fmt: skip
     assert sizes[FRAME_SYMBOL] == ctypes.sizeof(AvrFrame) == 22
-    assert sizes[OUTPUT_SYMBOL] == ctypes.sizeof(AvrOutput) == 242
+    assert sizes[OUTPUT_SYMBOL] == ctypes.sizeof(AvrOutput) == 246
 
 
 @needs_simavr
@@ -185,17 +187,50 @@ def test_the_encoder_edges_follow_the_wheels_travel(probe: Probe) -> None:
     assert probe.frames[-1][1].enc_left >= 29 and probe.frames[-1][1].enc_right >= 11
 
 
+class Host:
+    """The host end of the link (HostLink) on the harness's UART, stepped every 5 ms."""
+
+    def __init__(self, probe: Probe) -> None:
+        self.probe = probe
+        self.link = HostLink(HostTiming())
+        self.t_s = 0.0
+        self.messages: list[object] = []
+        self.last_sent_s = 0.0  # when the host last wrote bytes
+        self.link.connect(0.0)
+
+    def run_s(self, seconds: float, answer: bool = True) -> None:
+        for _ in range(round(seconds / 0.005)):
+            self.probe.run_s(0.005)
+            self.t_s += 0.005
+            data = self.probe.harness.uart_read()
+            if answer:
+                self.messages += self.link.feed(data, self.t_s)
+                sent = self.link.poll(self.t_s)
+                if sent:
+                    self.probe.harness.uart_write(sent)
+                    self.last_sent_s = self.t_s
+
+
 @needs_simavr
-def test_a_plan_over_the_uart_drives_the_motor_pins(probe: Probe) -> None:
-    """The plan's bytes reach the firmware at 9600 baud; its first command shows on the
-    PWM (timer 1, pins 9 and 10) and direction pins (12, 13)."""
+def test_the_handshake_and_a_plan_over_the_uart_drive_the_motor_pins(probe: Probe) -> None:
+    """The host's bytes reach the firmware at 9600 baud; it answers the handshake with the
+    config's tables hash, takes the plan, and its command shows on the PWM (timer 1, pins 9
+    and 10) and direction pins (12, 13)."""
+    cfg = compose_run(["maze=lab1"])
     harness = probe.harness
     harness.on_qtr(lambda _cycle, emitters: (2000.0, 2000.0, 60.0, 60.0))
-    probe.run_s(0.2)
-    harness.uart_write(codec.encode(Plan(3, (0, 0, 4))))
+    probe.run_s(0.1)  # the firmware boots
+    host = Host(probe)
+    host.run_s(0.5)
+    reply = host.link.hello
+    assert reply is not None, "no handshake reply"
+    expected = expected_identity(ControlTables.from_config(cfg.controller), cfg)
+    assert reply.tables_hash == expected.tables_hash
+    assert (reply.firmware_major, reply.firmware_minor) == expected.firmware
+    host.link.send(Plan(3, (0, 0, 4)), host.t_s)
     seen = []
     for _ in range(40):
-        probe.run_s(TICK_S)
+        host.run_s(TICK_S)
         seen.append(harness.motors())
     outputs = [tick_output(out) for _t, _frame, out in probe.frames]
     driving = [o for o in outputs if o.command.duty_left or o.command.duty_right]
@@ -203,6 +238,31 @@ def test_a_plan_over_the_uart_drives_the_motor_pins(probe: Probe) -> None:
     command = driving[0].command
     assert (command.duty_left, command.duty_right, command.dir_left, command.dir_right) in seen
     assert any(e.type == "plan_received" for o in outputs for e in o.events)
+    assert any(isinstance(m, Telemetry) for m in host.messages)
+
+
+@needs_simavr
+def test_a_host_that_falls_silent_has_the_firmware_stop_its_motors(probe: Probe) -> None:
+    """The firmware's watchdog (backend.link.watchdog_s, 2 s): the host stops answering
+    while the robot drives; 2 s after the host's last bytes (give or take a tick and the
+    bytes' time on the wire) the PWM pins read 0."""
+    harness = probe.harness
+    harness.on_qtr(lambda _cycle, emitters: (2000.0, 2000.0, 60.0, 60.0))
+    probe.run_s(0.1)
+    host = Host(probe)
+    host.run_s(0.5)
+    host.link.send(Plan(4, (0, 0, 0, 0, 0, 0, 4)), host.t_s)
+    host.run_s(0.5)
+    assert harness.motors()[:2] != (0, 0), "the firmware is not driving"
+    silent_from = host.last_sent_s
+    stopped_at = None
+    while host.t_s < silent_from + 3.0:
+        host.run_s(TICK_S, answer=False)
+        if harness.motors()[:2] == (0, 0):
+            stopped_at = host.t_s
+            break
+    assert stopped_at is not None, "the motors kept running with the host silent"
+    assert 2.0 - TICK_S <= stopped_at - silent_from <= 2.0 + 2 * TICK_S + 0.05
 
 
 def _run(tmp_path: Path, name: str, *overrides: str) -> tuple[dict[str, object], Path]:
@@ -213,12 +273,19 @@ def _run(tmp_path: Path, name: str, *overrides: str) -> tuple[dict[str, object],
 
 
 def operations(log: Path) -> list[tuple[str, int]]:
-    """The run's operations in order: (operation, action index), each run of ticks once."""
+    """The run's operations in order: (operation, action index), each run of ticks once, from
+    the first to the last that is not idle. (A robot on the link reports from the handshake
+    on, and the host stops recording once the run is over: the idle ticks before the plan and
+    after the stop are in a sim run's log only.)"""
     state = load_log(log, ["/control/state"])["/control/state"]
     ops: list[tuple[str, int]] = []
     for op, index in zip(state["operation"], state["action_index"], strict=True):
         if not ops or ops[-1] != (op, int(index)):
             ops.append((op, int(index)))
+    while ops and ops[0][0] == "idle":
+        ops.pop(0)
+    while ops and ops[-1][0] == "idle":
+        ops.pop()
     return ops
 
 
@@ -233,7 +300,9 @@ def cells(log: Path) -> list[tuple[int, int]]:
 
 
 def operation_starts_s(log: Path) -> list[float]:
+    """When each operation of ``operations`` was first recorded."""
     state = load_log(log, ["/control/state"])["/control/state"]
+    state = state[state["operation"] != "idle"]
     changed = (state["operation"] != state["operation"].shift()) | (
         state["action_index"] != state["action_index"].shift()
     )
@@ -250,9 +319,11 @@ def test_lab1_on_simavr_reaches_the_target_as_the_firmware_core_does_in_sim(
     assert avr["collisions"] == 0 and avr["final_cell"] == [3, 3]
     assert cells(avr_log) == cells(sim_log)
     assert operations(avr_log) == operations(sim_log)
-    # The same operations start at nearly the same times: the emulated robot's ticks fall
-    # a few ms after the sim's (its loop runs on its own clock) and its reads see the world
-    # up to one physics step earlier; over the run that shifts each start by under a second.
+    # The same operations start at nearly the same times. On simavr /control/state is the
+    # robot's telemetry as the host received it (thinned to the 9600 baud link: a tick that
+    # sends a plan request or an ack may send none, and a frame takes 46 ms on the wire),
+    # the emulated robot's ticks fall a few ms after the sim's (its loop runs on its own
+    # clock) and its reads see the world up to one physics step earlier.
     starts = zip(operation_starts_s(avr_log), operation_starts_s(sim_log), strict=True)
     shifts = [a - b for a, b in starts]
     assert max(abs(s) for s in shifts) < 1.0, shifts
@@ -274,7 +345,8 @@ def test_the_same_seed_gives_the_same_log_through_the_queues_and_the_pty(
     _, again_log = _run(tmp_path, "b", *overrides)
     _, pty_log = _run(tmp_path, "c", *overrides, "backend.uart=pty")
     a, b, c = _topics(first_log), _topics(again_log), _topics(pty_log)
-    assert len(a["/control/state"]) > 100 and len(a["/link"]) >= 2
+    assert len(a["/truth/pose"]) > 100 and len(a["/control/state"]) > 40
+    assert len(a["/link"]) > 40
     for topic, frame in a.items():
         pd.testing.assert_frame_equal(frame, b[topic])
         pd.testing.assert_frame_equal(frame, c[topic])

@@ -27,30 +27,24 @@ from __future__ import annotations
 
 import ctypes
 import logging
-import math
+import subprocess
 import time
+from pathlib import Path
 
 import numpy as np
 
-from mazebot_lab.backends.sim import DriveResult, Observer, TickView
-from mazebot_lab.backends.simavr_harness import F_CPU_HZ, Harness, harness_for
+from mazebot_lab.backends.serial import STOP_GRACE_S, expected_identity, new_session
+from mazebot_lab.backends.serial_port import PortClosed
+from mazebot_lab.backends.sim import DriveResult, Observer
+from mazebot_lab.backends.simavr_harness import F_CPU_HZ, Harness, build_firmware
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware.controller import NO_DECISION
-from mazebot_lab.geometry import Cell, nearest_cell
-from mazebot_lab.host.plan_server import PlanServer
+from mazebot_lab.geometry import nearest_cell
+from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
-from mazebot_lab.link import codec
-from mazebot_lab.link.messages import (
-    HostMessage,
-    PlanFinished,
-    PlanRequest,
-    Stopped,
-    to_payload,
-)
 from mazebot_lab.logs.recorder import Recorder
-from mazebot_lab.logs.topics import CAMERA_POSE
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.actions import DECISIONS
 from mazebot_lab.robot.events import ARITY, ControllerEvent, EventCode
@@ -59,7 +53,6 @@ from mazebot_lab.robot.operation import OPERATIONS
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
-from mazebot_lab.sim.camera import CameraReading, observe
 from mazebot_lab.sim.motors import MotorState, motor_steps
 from mazebot_lab.sim.simulator import Simulator
 
@@ -114,6 +107,7 @@ class AvrMessage(ctypes.LittleEndianStructure):
         ("action_index", ctypes.c_uint16),
         ("n_actions", ctypes.c_uint16),
         ("actions", ctypes.c_uint16),
+        ("packed", ctypes.c_uint8),
     ]
 
 
@@ -132,6 +126,24 @@ class AvrOutput(ctypes.LittleEndianStructure):
         ("events", AvrEvent * MAX_EVENTS),
         ("outbox", AvrMessage * MAX_OUTBOX),
     ]
+
+
+def check_layout(elf: Path) -> None:
+    """The firmware's frame and tick output are the sizes the mirrors above expect (avr-nm)."""
+    listing = subprocess.run(
+        ["avr-nm", "-S", str(elf)], capture_output=True, text=True, check=False
+    ).stdout
+    sizes = {}
+    for line in listing.splitlines():
+        fields = line.split()
+        if len(fields) == 4:
+            sizes[fields[3]] = int(fields[1], 16)
+    for symbol, mirror in ((FRAME_SYMBOL, AvrFrame), (OUTPUT_SYMBOL, AvrOutput)):
+        if sizes.get(symbol) != ctypes.sizeof(mirror):
+            raise RuntimeError(
+                f"the firmware's {symbol} is {sizes.get(symbol)} bytes, backend=simavr reads "
+                f"{ctypes.sizeof(mirror)}: mb_types.h changed (update backends/simavr.py)"
+            )
 
 
 def tick_output(out: AvrOutput) -> TickOutput:
@@ -162,6 +174,21 @@ def tick_output(out: AvrOutput) -> TickOutput:
     )
 
 
+def check_config(cfg: RunConfig) -> None:
+    """What backend=simavr cannot run, as one clear error before anything is built."""
+    if cfg.sensors.reflectance.mode != "on":
+        raise ConfigError(
+            f"backend=simavr drives the QTR lines with emitters-on readings only: "
+            f"sensors.reflectance.mode={cfg.sensors.reflectance.mode} is not supported"
+        )
+    cycles = F_CPU_HZ / cfg.backend.physics_rate_hz
+    if cycles != int(cycles) or cycles < 1:
+        raise ConfigError(
+            f"backend.physics_rate_hz {cfg.backend.physics_rate_hz} must divide the AVR's "
+            f"{F_CPU_HZ} Hz clock"
+        )
+
+
 class LockStep:
     """The simulated world and the emulated robot, advanced together one physics step at a time."""
 
@@ -173,17 +200,8 @@ class LockStep:
         harness: Harness,
         task: Task,
     ) -> None:
-        if cfg.sensors.reflectance.mode != "on":
-            raise ConfigError(
-                f"backend=simavr drives the QTR lines with emitters-on readings only: "
-                f"sensors.reflectance.mode={cfg.sensors.reflectance.mode} is not supported"
-            )
+        check_config(cfg)
         cycles = F_CPU_HZ / cfg.backend.physics_rate_hz
-        if cycles != int(cycles) or cycles < 1:
-            raise ConfigError(
-                f"backend.physics_rate_hz {cfg.backend.physics_rate_hz} must divide the AVR's "
-                f"{F_CPU_HZ} Hz clock"
-            )
         self.cfg = cfg
         self.rng = rng
         self.harness = harness
@@ -208,8 +226,6 @@ class LockStep:
         self._output_at = harness.symbol(OUTPUT_SYMBOL)
         self.ticks: list[tuple[SensorFrame, TickOutput]] = []
         self.command = MotorCommand(0, 0, 1, 1)
-        self._camera_frames = 1
-        self._camera: CameraReading | None = self.sim.camera()
 
     @property
     def t_s(self) -> float:
@@ -258,15 +274,6 @@ class LockStep:
         body.drive([left * self.share], [right * self.share], self.dt_s)
         self.motor = MotorState(left, right)
         self.steps += 1
-        due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
-        if due > self._camera_frames:
-            self._camera = observe(body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
-            self._camera_frames = due
-
-    def camera(self) -> CameraReading | None:
-        """The camera's newest frame if one was taken since the last call."""
-        reading, self._camera = self._camera, None
-        return reading
 
     def take_ticks(self) -> list[tuple[SensorFrame, TickOutput]]:
         ticks, self.ticks = self.ticks, []
@@ -274,19 +281,20 @@ class LockStep:
 
 
 class QueuePort:
-    """The firmware's UART in-process: what the host writes enters at the link's rate."""
-
-    path: str | None = None
+    """The firmware's UART in-process (the serial backend's ``Port``): what the host writes
+    enters the firmware at the link's rate; a read returns what the firmware sent."""
 
     def __init__(self, harness: Harness) -> None:
         self.harness = harness
+        self.name = "simavr:uart0"
+        self.path: str | None = None
+
+    def read(self) -> bytes:
+        return self.harness.uart_read()
 
     def write(self, data: bytes) -> None:
         if self.harness.uart_write(data) < len(data):
-            raise RuntimeError("the UART's input queue is full: the firmware takes no bytes")
-
-    def read_available(self) -> bytes:
-        return self.harness.uart_read()
+            raise PortClosed("the UART's input queue is full: the firmware takes no bytes")
 
     def close(self) -> None:
         pass
@@ -305,22 +313,25 @@ class PtyPort:
 
         self.harness = harness
         self.path = harness.open_pty()
+        self.name = self.path
         self.timeout_s = timeout_s
         self.port = serial.serial_for_url(self.path, baudrate=baudrate, timeout=timeout_s)
         self.written = 0
         self.taken = 0
 
     def write(self, data: bytes) -> None:
+        if not data:
+            return
         self.port.write(data)
         self.port.flush()
         self.written += len(data)
         deadline = time.perf_counter() + self.timeout_s
         while self.harness.pty_pump()[0] < self.written:
             if time.perf_counter() > deadline:
-                raise RuntimeError(f"the pty {self.path} did not pass the host's bytes on")
+                raise PortClosed(f"the pty {self.path} did not pass the host's bytes on")
             time.sleep(0.0001)
 
-    def read_available(self) -> bytes:
+    def read(self) -> bytes:
         sent = self.harness.pty_pump()[1]
         need = sent - self.taken
         if need <= 0:
@@ -328,7 +339,7 @@ class PtyPort:
         data = bytes(self.port.read(need))
         self.taken += len(data)
         if len(data) < need:
-            raise RuntimeError(
+            raise PortClosed(
                 f"the pty {self.path} passed {len(data)} of the firmware's {need} bytes"
             )
         return data
@@ -351,11 +362,25 @@ def drive_simavr(
     recorder: Recorder | None,
     observer: Observer | None = None,
 ) -> DriveResult:
-    """Run the firmware in simavr until the target is reached, or a stop, timeout or crash."""
-    del tables  # the firmware carries its tables: built from the same config (tables.h)
-    harness = harness_for(cfg)
+    """Run the firmware in simavr, the serial backend's session as its host, until the
+    session is over or the robot touches a wall."""
+    if observer is not None:
+        raise ConfigError("backend=simavr runs without a watcher (the console drives backend=sim)")
+    check_config(cfg)
+    library, elf = build_firmware(cfg)
+    check_layout(elf)
+    harness = Harness(library, elf)
     try:
-        return _drive(maze, cfg, task, planner, rng, recorder, observer, harness)
+        world = LockStep(maze, cfg, rng, harness, task)
+        port: QueuePort | PtyPort = (
+            PtyPort(harness, cfg.backend.baudrate)
+            if cfg.backend.uart == "pty"
+            else QueuePort(harness)
+        )
+        try:
+            return _drive(maze, cfg, task, planner, tables, rng, recorder, world, port)
+        finally:
+            port.close()
     finally:
         harness.close()
 
@@ -365,43 +390,14 @@ def _drive(
     cfg: RunConfig,
     task: Task,
     planner: RoutePlanner,
+    tables: ControlTables,
     rng: np.random.Generator,
     recorder: Recorder | None,
-    observer: Observer | None,
-    harness: Harness,
-) -> DriveResult:
-    world = LockStep(maze, cfg, rng, harness, task)
-    port: QueuePort | PtyPort = (
-        PtyPort(harness, cfg.backend.baudrate) if cfg.backend.uart == "pty" else QueuePort(harness)
-    )
-    try:
-        return _host(maze, cfg, task, planner, recorder, observer, world, port)
-    finally:
-        port.close()
-
-
-def _host(
-    maze: Maze,
-    cfg: RunConfig,
-    task: Task,
-    planner: RoutePlanner,
-    recorder: Recorder | None,
-    observer: Observer | None,
     world: LockStep,
     port: QueuePort | PtyPort,
 ) -> DriveResult:
-    """The host's side of the run: plans, answers and the outcome, through the UART's bytes."""
-    server = PlanServer(
-        planner,
-        task.target,
-        list(cfg.task.target_changes),
-        cell_tolerance_m=cfg.sensors.camera.cell_tolerance_m,
-    )
-    result = DriveResult("timeout", 0.0, task.start, 0, 0, 0)
-    decoder = codec.Decoder()
-    first = world.camera()
-    camera = first.pose if first is not None else world.sim.truth()
-    first_plan = server.first_plan(task.start, task.heading)
+    (camera_rng,) = rng.spawn(1)
+    pose_source = SimulatedPoseSource(world.sim.truth, cfg.sensors.camera, camera_rng)
     if recorder is not None:
         if port.path is not None:
             recorder.write_event(0, "uart", f"the firmware's UART is on {port.path}")
@@ -409,130 +405,67 @@ def _host(
         recorder.write_robot_model(
             (cfg.robot.body_length_m, cfg.robot.body_width_m, cfg.robot.body_height_m)
         )
-        recorder.write_event(0, "plan", f"initial plan {server.current.route.cells}")
-
-    def send(message: HostMessage | None, t_s: float) -> None:
-        if message is None:
-            return
-        port.write(codec.encode(message))
-        if recorder is not None:
-            recorder.write_link(_ns(t_s), "host_to_robot", message.kind, to_payload(message))
-
-    plan_sent = False
-    max_steps = round(cfg.backend.max_sim_time_s / world.dt_s)
+    session = new_session(
+        cfg, task, planner, port, pose_source, expected_identity(tables, cfg), recorder
+    )
+    result = DriveResult("timeout", 0.0, task.start, 0, 0, 0)
+    # The session's own limit ends the run at max_sim_time_s; then it waits for the stop's
+    # acknowledgement. This bound only guards against a session that never ends.
+    max_steps = round((cfg.backend.max_sim_time_s + 2 * STOP_GRACE_S) / world.dt_s)
     progress = RunProgress(cfg.backend.max_sim_time_s)
     wall_next = time.perf_counter() + PROGRESS_EVERY_S
-    n_collisions = 0
-    outcome: str | None = None
-    true_cell: Cell = task.start
+    started = False
+    collision: str | None = None
     for _step in range(max_steps):
         world.step()
         t_s = world.t_s
-        t_ns = _ns(t_s)
         truth = world.sim.truth()
-        true_cell = nearest_cell(truth.x_m, truth.y_m)
         for frame, out in world.take_ticks():
             tick_ns = _ns(frame.t_s)
-            result.frames += 1
             result.trajectory.append(truth)
             if recorder is not None:
-                recorder.write_frame(
-                    tick_ns, frame, (out.enc_left_since_reset, out.enc_right_since_reset)
-                )
-                recorder.write_control_state(
-                    tick_ns,
-                    out.operation,
-                    out.action_index,
-                    -1 if out.action_code is None else out.action_code,
-                    out.decision,
-                    out.command,
-                )
-                recorder.write_pose(tick_ns, truth, true_cell)
+                recorder.write_pose(tick_ns, truth, nearest_cell(truth.x_m, truth.y_m))
             for event in out.events:
                 if event.type == "border_detected":
                     result.borders.append(truth)
                     result.border_times_s.append(frame.t_s)
-                if recorder is not None:
-                    recorder.write_event(tick_ns, event.type, event.detail)
-            if observer is not None:
-                view = TickView(
-                    frame.t_s, truth, true_cell, frame, out, server.current, server.target,
-                    n_collisions,
-                )  # fmt: skip
-                picked = observer(view)
-                if picked is not None and picked != server.target:
-                    server.change_target(picked)
-                    if recorder is not None:
-                        recorder.write_event(tick_ns, "target_changed", str(list(picked)))
-            if not plan_sent:  # the firmware is up (its first tick ran): the plan goes down
-                send(first_plan, t_s)
-                plan_sent = True
-        seen = world.camera()
-        if seen is not None:
-            camera = seen.pose
-            if recorder is not None:
-                recorder.write_pose(_ns(seen.t_s), seen.pose, seen.cell, CAMERA_POSE, False)
-        server.update_target(t_s, true_cell)
-
-        for message in decoder.feed(port.read_available()):
-            if recorder is not None:
-                recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
-            if isinstance(message, PlanRequest):
-                result.plan_requests.append(truth)
-                before = server.replans
-                send(server.answer(message, camera), t_s)
-                if server.replans > before and recorder is not None:
-                    recorder.write_event(t_ns, "replan", server.current.reason)
-            elif isinstance(message, Stopped):
-                outcome, result.detail = "front_stop", "a front sensor read below the threshold"
-            elif isinstance(message, PlanFinished):
-                if true_cell == server.target and message.reason == "stop":
-                    outcome = "reached_target"
-                    if recorder is not None:
-                        recorder.write_event(t_ns, "target_reached", str(list(true_cell)))
-                elif server.replans >= cfg.task.max_replans:
-                    outcome = "lost"
-                    result.detail = f"stopped in {list(true_cell)} after {server.replans} replans"
-                else:
-                    plan = server.restart(camera, f"stopped in {list(true_cell)}, not at target")
-                    if recorder is not None:
-                        recorder.write_event(t_ns, "replan", server.current.reason)
-                    send(plan, t_s)
-            if server.failure is not None and outcome is None:
-                outcome, result.detail = "lost", server.failure
-        if outcome is None and server.replans > cfg.task.max_replans:
-            outcome = "lost"
-            result.detail = f"{server.replans} replans: the host cannot mend the disagreement"
-
+                elif event.type == "plan_request":
+                    result.plan_requests.append(truth)
+            started = True  # the firmware is up: its first tick ran
+        if started and not session.step(t_s):
+            break
         collisions = world.sim.collisions
-        if len(collisions) > n_collisions:
-            for hit in collisions[n_collisions:]:
+        if collisions and collision is None:
+            for hit in collisions:
                 result.collision_points.append((hit.x_m, hit.y_m))
                 if recorder is not None:
                     where = f"{hit.hit} at ({hit.x_m:.3f}, {hit.y_m:.3f}) m"
                     recorder.write_event(_ns(hit.t_s), "collision", where)
-            n_collisions = len(collisions)
-            if outcome is None:
-                hit = collisions[0]
-                outcome = "collision"
-                result.detail = f"hit a {hit.hit} at ({hit.x_m:.3f}, {hit.y_m:.3f}) m"
-        if outcome is not None:
-            break
-        progress.advance(t_s)
+            first = collisions[0]
+            collision = f"hit a {first.hit} at ({first.x_m:.3f}, {first.y_m:.3f}) m"
+            break  # as on the sim backend: the run ends at its first contact
+        progress.advance(min(t_s, cfg.backend.max_sim_time_s))
         if time.perf_counter() > wall_next:
             wall_next += PROGRESS_EVERY_S
-            progress_log.info("  ... sim %6.1f s, cell %s (simavr)", t_s, list(true_cell))
-
+            progress_log.info("  ... sim %6.1f s, %s (simavr)", t_s, session.state)
     progress.close()
     truth = world.sim.truth()
-    dropped = sum(decoder.dropped.values())
-    if dropped and recorder is not None:
-        recorder.write_event(_ns(world.t_s), "link_dropped", dict(decoder.dropped).__repr__())
-    result.outcome = outcome or "timeout"
+    outcome = session.result
+    result.outcome = "collision" if collision else outcome.outcome
+    result.detail = collision or outcome.detail
     result.sim_time_s = world.t_s
     result.final_cell = nearest_cell(truth.x_m, truth.y_m)
-    result.replans = server.replans
+    result.frames = outcome.frames
+    result.replans = outcome.replans
     result.collisions = len(world.sim.collisions)
-    result.plans = [p.route.cells for p in server.plans]
-    result.link_lost = dropped
+    result.plans = outcome.plans
+    result.link = {
+        **outcome.link,
+        "telemetry_frames": outcome.frames,
+        "telemetry_skipped_ticks": outcome.skipped_ticks,
+        "firmware_ticks": len(result.trajectory),
+        "robot_resets": outcome.robot_resets,
+        "uart_dropped": world.harness.counters()["uart_dropped"],
+        "camera_final_cell": None if outcome.final_cell is None else list(outcome.final_cell),
+    }
     return result
