@@ -326,7 +326,7 @@ def test_lab1_on_simavr_reaches_the_target_as_the_firmware_core_does_in_sim(
     # clock) and its reads see the world up to one physics step earlier.
     starts = zip(operation_starts_s(avr_log), operation_starts_s(sim_log), strict=True)
     shifts = [a - b for a, b in starts]
-    assert max(abs(s) for s in shifts) < 1.0, shifts
+    assert max(abs(s) for s in shifts) < 0.5, shifts  # measured: at most 0.35 s
     assert abs(float(avr["sim_time_s"]) - float(sim["sim_time_s"])) < 1.0  # type: ignore[arg-type]
 
 
