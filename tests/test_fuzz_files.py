@@ -15,8 +15,16 @@ from hypothesis import strategies as st
 
 from mazebot_lab.config.build import to_yaml
 from mazebot_lab.errors import BadInputError
-from mazebot_lab.link.codec import Decoder, encode
-from mazebot_lab.link.messages import NoChange, Plan, PlanFinished, PlanRequest, Resume, Stopped
+from mazebot_lab.link.codec import MAX_BODY, Decoder, encode
+from mazebot_lab.link.messages import (
+    NoChange,
+    Plan,
+    PlanFinished,
+    PlanRequest,
+    Resume,
+    Stopped,
+    plan_chunks,
+)
 from mazebot_lab.logs.loader import load_log, read_info
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import META_CONFIG, META_SEED
@@ -168,14 +176,16 @@ messages = st.one_of(
 def test_mutated_link_bytes_never_raise_and_whole_frames_survive(
     sent: list[object], data: st.DataObject
 ) -> None:
-    stream = b"".join(encode(m) for m in sent)  # type: ignore[arg-type]
+    wire = [m if not isinstance(m, Plan) else plan_chunks(m)[0] for m in sent]
+    stream = b"".join(encode(i % 256, m) for i, m in enumerate(wire))  # type: ignore[arg-type]
     garbled = data.draw(mutated(stream)) if stream else data.draw(st.binary(max_size=200))
     cuts = sorted(data.draw(st.lists(st.integers(0, len(garbled)), max_size=5)))
     decoder = Decoder()
     received = []
     for a, b in zip([0, *cuts], [*cuts, len(garbled)], strict=True):  # arrives in pieces
         received += decoder.feed(garbled[a:b])
-    # a frame the edits missed arrives whole; the checksum lets nothing else through unseen
-    assert len(received) <= len(sent) + garbled.count(b"$")
+        assert decoder.buffered <= MAX_BODY  # bounded, however long the garbage
+    # a frame the edits missed arrives whole; the CRC lets nothing else through unseen
+    assert len(received) <= len(sent) + garbled.count(b"\x00")
     clean = Decoder().feed(stream)
-    assert clean == sent
+    assert [f.message for f in clean] == wire

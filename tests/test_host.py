@@ -4,14 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from mazebot_lab.config.schema import PlannerConfig, TargetChange
 from mazebot_lab.geometry import Heading, Pose, cell_centre_m
 from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.route import RoutePlanner
-from mazebot_lab.link.channel import LinkChannel
 from mazebot_lab.link.messages import NoChange, Plan, PlanRequest
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.planning.actions import actions_to_cells
@@ -86,24 +82,3 @@ def test_no_plan_possible_is_recorded_as_failure() -> None:
     off_the_maze = Pose(-0.5, -0.5, 0.0)
     assert s.answer(PlanRequest(0, 1), off_the_maze) is None
     assert s.failure is not None and "outside" in s.failure
-
-
-def test_link_delivers_after_the_latency_in_order() -> None:
-    link: LinkChannel[str] = LinkChannel(0.05, 0.0, np.random.default_rng(0))
-    link.send("a", 0.0)
-    link.send("b", 0.01)
-    assert link.deliver(0.04) == []
-    assert link.deliver(0.05) == ["a"]
-    assert link.deliver(1.0) == ["b"]
-
-
-def test_link_loses_about_the_configured_fraction() -> None:
-    link: LinkChannel[int] = LinkChannel(0.0, 0.2, np.random.default_rng(1))
-    kept = sum(link.send(i, 0.0) for i in range(5000))
-    assert 0.77 < kept / 5000 < 0.83
-    assert link.lost == 5000 - kept
-
-
-def test_link_rejects_a_bad_loss_rate() -> None:
-    with pytest.raises(ValueError, match=r"1\.5"):
-        LinkChannel(0.0, 1.5, np.random.default_rng(0))

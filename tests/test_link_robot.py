@@ -12,26 +12,32 @@ from test_tables import paper_run_config
 
 from mazebot_lab.firmware.link import CoreRobotLink
 from mazebot_lab.firmware.params import params_from_config
+from mazebot_lab.link.channel import ByteChannel
 from mazebot_lab.link.codec import Decoder, encode
 from mazebot_lab.link.host_link import HostLink, HostTiming
 from mazebot_lab.link.messages import (
+    ACK_REJECTED,
+    PLAN_CHUNK_REJECTED,
     WATCHDOG_CLEAR,
     WATCHDOG_STOP,
+    Ack,
+    Heartbeat,
     HelloReply,
     HostMessage,
     NoChange,
     Plan,
-    PlanFinished,
+    PlanChunk,
     PlanRequest,
     Resume,
     RobotEvent,
+    RobotMessage,
     Stop,
     Telemetry,
 )
 from mazebot_lab.link.robot_link import RobotLink, RobotLinkParams
 from mazebot_lab.link.tables_hash import tables_hash
 from mazebot_lab.robot.controller import OnboardController
-from mazebot_lab.robot.frames import ControlFrame, SensorFrame
+from mazebot_lab.robot.frames import STOP, ControlFrame, SensorFrame
 from mazebot_lab.robot.supervisor import TickOutput
 
 
@@ -107,7 +113,9 @@ def _compiler() -> None:
 @pytest.mark.usefixtures("_compiler")
 @pytest.mark.parametrize("seed", range(6))
 def test_the_python_and_c_robot_ends_send_the_same_bytes(seed: int) -> None:
-    link = RobotLinkParams(tables_hash=0x1234ABCD, watchdog_ms=700, telemetry_every=(1, 2, 3, 0, 2, 1)[seed])
+    link = RobotLinkParams(
+        tables_hash=0x1234ABCD, watchdog_ms=700, telemetry_every=(1, 2, 3, 0, 2, 1)[seed]
+    )
     corruption = (0.0, 0.002, 0.01, 0.03, 0.0, 0.05)[seed]
     sent = session(
         [RobotLink(link), CoreRobotLink(link)], seed, 1500, corruption, ((300, 340), (900, 960))
@@ -127,3 +135,180 @@ def test_the_c_tables_hash_is_the_hosts() -> None:
         c = to_struct(p)
         assert core_library().params_hash(ctypes.byref(c)) == tables_hash(p)
     assert tables_hash(params) != tables_hash(replace(params, front_stop_us=61))
+
+
+# ------------------------------------------------------------------ the simulated byte link
+
+
+def test_bytes_leave_at_the_baud_rate_and_arrive_after_the_latency() -> None:
+    channel = ByteChannel(9600, 0.02, 0.0, 0.0, np.random.default_rng(0))
+    data = encode(1, NoChange(7)) + encode(0, Heartbeat())  # 9 + 7 bytes
+    channel.send(data, 0.0)
+    byte_s = 10 / 9600
+    assert channel.backlog(0.0) == 16 and channel.backlog(8 * byte_s) == 8
+    assert channel.deliver(0.02 + 0.5 * byte_s) == b""
+    assert channel.deliver(0.02 + 9 * byte_s) == data[:9]
+    channel.send(b"\x01\x00", 0.001)  # queued behind the 16 bytes still on the line
+    assert channel.deliver(0.02 + 16 * byte_s) == data[9:]
+    assert channel.deliver(1.0) == b"\x01\x00"
+
+
+def test_loss_takes_whole_frames_and_corruption_single_bytes() -> None:
+    frame = encode(0, Heartbeat())
+    lossy = ByteChannel(9600, 0.0, 0.2, 0.0, np.random.default_rng(1))
+    lossy.send(frame * 5000, 0.0)
+    got = lossy.deliver(1e6)
+    assert len(got) % len(frame) == 0 and 0.77 < len(got) / len(frame) / 5000 < 0.83
+    assert lossy.frames_lost == 5000 - len(got) // len(frame)
+    noisy = ByteChannel(9600, 0.0, 0.0, 0.01, np.random.default_rng(2))
+    noisy.send(bytes(100_000), 0.0)
+    flipped = noisy.deliver(1e6)
+    assert len(flipped) == 100_000
+    assert all(bin(b).count("1") == 1 for b in flipped if b)  # one bit each
+    assert 900 < sum(1 for b in flipped if b) == noisy.bytes_corrupted < 1100
+
+
+@pytest.mark.parametrize("args", [(0, 0.0, 0.0, 0.0), (9600, -1.0, 0.0, 0.0), (9600, 0, 1.5, 0)])
+def test_the_byte_link_refuses_settings_out_of_range(args: tuple[int, float, float, float]) -> None:
+    with pytest.raises(ValueError, match="link"):
+        ByteChannel(*args, np.random.default_rng(0))
+
+
+# ------------------------------------------------------------------ host and robot ends
+
+
+def idle_output(outbox: tuple[RobotMessage, ...] = ()) -> TickOutput:
+    return TickOutput(STOP, outbox, "idle", 0, None, None, 0, 0, ())
+
+
+FRAME = ControlFrame((500, 500, 60, 60), (0, 20, -45), 0, 0)
+
+
+class Session:
+    """A host and a Python robot end on two simulated byte links, stepped at 20 Hz."""
+
+    def __init__(self, loss: float, corruption: float, seed: int, **robot: int) -> None:
+        rng = np.random.default_rng(seed)
+        self.down = ByteChannel(9600, 0.02, loss, corruption, rng)
+        self.up = ByteChannel(9600, 0.02, loss, corruption, rng)
+        self.host = HostLink(HostTiming(resend_s=0.3, max_resends=0, silence_s=1.0))
+        self.robot = RobotLink(RobotLinkParams(tables_hash=77, **robot))
+        self.taken: list[HostMessage] = []
+        self.heard: list[object] = []
+        self.held: list[bool] = []
+        self.t_s = 0.0
+
+    def run(
+        self, seconds: float, outbox: list[RobotMessage] | None = None, mute: bool = False
+    ) -> None:
+        for _ in range(round(seconds * 20)):
+            t, now_ms = self.t_s, round(self.t_s * 1000)
+            self.robot.receive(self.down.deliver(t), now_ms)
+            self.taken += self.robot.take()
+            self.held.append(self.robot.hold(now_ms))
+            sent = tuple(outbox or ())
+            outbox = None
+            self.up.send(
+                self.robot.transmit(idle_output(sent), FRAME, now_ms, self.up.backlog(t)), t
+            )
+            self.heard += self.host.feed(self.up.deliver(t), t)
+            data = self.host.poll(t)
+            if not mute:
+                self.down.send(data, t)
+            self.t_s = round(t + 0.05, 6)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_long_plan_arrives_once_and_whole_through_a_bad_link(seed: int) -> None:
+    s = Session(loss=0.1, corruption=0.01, seed=seed)
+    s.host.connect(0.0)
+    plan = Plan(5, tuple(i % 5 for i in range(200)))
+    s.host.send(plan, 0.0)
+    s.host.send(NoChange(5), 0.0)
+    s.run(20.0, outbox=[PlanRequest(5, 1)])
+    assert s.host.hello == HelloReply(1, 1, 0, 77, 286)
+    assert s.taken == [plan, NoChange(5)]
+    assert [m for m in s.heard if isinstance(m, PlanRequest)] == [PlanRequest(5, 1)]
+    assert s.host.pending == 0 and s.host.counters["resends"] > 0
+    assert sum(s.robot.dropped.values()) + sum(s.host.decoder.dropped.values()) > 0
+
+
+def test_the_watchdog_stops_the_motors_while_the_host_is_silent() -> None:
+    s = Session(loss=0.0, corruption=0.0, seed=0, watchdog_ms=700)
+    s.host.connect(0.0)
+    s.run(2.0)
+    assert not any(s.held)
+    s.run(2.0, mute=True)
+    assert s.held[-1] and s.held.index(True) > 40  # 0.7 s of silence after the last frame
+    s.run(1.0)
+    assert not s.held[-1]
+    events = [m for m in s.heard if isinstance(m, RobotEvent)]
+    assert [e.code for e in events] == [WATCHDOG_STOP, WATCHDOG_CLEAR]
+    assert s.robot.counters["watchdog_stops"] == 1
+    assert s.host.silent(s.t_s) is False
+
+
+def test_a_host_stop_holds_the_motors_until_a_resume() -> None:
+    s = Session(loss=0.0, corruption=0.0, seed=0)
+    s.host.connect(0.0)
+    s.run(0.5)
+    s.host.send(Stop(), s.t_s)
+    s.run(0.5)
+    assert s.held[-1]
+    s.host.send(Resume(), s.t_s)
+    s.run(0.5)
+    assert not s.held[-1] and s.taken == [Resume()]
+
+
+def test_the_host_notices_a_silent_robot() -> None:
+    host = HostLink(HostTiming(silence_s=1.0))
+    host.connect(0.0)
+    assert host.poll(0.0)  # the hello
+    assert not host.silent(0.9) and host.silent(1.1)
+    assert host.silence_s(2.0) == 2.0
+
+
+def test_the_host_gives_a_message_up_after_its_resends() -> None:
+    host = HostLink(HostTiming(resend_s=0.1, max_resends=3))
+    host.send(Plan(1, (0,) * 40), 0.0)
+    host.send(Resume(), 0.0)
+    sent = [host.poll(i * 0.1) for i in range(5)]
+    assert all(sent[:4])
+    assert host.counters["resends"] == 3 and host.counters["gave_up"] == 1
+    assert "no acknowledgement" in host.failures[0]
+    kinds = [m.message.kind for m in host.drain_sent()]
+    assert "resume" in kinds and kinds.count("plan_chunk") == 4  # the plan's rest went too
+
+
+def test_the_host_refuses_a_plan_longer_than_the_robots_buffer() -> None:
+    host = HostLink(plan_capacity=286)
+    with pytest.raises(ValueError, match="longer than the robot's plan buffer"):
+        host.send(Plan(1, (0,) * 287), 0.0)
+
+
+def test_telemetry_is_thinned_to_the_budget_and_says_how_many_ticks_it_skipped() -> None:
+    robot = RobotLink(RobotLinkParams(telemetry_every=1, tx_budget=48))
+    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(3)]
+    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 150, 10)  # 11 + 44 > 48
+    after = robot.transmit(idle_output(), FRAME, 200, 0)
+    telemetry = [f.message for f in Decoder().feed(b"".join([*sent, busy, after]))]
+    kinds = [m.kind for m in telemetry]
+    assert kinds == ["telemetry"] * 3 + ["plan_request", "telemetry"]
+    last = telemetry[-1]
+    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 4
+    assert robot.counters["telemetry_deferred"] == 1
+    every_third = RobotLink(RobotLinkParams(telemetry_every=3))
+    frames = Decoder().feed(
+        b"".join(every_third.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(9))
+    )
+    assert [f.message.tick for f in frames if isinstance(f.message, Telemetry)] == [2, 5, 8]
+
+
+def test_a_chunk_out_of_order_is_refused() -> None:
+    robot = RobotLink()
+    robot.receive(encode(1, PlanChunk(1, 40, 32, (0,) * 8)), 0)
+    data = robot.transmit(idle_output(), FRAME, 0, 0)
+    replies = [f.message for f in Decoder().feed(data)]
+    assert Ack(1, ACK_REJECTED) in replies
+    assert RobotEvent(PLAN_CHUNK_REJECTED, (1, 40, 32)) in replies
+    assert robot.take() == []

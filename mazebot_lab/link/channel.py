@@ -10,6 +10,7 @@ they were.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass
 
@@ -100,7 +101,7 @@ class ByteChannel:
         out = bytearray()
         while self._bursts:
             burst = self._bursts[0]
-            arrived = int((t_s - burst.first_s) / self.byte_s + 1e-9) + 1
+            arrived = math.floor((t_s - burst.first_s) / self.byte_s + 1e-9) + 1
             if arrived <= burst.taken:
                 break
             arrived = min(arrived, len(burst.data))
