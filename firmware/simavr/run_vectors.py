@@ -22,7 +22,9 @@ from pathlib import Path
 from typing import Any
 
 from mazebot_lab.firmware.header import params_initializer
-from mazebot_lab.firmware.vectors import params_from_fields, tick_crc
+from mazebot_lab.firmware.vectors import host_messages, params_from_fields, tick_crc
+from mazebot_lab.link.codec import encode
+from mazebot_lab.link.messages import Plan, plan_chunks
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -45,8 +47,13 @@ def vectors_header(scenario: dict[str, Any]) -> str:
     params = params_from_fields(scenario["params"])
     inbox = bytearray()
     rows = []
+    seq = 0
     for tick in scenario["ticks"]:
-        received = "".join(tick["inbox"]).encode()
+        received = bytearray()
+        for message in host_messages(tick["inbox"]):  # as the host's link frames
+            for part in plan_chunks(message) if isinstance(message, Plan) else [message]:
+                seq = seq % 255 + 1
+                received += encode(seq, part)
         td, mag, enc = tick["frame"][:4], tick["frame"][4:7], tick["frame"][7:]
         rows.append(
             f"    {{{{{', '.join(map(str, td))}}}, {{{', '.join(map(str, mag))}}}, "

@@ -14,8 +14,8 @@ import struct
 from collections.abc import Mapping
 from typing import Any
 
-from mazebot_lab.link.codec import encode
 from mazebot_lab.link.messages import (
+    FINISH_REASONS,
     HostMessage,
     Message,
     NoChange,
@@ -107,16 +107,24 @@ def tick_record(frame: ControlFrame, inbox: list[HostMessage], out: TickOutput) 
     }
 
 
+OUTBOX_LETTERS = {"plan_request": b"Q", "plan_finished": b"F", "stopped": b"X"}
+
+
+def outbox_bytes(message: Message) -> bytes:
+    """A sent message as ``mb_message_t``'s kind letter, reason, plan_id and action_index
+    (u8, u8, u16, u16, little-endian)."""
+    reason = FINISH_REASONS.index(message.reason) if isinstance(message, PlanFinished) else 0
+    plan_id = message.plan_id if isinstance(message, PlanRequest | PlanFinished) else 0
+    index = message.action_index if isinstance(message, PlanRequest | PlanFinished) else 0
+    return OUTBOX_LETTERS[message.kind] + struct.pack("<BHH", reason, plan_id, index)
+
+
 def tick_crc(tick: Mapping[str, Any]) -> int:
     """CRC-16 (CCITT, init 0xFFFF) of a tick's outputs: the 13 values as little-endian
-    int32, the sent messages' link frames (sequence number 0), each event's code and
-    MAX_ARGS arguments (zero-padded) as int32, as firmware/simavr/vectors_main.c serializes
-    ``mb_output_t``."""
+    int32, each sent message as ``outbox_bytes``, each event's code and MAX_ARGS arguments
+    (zero-padded) as int32, as firmware/simavr/vectors_main.c serializes ``mb_output_t``."""
     data = b"".join(struct.pack("<i", v) for v in tick["out"])
-    for record in tick["outbox"]:
-        message = message_of(record)
-        if isinstance(message, PlanRequest | PlanFinished | Stopped):
-            data += encode(0, message)
+    data += b"".join(outbox_bytes(message_of(m)) for m in tick["outbox"])
     for code, *args in tick["events"]:
         data += struct.pack(f"<{1 + MAX_ARGS}i", code, *args, *[0] * (MAX_ARGS - len(args)))
     return binascii.crc_hqx(data, 0xFFFF)
