@@ -42,6 +42,8 @@ SCENARIOS = {
     ],
     # a weaker left motor: the robot yaws, and its heading correction acts
     "asymmetric": [*BASE, "robot.motors.left_gain=0.85"],
+    # a bad link: frames lost and bytes corrupted, so frames are sent again
+    "lossy": [*BASE, "backend.link.loss_rate=0.3", "backend.link.corruption_rate=0.01"],
 }
 
 # key -> (why it does not act in the base run, the scenario it acts in, or None: nowhere
@@ -132,6 +134,11 @@ INERT: dict[str, tuple[str, str | None]] = {
         )
     },
     "localization.z_threshold_uT": ("read by y_and_z only", "y_and_z_both"),
+    "backend.link.resend_s": (
+        "no frame is lost in the base run: every acknowledgement comes within 0.2 s",
+        "lossy",
+    ),
+    "backend.link.max_resends": ("no frame is lost in the base run", "lossy"),
     "localization.min_pulses_between_borders": (
         "0 to 1 pulse: no border shows within a pulse of the exit's start",
         None,
@@ -159,6 +166,12 @@ PERTURB: dict[str, float | int] = {
     "controller.detection_lead_m": 0.03,  # 16 to 19 mm is still 9 pulses; 30 mm is 10
     "lighting.direct_half_power_rad": 1.0,  # sensors further off the window's axis get its light
     "lighting.wall_height_m": 0.05,  # half-height walls shade less of the floor
+    # the host heartbeats every 0.5 s when it has nothing else to say: a watchdog shorter
+    # than that stops the motors between heartbeats
+    "backend.link.watchdog_s": 0.3,
+    # telemetry comes every 0.1 s: a host that calls 0.05 s of quiet silence says so
+    "backend.link.silence_s": 0.05,
+    "backend.link.max_resends": 1,  # a frame lost twice is given up
 }
 
 # Keys no value but the shipped one composes, with the rule that fixes them.
@@ -225,6 +238,7 @@ def scenario_digest(name: str, log_dir: Path) -> str:
 def leaf_keys() -> list[str]:
     cfg = composed(BASE)
     keys = [key for group in GROUPS for key, _ in numeric_leaves(getattr(cfg, group), group)]
+    keys += [key for key, _ in numeric_leaves(cfg.backend.link, "backend.link")]
     return [k for k in keys if not (k.endswith("][0]") and "bins_us[" in k and "[0][0]" not in k)]
 
 
