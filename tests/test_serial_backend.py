@@ -12,8 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from composed import compose_run
+from subprocesses import python_m
 
 from mazebot_lab.backends.serial import (
+    STOP_GRACE_S,
     RobotIdentity,
     SerialResult,
     SerialSession,
@@ -38,7 +40,7 @@ from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.link.codec import encode
 from mazebot_lab.link.host_link import HostLink, HostTiming
-from mazebot_lab.link.messages import PROTOCOL_VERSION, HelloReply
+from mazebot_lab.link.messages import PROTOCOL_VERSION, HelloReply, Stop
 from mazebot_lab.logs.loader import load_log
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.maze.load import load_maze
@@ -175,6 +177,7 @@ def _session(
     port: object,
     expected: RobotIdentity,
     settings: SessionSettings | None = None,
+    timing: HostTiming | None = None,
 ) -> SerialSession:
     cfg, maze, task, _ = setup
     planner = RoutePlanner(maze, cfg.planner, REPO)
@@ -184,7 +187,7 @@ def _session(
     )
     return SerialSession(
         port,  # type: ignore[arg-type]
-        HostLink(HostTiming()),
+        HostLink(timing or HostTiming()),
         server,
         task,
         pose,
@@ -231,6 +234,37 @@ def test_no_handshake_reply_is_retried_then_a_one_line_error(lab1) -> None:  # t
             session.step(t)
             t += 0.05
     assert 1.9 < t < 2.2
+
+
+def test_noise_on_the_port_is_no_handshake_and_no_crash(lab1) -> None:  # type: ignore[no-untyped-def]
+    """A robot at the wrong baud rate sends garbage: the handshake fails in one line."""
+    rng = np.random.default_rng(7)
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    t = 0.0
+    with pytest.raises(SerialLinkError, match="no handshake reply"):
+        while t < 10:
+            port.incoming += rng.integers(0, 256, 48, dtype=np.uint8).tobytes()
+            session.step(t)
+            t += 0.05
+    assert session.link.counters["bytes_in"] > 1000
+
+
+def test_noise_after_the_handshake_ends_the_run_silent_with_a_stop_sent(lab1) -> None:  # type: ignore[no-untyped-def]
+    rng = np.random.default_rng(8)
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED, timing=HostTiming(silence_s=1.0))
+    session.step(0.0)
+    port.incoming += encode(0, _reply())
+    t = 0.05
+    while session.step(t) and t < 30:
+        port.incoming += rng.integers(0, 256, 48, dtype=np.uint8).tobytes()
+        t += 0.05
+    assert session.done and session.result.outcome == "link_silent"
+    assert 1.0 < session.result.duration_s < 1.0 + STOP_GRACE_S + 0.2
+    assert port.closed
+    sent = HostLink().decoder.feed(bytes(port.written))
+    assert any(isinstance(frame.message, Stop) for frame in sent)
 
 
 def test_loop_url_hears_only_itself_and_fails_the_handshake(lab1) -> None:  # type: ignore[no-untyped-def]
@@ -502,3 +536,23 @@ def test_a_real_robot_run_needs_a_camera(tmp_path: Path) -> None:
     cfg = compose_run(["backend=serial", "backend.port=loop://", "maze=lab1"])
     with pytest.raises(BadInputError, match=r"camera\.source"):
         run(cfg, tmp_path, REPO, show_maze=False)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "words"),
+    [
+        (["backend.port=/dev/rfcomm0"], "camera.source=device:N"),
+        (["backend.standin=true"], "backend.standin=true serves its own port"),
+        (["backend.port=null", "backend.connect_attempts=0"], "backend.connect_attempts=0"),
+    ],
+)
+def test_the_command_line_exits_2_with_one_error_line(
+    overrides: list[str], words: str, tmp_path: Path
+) -> None:
+    proc = python_m(
+        "mazebot_lab", "backend=serial", "maze=lab1", f"hydra.run.dir={tmp_path}", *overrides
+    )
+    assert proc.returncode == 2, proc.stderr
+    errors = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
+    assert len(errors) == 1 and words in errors[0], proc.stderr
+    assert "Traceback" not in proc.stderr

@@ -14,7 +14,7 @@ simulated time against the firmware's pty. The run ends with an outcome:
 - ``reached_target``, ``front_stop``, ``lost``, ``timeout`` as in a simulated run (the
   target is judged by the camera's cell, the only one known);
 - ``disconnected``: the port went away (the robot's watchdog stops it: nothing is heard);
-- ``link_silent``: nothing heard from the robot for ``backend.silence_timeout_s``, or the
+- ``link_silent``: nothing heard from the robot for ``backend.link.silence_s``, or the
   robot reported that its watchdog stopped it (it heard nothing from the host);
 - ``robot_reset``: the robot restarted more often than ``backend.max_robot_resets``.
 
@@ -102,14 +102,13 @@ class SessionSettings:
 
     connect_timeout_s: float = 5.0  # per handshake attempt
     connect_attempts: int = 3
-    silence_timeout_s: float = 2.0
     max_time_s: float = 600.0
     max_robot_resets: int = 1
     max_replans: int = 10
     stop_grace_s: float = STOP_GRACE_S
 
     def __post_init__(self) -> None:
-        for name in ("connect_timeout_s", "silence_timeout_s", "max_time_s"):
+        for name in ("connect_timeout_s", "max_time_s"):
             if not getattr(self, name) > 0:
                 raise SerialLinkError(f"backend.{name}={getattr(self, name)} must be > 0")
         if self.connect_attempts < 1:
@@ -469,7 +468,7 @@ class SerialSession:
             self._end(
                 "link_silent",
                 f"nothing heard from the robot for {self.link.silence_s(rel_s):.1f} s "
-                f"(backend.silence_timeout_s={self.settings.silence_timeout_s})",
+                f"(the limit: {self.link.timing.silence_s:g} s)",
                 rel_s,
             )
         elif rel_s >= self.settings.max_time_s:
@@ -496,7 +495,12 @@ class SerialSession:
         self.state = "stopping"
         self._stop_deadline_s = rel_s + self.settings.stop_grace_s
         if stop:
-            self.link.send(Stop(), rel_s)
+            try:
+                self._stop_now(rel_s)
+            except PortClosed as exc:
+                self._finish_now(outcome, f"{detail}; the port went away: {exc}", rel_s)
+                return
+            self.link.send(Stop(), rel_s)  # and one sent reliably, once the link is free
 
     def _finish_now(self, outcome: str, detail: str, rel_s: float) -> None:
         if self.state not in ("stopping", "done"):
@@ -515,11 +519,20 @@ class SerialSession:
         rel_s = t_s - (self._t0_s if self._t0_s is not None else t_s)
         if self.result.outcome == "timeout" and self.state != "stopping":
             self.result.outcome, self.result.detail = "interrupted", "stopped by a signal"
-        # Past whatever the link has in flight: two stops with the top two sequence numbers,
-        # so that at least one differs from the last the robot took (a repeat is dropped).
         with contextlib.suppress(PortClosed):
-            self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
+            self._stop_now(rel_s)
         self._close(rel_s)
+
+    def _stop_now(self, rel_s: float) -> None:
+        """Write a stop at once, past whatever the link has in flight (a plan chunk the
+        robot does not acknowledge would hold a queued stop back): two stops with the top
+        two sequence numbers, so at least one differs from the last the robot took (it
+        drops a repeat). PortClosed when the port is gone."""
+        for seq in ABORT_SEQS:
+            if self.recorder is not None:
+                payload = {"seq": seq, "resend": False}
+                self.recorder.write_link(self._t_ns(rel_s), HOST_TO_ROBOT, Stop.kind, payload)
+        self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
 
     def _close(self, rel_s: float) -> None:
         self.state = "done"
@@ -587,7 +600,6 @@ def session_settings(cfg: RunConfig) -> SessionSettings:
     return SessionSettings(
         connect_timeout_s=b.connect_timeout_s,
         connect_attempts=b.connect_attempts,
-        silence_timeout_s=b.silence_timeout_s,
         max_time_s=b.max_sim_time_s,
         max_robot_resets=b.max_robot_resets,
         max_replans=cfg.task.max_replans,
