@@ -354,7 +354,7 @@ class Rig:
         return nearest_cell(pose.x_m, pose.y_m)
 
 
-QUIET = ["backend.silence_timeout_s=6"]  # a loaded machine does not end a run by silence
+QUIET = ["backend.link.silence_s=6"]  # a loaded machine does not end a run by silence
 
 
 def test_a_lab_run_on_the_stand_in_reaches_its_target(tmp_path: Path) -> None:
@@ -370,7 +370,7 @@ def test_a_lab_run_on_the_stand_in_reaches_its_target(tmp_path: Path) -> None:
 def test_a_run_through_the_cli_pipeline_keeps_the_sim_runs_topics(tmp_path: Path) -> None:
     """runner.run with backend=serial backend.standin=true: the stand-in serves the port; the
     log holds the simulated run's topics but the ground truth's."""
-    overrides = ["maze=lab3", f"backend.standin_speed={SPEED}", "backend.silence_timeout_s=6"]
+    overrides = ["maze=lab3", f"backend.standin_speed={SPEED}", "backend.link.silence_s=6"]
     cfg = compose_run(["backend=serial", "backend.port=null", "backend.standin=true", *overrides])
     summary = run(cfg, tmp_path / "serial", REPO, show_maze=False)
     assert summary.outcome == "reached_target", summary.reason
@@ -438,7 +438,7 @@ def test_a_robot_that_falls_silent_is_sent_a_stop(tmp_path: Path) -> None:
         if t_s > 6:
             rig.standin.mute = True
 
-    rig = Rig(tmp_path, ["maze=lab1", "backend.silence_timeout_s=2"])
+    rig = Rig(tmp_path, ["maze=lab1", "backend.link.silence_s=2"])
     result = rig.drive(mute, after_s=1)
     assert result.outcome == "link_silent", result.detail
     assert "nothing heard from the robot" in result.detail

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from mazebot_lab.backends.serial_port import Port, PortClosed, SerialLinkError, open_port
-from mazebot_lab.backends.standin import RobotStandIn
+from mazebot_lab.backends.standin import LinkFaults, RobotStandIn
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.firmware.params import controller_params
 from mazebot_lab.geometry import Cell, Pose, cell_centre_m, nearest_cell
@@ -47,7 +47,7 @@ from mazebot_lab.host.pose_source import PoseSource, camera_pose_source
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
 from mazebot_lab.link.codec import encode
-from mazebot_lab.link.host_link import HostLink, HostTiming
+from mazebot_lab.link.host_link import HostLink
 from mazebot_lab.link.messages import (
     LINK_EVENTS,
     PROTOCOL_VERSION,
@@ -63,6 +63,7 @@ from mazebot_lab.link.messages import (
     WireMessage,
 )
 from mazebot_lab.link.robot_link import FIRMWARE_VERSION
+from mazebot_lab.link.settings import describe, host_timing
 from mazebot_lab.link.tables_hash import tables_hash
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
@@ -622,7 +623,7 @@ def new_session(
         list(cfg.task.target_changes),
         cell_tolerance_m=cfg.sensors.camera.cell_tolerance_m,
     )
-    link = HostLink(HostTiming(silence_s=cfg.backend.silence_timeout_s))
+    link = HostLink(host_timing(cfg))
     return SerialSession(
         port,
         link,
@@ -658,8 +659,12 @@ def drive_serial(
             )
         speed = backend.standin_speed
         world_rng, camera_rng = rng.spawn(2)
+        # the simulated link's loss and corruption rates act on the stand-in's bytes
+        faults = LinkFaults(
+            corrupt_rate=backend.link.corruption_rate, drop_rate=backend.link.loss_rate
+        )
         standin = RobotStandIn(
-            maze, cfg, task, tables, expected.tables_hash, world_rng, speed=speed
+            maze, cfg, task, tables, expected.tables_hash, world_rng, speed, faults
         ).start()
         pose_source: PoseSource = standin.pose_source(camera_rng)
         url = standin.url
@@ -674,6 +679,14 @@ def drive_serial(
     try:
         port = open_port(url, backend.baudrate, backend.connect_attempts, backend.retry_delay_s)
         if recorder is not None:
+            if standin is not None:
+                link_words = f"the robot stand-in on {url}: {describe(cfg)}"
+            else:
+                link_words = (
+                    f"{url} at {backend.baudrate} baud; the robot's telemetry rate and "
+                    "watchdog are those its firmware was built with (generated/tables.h)"
+                )
+            recorder.write_event(0, "link_config", link_words)
             recorder.write_maze(maze)
             recorder.write_robot_model(
                 (cfg.robot.body_length_m, cfg.robot.body_width_m, cfg.robot.body_height_m)
@@ -735,8 +748,8 @@ def fill_summary(
         "camera_readings": result.camera_readings,
         "telemetry_skipped_ticks": result.skipped_ticks,
         "robot_resets": result.robot_resets,
-        "link": result.link,
     }
+    summary.extra["link"] = result.link
     if run.standin is not None:
         summary.extra["standin"] = run.standin
     plot_trajectory(

@@ -11,6 +11,7 @@ writing. ``backend.standin=true`` drives a run against it through the serial bac
 
 from __future__ import annotations
 
+import dataclasses
 import socket
 import threading
 import time
@@ -25,6 +26,7 @@ from mazebot_lab.geometry import Pose
 from mazebot_lab.host.pose_source import PoseBoard, SimulatedPoseSource
 from mazebot_lab.host.task import Task
 from mazebot_lab.link.robot_link import RobotLink, RobotLinkParams
+from mazebot_lab.link.settings import robot_link_params
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import STOP, ControlFrame, MotorCommand
 from mazebot_lab.robot.params import ControllerParams
@@ -97,7 +99,6 @@ class RobotStandIn:
         rng: np.random.Generator,
         speed: float = 1.0,
         faults: LinkFaults | None = None,
-        watchdog_ms: int = 2000,
     ) -> None:
         if not speed > 0:
             raise ValueError(f"backend.standin_speed={speed} must be > 0")
@@ -105,10 +106,14 @@ class RobotStandIn:
         self.speed = speed
         self.period_s = 1.0 / cfg.controller.loop_rate_hz
         self.period_ms = round(1000 * self.period_s)
-        # 10 bits a byte on the UART: the bytes one control period carries each way
-        self.budget = max(1, int(cfg.backend.baudrate / 10 * self.period_s))
         self._params: ControllerParams = controller_params(tables, cfg.localization, cfg.robot)
-        self._link_params = RobotLinkParams(tables_hash=tables_hash, watchdog_ms=watchdog_ms)
+        # the robot end's settings of this config (backend.link.*), with the given hash (a
+        # robot flashed from another config)
+        self._link_params: RobotLinkParams = dataclasses.replace(
+            robot_link_params(cfg, self._params), tables_hash=tables_hash
+        )
+        # 10 bits a byte on the UART: what one control period carries each way
+        self.budget = max(1, int(cfg.backend.baudrate / 10 * self.period_s))
         world_rng, self._fault_rng = rng.spawn(2)
         self.sim = Simulator(maze, cfg, world_rng)
         self._frame = self.sim.reset(task.start, task.heading)

@@ -126,7 +126,6 @@ RANGES: dict[str, Range] = {
     "backend.connect_timeout_s": POSITIVE,
     "backend.connect_attempts": AT_LEAST_ONE,
     "backend.retry_delay_s": NON_NEGATIVE,
-    "backend.silence_timeout_s": POSITIVE,
     "backend.max_robot_resets": NON_NEGATIVE,
     "backend.standin_speed": POSITIVE,
 }

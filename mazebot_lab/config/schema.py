@@ -509,8 +509,6 @@ class BackendConfig:
     connect_timeout_s: float = 5.0
     connect_attempts: int = 3
     retry_delay_s: float = 1.0
-    # Nothing from the robot for this long: the host sends a stop and the run ends link_silent.
-    silence_timeout_s: float = 2.0
     # A robot that resets mid-run is handshaken again and replanned from the camera's cell,
     # this many times; one more reset ends the run robot_reset.
     max_robot_resets: int = 1
