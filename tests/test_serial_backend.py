@@ -556,3 +556,29 @@ def test_the_command_line_exits_2_with_one_error_line(
     errors = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
     assert len(errors) == 1 and words in errors[0], proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_a_device_path_works_and_its_hang_up_is_a_closed_port() -> None:
+    """A pseudo-terminal stands for /dev/rfcomm0: pyserial opens the device path, bytes
+    cross both ways, and the far end closing is PortClosed."""
+    import os
+
+    master, slave = os.openpty()
+    port = open_port(os.ttyname(slave), 9600, 1, 0.0)
+    os.close(slave)
+    try:
+        os.write(master, b"\x05\x00")
+        deadline = time.monotonic() + 5
+        got = b""
+        while got != b"\x05\x00" and time.monotonic() < deadline:
+            got += port.read()
+        assert got == b"\x05\x00"
+        port.write(b"\x07\x00")
+        assert os.read(master, 16) == b"\x07\x00"
+    finally:
+        os.close(master)
+    with pytest.raises(PortClosed):
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline:
+            port.read()
+            time.sleep(0.01)

@@ -761,4 +761,5 @@ def fill_summary(
         start=task.start,
         target=task.target,
         ended=f"ended: {result.outcome}" + (f" ({result.detail})" if result.detail else ""),
+        trajectory_label="camera's poses",
     )

@@ -22,6 +22,7 @@ def plot_trajectory(
     start: Cell | None = None,
     target: Cell | None = None,
     ended: str = "",
+    trajectory_label: str = "true trajectory",
 ) -> None:
     """``ended``: why the run ended (its outcome and reason), marked at the last pose."""
     import matplotlib
@@ -50,7 +51,7 @@ def plot_trajectory(
                 [p.y_m for p in trajectory],
                 color="tab:red",
                 linewidth=1.2,
-                label="true trajectory",
+                label=trajectory_label,
             )
         if borders:
             ax.scatter(
