@@ -582,3 +582,45 @@ def test_a_device_path_works_and_its_hang_up_is_a_closed_port() -> None:
         while time.monotonic() < deadline:
             port.read()
             time.sleep(0.01)
+
+
+# --------------------------------------------------------------------------- pose sources
+
+
+def test_the_simulated_pose_source_reads_once_per_camera_period() -> None:
+    from mazebot_lab.config.schema import CameraConfig
+    from mazebot_lab.geometry import Pose
+
+    cfg = CameraConfig(rate_hz=10.0)
+    source = SimulatedPoseSource(lambda: Pose(0.1, 0.2, 0.0), cfg, np.random.default_rng(0))
+    times = [i * 0.01 for i in range(100)]  # 1 s polled at 100 Hz
+    readings = [r for r in (source.latest(t) for t in times) if r is not None]
+    assert len(readings) == 10
+    assert all(abs(r.pose.x_m - 0.1) < 0.02 and r.cell == (0, 1) for r in readings)
+
+
+def test_the_rendered_pose_source_hands_each_frame_out_once() -> None:
+    from mazebot_lab.geometry import Pose
+    from mazebot_lab.host.pose_source import RenderedPoseSource
+    from mazebot_lab.sim.camera import CameraReading
+
+    seen: list[float] = []
+
+    def see(t_s: float, truth: Pose) -> CameraReading | None:
+        seen.append(t_s)
+        time.sleep(0.02)  # rendering takes a while
+        return CameraReading(t_s, truth, (0, 0))
+
+    source = RenderedPoseSource(lambda: Pose(0.09, 0.09, 0.0), see, interval_s=0.05)
+    try:
+        deadline = time.monotonic() + 5
+        first = None
+        while first is None and time.monotonic() < deadline:
+            first = source.latest(1.5)
+        assert first is not None and first.t_s == 1.5  # stamped with the caller's time
+        assert source.latest(1.6) is None  # the same frame is not handed out twice
+        time.sleep(0.2)
+        assert source.latest(1.7) is not None
+    finally:
+        source.close()
+    assert 2 <= len(seen) <= 8  # about one frame per interval, not a busy loop

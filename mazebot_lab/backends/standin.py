@@ -19,11 +19,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mazebot_lab.camera.sim_camera import image_camera
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.firmware.params import controller_params
 from mazebot_lab.firmware.select import Controller, build_controller
 from mazebot_lab.geometry import Pose
-from mazebot_lab.host.pose_source import PoseBoard, SimulatedPoseSource
+from mazebot_lab.host.pose_source import (
+    PoseBoard,
+    PoseSource,
+    RenderedPoseSource,
+    SimulatedPoseSource,
+)
 from mazebot_lab.host.task import Task
 from mazebot_lab.link.robot_link import RobotLink, RobotLinkParams
 from mazebot_lab.link.settings import robot_link_params
@@ -163,9 +169,14 @@ class RobotStandIn:
     def __exit__(self, *exc: object) -> None:
         self.stop()
 
-    def pose_source(self, rng: np.random.Generator) -> SimulatedPoseSource:
-        """The simulated overhead camera watching this stand-in's world."""
-        return SimulatedPoseSource(self.board.read, self.cfg.sensors.camera, rng)
+    def pose_source(self, rng: np.random.Generator) -> PoseSource:
+        """The simulated overhead camera watching this stand-in's world (its rendered
+        frames with ``sensors.camera.mode=image``)."""
+        camera = self.cfg.sensors.camera
+        frames = image_camera(self.sim.maze, self.cfg, rng)
+        if frames is None:
+            return SimulatedPoseSource(self.board.read, camera, rng)
+        return RenderedPoseSource(self.board.read, frames.see, 1.0 / camera.rate_hz / self.speed)
 
     def reset_robot(self) -> None:
         """Power-cycle the robot at its next tick: a fresh controller and link; the body
