@@ -5,6 +5,7 @@ answering, a robot that falls silent, a robot that restarts."""
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -624,3 +625,43 @@ def test_the_rendered_pose_source_hands_each_frame_out_once() -> None:
     finally:
         source.close()
     assert 2 <= len(seen) <= 8  # about one frame per interval, not a busy loop
+
+
+def test_a_robot_on_a_socket_with_a_video_for_its_camera(tmp_path: Path) -> None:
+    """The real robot's path: backend.port=socket://... (a stand-in serves it) and
+    camera.source=FILE (a video of the robot leaving its start cell northwards): the camera's
+    poses come from the video into the log, the plan goes down, and the run ends with an
+    outcome however the video and the robot disagree once the video is over."""
+    import cv2
+
+    from mazebot_lab.camera.render import KitRenderer
+    from mazebot_lab.geometry import Pose
+
+    lens = ["camera.width_px=640", "camera.height_px=480", "camera.focal_px=500"]
+    base = ["maze=lab1", "task.heading=N", "backend.max_sim_time_s=12", *lens, *QUIET]
+    cfg0 = compose_run(["backend=serial", "backend.port=null", *base])
+    maze = load_maze(cfg0.maze, REPO)
+    body = (cfg0.robot.body_length_m, cfg0.robot.body_width_m, cfg0.robot.body_height_m)
+    renderer = KitRenderer(maze, cfg0.camera, body)
+    video = tmp_path / "camera.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter.fourcc(*"MJPG"), 20, (640, 480), False)
+    rng = np.random.default_rng(3)
+    for k in range(30):
+        writer.write(renderer.render(Pose(0.092, 0.092 + 0.006 * k, math.pi / 2), rng))
+    writer.release()
+    task = resolve_task(maze, cfg0.maze, cfg0.task)
+    tables = ControlTables.from_config(cfg0.controller)
+    expected = expected_identity(tables, cfg0)
+    standin = RobotStandIn(
+        maze, cfg0, task, tables, expected.tables_hash, np.random.default_rng(0), 1.0
+    )
+    with standin:
+        cfg = compose_run(
+            ["backend=serial", f"backend.port={standin.url}", f"camera.source={video}", *base]
+        )
+        summary = run(cfg, tmp_path / "run", REPO, show_maze=False)
+    assert summary.outcome in ("reached_target", "lost", "timeout", "front_stop"), summary.reason
+    assert standin.connected and summary.frames > 20
+    camera = load_log(tmp_path / "run" / "run.mcap")["/camera/pose"]
+    assert 5 <= len(camera) <= 30  # from the video's 30 frames
+    assert camera["y_m"].max() < 0.092 + 0.006 * 30 + 0.02  # where the video shows it

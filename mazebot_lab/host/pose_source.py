@@ -147,12 +147,7 @@ def camera_pose_source(cfg: RunConfig, maze: Maze) -> PoseSource:
             "camera.source=device:N (or a video file), or backend.standin=true to drive "
             "the simulated stand-in"
         )
-    try:
-        from mazebot_lab.camera.live import LivePoseSource  # type: ignore[import-not-found]
-    except ImportError:
-        raise BadInputError(
-            f"camera.source={source!r}: this installation has no live camera pose source "
-            "(mazebot_lab.camera.live); backend=serial cannot see the robot"
-        ) from None
+    from mazebot_lab.camera.live import LivePoseSource  # OpenCV: only for a real camera
+
     pose_source: PoseSource = LivePoseSource.from_config(cfg, maze)
     return pose_source
