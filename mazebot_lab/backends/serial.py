@@ -219,13 +219,18 @@ class SerialSession:
         return self.state == "done"
 
     def step(self, t_s: float) -> bool:
-        """One pass at time ``t_s`` (seconds of the caller's clock); False once over."""
+        """One pass at time ``t_s``; False once the run is over.
+
+        ``t_s`` is the caller's clock in seconds from the run's start (the wall clock on the
+        robot, simulated time under simavr): the log's time, and what
+        ``backend.max_sim_time_s`` limits. It must not go back.
+        """
         if self.state == "done":
             return False
         if self._t0_s is None:
             self._t0_s = t_s
             self._begin_handshake(t_s)
-        rel_s = t_s - self._t0_s
+        rel_s = t_s  # the log's time: the caller's clock, from 0 (sim time under simavr)
         try:
             data = self.port.read()
         except PortClosed as exc:
@@ -268,9 +273,7 @@ class SerialSession:
     def _begin_handshake(self, rel_s: float) -> None:
         self.state = "handshake"
         self._attempt += 1
-        self._attempt_deadline_s = (rel_s if self._t0_s is not None else 0.0) + (
-            self.settings.connect_timeout_s
-        )
+        self._attempt_deadline_s = rel_s + self.settings.connect_timeout_s
         self._awaiting_hello = True
         self.link.connect(rel_s)
 
@@ -517,7 +520,7 @@ class SerialSession:
         if self.state == "done":
             return
         self.recorder = None
-        rel_s = t_s - (self._t0_s if self._t0_s is not None else t_s)
+        rel_s = t_s
         if self.result.outcome == "timeout" and self.state != "stopping":
             self.result.outcome, self.result.detail = "interrupted", "stopped by a signal"
         with contextlib.suppress(PortClosed):
