@@ -41,7 +41,7 @@ from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.link.codec import encode
 from mazebot_lab.link.host_link import HostLink, HostTiming
-from mazebot_lab.link.messages import PROTOCOL_VERSION, HelloReply, Stop
+from mazebot_lab.link.messages import PROTOCOL_VERSION, Heartbeat, HelloReply, Stop
 from mazebot_lab.logs.loader import load_log
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.maze.load import load_maze
@@ -266,6 +266,23 @@ def test_noise_after_the_handshake_ends_the_run_silent_with_a_stop_sent(lab1) ->
     assert port.closed
     sent = HostLink().decoder.feed(bytes(port.written))
     assert any(isinstance(frame.message, Stop) for frame in sent)
+
+
+def test_a_plan_the_robot_never_acknowledges_ends_the_run_lost(lab1) -> None:  # type: ignore[no-untyped-def]
+    """A robot that is alive (heartbeats) but never takes the plan: the resends are given
+    up and the run ends, it does not wait for its time limit."""
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    session.step(0.0)
+    port.incoming += encode(0, _reply())
+    t = 0.05
+    while session.step(t) and t < 60:
+        port.incoming += encode(0, Heartbeat())
+        t += 0.05
+    assert session.result.outcome == "lost", session.result.detail
+    assert "did not reach the robot" in session.result.detail
+    resend_s, resends = HostTiming().resend_s, HostTiming().max_resends
+    assert resend_s * resends < session.result.duration_s < resend_s * (resends + 2) + STOP_GRACE_S
 
 
 def test_loop_url_hears_only_itself_and_fails_the_handshake(lab1) -> None:  # type: ignore[no-untyped-def]

@@ -210,6 +210,7 @@ class SerialSession:
         self._last_tick: int | None = None
         self._awaiting_hello = False  # a hello of ours waits for its reply
         self._handshake_s = 0.0
+        self._failures_seen = 0  # of link.failures, recorded
         self._counters: Counter[str] = Counter()
 
     # ------------------------------------------------------------------ the loop
@@ -466,6 +467,11 @@ class SerialSession:
             self._write_event(rel_s, "handshake_retry", f"attempt {self._attempt + 1}")
             self._begin_handshake(rel_s)
             return
+        for failure in self.link.failures[self._failures_seen :]:
+            self._failures_seen += 1
+            self._write_event(rel_s, "link_failure", failure)
+            if self.state == "running" and "PlanChunk" in failure:
+                self._end("lost", f"the plan did not reach the robot: {failure}", rel_s)
         if self.state != "running":
             return
         if self.link.silent(rel_s):
