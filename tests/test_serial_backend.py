@@ -5,6 +5,7 @@ answering, a robot that falls silent, a robot that restarts."""
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable
@@ -283,6 +284,26 @@ def test_a_plan_the_robot_never_acknowledges_ends_the_run_lost(lab1) -> None:  #
     assert "did not reach the robot" in session.result.detail
     resend_s, resends = HostTiming().resend_s, HostTiming().max_resends
     assert resend_s * resends < session.result.duration_s < resend_s * (resends + 2) + STOP_GRACE_S
+
+
+def test_telemetry_is_stamped_by_the_robots_ticks_never_after_it_arrived(lab1) -> None:  # type: ignore[no-untyped-def]
+    session = _session(lab1, ScriptedPort(), EXPECTED)
+    # every other tick sent; they arrive in bursts of three, 0.35 s late at first, then
+    # 0.05 s late, then (a stall) 2 s late; the tick counter wraps on the way
+    ticks = [(65500 + 2 * k) % 65536 for k in range(30)]
+    sensed = [0.1 * k for k in range(30)]
+    lateness = [0.35] * 6 + [0.05] * 12 + [2.0] * 12
+    arrivals = [sensed[3 * (k // 3) + 2] + lateness[k] for k in range(30)]
+    stamps = [session._tick_time(tick, t) for tick, t in zip(ticks, arrivals, strict=True)]
+    assert all(b > a for a, b in itertools.pairwise(stamps))
+    # (frames of a first burst, stamped before a later one placed the ticks, keep their
+    # order by a microsecond each)
+    assert all(s <= t + 1e-5 for s, t in zip(stamps, arrivals, strict=True))
+    # the last frame of the first quick burst places the ticks: from the next burst on
+    # (until the stall) each frame is stamped at its sensing time + the least lateness
+    steady = stamps[9:18]
+    assert np.allclose(np.diff(steady), 0.1)
+    assert np.allclose(np.array(steady) - sensed[9:18], 0.05)
 
 
 def test_loop_url_hears_only_itself_and_fails_the_handshake(lab1) -> None:  # type: ignore[no-untyped-def]

@@ -85,6 +85,7 @@ TICK_MODULUS = 65536
 TICK_WRAP_SLACK = 1024
 HELLO_ECHO_S = 1.0  # a second handshake reply this soon after the first is no restart
 STOP_GRACE_S = 2.0
+TICK_LAG_S = 1.0  # telemetry stamped this far behind its arrival is re-anchored to it
 ABORT_SEQS = (254, 255)  # after the end: how long to wait for the stop's acknowledgement
 
 
@@ -208,6 +209,12 @@ class SerialSession:
         x_m, y_m = cell_centre_m(task.start)
         self.camera = Pose(x_m, y_m, task.heading.theta_rad)  # until the camera sees it
         self._last_tick: int | None = None
+        # the robot's ticks on the host's clock: when its tick 0 was, the ticks counted
+        # since the first frame, the last tick, the last time given
+        self._tick_origin_s: float | None = None
+        self._ticks = 0
+        self._tick_last = 0
+        self._tick_t_s = -1.0
         self._awaiting_hello = False  # a hello of ours waits for its reply
         self._handshake_s = 0.0
         self._failures_seen = 0  # of link.failures, recorded
@@ -255,7 +262,9 @@ class SerialSession:
         data = self.link.poll(rel_s)
         for sent in self.link.drain_sent():
             if self.recorder is not None:
-                payload = {"seq": sent.seq, "resend": sent.resend, **_payload(sent.message)}
+                # every frame written, resends too (they crossed the link again); the
+                # payload is the message's fields, as on a simulated run's /link
+                payload = _payload(sent.message)
                 self.recorder.write_link(
                     self._t_ns(rel_s), HOST_TO_ROBOT, sent.message.kind, payload
                 )
@@ -309,6 +318,7 @@ class SerialSession:
         """The robot restarted: handshake again and replan from where the camera sees it."""
         self.result.robot_resets += 1
         self._last_tick = None
+        self._tick_origin_s = None
         self._write_event(rel_s, "robot_reset", why)
         if self.result.robot_resets > self.settings.max_robot_resets:
             self._end(
@@ -362,14 +372,15 @@ class SerialSession:
         self._last_tick = tm.tick
         self.result.frames += 1
         self.result.skipped_ticks += tm.skipped
+        t_s = self._tick_time(tm.tick, rel_s)
         if self.recorder is None:
             return
-        t_ns = self._t_ns(rel_s)
+        t_ns = self._t_ns(t_s)
         self.recorder.write_link(
             t_ns, ROBOT_TO_HOST, tm.kind, {"tick": tm.tick, "skipped": tm.skipped}
         )
         frame = SensorFrame(
-            rel_s, tm.td_us, (float(tm.mag_uT[0]), float(tm.mag_uT[1]), float(tm.mag_uT[2])),
+            t_s, tm.td_us, (float(tm.mag_uT[0]), float(tm.mag_uT[1]), float(tm.mag_uT[2])),
             tm.enc_left, tm.enc_right,
         )  # fmt: skip
         self.recorder.write_frame(t_ns, frame, (tm.enc_left_since_reset, tm.enc_right_since_reset))
@@ -383,6 +394,27 @@ class SerialSession:
             decision,
             MotorCommand(tm.duty_left, tm.duty_right, tm.dir_left, tm.dir_right),
         )
+
+    def _tick_time(self, tick: int, rel_s: float) -> float:
+        """When the robot sensed the frame of ``tick``, on the host's clock.
+
+        Its ticks are ``1 / loop_rate_hz`` apart from the robot's start, placed on the
+        host's clock by the earliest arrival seen (a frame cannot be sensed after it
+        arrived), and moved up when one falls more than TICK_LAG_S behind its arrival (a
+        robot whose clock runs slow, or a stall). So the telemetry keeps its spacing and its
+        order, and each frame has a time of its own."""
+        if self._tick_origin_s is None:
+            self._ticks = 0
+        else:
+            self._ticks += (tick - self._tick_last) % TICK_MODULUS
+        self._tick_last = tick
+        start_s = rel_s - self._ticks / self.loop_rate_hz  # this frame, if it just came
+        origin_s = self._tick_origin_s
+        if origin_s is None or not 0.0 <= start_s - origin_s <= TICK_LAG_S:
+            self._tick_origin_s = origin_s = start_s
+        t_s = max(origin_s + self._ticks / self.loop_rate_hz, self._tick_t_s + 1e-6)
+        self._tick_t_s = t_s
+        return t_s
 
     def _on_event(self, event: RobotEvent, rel_s: float) -> None:
         if event.code in LINK_EVENTS:
@@ -538,10 +570,9 @@ class SerialSession:
         robot does not acknowledge would hold a queued stop back): two stops with the top
         two sequence numbers, so at least one differs from the last the robot took (it
         drops a repeat). PortClosed when the port is gone."""
-        for seq in ABORT_SEQS:
+        for _seq in ABORT_SEQS:
             if self.recorder is not None:
-                payload = {"seq": seq, "resend": False}
-                self.recorder.write_link(self._t_ns(rel_s), HOST_TO_ROBOT, Stop.kind, payload)
+                self.recorder.write_link(self._t_ns(rel_s), HOST_TO_ROBOT, Stop.kind, {})
         self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
 
     def _close(self, rel_s: float) -> None:
