@@ -5,6 +5,8 @@ answering, a robot that falls silent, a robot that restarts."""
 
 from __future__ import annotations
 
+import itertools
+import math
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -12,8 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from composed import compose_run
+from subprocesses import python_m
 
 from mazebot_lab.backends.serial import (
+    STOP_GRACE_S,
     RobotIdentity,
     SerialResult,
     SerialSession,
@@ -38,7 +42,7 @@ from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
 from mazebot_lab.link.codec import encode
 from mazebot_lab.link.host_link import HostLink, HostTiming
-from mazebot_lab.link.messages import PROTOCOL_VERSION, HelloReply
+from mazebot_lab.link.messages import PROTOCOL_VERSION, Heartbeat, HelloReply, Stop
 from mazebot_lab.logs.loader import load_log
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.maze.load import load_maze
@@ -175,6 +179,7 @@ def _session(
     port: object,
     expected: RobotIdentity,
     settings: SessionSettings | None = None,
+    timing: HostTiming | None = None,
 ) -> SerialSession:
     cfg, maze, task, _ = setup
     planner = RoutePlanner(maze, cfg.planner, REPO)
@@ -184,7 +189,7 @@ def _session(
     )
     return SerialSession(
         port,  # type: ignore[arg-type]
-        HostLink(HostTiming()),
+        HostLink(timing or HostTiming()),
         server,
         task,
         pose,
@@ -231,6 +236,74 @@ def test_no_handshake_reply_is_retried_then_a_one_line_error(lab1) -> None:  # t
             session.step(t)
             t += 0.05
     assert 1.9 < t < 2.2
+
+
+def test_noise_on_the_port_is_no_handshake_and_no_crash(lab1) -> None:  # type: ignore[no-untyped-def]
+    """A robot at the wrong baud rate sends garbage: the handshake fails in one line."""
+    rng = np.random.default_rng(7)
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    t = 0.0
+    with pytest.raises(SerialLinkError, match="no handshake reply"):
+        while t < 10:
+            port.incoming += rng.integers(0, 256, 48, dtype=np.uint8).tobytes()
+            session.step(t)
+            t += 0.05
+    assert session.link.counters["bytes_in"] > 1000
+
+
+def test_noise_after_the_handshake_ends_the_run_silent_with_a_stop_sent(lab1) -> None:  # type: ignore[no-untyped-def]
+    rng = np.random.default_rng(8)
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED, timing=HostTiming(silence_s=1.0))
+    session.step(0.0)
+    port.incoming += encode(0, _reply())
+    t = 0.05
+    while session.step(t) and t < 30:
+        port.incoming += rng.integers(0, 256, 48, dtype=np.uint8).tobytes()
+        t += 0.05
+    assert session.done and session.result.outcome == "link_silent"
+    assert 1.0 < session.result.duration_s < 1.0 + STOP_GRACE_S + 0.2
+    assert port.closed
+    sent = HostLink().decoder.feed(bytes(port.written))
+    assert any(isinstance(frame.message, Stop) for frame in sent)
+
+
+def test_a_plan_the_robot_never_acknowledges_ends_the_run_lost(lab1) -> None:  # type: ignore[no-untyped-def]
+    """A robot that is alive (heartbeats) but never takes the plan: the resends are given
+    up and the run ends, it does not wait for its time limit."""
+    port = ScriptedPort()
+    session = _session(lab1, port, EXPECTED)
+    session.step(0.0)
+    port.incoming += encode(0, _reply())
+    t = 0.05
+    while session.step(t) and t < 60:
+        port.incoming += encode(0, Heartbeat())
+        t += 0.05
+    assert session.result.outcome == "lost", session.result.detail
+    assert "did not reach the robot" in session.result.detail
+    resend_s, resends = HostTiming().resend_s, HostTiming().max_resends
+    assert resend_s * resends < session.result.duration_s < resend_s * (resends + 2) + STOP_GRACE_S
+
+
+def test_telemetry_is_stamped_by_the_robots_ticks_never_after_it_arrived(lab1) -> None:  # type: ignore[no-untyped-def]
+    session = _session(lab1, ScriptedPort(), EXPECTED)
+    # every other tick sent; they arrive in bursts of three, 0.35 s late at first, then
+    # 0.05 s late, then (a stall) 2 s late; the tick counter wraps on the way
+    ticks = [(65500 + 2 * k) % 65536 for k in range(30)]
+    sensed = [0.1 * k for k in range(30)]
+    lateness = [0.35] * 6 + [0.05] * 12 + [2.0] * 12
+    arrivals = [sensed[3 * (k // 3) + 2] + lateness[k] for k in range(30)]
+    stamps = [session._tick_time(tick, t) for tick, t in zip(ticks, arrivals, strict=True)]
+    assert all(b > a for a, b in itertools.pairwise(stamps))
+    # (frames of a first burst, stamped before a later one placed the ticks, keep their
+    # order by a microsecond each)
+    assert all(s <= t + 1e-5 for s, t in zip(stamps, arrivals, strict=True))
+    # the last frame of the first quick burst places the ticks: from the next burst on
+    # (until the stall) each frame is stamped at its sensing time + the least lateness
+    steady = stamps[9:18]
+    assert np.allclose(np.diff(steady), 0.1)
+    assert np.allclose(np.array(steady) - sensed[9:18], 0.05)
 
 
 def test_loop_url_hears_only_itself_and_fails_the_handshake(lab1) -> None:  # type: ignore[no-untyped-def]
@@ -320,7 +393,7 @@ class Rig:
         return nearest_cell(pose.x_m, pose.y_m)
 
 
-QUIET = ["backend.silence_timeout_s=6"]  # a loaded machine does not end a run by silence
+QUIET = ["backend.link.silence_s=6"]  # a loaded machine does not end a run by silence
 
 
 def test_a_lab_run_on_the_stand_in_reaches_its_target(tmp_path: Path) -> None:
@@ -336,7 +409,7 @@ def test_a_lab_run_on_the_stand_in_reaches_its_target(tmp_path: Path) -> None:
 def test_a_run_through_the_cli_pipeline_keeps_the_sim_runs_topics(tmp_path: Path) -> None:
     """runner.run with backend=serial backend.standin=true: the stand-in serves the port; the
     log holds the simulated run's topics but the ground truth's."""
-    overrides = ["maze=lab3", f"backend.standin_speed={SPEED}", "backend.silence_timeout_s=6"]
+    overrides = ["maze=lab3", f"backend.standin_speed={SPEED}", "backend.link.silence_s=6"]
     cfg = compose_run(["backend=serial", "backend.port=null", "backend.standin=true", *overrides])
     summary = run(cfg, tmp_path / "serial", REPO, show_maze=False)
     assert summary.outcome == "reached_target", summary.reason
@@ -404,7 +477,7 @@ def test_a_robot_that_falls_silent_is_sent_a_stop(tmp_path: Path) -> None:
         if t_s > 6:
             rig.standin.mute = True
 
-    rig = Rig(tmp_path, ["maze=lab1", "backend.silence_timeout_s=2"])
+    rig = Rig(tmp_path, ["maze=lab1", "backend.link.silence_s=2"])
     result = rig.drive(mute, after_s=1)
     assert result.outcome == "link_silent", result.detail
     assert "nothing heard from the robot" in result.detail
@@ -502,3 +575,131 @@ def test_a_real_robot_run_needs_a_camera(tmp_path: Path) -> None:
     cfg = compose_run(["backend=serial", "backend.port=loop://", "maze=lab1"])
     with pytest.raises(BadInputError, match=r"camera\.source"):
         run(cfg, tmp_path, REPO, show_maze=False)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "words"),
+    [
+        (["backend.port=/dev/rfcomm0"], "camera.source=device:N"),
+        (["backend.standin=true"], "backend.standin=true serves its own port"),
+        (["backend.port=null", "backend.connect_attempts=0"], "backend.connect_attempts=0"),
+    ],
+)
+def test_the_command_line_exits_2_with_one_error_line(
+    overrides: list[str], words: str, tmp_path: Path
+) -> None:
+    proc = python_m(
+        "mazebot_lab", "backend=serial", "maze=lab1", f"hydra.run.dir={tmp_path}", *overrides
+    )
+    assert proc.returncode == 2, proc.stderr
+    errors = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
+    assert len(errors) == 1 and words in errors[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_a_device_path_works_and_its_hang_up_is_a_closed_port() -> None:
+    """A pseudo-terminal stands for /dev/rfcomm0: pyserial opens the device path, bytes
+    cross both ways, and the far end closing is PortClosed."""
+    import os
+
+    master, slave = os.openpty()
+    port = open_port(os.ttyname(slave), 9600, 1, 0.0)
+    os.close(slave)
+    try:
+        os.write(master, b"\x05\x00")
+        deadline = time.monotonic() + 5
+        got = b""
+        while got != b"\x05\x00" and time.monotonic() < deadline:
+            got += port.read()
+        assert got == b"\x05\x00"
+        port.write(b"\x07\x00")
+        assert os.read(master, 16) == b"\x07\x00"
+    finally:
+        os.close(master)
+    with pytest.raises(PortClosed):
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline:
+            port.read()
+            time.sleep(0.01)
+
+
+# --------------------------------------------------------------------------- pose sources
+
+
+def test_the_simulated_pose_source_reads_once_per_camera_period() -> None:
+    from mazebot_lab.config.schema import CameraConfig
+    from mazebot_lab.geometry import Pose
+
+    cfg = CameraConfig(rate_hz=10.0)
+    source = SimulatedPoseSource(lambda: Pose(0.1, 0.2, 0.0), cfg, np.random.default_rng(0))
+    times = [i * 0.01 for i in range(100)]  # 1 s polled at 100 Hz
+    readings = [r for r in (source.latest(t) for t in times) if r is not None]
+    assert len(readings) == 10
+    assert all(abs(r.pose.x_m - 0.1) < 0.02 and r.cell == (0, 1) for r in readings)
+
+
+def test_the_rendered_pose_source_hands_each_frame_out_once() -> None:
+    from mazebot_lab.geometry import Pose
+    from mazebot_lab.host.pose_source import RenderedPoseSource
+    from mazebot_lab.sim.camera import CameraReading
+
+    seen: list[float] = []
+
+    def see(t_s: float, truth: Pose) -> CameraReading | None:
+        seen.append(t_s)
+        time.sleep(0.02)  # rendering takes a while
+        return CameraReading(t_s, truth, (0, 0))
+
+    source = RenderedPoseSource(lambda: Pose(0.09, 0.09, 0.0), see, interval_s=0.05)
+    try:
+        deadline = time.monotonic() + 5
+        first = None
+        while first is None and time.monotonic() < deadline:
+            first = source.latest(1.5)
+        assert first is not None and first.t_s == 1.5  # stamped with the caller's time
+        assert source.latest(1.6) is None  # the same frame is not handed out twice
+        time.sleep(0.2)
+        assert source.latest(1.7) is not None
+    finally:
+        source.close()
+    assert 2 <= len(seen) <= 8  # about one frame per interval, not a busy loop
+
+
+def test_a_robot_on_a_socket_with_a_video_for_its_camera(tmp_path: Path) -> None:
+    """The real robot's path: backend.port=socket://... (a stand-in serves it) and
+    camera.source=FILE (a video of the robot leaving its start cell northwards): the camera's
+    poses come from the video into the log, the plan goes down, and the run ends with an
+    outcome however the video and the robot disagree once the video is over."""
+    import cv2
+
+    from mazebot_lab.camera.render import KitRenderer
+    from mazebot_lab.geometry import Pose
+
+    lens = ["camera.width_px=640", "camera.height_px=480", "camera.focal_px=500"]
+    base = ["maze=lab1", "task.heading=N", "backend.max_sim_time_s=12", *lens, *QUIET]
+    cfg0 = compose_run(["backend=serial", "backend.port=null", *base])
+    maze = load_maze(cfg0.maze, REPO)
+    body = (cfg0.robot.body_length_m, cfg0.robot.body_width_m, cfg0.robot.body_height_m)
+    renderer = KitRenderer(maze, cfg0.camera, body)
+    video = tmp_path / "camera.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter.fourcc(*"MJPG"), 20, (640, 480), False)
+    rng = np.random.default_rng(3)
+    for k in range(30):
+        writer.write(renderer.render(Pose(0.092, 0.092 + 0.006 * k, math.pi / 2), rng))
+    writer.release()
+    task = resolve_task(maze, cfg0.maze, cfg0.task)
+    tables = ControlTables.from_config(cfg0.controller)
+    expected = expected_identity(tables, cfg0)
+    standin = RobotStandIn(
+        maze, cfg0, task, tables, expected.tables_hash, np.random.default_rng(0), 1.0
+    )
+    with standin:
+        cfg = compose_run(
+            ["backend=serial", f"backend.port={standin.url}", f"camera.source={video}", *base]
+        )
+        summary = run(cfg, tmp_path / "run", REPO, show_maze=False)
+    assert summary.outcome in ("reached_target", "lost", "timeout", "front_stop"), summary.reason
+    assert standin.connected and summary.frames > 20
+    camera = load_log(tmp_path / "run" / "run.mcap")["/camera/pose"]
+    assert 5 <= len(camera) <= 30  # from the video's 30 frames
+    assert camera["y_m"].max() < 0.092 + 0.006 * 30 + 0.02  # where the video shows it

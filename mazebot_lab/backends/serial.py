@@ -14,7 +14,7 @@ simulated time against the firmware's pty. The run ends with an outcome:
 - ``reached_target``, ``front_stop``, ``lost``, ``timeout`` as in a simulated run (the
   target is judged by the camera's cell, the only one known);
 - ``disconnected``: the port went away (the robot's watchdog stops it: nothing is heard);
-- ``link_silent``: nothing heard from the robot for ``backend.silence_timeout_s``, or the
+- ``link_silent``: nothing heard from the robot for ``backend.link.silence_s``, or the
   robot reported that its watchdog stopped it (it heard nothing from the host);
 - ``robot_reset``: the robot restarted more often than ``backend.max_robot_resets``.
 
@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from mazebot_lab.backends.serial_port import Port, PortClosed, SerialLinkError, open_port
-from mazebot_lab.backends.standin import RobotStandIn
+from mazebot_lab.backends.standin import LinkFaults, RobotStandIn
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.firmware.params import controller_params
 from mazebot_lab.geometry import Cell, Pose, cell_centre_m, nearest_cell
@@ -47,7 +47,7 @@ from mazebot_lab.host.pose_source import PoseSource, camera_pose_source
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
 from mazebot_lab.link.codec import encode
-from mazebot_lab.link.host_link import HostLink, HostTiming
+from mazebot_lab.link.host_link import HostLink
 from mazebot_lab.link.messages import (
     LINK_EVENTS,
     PROTOCOL_VERSION,
@@ -63,6 +63,7 @@ from mazebot_lab.link.messages import (
     WireMessage,
 )
 from mazebot_lab.link.robot_link import FIRMWARE_VERSION
+from mazebot_lab.link.settings import describe, host_timing
 from mazebot_lab.link.tables_hash import tables_hash
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import CAMERA_POSE
@@ -84,6 +85,7 @@ TICK_MODULUS = 65536
 TICK_WRAP_SLACK = 1024
 HELLO_ECHO_S = 1.0  # a second handshake reply this soon after the first is no restart
 STOP_GRACE_S = 2.0
+TICK_LAG_S = 1.0  # telemetry stamped this far behind its arrival is re-anchored to it
 ABORT_SEQS = (254, 255)  # after the end: how long to wait for the stop's acknowledgement
 
 
@@ -102,14 +104,13 @@ class SessionSettings:
 
     connect_timeout_s: float = 5.0  # per handshake attempt
     connect_attempts: int = 3
-    silence_timeout_s: float = 2.0
     max_time_s: float = 600.0
     max_robot_resets: int = 1
     max_replans: int = 10
     stop_grace_s: float = STOP_GRACE_S
 
     def __post_init__(self) -> None:
-        for name in ("connect_timeout_s", "silence_timeout_s", "max_time_s"):
+        for name in ("connect_timeout_s", "max_time_s"):
             if not getattr(self, name) > 0:
                 raise SerialLinkError(f"backend.{name}={getattr(self, name)} must be > 0")
         if self.connect_attempts < 1:
@@ -208,8 +209,15 @@ class SerialSession:
         x_m, y_m = cell_centre_m(task.start)
         self.camera = Pose(x_m, y_m, task.heading.theta_rad)  # until the camera sees it
         self._last_tick: int | None = None
+        # the robot's ticks on the host's clock: when its tick 0 was, the ticks counted
+        # since the first frame, the last tick, the last time given
+        self._tick_origin_s: float | None = None
+        self._ticks = 0
+        self._tick_last = 0
+        self._tick_t_s = -1.0
         self._awaiting_hello = False  # a hello of ours waits for its reply
         self._handshake_s = 0.0
+        self._failures_seen = 0  # of link.failures, recorded
         self._counters: Counter[str] = Counter()
 
     # ------------------------------------------------------------------ the loop
@@ -219,13 +227,18 @@ class SerialSession:
         return self.state == "done"
 
     def step(self, t_s: float) -> bool:
-        """One pass at time ``t_s`` (seconds of the caller's clock); False once over."""
+        """One pass at time ``t_s``; False once the run is over.
+
+        ``t_s`` is the caller's clock in seconds from the run's start (the wall clock on the
+        robot, simulated time under simavr): the log's time, and what
+        ``backend.max_sim_time_s`` limits. It must not go back.
+        """
         if self.state == "done":
             return False
         if self._t0_s is None:
             self._t0_s = t_s
             self._begin_handshake(t_s)
-        rel_s = t_s - self._t0_s
+        rel_s = t_s  # the log's time: the caller's clock, from 0 (sim time under simavr)
         try:
             data = self.port.read()
         except PortClosed as exc:
@@ -249,7 +262,9 @@ class SerialSession:
         data = self.link.poll(rel_s)
         for sent in self.link.drain_sent():
             if self.recorder is not None:
-                payload = {"seq": sent.seq, "resend": sent.resend, **_payload(sent.message)}
+                # every frame written, resends too (they crossed the link again); the
+                # payload is the message's fields, as on a simulated run's /link
+                payload = _payload(sent.message)
                 self.recorder.write_link(
                     self._t_ns(rel_s), HOST_TO_ROBOT, sent.message.kind, payload
                 )
@@ -268,9 +283,7 @@ class SerialSession:
     def _begin_handshake(self, rel_s: float) -> None:
         self.state = "handshake"
         self._attempt += 1
-        self._attempt_deadline_s = (rel_s if self._t0_s is not None else 0.0) + (
-            self.settings.connect_timeout_s
-        )
+        self._attempt_deadline_s = rel_s + self.settings.connect_timeout_s
         self._awaiting_hello = True
         self.link.connect(rel_s)
 
@@ -305,6 +318,7 @@ class SerialSession:
         """The robot restarted: handshake again and replan from where the camera sees it."""
         self.result.robot_resets += 1
         self._last_tick = None
+        self._tick_origin_s = None
         self._write_event(rel_s, "robot_reset", why)
         if self.result.robot_resets > self.settings.max_robot_resets:
             self._end(
@@ -358,14 +372,15 @@ class SerialSession:
         self._last_tick = tm.tick
         self.result.frames += 1
         self.result.skipped_ticks += tm.skipped
+        t_s = self._tick_time(tm.tick, rel_s)
         if self.recorder is None:
             return
-        t_ns = self._t_ns(rel_s)
+        t_ns = self._t_ns(t_s)
         self.recorder.write_link(
             t_ns, ROBOT_TO_HOST, tm.kind, {"tick": tm.tick, "skipped": tm.skipped}
         )
         frame = SensorFrame(
-            rel_s, tm.td_us, (float(tm.mag_uT[0]), float(tm.mag_uT[1]), float(tm.mag_uT[2])),
+            t_s, tm.td_us, (float(tm.mag_uT[0]), float(tm.mag_uT[1]), float(tm.mag_uT[2])),
             tm.enc_left, tm.enc_right,
         )  # fmt: skip
         self.recorder.write_frame(t_ns, frame, (tm.enc_left_since_reset, tm.enc_right_since_reset))
@@ -379,6 +394,27 @@ class SerialSession:
             decision,
             MotorCommand(tm.duty_left, tm.duty_right, tm.dir_left, tm.dir_right),
         )
+
+    def _tick_time(self, tick: int, rel_s: float) -> float:
+        """When the robot sensed the frame of ``tick``, on the host's clock.
+
+        Its ticks are ``1 / loop_rate_hz`` apart from the robot's start, placed on the
+        host's clock by the earliest arrival seen (a frame cannot be sensed after it
+        arrived), and moved up when one falls more than TICK_LAG_S behind its arrival (a
+        robot whose clock runs slow, or a stall). So the telemetry keeps its spacing and its
+        order, and each frame has a time of its own."""
+        if self._tick_origin_s is None:
+            self._ticks = 0
+        else:
+            self._ticks += (tick - self._tick_last) % TICK_MODULUS
+        self._tick_last = tick
+        start_s = rel_s - self._ticks / self.loop_rate_hz  # this frame, if it just came
+        origin_s = self._tick_origin_s
+        if origin_s is None or not 0.0 <= start_s - origin_s <= TICK_LAG_S:
+            self._tick_origin_s = origin_s = start_s
+        t_s = max(origin_s + self._ticks / self.loop_rate_hz, self._tick_t_s + 1e-6)
+        self._tick_t_s = t_s
+        return t_s
 
     def _on_event(self, event: RobotEvent, rel_s: float) -> None:
         if event.code in LINK_EVENTS:
@@ -463,13 +499,18 @@ class SerialSession:
             self._write_event(rel_s, "handshake_retry", f"attempt {self._attempt + 1}")
             self._begin_handshake(rel_s)
             return
+        for failure in self.link.failures[self._failures_seen :]:
+            self._failures_seen += 1
+            self._write_event(rel_s, "link_failure", failure)
+            if self.state == "running" and "PlanChunk" in failure:
+                self._end("lost", f"the plan did not reach the robot: {failure}", rel_s)
         if self.state != "running":
             return
         if self.link.silent(rel_s):
             self._end(
                 "link_silent",
                 f"nothing heard from the robot for {self.link.silence_s(rel_s):.1f} s "
-                f"(backend.silence_timeout_s={self.settings.silence_timeout_s})",
+                f"(the limit: {self.link.timing.silence_s:g} s)",
                 rel_s,
             )
         elif rel_s >= self.settings.max_time_s:
@@ -496,7 +537,12 @@ class SerialSession:
         self.state = "stopping"
         self._stop_deadline_s = rel_s + self.settings.stop_grace_s
         if stop:
-            self.link.send(Stop(), rel_s)
+            try:
+                self._stop_now(rel_s)
+            except PortClosed as exc:
+                self._finish_now(outcome, f"{detail}; the port went away: {exc}", rel_s)
+                return
+            self.link.send(Stop(), rel_s)  # and one sent reliably, once the link is free
 
     def _finish_now(self, outcome: str, detail: str, rel_s: float) -> None:
         if self.state not in ("stopping", "done"):
@@ -512,14 +558,22 @@ class SerialSession:
         if self.state == "done":
             return
         self.recorder = None
-        rel_s = t_s - (self._t0_s if self._t0_s is not None else t_s)
+        rel_s = t_s
         if self.result.outcome == "timeout" and self.state != "stopping":
             self.result.outcome, self.result.detail = "interrupted", "stopped by a signal"
-        # Past whatever the link has in flight: two stops with the top two sequence numbers,
-        # so that at least one differs from the last the robot took (a repeat is dropped).
         with contextlib.suppress(PortClosed):
-            self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
+            self._stop_now(rel_s)
         self._close(rel_s)
+
+    def _stop_now(self, rel_s: float) -> None:
+        """Write a stop at once, past whatever the link has in flight (a plan chunk the
+        robot does not acknowledge would hold a queued stop back): two stops with the top
+        two sequence numbers, so at least one differs from the last the robot took (it
+        drops a repeat). PortClosed when the port is gone."""
+        for _seq in ABORT_SEQS:
+            if self.recorder is not None:
+                self.recorder.write_link(self._t_ns(rel_s), HOST_TO_ROBOT, Stop.kind, {})
+        self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
 
     def _close(self, rel_s: float) -> None:
         self.state = "done"
@@ -587,7 +641,6 @@ def session_settings(cfg: RunConfig) -> SessionSettings:
     return SessionSettings(
         connect_timeout_s=b.connect_timeout_s,
         connect_attempts=b.connect_attempts,
-        silence_timeout_s=b.silence_timeout_s,
         max_time_s=b.max_sim_time_s,
         max_robot_resets=b.max_robot_resets,
         max_replans=cfg.task.max_replans,
@@ -610,7 +663,7 @@ def new_session(
         list(cfg.task.target_changes),
         cell_tolerance_m=cfg.sensors.camera.cell_tolerance_m,
     )
-    link = HostLink(HostTiming(silence_s=cfg.backend.silence_timeout_s))
+    link = HostLink(host_timing(cfg))
     return SerialSession(
         port,
         link,
@@ -646,8 +699,12 @@ def drive_serial(
             )
         speed = backend.standin_speed
         world_rng, camera_rng = rng.spawn(2)
+        # the simulated link's loss and corruption rates act on the stand-in's bytes
+        faults = LinkFaults(
+            corrupt_rate=backend.link.corruption_rate, drop_rate=backend.link.loss_rate
+        )
         standin = RobotStandIn(
-            maze, cfg, task, tables, expected.tables_hash, world_rng, speed=speed
+            maze, cfg, task, tables, expected.tables_hash, world_rng, speed, faults
         ).start()
         pose_source: PoseSource = standin.pose_source(camera_rng)
         url = standin.url
@@ -662,6 +719,14 @@ def drive_serial(
     try:
         port = open_port(url, backend.baudrate, backend.connect_attempts, backend.retry_delay_s)
         if recorder is not None:
+            if standin is not None:
+                link_words = f"the robot stand-in on {url}: {describe(cfg)}"
+            else:
+                link_words = (
+                    f"{url} at {backend.baudrate} baud; the robot's telemetry rate and "
+                    "watchdog are those its firmware was built with (generated/tables.h)"
+                )
+            recorder.write_event(0, "link_config", link_words)
             recorder.write_maze(maze)
             recorder.write_robot_model(
                 (cfg.robot.body_length_m, cfg.robot.body_width_m, cfg.robot.body_height_m)
@@ -723,8 +788,8 @@ def fill_summary(
         "camera_readings": result.camera_readings,
         "telemetry_skipped_ticks": result.skipped_ticks,
         "robot_resets": result.robot_resets,
-        "link": result.link,
     }
+    summary.extra["link"] = result.link
     if run.standin is not None:
         summary.extra["standin"] = run.standin
     plot_trajectory(
@@ -736,4 +801,5 @@ def fill_summary(
         start=task.start,
         target=task.target,
         ended=f"ended: {result.outcome}" + (f" ({result.detail})" if result.detail else ""),
+        trajectory_label="camera's poses",
     )

@@ -268,6 +268,8 @@ class CameraConfig:
     cell_tolerance_m: float = 0.025
     # truth: the true pose plus noise (fast); image: rendered frames through the extractor
     mode: CameraMode = CameraMode.truth
+    # image mode: the frames into the log (/camera/image, JPEG) this often; 0: none
+    image_log_hz: float = 0.0
 
 
 @dataclass
@@ -515,8 +517,6 @@ class BackendConfig:
     connect_timeout_s: float = 5.0
     connect_attempts: int = 3
     retry_delay_s: float = 1.0
-    # Nothing from the robot for this long: the host sends a stop and the run ends link_silent.
-    silence_timeout_s: float = 2.0
     # A robot that resets mid-run is handshaken again and replanned from the camera's cell,
     # this many times; one more reset ends the run robot_reset.
     max_robot_resets: int = 1
