@@ -8,14 +8,18 @@ backend with the firmware's control core (controller.implementation=firmware).""
 from __future__ import annotations
 
 import ctypes
+import json
 import math
 import shutil
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
 import pytest
 from composed import compose_run
+from subprocesses import clean_env, python_m
 
 from mazebot_lab.backends import simavr_harness
 from mazebot_lab.backends.serial import expected_identity
@@ -44,7 +48,6 @@ from mazebot_lab.runner import run
 REASON = unavailable_reason()
 needs_simavr = pytest.mark.skipif(REASON is not None, reason=f"backend=simavr: {REASON}")
 ROOT = Path(__file__).resolve().parents[1]
-MAZES = ROOT.parent / "shared" / "mazes"
 TICK_S = 0.05
 
 
@@ -99,8 +102,6 @@ def test_a_missing_tool_is_one_clear_error(monkeypatch: pytest.MonkeyPatch) -> N
 @needs_simavr
 def test_the_struct_layouts_match_the_avr_build(firmware: tuple[Path, Path]) -> None:
     """avr-nm's sizes of the firmware's frame and tick output are the ctypes mirrors'."""
-    import subprocess
-
     _, elf = firmware
     listing = subprocess.run(
         ["avr-nm", "-S", str(elf)], capture_output=True, text=True, check=True
@@ -362,3 +363,32 @@ def test_an_unsupported_setting_is_a_clear_error(tmp_path: Path) -> None:
         _run(tmp_path, "x", "backend=simavr", "sensors.reflectance.mode=on_and_off")
     with pytest.raises(ConfigError, match=r"backend\.physics_rate_hz 300"):
         _run(tmp_path, "y", "backend=simavr", "backend.physics_rate_hz=300")
+
+
+def test_the_command_line_names_a_missing_tool_on_one_line(tmp_path: Path) -> None:
+    env = {**clean_env(), "PATH": str(tmp_path)}  # no avr-gcc, no make, no cc
+    done = subprocess.run(
+        [sys.executable, "-m", "mazebot_lab", "maze=lab1", "backend=simavr",
+         f"hydra.run.dir={tmp_path / 'run'}"],
+        capture_output=True, text=True, cwd=ROOT, env=env, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 2, done.stderr
+    errors = [line for line in done.stderr.splitlines() if line.startswith("error:")]
+    assert errors == ["error: backend=simavr: avr-gcc is not on the PATH (apt-get install "
+                      "gcc-avr avr-libc)"], done.stderr  # fmt: skip
+    assert "Traceback" not in done.stderr
+
+
+@needs_simavr
+def test_the_command_line_runs_the_firmware_and_writes_the_summary(tmp_path: Path) -> None:
+    run_dir = tmp_path / "run"
+    done = python_m(
+        "mazebot_lab", "maze=lab1", "backend=simavr", "backend.max_sim_time_s=3",
+        f"hydra.run.dir={run_dir}", timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["backend"] == "simavr" and summary["implementation"] == "firmware"
+    assert summary["outcome"] == "timeout" and summary["frames"] > 10
+    assert summary["extra"]["link"]["firmware_ticks"] >= 55
+    assert (run_dir / "run.mcap").is_file() and (run_dir / "trajectory.png").is_file()

@@ -314,8 +314,3 @@ class Harness:
         if getattr(self, "_h", None):
             self.close()
 
-
-def harness_for(cfg: RunConfig) -> Harness:
-    """A fresh harness running the firmware built for ``cfg``."""
-    library, elf = build_firmware(cfg)
-    return Harness(library, elf)
