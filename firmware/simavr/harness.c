@@ -449,6 +449,21 @@ const char *mbh_error(mbh_t *h)
     return h ? h->error : "no harness";
 }
 
+/* What elf_read_firmware allocated (the chip has its own copy of the flash). */
+static void free_firmware(elf_firmware_t *f)
+{
+    uint32_t i;
+    for (i = 0; i < f->symbolcount; i++) {
+        free(f->symbol[i]);
+    }
+    free(f->symbol);
+    free(f->flash);
+    free(f->eeprom);
+    free(f->fuse);
+    free(f->lockbits);
+    memset(f, 0, sizeof(*f));
+}
+
 /* Load the firmware; NULL with ``error`` filled on failure. */
 mbh_t *mbh_open(const char *elf_path, char *error, size_t error_len)
 {
@@ -484,6 +499,7 @@ mbh_t *mbh_open(const char *elf_path, char *error, size_t error_len)
         }
         stdout = saved;
         snprintf(error, error_len, "this libsimavr has no atmega328p");
+        free_firmware(&h->firmware);
         free(h);
         return NULL;
     }
@@ -551,7 +567,9 @@ void mbh_close(mbh_t *h)
     if (h->pty_master >= 0) {
         close(h->pty_master);
     }
-    avr_terminate(h->avr);
+    avr_terminate(h->avr); /* the chip's memories and peripherals */
+    free(h->avr);
+    free_firmware(&h->firmware);
     free(h);
 }
 
