@@ -128,7 +128,7 @@ $(BUILD)/libmazebot_simavr.so: simavr/harness.c
 		"($(SIMAVR_INCLUDE)/sim_avr.h is missing; apt-get install simavr libsimavr-dev" \
 		"libsimavrparts1)" >&2; exit 1; }
 	@mkdir -p $(dir $@)
-	$(HOST_CC) -std=gnu11 -O2 -fPIC -shared -Wall -Wextra -o $@ $< -lsimavr -lutil -lm
+	$(HOST_CC) -std=gnu11 -O2 -fPIC -shared -Wall -Wextra -o $@ $< -lsimavr -lm
 
 flash: $(BUILD)/mazebot.hex
 	avrdude -p $(MCU) -c arduino -P $(PORT) -b 115200 -D -U flash:w:$<:i

@@ -392,3 +392,18 @@ def test_the_command_line_runs_the_firmware_and_writes_the_summary(tmp_path: Pat
     assert summary["outcome"] == "timeout" and summary["frames"] > 10
     assert summary["extra"]["link"]["firmware_ticks"] >= 55
     assert (run_dir / "run.mcap").is_file() and (run_dir / "trajectory.png").is_file()
+
+
+@needs_simavr
+def test_a_lossy_link_costs_resends_not_the_run(tmp_path: Path) -> None:
+    """backend.link's loss and corruption act on the firmware's UART bytes as on the sim
+    backend's link: frames are lost both ways, plans are sent again, lab1 is still reached."""
+    summary, _ = _run(
+        tmp_path, "lossy", "backend=simavr", "backend.link.loss_rate=0.05",
+        "backend.link.corruption_rate=0.001",
+    )  # fmt: skip
+    link = summary["extra"]["link"]  # type: ignore[index]
+    assert summary["outcome"] == "reached_target", summary
+    assert link["to_host_frames_lost"] > 5 and link["to_host_bytes_corrupted"] > 0
+    assert link["to_robot_frames_lost"] + link["to_robot_bytes_corrupted"] > 0
+    assert link["resends"] >= 1

@@ -19,23 +19,18 @@
  *              unit reads as its PORT bit: 0 or 255, as analogWrite does for 0 and 255) and
  *              the direction pins PB4, PB5 (pins 12, 13), read by the caller
  *   UART0      9600 baud 8N1 at the wire: bytes to the firmware enter one byte-time apart
- *              while the UART takes them (XON/XOFF); bytes from it are queued for the caller.
- *              Or, with mbh_open_pty, the same bytes through a pseudo-terminal: the path of
- *              its slave end is the kernel's own /dev/pts/N, unique to the run.
+ *              while the UART takes them (XON/XOFF); bytes from it are queued for the caller
+ *              (who puts them on the simulated link, or on a pty for a serial client).
  *   probes     a callback when the program counter reaches an address (a function's entry):
  *              the caller reads the firmware's RAM there (mbh_read_ram).
  *
  * Nothing here sleeps: the emulated time advances only through mbh_run. */
 #define _GNU_SOURCE
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <pty.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <simavr/avr_extint.h>
 #include <simavr/avr_ioport.h>
@@ -47,7 +42,7 @@
 #include <simavr/sim_irq.h>
 #include <simavr/sim_cycle_timers.h>
 
-#define MBH_VERSION 2
+#define MBH_VERSION 3
 #define F_CPU_HZ 16000000UL
 #define QUEUE_BYTES 4096
 #define MAX_PROBES 8
@@ -121,9 +116,6 @@ typedef struct mbh {
     int uart_timer_armed;
     avr_cycle_count_t cycles_per_byte;
     uint64_t dropped_to_avr;
-    int pty_master;
-    char pty_path[128];
-    uint64_t pty_in, pty_out; /* bytes read from / written to the pty's master end */
     /* probes */
     uint32_t probe_pc[MAX_PROBES];
     int n_probes;
@@ -400,43 +392,6 @@ static void uart_xoff_hook(struct avr_irq_t *irq, uint32_t value, void *param)
     h->uart_xoff = 1;
 }
 
-/* Bytes between the pty's master end and the queues (non-blocking both ways). */
-static void pty_pump(mbh_t *h)
-{
-    uint8_t buf[256];
-    ssize_t n;
-    if (h->pty_master < 0) {
-        return;
-    }
-    while (h->to_avr.count < QUEUE_BYTES - sizeof(buf) &&
-           (n = read(h->pty_master, buf, sizeof(buf))) > 0) {
-        queue_put(&h->to_avr, buf, (size_t)n);
-        h->pty_in += (uint64_t)n;
-    }
-    while (h->from_avr.count) {
-        size_t k = h->from_avr.count < sizeof(buf) ? h->from_avr.count : sizeof(buf);
-        size_t i;
-        for (i = 0; i < k; i++) {
-            buf[i] = h->from_avr.data[(h->from_avr.head + i) % QUEUE_BYTES];
-        }
-        n = write(h->pty_master, buf, k);
-        if (n <= 0) {
-            break; /* nobody reads the slave end yet: keep the bytes */
-        }
-        queue_take(&h->from_avr, buf, (size_t)n);
-        h->pty_out += (uint64_t)n;
-    }
-    uart_arm(h);
-}
-
-/* Move bytes between the pty and the queues now; the byte counts so far (in, out). */
-void mbh_pty_pump(mbh_t *h, uint64_t *counts)
-{
-    pty_pump(h);
-    counts[0] = h->pty_in;
-    counts[1] = h->pty_out;
-}
-
 /* ------------------------------------------------------------------------ API */
 
 int mbh_version(void)
@@ -475,7 +430,6 @@ mbh_t *mbh_open(const char *elf_path, char *error, size_t error_len)
         snprintf(error, error_len, "out of memory");
         return NULL;
     }
-    h->pty_master = -1;
     avr_global_logger_set(quiet_logger);
     /* The ELF loader prints what it loads on stdout: keep the caller's stdout clean. */
     fflush(stdout);
@@ -563,9 +517,6 @@ void mbh_close(mbh_t *h)
 {
     if (!h) {
         return;
-    }
-    if (h->pty_master >= 0) {
-        close(h->pty_master);
     }
     avr_terminate(h->avr); /* the chip's memories and peripherals */
     free(h->avr);
@@ -659,36 +610,6 @@ size_t mbh_uart_pending(mbh_t *h)
     return h->to_avr.count;
 }
 
-/* The UART through a new pseudo-terminal instead of the queues; its slave path is written to
- * ``path``. 0 on success. */
-int mbh_open_pty(mbh_t *h, char *path, size_t path_len)
-{
-    int master, slave;
-    char name[128];
-    if (h->pty_master >= 0) {
-        snprintf(path, path_len, "%s", h->pty_path);
-        return 0;
-    }
-    if (openpty(&master, &slave, name, NULL, NULL) != 0) {
-        snprintf(h->error, sizeof(h->error), "openpty: %s", strerror(errno));
-        return -1;
-    }
-    /* raw: the link's bytes as they are */
-    {
-        struct termios t;
-        if (tcgetattr(slave, &t) == 0) {
-            cfmakeraw(&t);
-            tcsetattr(slave, TCSANOW, &t);
-        }
-    }
-    close(slave); /* the client opens it by path */
-    fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
-    h->pty_master = master;
-    snprintf(h->pty_path, sizeof(h->pty_path), "%s", name);
-    snprintf(path, path_len, "%s", name);
-    return 0;
-}
-
 /* The address of a firmware symbol by exact name (functions: flash byte address; data:
  * 0x800000 + RAM address); 0xFFFFFFFF when absent or not unique. */
 uint32_t mbh_symbol(mbh_t *h, const char *name)
@@ -750,7 +671,6 @@ int mbh_run(mbh_t *h, uint64_t until)
 {
     avr_t *avr = h->avr;
     int state = avr->state;
-    pty_pump(h);
     while (avr->cycle < until) {
         if (h->n_probes) {
             int i;
@@ -769,7 +689,6 @@ int mbh_run(mbh_t *h, uint64_t until)
             return state == cpu_Done ? MBH_DONE : MBH_CRASHED;
         }
     }
-    pty_pump(h);
     return MBH_OK;
 }
 

@@ -27,8 +27,11 @@ from __future__ import annotations
 
 import ctypes
 import logging
+import os
+import select
 import subprocess
 import time
+import tty
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +47,7 @@ from mazebot_lab.geometry import nearest_cell
 from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
+from mazebot_lab.link.channel import ByteChannel
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.actions import DECISIONS
@@ -64,6 +68,8 @@ PROGRESS_EVERY_S = 5.0
 TICK_END_SYMBOL = "_Z12motors_applyPK12mb_command_tPK10encoders_t"
 FRAME_SYMBOL = "_ZL5frame"
 OUTPUT_SYMBOL = "_ZL3out"
+# The firmware's bytes reach the wire model already paced by its UART: the wire only delays.
+UART_PACED_BAUD = 10_000_000
 MAX_EVENTS = 8  # MB_MAX_EVENTS
 MAX_OUTBOX = 4  # MB_MAX_OUTBOX
 EVENT_ARGS = 5  # MB_EVENT_ARGS
@@ -280,72 +286,128 @@ class LockStep:
         return ticks
 
 
-class QueuePort:
-    """The firmware's UART in-process (the serial backend's ``Port``): what the host writes
-    enters the firmware at the link's rate; a read returns what the firmware sent."""
+class SimLink:
+    """The wire between the firmware's UART and the host: ``backend.link``'s latency, frame
+    loss and byte corruption (the sim backend's ``ByteChannel``, one each way) at
+    ``backend.baudrate``. ``pump`` at each physics step moves what the firmware sent onto the
+    wire and what has arrived for it into its UART (which takes a byte per byte-time).
 
-    def __init__(self, harness: Harness) -> None:
+    The firmware's UART already sends at the baud rate, so its bytes go on the wire a whole
+    frame at a time (loss is drawn per frame) when the frame's last byte is out, and the wire
+    adds only its latency; the host's frames go on the wire at the baud rate."""
+
+    def __init__(self, harness: Harness, cfg: RunConfig, rng: np.random.Generator) -> None:
+        link = cfg.backend.link
         self.harness = harness
+        self.to_robot = ByteChannel(
+            cfg.backend.baudrate, link.latency_s, link.loss_rate, link.corruption_rate, rng
+        )
+        self.to_host = ByteChannel(
+            UART_PACED_BAUD, link.latency_s, link.loss_rate, link.corruption_rate, rng
+        )
+        self._partial = bytearray()  # the firmware's frame still on its way out
+        self.t_s = 0.0
+
+    def pump(self, t_s: float) -> None:
+        self.t_s = t_s
+        self._partial += self.harness.uart_read()
+        end = self._partial.rfind(0)
+        if end >= 0:
+            self.to_host.send(bytes(self._partial[: end + 1]), t_s)
+            del self._partial[: end + 1]
+        arrived = self.to_robot.deliver(t_s)
+        if arrived and self.harness.uart_write(arrived) < len(arrived):
+            raise PortClosed("the UART's input queue is full: the firmware takes no bytes")
+
+    def host_write(self, data: bytes) -> None:
+        self.to_robot.send(data, self.t_s)
+
+    def host_read(self) -> bytes:
+        return self.to_host.deliver(self.t_s)
+
+    def counters(self) -> dict[str, int]:
+        return {
+            f"{name}_{key}": getattr(channel, key)
+            for name, channel in (("to_robot", self.to_robot), ("to_host", self.to_host))
+            for key in ("frames_lost", "bytes_corrupted")
+        }
+
+
+class QueuePort:
+    """The host's end of the wire in-process (the serial backend's ``Port``)."""
+
+    def __init__(self, link: SimLink) -> None:
+        self.link = link
         self.name = "simavr:uart0"
         self.path: str | None = None
 
     def read(self) -> bytes:
-        return self.harness.uart_read()
+        return self.link.host_read()
 
     def write(self, data: bytes) -> None:
-        if self.harness.uart_write(data) < len(data):
-            raise PortClosed("the UART's input queue is full: the firmware takes no bytes")
+        self.link.host_write(data)
 
     def close(self) -> None:
         pass
 
 
 class PtyPort:
-    """The firmware's UART on a pseudo-terminal, opened with pyserial as the robot's port.
+    """The host's end of the wire on a pseudo-terminal: the host talks to its slave end
+    (``/dev/pts/N``, a path unique to the run) through pyserial, as to the robot's port.
 
-    Its path is the kernel's ``/dev/pts/N``, unique to the run. Every exchange waits until
-    its bytes are through the kernel (the harness counts what crosses), so a run repeats
-    exactly as with the queues; ``timeout_s`` of wall time bounds each wait.
+    Every exchange waits until its bytes are through the kernel (each side counts what it
+    put in), so a run repeats exactly as in-process; ``timeout_s`` of wall time bounds a wait.
     """
 
-    def __init__(self, harness: Harness, baudrate: int, timeout_s: float = 5.0) -> None:
+    def __init__(self, link: SimLink, baudrate: int, timeout_s: float = 5.0) -> None:
         import serial  # type: ignore[import-untyped]
 
-        self.harness = harness
-        self.path = harness.open_pty()
-        self.name = self.path
+        self.link = link
         self.timeout_s = timeout_s
-        self.port = serial.serial_for_url(self.path, baudrate=baudrate, timeout=timeout_s)
-        self.written = 0
-        self.taken = 0
+        self._master, slave = os.openpty()
+        tty.setraw(slave)  # the link's bytes as they are
+        self.path = os.ttyname(slave)
+        self.name = self.path
+        self._handle = serial.serial_for_url(self.path, baudrate=baudrate, timeout=timeout_s)
+        os.close(slave)  # the host's handle keeps the slave end open
+        self._to_host = 0  # bytes put into the master for the host
+        self._taken = 0  # of those, read by the host
+
+    def read(self) -> bytes:
+        arrived = self.link.host_read()
+        if arrived:
+            os.write(self._master, arrived)
+            self._to_host += len(arrived)
+        need = self._to_host - self._taken
+        if need <= 0:
+            return b""
+        data = bytes(self._handle.read(need))
+        self._taken += len(data)
+        if len(data) < need:
+            raise PortClosed(f"the pty {self.path} passed {len(data)} of the robot's {need} bytes")
+        return data
 
     def write(self, data: bytes) -> None:
         if not data:
             return
-        self.port.write(data)
-        self.port.flush()
-        self.written += len(data)
-        deadline = time.perf_counter() + self.timeout_s
-        while self.harness.pty_pump()[0] < self.written:
-            if time.perf_counter() > deadline:
+        self._handle.write(data)
+        self._handle.flush()
+        got = bytearray()
+        deadline = time.monotonic() + self.timeout_s
+        while len(got) < len(data):
+            left = deadline - time.monotonic()
+            ready, _, _ = select.select([self._master], [], [], max(left, 0.0))
+            if not ready:
                 raise PortClosed(f"the pty {self.path} did not pass the host's bytes on")
-            time.sleep(0.0001)
-
-    def read(self) -> bytes:
-        sent = self.harness.pty_pump()[1]
-        need = sent - self.taken
-        if need <= 0:
-            return b""
-        data = bytes(self.port.read(need))
-        self.taken += len(data)
-        if len(data) < need:
-            raise PortClosed(
-                f"the pty {self.path} passed {len(data)} of the firmware's {need} bytes"
-            )
-        return data
+            got += os.read(self._master, len(data) - len(got))
+        self.link.host_write(bytes(got))
 
     def close(self) -> None:
-        self.port.close()
+        if self._master < 0:
+            return  # the session closes its port; the backend closes it again
+        self._handle.close()
+        os.close(self._master)
+        self._master = -1
 
 
 def _ns(t_s: float) -> int:
@@ -372,13 +434,12 @@ def drive_simavr(
     harness = Harness(library, elf)
     try:
         world = LockStep(maze, cfg, rng, harness, task)
+        link = SimLink(harness, cfg, rng)
         port: QueuePort | PtyPort = (
-            PtyPort(harness, cfg.backend.baudrate)
-            if cfg.backend.uart == "pty"
-            else QueuePort(harness)
+            PtyPort(link, cfg.backend.baudrate) if cfg.backend.uart == "pty" else QueuePort(link)
         )
         try:
-            return _drive(maze, cfg, task, planner, tables, rng, recorder, world, port)
+            return _drive(maze, cfg, task, planner, tables, rng, recorder, world, link, port)
         finally:
             port.close()
     finally:
@@ -394,6 +455,7 @@ def _drive(
     rng: np.random.Generator,
     recorder: Recorder | None,
     world: LockStep,
+    link: SimLink,
     port: QueuePort | PtyPort,
 ) -> DriveResult:
     (camera_rng,) = rng.spawn(1)
@@ -419,6 +481,7 @@ def _drive(
     for _step in range(max_steps):
         world.step()
         t_s = world.t_s
+        link.pump(t_s)
         truth = world.sim.truth()
         for frame, out in world.take_ticks():
             tick_ns = _ns(frame.t_s)
@@ -466,6 +529,7 @@ def _drive(
         "firmware_ticks": len(result.trajectory),
         "robot_resets": outcome.robot_resets,
         "uart_dropped": world.harness.counters()["uart_dropped"],
+        **link.counters(),
         "camera_final_cell": None if outcome.final_cell is None else list(outcome.final_cell),
     }
     return result

@@ -8,7 +8,7 @@ raises ``SimavrUnavailable`` (one line: which tool or package is missing) where 
 the Arduino core or libsimavr-dev is absent.
 
 ``Harness`` is one emulated ATmega328P at 16 MHz running the firmware: ``run(until_cycle)``,
-the motor pins, the encoder discs' speeds, the UART's byte queues (or a pty), RAM reads and
+the motor pins, the encoder discs' speeds, the UART's byte queues, RAM reads and
 probes, and three callbacks that the caller sets: a QTR read starts (the four td values),
 the HMC5883L's data registers are read (the field), a probe address is reached.
 """
@@ -31,7 +31,7 @@ from mazebot_lab.firmware.header import render_header
 from mazebot_lab.firmware.params import params_from_config
 
 F_CPU_HZ = 16_000_000
-HARNESS_VERSION = 2
+HARNESS_VERSION = 3
 FIRMWARE_DIR = Path(__file__).resolve().parents[2] / "firmware"
 LIBRARY_NAME = "libmazebot_simavr.so"
 ELF_NAME = "mazebot.elf"
@@ -130,8 +130,6 @@ def _load(path: Path) -> ctypes.CDLL:
         "mbh_uart_write": ([p, ctypes.c_char_p, ctypes.c_size_t], ctypes.c_size_t),
         "mbh_uart_read": ([p, ctypes.c_char_p, ctypes.c_size_t], ctypes.c_size_t),
         "mbh_uart_pending": ([p], ctypes.c_size_t),
-        "mbh_open_pty": ([p, ctypes.c_char_p, ctypes.c_size_t], ctypes.c_int),
-        "mbh_pty_pump": ([p, ctypes.POINTER(ctypes.c_uint64)], None),
         "mbh_symbol": ([p, ctypes.c_char_p], ctypes.c_uint32),
         "mbh_add_probe": ([p, ctypes.c_uint32], ctypes.c_int),
         "mbh_read_ram": ([p, ctypes.c_uint32, u8p, ctypes.c_size_t], ctypes.c_int),
@@ -268,20 +266,6 @@ class Harness:
     def uart_pending(self) -> int:
         return int(self._lib.mbh_uart_pending(self._h))
 
-    def open_pty(self) -> str:
-        """Put the UART on a new pseudo-terminal; the path of its slave end."""
-        path = ctypes.create_string_buffer(128)
-        if self._lib.mbh_open_pty(self._h, path, len(path)) != 0:
-            raise OSError(self._lib.mbh_error(self._h).decode())
-        return path.value.decode()
-
-    def pty_pump(self) -> tuple[int, int]:
-        """Move bytes between the pty and the UART's queues now; the bytes read from the pty
-        (host to robot) and written to it (robot to host) so far."""
-        counts = (ctypes.c_uint64 * 2)()
-        self._lib.mbh_pty_pump(self._h, counts)
-        return (counts[0], counts[1])
-
     def symbol(self, name: str) -> int:
         address = int(self._lib.mbh_symbol(self._h, name.encode()))
         if address == NO_SYMBOL:
@@ -313,4 +297,3 @@ class Harness:
     def __del__(self) -> None:
         if getattr(self, "_h", None):
             self.close()
-
