@@ -21,6 +21,7 @@ import pytest
 from composed import compose_run
 from subprocesses import clean_env, python_m
 
+from mazebot_lab.backends import simavr as simavr_backend
 from mazebot_lab.backends import simavr_harness
 from mazebot_lab.backends.serial import expected_identity
 from mazebot_lab.backends.simavr import (
@@ -407,3 +408,32 @@ def test_a_lossy_link_costs_resends_not_the_run(tmp_path: Path) -> None:
     assert link["to_host_frames_lost"] > 5 and link["to_host_bytes_corrupted"] > 0
     assert link["to_robot_frames_lost"] + link["to_robot_bytes_corrupted"] > 0
     assert link["resends"] >= 1
+
+
+@needs_simavr
+def test_a_robot_that_resets_mid_run_is_handshaken_again_and_replanned(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The chip's reset at 6 s (lab1, between cells): the firmware starts over, the session
+    sees its tick counter go back, replans from the camera's cell and sends the new plan, which
+    the restarted firmware takes; the run ends with an outcome, the robot at rest."""
+    step = simavr_backend.LockStep.step
+
+    def step_with_reset(self: simavr_backend.LockStep) -> None:
+        step(self)
+        if self.steps == round(6.0 / self.dt_s):
+            self.harness.reset()
+
+    monkeypatch.setattr(simavr_backend.LockStep, "step", step_with_reset)
+    summary, log = _run(tmp_path, "reset", "backend=simavr")
+    assert summary["extra"]["link"]["robot_resets"] == 1  # type: ignore[index]
+    events = load_log(log, ["/events"])["/events"]
+    after = events[events.index > 6.0]
+    assert after["type"].iloc[0] == "robot_reset", after
+    assert "robot reset in" in " ".join(after.loc[after["type"] == "replan", "detail"])
+    assert any(after["type"] == "plan_received"), after
+    assert summary["outcome"] in ("reached_target", "front_stop", "lost"), summary
+    pose = load_log(log, ["/truth/pose"])["/truth/pose"]
+    last = pose.iloc[-10:]
+    assert last["x_m"].max() - last["x_m"].min() < 0.005  # at rest at the end
+    assert last["y_m"].max() - last["y_m"].min() < 0.005

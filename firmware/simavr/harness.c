@@ -76,7 +76,7 @@ typedef struct {
     avr_irq_t *pin;
     double travel_m; /* signed rim travel at ``since`` (disc phase included) */
     double speed_mps;
-    avr_cycle_count_t since;
+    uint64_t since; /* now_cycle() */
     int level;
 } wheel_t;
 
@@ -89,6 +89,7 @@ typedef struct {
 
 typedef struct mbh {
     avr_t *avr;
+    uint64_t cycle_base; /* cycles before the last reset (avr_reset zeroes the counter) */
     elf_firmware_t firmware;
     char error[256];
     void *ctx;
@@ -121,6 +122,12 @@ typedef struct mbh {
     int n_probes;
     uint64_t probe_cycle; /* a probe fires once per arrival, even across mbh_run calls */
 } mbh_t;
+
+/* Cycles since power-on, across resets: the caller's time base. */
+static uint64_t now_cycle(const mbh_t *h)
+{
+    return h->cycle_base + h->avr->cycle;
+}
 
 static size_t queue_put(queue_t *q, const uint8_t *src, size_t n)
 {
@@ -164,7 +171,7 @@ static int wheel_level_at(const wheel_t *w, double travel_m)
     return (int)((int64_t)floor(travel_m * w->h->segments_per_m) & 1);
 }
 
-static double wheel_travel_at(const wheel_t *w, avr_cycle_count_t cycle)
+static double wheel_travel_at(const wheel_t *w, uint64_t cycle)
 {
     return w->travel_m + w->speed_mps * (double)(cycle - w->since) / (double)F_CPU_HZ;
 }
@@ -195,9 +202,10 @@ static void wheel_arm(wheel_t *w)
 static avr_cycle_count_t wheel_edge(avr_t *avr, avr_cycle_count_t when, void *param)
 {
     wheel_t *w = (wheel_t *)param;
+    (void)avr;
     (void)when;
-    w->travel_m = wheel_travel_at(w, avr->cycle);
-    w->since = avr->cycle;
+    w->travel_m = wheel_travel_at(w, now_cycle(w->h));
+    w->since = now_cycle(w->h);
     w->level = wheel_level_at(w, w->travel_m);
     avr_raise_irq(w->pin, (uint32_t)w->level);
     wheel_arm(w);
@@ -237,7 +245,7 @@ static void qtr_ddr_hook(struct avr_irq_t *irq, uint32_t value, void *param)
                     h->td_us[k] = 2500.0; /* no answer: longer than any timeout */
                 }
                 if (h->qtr_fn) {
-                    h->qtr_fn(h->ctx, h->avr->cycle, emitters, h->td_us);
+                    h->qtr_fn(h->ctx, now_cycle(h), emitters, h->td_us);
                 }
                 h->qtr_batch_open = 1;
                 h->qtr_reads++;
@@ -273,7 +281,7 @@ static void hmc_sample(mbh_t *h)
     double flux[3] = {0.0, 0.0, 0.0};
     int gain = HMC_COUNTS_PER_GAUSS[(h->hmc_reg[1] >> 5) & 7];
     if (h->mag_fn) {
-        h->mag_fn(h->ctx, h->avr->cycle, flux);
+        h->mag_fn(h->ctx, now_cycle(h), flux);
     }
     hmc_put_axis(h, 3, flux[0], gain); /* X */
     hmc_put_axis(h, 5, flux[2], gain); /* Z */
@@ -552,7 +560,7 @@ void mbh_set_encoders(mbh_t *h, double segments_per_m, double travel_left_m,
     for (i = 0; i < 2; i++) {
         wheel_t *w = &h->wheel[i];
         w->travel_m = i == 0 ? travel_left_m : travel_right_m;
-        w->since = h->avr->cycle;
+        w->since = now_cycle(h);
         w->speed_mps = 0.0;
         w->level = wheel_level_at(w, w->travel_m);
         avr_raise_irq(w->pin, (uint32_t)w->level);
@@ -566,8 +574,8 @@ void mbh_set_wheel_speeds(mbh_t *h, double left_mps, double right_mps)
     int i;
     for (i = 0; i < 2; i++) {
         wheel_t *w = &h->wheel[i];
-        w->travel_m = wheel_travel_at(w, h->avr->cycle);
-        w->since = h->avr->cycle;
+        w->travel_m = wheel_travel_at(w, now_cycle(h));
+        w->since = now_cycle(h);
         w->speed_mps = i == 0 ? left_mps : right_mps;
         wheel_arm(w);
     }
@@ -575,7 +583,7 @@ void mbh_set_wheel_speeds(mbh_t *h, double left_mps, double right_mps)
 
 double mbh_wheel_travel(mbh_t *h, int wheel)
 {
-    return wheel_travel_at(&h->wheel[wheel & 1], h->avr->cycle);
+    return wheel_travel_at(&h->wheel[wheel & 1], now_cycle(h));
 }
 
 /* duty_left, duty_right (0..255), dir_left, dir_right (0/1) as the pins drive them now. */
@@ -662,7 +670,7 @@ int mbh_read_ram(mbh_t *h, uint32_t addr, uint8_t *out, size_t n)
 
 uint64_t mbh_cycle(mbh_t *h)
 {
-    return h->avr->cycle;
+    return now_cycle(h);
 }
 
 /* Run until the cycle counter reaches ``until``; MBH_OK, or MBH_CRASHED / MBH_DONE when the
@@ -671,13 +679,13 @@ int mbh_run(mbh_t *h, uint64_t until)
 {
     avr_t *avr = h->avr;
     int state = avr->state;
-    while (avr->cycle < until) {
+    while (now_cycle(h) < until) {
         if (h->n_probes) {
             int i;
             for (i = 0; i < h->n_probes; i++) {
-                if (avr->pc == h->probe_pc[i] && h->probe_fn && h->probe_cycle != avr->cycle) {
-                    h->probe_cycle = avr->cycle;
-                    h->probe_fn(h->ctx, avr->cycle, i);
+                if (avr->pc == h->probe_pc[i] && h->probe_fn && h->probe_cycle != now_cycle(h)) {
+                    h->probe_cycle = now_cycle(h);
+                    h->probe_fn(h->ctx, now_cycle(h), i);
                 }
             }
         }
@@ -685,11 +693,39 @@ int mbh_run(mbh_t *h, uint64_t until)
         if (state == cpu_Done || state == cpu_Crashed) {
             snprintf(h->error, sizeof(h->error), "the firmware %s at pc 0x%04x, cycle %llu",
                      state == cpu_Done ? "stopped" : "crashed", avr->pc,
-                     (unsigned long long)avr->cycle);
+                     (unsigned long long)now_cycle(h));
             return state == cpu_Done ? MBH_DONE : MBH_CRASHED;
         }
     }
     return MBH_OK;
+}
+
+/* The chip's reset (the robot's reset button, a brown-out): the firmware starts over; the
+ * world outside it (encoder discs, the magnetometer's registers, bytes on their way) stays. */
+void mbh_reset(mbh_t *h)
+{
+    int i;
+    uint64_t before = now_cycle(h);
+    avr_reset(h->avr);
+    h->cycle_base = before - h->avr->cycle; /* the counter may restart at 0 */
+    for (i = 0; i < N_QTR; i++) {
+        avr_cycle_timer_cancel(h->avr, qtr_fall, &h->qtr[i]);
+    }
+    h->last_ddrc = 0;
+    h->qtr_batch_open = 0;
+    h->uart_xoff = 0;
+    h->uart_timer_armed = 0;
+    avr_cycle_timer_cancel(h->avr, uart_feed, h);
+    uart_arm(h);
+    for (i = 0; i < 2; i++) {
+        wheel_t *w = &h->wheel[i];
+        w->travel_m = wheel_travel_at(w, before);
+        w->since = now_cycle(h);
+        /* the reset cleared the PIN register: drive the disc's level again */
+        avr_raise_irq(w->pin, (uint32_t)!w->level);
+        avr_raise_irq(w->pin, (uint32_t)w->level);
+        wheel_arm(w);
+    }
 }
 
 /* Counters: QTR reads, magnetometer samples, bytes that did not fit the queue. */

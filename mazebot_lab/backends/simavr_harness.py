@@ -135,6 +135,7 @@ def _load(path: Path) -> ctypes.CDLL:
         "mbh_read_ram": ([p, ctypes.c_uint32, u8p, ctypes.c_size_t], ctypes.c_int),
         "mbh_cycle": ([p], ctypes.c_uint64),
         "mbh_run": ([p, ctypes.c_uint64], ctypes.c_int),
+        "mbh_reset": ([p], None),
         "mbh_counters": ([p, ctypes.POINTER(ctypes.c_uint64)], None),
     }
     for name, (argtypes, restype) in sigs.items():
@@ -228,6 +229,10 @@ class Harness:
             raise error
         if state != RUN_OK:
             raise RuntimeError(self._lib.mbh_error(self._h).decode(errors="replace"))
+
+    def reset(self) -> None:
+        """The chip's reset: the firmware starts over; the world outside it stays."""
+        self._lib.mbh_reset(self._h)
 
     def motors(self) -> tuple[int, int, int, int]:
         """duty_left, duty_right, dir_left, dir_right as the pins drive them."""
