@@ -13,14 +13,18 @@ registers, in counts at the gain the firmware set). Both see the body's pose at 
 the slice (at most one physics step, 5 ms, old). Then the body takes its step.
 
 Each control tick is seen through a probe at the entry of the firmware's ``motors_apply``
-(the tick's end): the frame the firmware read and its tick output are read from its RAM and
-recorded on ``/sensors/*``, ``/control/state`` and ``/events``, as a simulated run records them.
+(the tick's end): the frame the firmware read and its tick output are read from its RAM. The
+backend records ``/truth/pose`` at each tick and matches the firmware's border detections and
+plan requests against the true trajectory, as a simulated run does.
 
-The host: the robot's UART at 9600 baud (bytes to the firmware one byte-time apart), carrying
-the link's frames. The host plans, answers plan requests from the camera's pose and decides
-the outcome as the sim backend's host does; its messages reach the firmware only through
-the bytes. The same config and seed give the same log: the emulation is cycle-exact and every
-random draw comes from the run's generator in the order the firmware asks.
+The host is the serial backend's session (``SerialSession``), stepped in simulated time at
+each physics step: handshake, plan, plan requests answered from the simulated camera's pose,
+telemetry recorded on ``/control/state``, ``/sensors/*`` and ``/events``, the outcome. Its
+bytes reach the firmware only through the UART, over the sim backend's wire model
+(``SimLink``: ``backend.link``'s latency, loss and corruption at ``backend.baudrate``), in
+process (``backend.uart=queue``) or through a pseudo-terminal (``backend.uart=pty``). The same
+config and seed give the same log: the emulation is cycle-exact and every random draw comes
+from the run's generator in the order the firmware asks.
 """
 
 from __future__ import annotations
