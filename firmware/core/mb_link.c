@@ -82,6 +82,7 @@ void mb_link_init(mb_link_t *l, const mb_link_params_t *params)
     }
     mb_decoder_init(&l->decoder);
     l->params = params;
+    l->hello_pending = 1; /* a robot announces itself at power-on */
 }
 
 static int32_t clip_ms(uint32_t ms)

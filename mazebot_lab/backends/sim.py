@@ -177,6 +177,7 @@ def drive_sim(
         held = robot_link.hold(now_ms)  # a host stop or the watchdog stands the motors
         up = robot_link.transmit(out, ControlFrame.of(frame), now_ms, to_host.backlog(t_s))
         to_host.send(up, t_s)
+        _log_lost(recorder, t_ns, "robot_to_host", to_host)
         result.frames += 1
         result.trajectory.append(truth)
         if recorder is not None:
@@ -248,6 +249,7 @@ def drive_sim(
                 recorder.write_event(t_ns, "link_failure", host.failures[n_failures])
             n_failures += 1
         to_robot.send(host.poll(t_s), t_s)
+        _log_lost(recorder, t_ns, "host_to_robot", to_robot)
         if recorder is not None:
             for sent in host.drain_sent():
                 if sent.message.kind in LINK_KINDS:
@@ -316,6 +318,12 @@ def _robot_end(params: Any, implementation: str) -> RobotEnd:
 
         return CoreRobotLink(params)
     return RobotLink(params)
+
+
+def _log_lost(recorder: Recorder | None, t_ns: int, direction: str, link: ByteChannel) -> None:
+    for size in link.drain_lost():
+        if recorder is not None:
+            recorder.write_event(t_ns, "link_lost", f"{direction}: a frame of {size} bytes")
 
 
 def _handshake_mismatch(reply: HelloReply, tables_hash: int) -> str:

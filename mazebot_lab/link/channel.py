@@ -51,6 +51,7 @@ class ByteChannel:
         self.frames_lost = 0
         self.bytes_lost = 0
         self.bytes_corrupted = 0
+        self._lost: list[int] = []  # sizes of the frames lost since drain_lost
 
     def backlog(self, t_s: float) -> int:
         """Bytes written but not yet on the line at ``t_s`` (the sender's buffer)."""
@@ -75,7 +76,7 @@ class ByteChannel:
                 if gone:
                     self.frames_lost += 1
                     self.bytes_lost += len(part)
-                    self._queue(start + at * self.byte_s, b"")
+                    self._lost.append(len(part))
                 else:
                     self._queue(start + at * self.byte_s, part)
                 at += len(part)
@@ -95,6 +96,11 @@ class ByteChannel:
                 data = bytes(buffer)
         # A byte arrives when its last bit has crossed, plus the latency.
         self._bursts.append(_Burst(start_s + self.byte_s + self.latency_s, data))
+
+    def drain_lost(self) -> list[int]:
+        """The sizes of the frames lost since the last call (for the log)."""
+        lost, self._lost = self._lost, []
+        return lost
 
     def deliver(self, t_s: float) -> bytes:
         """Every byte that has arrived by ``t_s``, in order."""

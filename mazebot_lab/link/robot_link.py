@@ -134,7 +134,7 @@ class RobotLink:
         self._last_rx_ms = 0
         self._watchdog = False
         self._host_stop = False
-        self._hello_pending = False
+        self._hello_pending = True  # a robot announces itself at power-on
         self._acks: list[Ack] = []
         self._link_events: list[RobotEvent] = []
         # the plan being assembled from its chunks, then waiting for the tick
