@@ -139,7 +139,7 @@ def test_both_decoders_read_the_golden_frames(case: dict[str, Any]) -> None:
 ROBOT_SENDS: list[tuple[int, WireMessage]] = [
     (0, Ack(3, 1)),
     (0, Heartbeat()),
-    (0, HelloReply(1, 1, 0, 0xDEADBEEF, 286)),
+    (0, HelloReply(1, 1, 0, 0xDEADBEEF, 286, 7)),
     (9, PlanRequest(65535, 0)),
     (10, PlanFinished(1, 2, "stop")),
     (11, PlanFinished(1, 2, "actions_ran_out")),

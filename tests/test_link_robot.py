@@ -226,7 +226,8 @@ def test_a_long_plan_arrives_once_and_whole_through_a_bad_link(seed: int) -> Non
     s.host.send(plan, 0.0)
     s.host.send(NoChange(5), 0.0)
     s.run(20.0, outbox=[PlanRequest(5, 1)])
-    assert s.host.hello == HelloReply(1, 1, 0, 77, 286)
+    assert s.host.hello is not None
+    assert s.host.hello.tables_hash == 77 and s.host.hello.plan_capacity == 286
     assert s.taken == [plan, NoChange(5)]
     assert [m for m in s.heard if isinstance(m, PlanRequest)] == [PlanRequest(5, 1)]
     assert s.host.pending == 0 and s.host.counters["resends"] > 0
@@ -288,15 +289,17 @@ def test_the_host_refuses_a_plan_longer_than_the_robots_buffer() -> None:
 
 def test_telemetry_is_thinned_to_the_budget_and_says_how_many_ticks_it_skipped() -> None:
     robot = RobotLink(RobotLinkParams(telemetry_every=1, tx_budget=48))
-    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(3)]
-    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 150, 10)  # 11 + 44 > 48
-    after = robot.transmit(idle_output(), FRAME, 200, 0)
+    # The first tick's hello reply (17 bytes) leaves no room for a telemetry frame (44).
+    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(4)]
+    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 200, 10)  # 11 + 44 > 48
+    after = robot.transmit(idle_output(), FRAME, 250, 0)
     telemetry = [f.message for f in Decoder().feed(b"".join([*sent, busy, after]))]
     kinds = [m.kind for m in telemetry]
-    assert kinds == ["telemetry"] * 3 + ["plan_request", "telemetry"]
-    last = telemetry[-1]
-    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 4
-    assert robot.counters["telemetry_deferred"] == 1
+    assert kinds == ["hello_reply"] + ["telemetry"] * 3 + ["plan_request", "telemetry"]
+    first, last = telemetry[1], telemetry[-1]
+    assert isinstance(first, Telemetry) and first.skipped == 1 and first.tick == 1
+    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 5
+    assert robot.counters["telemetry_deferred"] == 2
     every_third = RobotLink(RobotLinkParams(telemetry_every=3))
     frames = Decoder().feed(
         b"".join(every_third.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(9))

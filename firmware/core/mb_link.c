@@ -386,14 +386,15 @@ uint16_t mb_link_tx(mb_link_t *l, const mb_output_t *out, const mb_frame_t *f, u
     }
     l->n_acks = 0;
     if (l->hello_pending) {
-        uint8_t h[9];
+        uint8_t h[10];
         l->hello_pending = 0;
         h[0] = MB_PROTOCOL_VERSION;
         h[1] = MB_FIRMWARE_MAJOR;
         h[2] = MB_FIRMWARE_MINOR;
         put32(&h[3], p->tables_hash);
         put16(&h[7], MB_PLAN_CAPACITY);
-        send(&s, 0, MB_T_HELLO_REPLY, h, 9);
+        h[9] = l->tx_seq;
+        send(&s, 0, MB_T_HELLO_REPLY, h, 10);
     }
     if (l->in_flight && now_ms - l->flight_sent_ms >= p->resend_ms) {
         if (p->max_resends && l->flight_resends >= p->max_resends) {

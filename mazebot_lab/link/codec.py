@@ -153,12 +153,13 @@ def payload(message: WireMessage) -> tuple[int, bytes]:
             return HEARTBEAT, b""
         case HelloReply():
             return HELLO_REPLY, struct.pack(
-                "<BBBIH",
+                "<BBBIHB",
                 message.protocol,
                 message.firmware_major,
                 message.firmware_minor,
                 message.tables_hash,
                 message.plan_capacity,
+                message.last_seq,
             )
         case PlanRequest():
             return PLAN_REQUEST, struct.pack("<HH", message.plan_id, message.action_index)
@@ -235,8 +236,8 @@ def parse(kind: int, data: bytes) -> WireMessage | None:
             return Ack(data[0], data[1])
         if kind == HEARTBEAT and n == 0:
             return Heartbeat()
-        if kind == HELLO_REPLY and n == 9:
-            return HelloReply(*struct.unpack("<BBBIH", data))
+        if kind == HELLO_REPLY and n == 10:
+            return HelloReply(*struct.unpack("<BBBIHB", data))
         if kind == PLAN_REQUEST and n == 4:
             return PlanRequest(*struct.unpack("<HH", data))
         if kind == PLAN_FINISHED and n == 5:

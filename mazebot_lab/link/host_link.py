@@ -146,7 +146,8 @@ class HostLink:
             elif isinstance(message, HelloReply):
                 self.hello = message
                 self.plan_capacity = message.plan_capacity
-                self._last_robot_seq = None  # the robot numbers afresh after a hello
+                if message.last_seq == 0:
+                    self._last_robot_seq = None  # the robot numbers afresh from power-on
                 if self._hello_in_flight():
                     self._in_flight = None
             elif isinstance(message, RELIABLE_FROM_ROBOT):

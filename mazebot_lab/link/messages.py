@@ -159,7 +159,8 @@ class Hello:
 @dataclass(frozen=True, slots=True)
 class HelloReply:
     """Robot -> host: its protocol version, firmware version, the hash of its generated
-    tables (``mazebot_lab.link.tables_hash``) and its plan buffer's capacity."""
+    tables (``mazebot_lab.link.tables_hash``), its plan buffer's capacity, and the sequence
+    number of its last reliable frame (0: none since power-on)."""
 
     kind: ClassVar[str] = "hello_reply"
     protocol: int
@@ -167,8 +168,10 @@ class HelloReply:
     firmware_minor: int
     tables_hash: int
     plan_capacity: int
+    last_seq: int = 0
 
     def __post_init__(self) -> None:
+        _check_uint("last_seq", self.last_seq, 8)
         _check_uint("protocol", self.protocol, 8)
         _check_uint("firmware_major", self.firmware_major, 8)
         _check_uint("firmware_minor", self.firmware_minor, 8)

@@ -286,7 +286,9 @@ class RobotLink:
         if self._hello_pending:
             self._hello_pending = False
             major, minor = FIRMWARE_VERSION
-            reply = HelloReply(PROTOCOL_VERSION, major, minor, p.tables_hash, PLAN_CAPACITY)
+            reply = HelloReply(
+                PROTOCOL_VERSION, major, minor, p.tables_hash, PLAN_CAPACITY, self._tx_seq
+            )
             data += encode(0, reply)
         flight = self._in_flight
         if flight is not None and now_ms - flight.sent_ms >= p.resend_ms:

@@ -89,7 +89,7 @@ LINK_CASES: list[bytes] = [
     encode(0, Ack(3, 0)),
     encode(0, Ack(255, 2)),
     encode(0, Heartbeat()),
-    encode(0, HelloReply(1, 1, 0, 0xDEADBEEF, 286)),
+    encode(0, HelloReply(1, 1, 0, 0xDEADBEEF, 286, 7)),
     encode(9, PlanRequest(7, 3)),
     encode(10, PlanFinished(7, 6, "stop")),
     encode(11, PlanFinished(1, 2, "actions_ran_out")),
