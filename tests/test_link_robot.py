@@ -22,7 +22,6 @@ from mazebot_lab.link.messages import (
     WATCHDOG_STOP,
     Ack,
     Heartbeat,
-    HelloReply,
     HostMessage,
     NoChange,
     Plan,
