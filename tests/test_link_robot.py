@@ -314,3 +314,35 @@ def test_a_chunk_out_of_order_is_refused() -> None:
     assert Ack(1, ACK_REJECTED) in replies
     assert RobotEvent(PLAN_CHUNK_REJECTED, (1, 40, 32)) in replies
     assert robot.take() == []
+
+
+def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
+    import re
+    from pathlib import Path
+
+    from mazebot_lab.link import codec
+    from mazebot_lab.link.messages import PROTOCOL_VERSION
+    from mazebot_lab.link.robot_link import COUNTS, FIRMWARE_VERSION
+    from mazebot_lab.robot.plan import PLAN_CAPACITY
+
+    core = Path(__file__).resolve().parents[1] / "firmware" / "core"
+    text = (core / "mb_link.h").read_text() + (core / "mb_codec.h").read_text()
+    text += (core / "mb_types.h").read_text()
+
+    def define(name: str) -> int:
+        found = re.search(rf"#define {name} (\d+)", text)
+        assert found is not None, name
+        return int(found.group(1))
+
+    assert (define("MB_FIRMWARE_MAJOR"), define("MB_FIRMWARE_MINOR")) == FIRMWARE_VERSION
+    assert define("MB_PROTOCOL_VERSION") == PROTOCOL_VERSION
+    assert define("MB_PLAN_CAPACITY") == PLAN_CAPACITY
+    assert define("MB_MAX_PAYLOAD") == codec.MAX_PAYLOAD
+    assert define("MB_TELEMETRY_BYTES") == codec.TELEMETRY_BYTES
+    assert define("MB_CHUNK_ACTIONS") == 32
+    enum = re.search(r"enum mb_link_count \{(.*?)\}", text, re.S)
+    assert enum is not None
+    names = [n.split("=")[0].strip() for n in enum.group(1).split(",") if n.strip()]
+    assert [n.removeprefix("MB_LC_").lower() for n in names[:-1]] == list(COUNTS)
+    for name, value in re.findall(r"MB_T_(\w+) = (0x[0-9A-F]+)", text):
+        assert getattr(codec, name) == int(value, 16), name
