@@ -4,6 +4,7 @@ bytes, and a session of HostLink and a robot end through lost and corrupted byte
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -318,7 +319,6 @@ def test_a_chunk_out_of_order_is_refused() -> None:
 
 def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
     import re
-    from pathlib import Path
 
     from mazebot_lab.link import codec
     from mazebot_lab.link.messages import PROTOCOL_VERSION
@@ -346,3 +346,68 @@ def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
     assert [n.removeprefix("MB_LC_").lower() for n in names[:-1]] == list(COUNTS)
     for name, value in re.findall(r"MB_T_(\w+) = (0x[0-9A-F]+)", text):
         assert getattr(codec, name) == int(value, 16), name
+
+
+# ------------------------------------------------------------------ in the simulator
+
+
+@pytest.mark.parametrize("implementation", ["python", "firmware"])
+def test_a_sim_run_over_a_bad_link_reaches_the_target_and_logs_the_thinning(
+    implementation: str, tmp_path: Path
+) -> None:
+    if implementation == "firmware":
+        needs_compiler()
+    from settings_probe import ROOT, composed
+
+    from mazebot_lab.backends.sim import drive_sim
+    from mazebot_lab.host.route import RoutePlanner
+    from mazebot_lab.host.task import resolve_task
+    from mazebot_lab.logs.loader import load_log
+    from mazebot_lab.logs.recorder import Recorder
+    from mazebot_lab.logs.topics import EVENTS, LINK
+    from mazebot_lab.maze.load import load_maze
+    from mazebot_lab.robot.tables import ControlTables
+
+    cfg = composed(
+        [
+            "maze=lab1",
+            f"controller.implementation={implementation}",
+            "backend.link.loss_rate=0.05",
+            "backend.link.corruption_rate=0.01",
+        ]
+    )
+    maze = load_maze(cfg.maze, ROOT)
+    log = tmp_path / "run.mcap"
+    with Recorder(log, {}) as recorder:
+        result = drive_sim(
+            maze,
+            cfg,
+            resolve_task(maze, cfg.maze, cfg.task),
+            RoutePlanner(maze, cfg.planner, ROOT),
+            ControlTables.from_config(cfg.controller),
+            np.random.default_rng(0),
+            recorder,
+        )
+    assert result.outcome == "reached_target"
+    link = result.link
+    assert link["baudrate"] == 9600 and link["tx_budget"] == 48
+    assert result.link_lost == sum(
+        link[d]["frames_lost"] for d in ("host_to_robot", "robot_to_host")
+    )
+    assert result.link_lost > 0 and link["robot_to_host"]["bytes_corrupted"] > 0
+    assert link["robot"]["telemetry_sent"] > 0 and link["robot"]["telemetry_deferred"] > 0
+    # At most what 9600 baud carries in the run's time, each way.
+    assert link["robot_to_host"]["bytes"] <= 960 * result.sim_time_s + 48
+    topics = load_log(log, [LINK, EVENTS])
+    events = topics[EVENTS]
+    types = set(events["type"])
+    assert {"link_config", "link_stats", "link_lost"} <= types
+    config = events[events["type"] == "link_config"]["detail"].iloc[0]
+    assert "telemetry every 2 ticks" in config and "48 bytes a tick" in config
+    records = topics[LINK]
+    telemetry = records[records["kind"] == "telemetry"]
+    assert len(telemetry) > 0
+    skipped = [p["skipped"] for p in telemetry["payload"]]
+    assert set(skipped) >= {1} and max(skipped) >= 2  # every 2nd tick, and some deferred
+    plans = records[(records["kind"] == "plan") & (records["direction"] == "host_to_robot")]
+    assert len(plans) >= 1  # the plan as the controller took it, once, whole
