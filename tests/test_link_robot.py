@@ -411,3 +411,48 @@ def test_a_sim_run_over_a_bad_link_reaches_the_target_and_logs_the_thinning(
     assert set(skipped) >= {1} and max(skipped) >= 2  # every 2nd tick, and some deferred
     plans = records[(records["kind"] == "plan") & (records["direction"] == "host_to_robot")]
     assert len(plans) >= 1  # the plan as the controller took it, once, whole
+
+
+@pytest.mark.usefixtures("_compiler")
+def test_both_robot_ends_agree_on_adversarial_host_frames() -> None:
+    """Frames with good CRCs but any type, sequence number and payload (chunks out of
+    order, repeats, plans too long, stops), and raw noise: the same bytes back, always."""
+    from mazebot_lab.link.codec import HOST_TYPES, cobs_encode, crc16
+
+    rng = np.random.default_rng(7)
+    params = RobotLinkParams(tables_hash=5, watchdog_ms=300, telemetry_every=1)
+    ends: list[RobotLink | CoreRobotLink] = [RobotLink(params), CoreRobotLink(params)]
+    controller = OnboardController(params_from_config(paper_run_config()))
+    types = sorted(HOST_TYPES | {0x82, 0x7F})
+    for tick in range(3000):
+        data = bytearray()
+        for _ in range(int(rng.integers(0, 4))):
+            if rng.random() < 0.1:
+                data += rng.integers(0, 256, int(rng.integers(1, 30))).astype(np.uint8).tobytes()
+                continue
+            kind = int(rng.choice(types))
+            if kind == 0x02 and rng.random() < 0.8:
+                count = int(rng.integers(1, 33))
+                total = int(rng.choice([count, 40, 64, 287, 300]))
+                offset = int(rng.choice([0, 0, 32, count]))
+                codes = [*rng.integers(0, 5, count).tolist(), 0]
+                packed = bytes(codes[i] | codes[i + 1] << 4 for i in range(0, count, 2))
+                body = bytes([1, 0, total & 255, total >> 8, offset & 255, offset >> 8, count])
+                payload = body + packed
+            else:
+                payload = rng.integers(0, 256, int(rng.integers(0, 4))).astype(np.uint8).tobytes()
+            seq = int(rng.choice([0, 1, 2, 3, int(rng.integers(0, 256))]))
+            head = bytes([len(payload), seq, kind]) + payload
+            data += cobs_encode(head + crc16(head).to_bytes(2, "little")) + b"\x00"
+        now_ms = 50 * tick + int(rng.integers(0, 2)) * 400 * (tick % 50 == 0)
+        for end in ends:
+            end.receive(bytes(data), now_ms)
+        inboxes = [end.take() for end in ends]
+        assert inboxes[0] == inboxes[1], f"tick {tick}"
+        frame = SensorFrame(now_ms / 1000, (500, 500, 60, 60), (0.0, 20.0, -45.0), tick, tick)
+        out = controller.step(frame, inboxes[0])
+        assert ends[0].hold(now_ms) == ends[1].hold(now_ms)
+        sent = [end.transmit(out, ControlFrame.of(frame), now_ms, tick % 40) for end in ends]
+        assert sent[0] == sent[1], f"tick {tick}"
+    assert ends[0].counters == ends[1].counters
+    assert ends[0].counters["rejected"] > 0 and ends[0].counters["duplicates"] > 0

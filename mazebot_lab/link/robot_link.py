@@ -106,6 +106,11 @@ class RobotLinkParams:
             raise ValueError(f"tables hash {self.tables_hash} is not a uint32")
 
 
+def _elapsed(now_ms: int, then_ms: int) -> int:
+    """``now_ms - then_ms`` as the robot's uint32 arithmetic gives it (millis() wraps)."""
+    return (now_ms - then_ms) & 0xFFFFFFFF
+
+
 def _clip(value: int, low: int, high: int) -> int:
     return low if value < low else high if value > high else value
 
@@ -174,7 +179,8 @@ class RobotLink:
     def _heard_at(self, now_ms: int) -> None:
         if self._watchdog:
             self._watchdog = False
-            self._link_event(WATCHDOG_CLEAR, (_clip(now_ms - self._last_rx_ms, 0, 2**31 - 1),))
+            silence = _elapsed(now_ms, self._last_rx_ms)
+            self._link_event(WATCHDOG_CLEAR, (_clip(silence, 0, 2**31 - 1),))
         self._heard = True
         self._last_rx_ms = now_ms
 
@@ -262,7 +268,7 @@ class RobotLink:
 
     def hold(self, now_ms: int) -> bool:
         """True when the motors must stand this tick: a host stop, or the watchdog."""
-        silence = now_ms - self._last_rx_ms
+        silence = _elapsed(now_ms, self._last_rx_ms)
         watching = self._heard and self.params.watchdog_ms and not self._watchdog
         if watching and silence > self.params.watchdog_ms:
             self._watchdog = True
@@ -291,7 +297,7 @@ class RobotLink:
             )
             data += encode(0, reply)
         flight = self._in_flight
-        if flight is not None and now_ms - flight.sent_ms >= p.resend_ms:
+        if flight is not None and _elapsed(now_ms, flight.sent_ms) >= p.resend_ms:
             if p.max_resends and flight.resends >= p.max_resends:
                 self.counters["gave_up"] += 1
                 self._in_flight = None
@@ -321,7 +327,7 @@ class RobotLink:
                 self._since_telemetry = min(self._since_telemetry + 1, 255)
         else:
             self._since_telemetry = min(self._since_telemetry + 1, 255)
-        if not data and p.heartbeat_ms and now_ms - self._last_tx_ms >= p.heartbeat_ms:
+        if not data and p.heartbeat_ms and _elapsed(now_ms, self._last_tx_ms) >= p.heartbeat_ms:
             data += encode(0, Heartbeat())
         if data:
             self._last_tx_ms = now_ms
