@@ -4,6 +4,7 @@ bytes, and a session of HostLink and a robot end through lost and corrupted byte
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,7 +23,6 @@ from mazebot_lab.link.messages import (
     WATCHDOG_STOP,
     Ack,
     Heartbeat,
-    HelloReply,
     HostMessage,
     NoChange,
     Plan,
@@ -226,7 +226,8 @@ def test_a_long_plan_arrives_once_and_whole_through_a_bad_link(seed: int) -> Non
     s.host.send(plan, 0.0)
     s.host.send(NoChange(5), 0.0)
     s.run(20.0, outbox=[PlanRequest(5, 1)])
-    assert s.host.hello == HelloReply(1, 1, 0, 77, 286)
+    assert s.host.hello is not None
+    assert s.host.hello.tables_hash == 77 and s.host.hello.plan_capacity == 286
     assert s.taken == [plan, NoChange(5)]
     assert [m for m in s.heard if isinstance(m, PlanRequest)] == [PlanRequest(5, 1)]
     assert s.host.pending == 0 and s.host.counters["resends"] > 0
@@ -288,15 +289,17 @@ def test_the_host_refuses_a_plan_longer_than_the_robots_buffer() -> None:
 
 def test_telemetry_is_thinned_to_the_budget_and_says_how_many_ticks_it_skipped() -> None:
     robot = RobotLink(RobotLinkParams(telemetry_every=1, tx_budget=48))
-    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(3)]
-    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 150, 10)  # 11 + 44 > 48
-    after = robot.transmit(idle_output(), FRAME, 200, 0)
+    # The first tick's hello reply (17 bytes) leaves no room for a telemetry frame (44).
+    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(4)]
+    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 200, 10)  # 11 + 44 > 48
+    after = robot.transmit(idle_output(), FRAME, 250, 0)
     telemetry = [f.message for f in Decoder().feed(b"".join([*sent, busy, after]))]
     kinds = [m.kind for m in telemetry]
-    assert kinds == ["telemetry"] * 3 + ["plan_request", "telemetry"]
-    last = telemetry[-1]
-    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 4
-    assert robot.counters["telemetry_deferred"] == 1
+    assert kinds == ["hello_reply"] + ["telemetry"] * 3 + ["plan_request", "telemetry"]
+    first, last = telemetry[1], telemetry[-1]
+    assert isinstance(first, Telemetry) and first.skipped == 1 and first.tick == 1
+    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 5
+    assert robot.counters["telemetry_deferred"] == 2
     every_third = RobotLink(RobotLinkParams(telemetry_every=3))
     frames = Decoder().feed(
         b"".join(every_third.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(9))
@@ -312,3 +315,144 @@ def test_a_chunk_out_of_order_is_refused() -> None:
     assert Ack(1, ACK_REJECTED) in replies
     assert RobotEvent(PLAN_CHUNK_REJECTED, (1, 40, 32)) in replies
     assert robot.take() == []
+
+
+def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
+    import re
+
+    from mazebot_lab.link import codec
+    from mazebot_lab.link.messages import PROTOCOL_VERSION
+    from mazebot_lab.link.robot_link import COUNTS, FIRMWARE_VERSION
+    from mazebot_lab.robot.plan import PLAN_CAPACITY
+
+    core = Path(__file__).resolve().parents[1] / "firmware" / "core"
+    text = (core / "mb_link.h").read_text() + (core / "mb_codec.h").read_text()
+    text += (core / "mb_types.h").read_text()
+
+    def define(name: str) -> int:
+        found = re.search(rf"#define {name} (\d+)", text)
+        assert found is not None, name
+        return int(found.group(1))
+
+    assert (define("MB_FIRMWARE_MAJOR"), define("MB_FIRMWARE_MINOR")) == FIRMWARE_VERSION
+    assert define("MB_PROTOCOL_VERSION") == PROTOCOL_VERSION
+    assert define("MB_PLAN_CAPACITY") == PLAN_CAPACITY
+    assert define("MB_MAX_PAYLOAD") == codec.MAX_PAYLOAD
+    assert define("MB_TELEMETRY_BYTES") == codec.TELEMETRY_BYTES
+    assert define("MB_CHUNK_ACTIONS") == 32
+    enum = re.search(r"enum mb_link_count \{(.*?)\}", text, re.S)
+    assert enum is not None
+    names = [n.split("=")[0].strip() for n in enum.group(1).split(",") if n.strip()]
+    assert [n.removeprefix("MB_LC_").lower() for n in names[:-1]] == list(COUNTS)
+    for name, value in re.findall(r"MB_T_(\w+) = (0x[0-9A-F]+)", text):
+        assert getattr(codec, name) == int(value, 16), name
+
+
+# ------------------------------------------------------------------ in the simulator
+
+
+@pytest.mark.parametrize("implementation", ["python", "firmware"])
+def test_a_sim_run_over_a_bad_link_reaches_the_target_and_logs_the_thinning(
+    implementation: str, tmp_path: Path
+) -> None:
+    if implementation == "firmware":
+        needs_compiler()
+    from settings_probe import ROOT, composed
+
+    from mazebot_lab.backends.sim import drive_sim
+    from mazebot_lab.host.route import RoutePlanner
+    from mazebot_lab.host.task import resolve_task
+    from mazebot_lab.logs.loader import load_log
+    from mazebot_lab.logs.recorder import Recorder
+    from mazebot_lab.logs.topics import EVENTS, LINK
+    from mazebot_lab.maze.load import load_maze
+    from mazebot_lab.robot.tables import ControlTables
+
+    cfg = composed(
+        [
+            "maze=lab1",
+            f"controller.implementation={implementation}",
+            "backend.link.loss_rate=0.05",
+            "backend.link.corruption_rate=0.01",
+        ]
+    )
+    maze = load_maze(cfg.maze, ROOT)
+    log = tmp_path / "run.mcap"
+    with Recorder(log, {}) as recorder:
+        result = drive_sim(
+            maze,
+            cfg,
+            resolve_task(maze, cfg.maze, cfg.task),
+            RoutePlanner(maze, cfg.planner, ROOT),
+            ControlTables.from_config(cfg.controller),
+            np.random.default_rng(0),
+            recorder,
+        )
+    assert result.outcome == "reached_target"
+    link = result.link
+    assert link["baudrate"] == 9600 and link["tx_budget"] == 48
+    assert result.link_lost == sum(
+        link[d]["frames_lost"] for d in ("host_to_robot", "robot_to_host")
+    )
+    assert result.link_lost > 0 and link["robot_to_host"]["bytes_corrupted"] > 0
+    assert link["robot"]["telemetry_sent"] > 0 and link["robot"]["telemetry_deferred"] > 0
+    # At most what 9600 baud carries in the run's time, each way.
+    assert link["robot_to_host"]["bytes"] <= 960 * result.sim_time_s + 48
+    topics = load_log(log, [LINK, EVENTS])
+    events = topics[EVENTS]
+    types = set(events["type"])
+    assert {"link_config", "link_stats", "link_lost"} <= types
+    config = events[events["type"] == "link_config"]["detail"].iloc[0]
+    assert "telemetry every 2 ticks" in config and "48 bytes a tick" in config
+    records = topics[LINK]
+    telemetry = records[records["kind"] == "telemetry"]
+    assert len(telemetry) > 0
+    skipped = [p["skipped"] for p in telemetry["payload"]]
+    assert set(skipped) >= {1} and max(skipped) >= 2  # every 2nd tick, and some deferred
+    plans = records[(records["kind"] == "plan") & (records["direction"] == "host_to_robot")]
+    assert len(plans) >= 1  # the plan as the controller took it, once, whole
+
+
+@pytest.mark.usefixtures("_compiler")
+def test_both_robot_ends_agree_on_adversarial_host_frames() -> None:
+    """Frames with good CRCs but any type, sequence number and payload (chunks out of
+    order, repeats, plans too long, stops), and raw noise: the same bytes back, always."""
+    from mazebot_lab.link.codec import HOST_TYPES, cobs_encode, crc16
+
+    rng = np.random.default_rng(7)
+    params = RobotLinkParams(tables_hash=5, watchdog_ms=300, telemetry_every=1)
+    ends: list[RobotLink | CoreRobotLink] = [RobotLink(params), CoreRobotLink(params)]
+    controller = OnboardController(params_from_config(paper_run_config()))
+    types = sorted(HOST_TYPES | {0x82, 0x7F})
+    for tick in range(3000):
+        data = bytearray()
+        for _ in range(int(rng.integers(0, 4))):
+            if rng.random() < 0.1:
+                data += rng.integers(0, 256, int(rng.integers(1, 30))).astype(np.uint8).tobytes()
+                continue
+            kind = int(rng.choice(types))
+            if kind == 0x02 and rng.random() < 0.8:
+                count = int(rng.integers(1, 33))
+                total = int(rng.choice([count, 40, 64, 287, 300]))
+                offset = int(rng.choice([0, 0, 32, count]))
+                codes = [*rng.integers(0, 5, count).tolist(), 0]
+                packed = bytes(codes[i] | codes[i + 1] << 4 for i in range(0, count, 2))
+                body = bytes([1, 0, total & 255, total >> 8, offset & 255, offset >> 8, count])
+                payload = body + packed
+            else:
+                payload = rng.integers(0, 256, int(rng.integers(0, 4))).astype(np.uint8).tobytes()
+            seq = int(rng.choice([0, 1, 2, 3, int(rng.integers(0, 256))]))
+            head = bytes([len(payload), seq, kind]) + payload
+            data += cobs_encode(head + crc16(head).to_bytes(2, "little")) + b"\x00"
+        now_ms = 50 * tick + int(rng.integers(0, 2)) * 400 * (tick % 50 == 0)
+        for end in ends:
+            end.receive(bytes(data), now_ms)
+        inboxes = [end.take() for end in ends]
+        assert inboxes[0] == inboxes[1], f"tick {tick}"
+        frame = SensorFrame(now_ms / 1000, (500, 500, 60, 60), (0.0, 20.0, -45.0), tick, tick)
+        out = controller.step(frame, inboxes[0])
+        assert ends[0].hold(now_ms) == ends[1].hold(now_ms)
+        sent = [end.transmit(out, ControlFrame.of(frame), now_ms, tick % 40) for end in ends]
+        assert sent[0] == sent[1], f"tick {tick}"
+    assert ends[0].counters == ends[1].counters
+    assert ends[0].counters["rejected"] > 0 and ends[0].counters["duplicates"] > 0
