@@ -165,6 +165,8 @@ def drive(
             f"backend={cfg.backend.name} cannot drive a run yet; backend=sim and "
             "backend=serial can (or dry_run=true to plan only)"
         )
+    if cfg.backend.name == "serial" and observer is not None:
+        raise BadInputError("the lab console watches simulated runs: backend=sim")
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
 
     rng = np.random.default_rng(cfg.seed)
