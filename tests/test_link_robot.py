@@ -22,7 +22,6 @@ from mazebot_lab.link.messages import (
     WATCHDOG_STOP,
     Ack,
     Heartbeat,
-    HelloReply,
     HostMessage,
     NoChange,
     Plan,
@@ -226,7 +225,8 @@ def test_a_long_plan_arrives_once_and_whole_through_a_bad_link(seed: int) -> Non
     s.host.send(plan, 0.0)
     s.host.send(NoChange(5), 0.0)
     s.run(20.0, outbox=[PlanRequest(5, 1)])
-    assert s.host.hello == HelloReply(1, 1, 0, 77, 286)
+    assert s.host.hello is not None
+    assert s.host.hello.tables_hash == 77 and s.host.hello.plan_capacity == 286
     assert s.taken == [plan, NoChange(5)]
     assert [m for m in s.heard if isinstance(m, PlanRequest)] == [PlanRequest(5, 1)]
     assert s.host.pending == 0 and s.host.counters["resends"] > 0
@@ -288,15 +288,17 @@ def test_the_host_refuses_a_plan_longer_than_the_robots_buffer() -> None:
 
 def test_telemetry_is_thinned_to_the_budget_and_says_how_many_ticks_it_skipped() -> None:
     robot = RobotLink(RobotLinkParams(telemetry_every=1, tx_budget=48))
-    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(3)]
-    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 150, 10)  # 11 + 44 > 48
-    after = robot.transmit(idle_output(), FRAME, 200, 0)
+    # The first tick's hello reply (17 bytes) leaves no room for a telemetry frame (44).
+    sent = [robot.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(4)]
+    busy = robot.transmit(idle_output((PlanRequest(1, 1),)), FRAME, 200, 10)  # 11 + 44 > 48
+    after = robot.transmit(idle_output(), FRAME, 250, 0)
     telemetry = [f.message for f in Decoder().feed(b"".join([*sent, busy, after]))]
     kinds = [m.kind for m in telemetry]
-    assert kinds == ["telemetry"] * 3 + ["plan_request", "telemetry"]
-    last = telemetry[-1]
-    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 4
-    assert robot.counters["telemetry_deferred"] == 1
+    assert kinds == ["hello_reply"] + ["telemetry"] * 3 + ["plan_request", "telemetry"]
+    first, last = telemetry[1], telemetry[-1]
+    assert isinstance(first, Telemetry) and first.skipped == 1 and first.tick == 1
+    assert isinstance(last, Telemetry) and last.skipped == 1 and last.tick == 5
+    assert robot.counters["telemetry_deferred"] == 2
     every_third = RobotLink(RobotLinkParams(telemetry_every=3))
     frames = Decoder().feed(
         b"".join(every_third.transmit(idle_output(), FRAME, 50 * i, 0) for i in range(9))
@@ -312,3 +314,35 @@ def test_a_chunk_out_of_order_is_refused() -> None:
     assert Ack(1, ACK_REJECTED) in replies
     assert RobotEvent(PLAN_CHUNK_REJECTED, (1, 40, 32)) in replies
     assert robot.take() == []
+
+
+def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
+    import re
+    from pathlib import Path
+
+    from mazebot_lab.link import codec
+    from mazebot_lab.link.messages import PROTOCOL_VERSION
+    from mazebot_lab.link.robot_link import COUNTS, FIRMWARE_VERSION
+    from mazebot_lab.robot.plan import PLAN_CAPACITY
+
+    core = Path(__file__).resolve().parents[1] / "firmware" / "core"
+    text = (core / "mb_link.h").read_text() + (core / "mb_codec.h").read_text()
+    text += (core / "mb_types.h").read_text()
+
+    def define(name: str) -> int:
+        found = re.search(rf"#define {name} (\d+)", text)
+        assert found is not None, name
+        return int(found.group(1))
+
+    assert (define("MB_FIRMWARE_MAJOR"), define("MB_FIRMWARE_MINOR")) == FIRMWARE_VERSION
+    assert define("MB_PROTOCOL_VERSION") == PROTOCOL_VERSION
+    assert define("MB_PLAN_CAPACITY") == PLAN_CAPACITY
+    assert define("MB_MAX_PAYLOAD") == codec.MAX_PAYLOAD
+    assert define("MB_TELEMETRY_BYTES") == codec.TELEMETRY_BYTES
+    assert define("MB_CHUNK_ACTIONS") == 32
+    enum = re.search(r"enum mb_link_count \{(.*?)\}", text, re.S)
+    assert enum is not None
+    names = [n.split("=")[0].strip() for n in enum.group(1).split(",") if n.strip()]
+    assert [n.removeprefix("MB_LC_").lower() for n in names[:-1]] == list(COUNTS)
+    for name, value in re.findall(r"MB_T_(\w+) = (0x[0-9A-F]+)", text):
+        assert getattr(codec, name) == int(value, 16), name

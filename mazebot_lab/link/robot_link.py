@@ -134,7 +134,7 @@ class RobotLink:
         self._last_rx_ms = 0
         self._watchdog = False
         self._host_stop = False
-        self._hello_pending = False
+        self._hello_pending = True  # a robot announces itself at power-on
         self._acks: list[Ack] = []
         self._link_events: list[RobotEvent] = []
         # the plan being assembled from its chunks, then waiting for the tick
@@ -286,7 +286,9 @@ class RobotLink:
         if self._hello_pending:
             self._hello_pending = False
             major, minor = FIRMWARE_VERSION
-            reply = HelloReply(PROTOCOL_VERSION, major, minor, p.tables_hash, PLAN_CAPACITY)
+            reply = HelloReply(
+                PROTOCOL_VERSION, major, minor, p.tables_hash, PLAN_CAPACITY, self._tx_seq
+            )
             data += encode(0, reply)
         flight = self._in_flight
         if flight is not None and now_ms - flight.sent_ms >= p.resend_ms:
