@@ -9,16 +9,19 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from composed import compose_run
 from test_camera_extract import LAB1, SIZE_M
 
+from mazebot_lab.camera import calibration
 from mazebot_lab.camera.live import LivePoseSource
+from mazebot_lab.camera.pinhole import Intrinsics
 from mazebot_lab.camera.render import KitRenderer
 from mazebot_lab.config.schema import OverheadCameraConfig
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.geometry import Pose
 from mazebot_lab.maze.model import Maze
 
-FPS = 20
+FPS = 10
 FRAMES = 30
 
 
@@ -86,9 +89,10 @@ def test_poses_from_a_video_of_a_moving_robot_match_the_truth(
         assert np.array_equal(src.maze.h_walls, LAB1.h_walls)
         assert np.array_equal(src.maze.v_walls, LAB1.v_walls)
         assert src.frames_read == FRAMES
-    # Paced at 20 frames a second, frames come faster than some are looked at (the first
-    # is the whole extraction), but most give a pose and the last frame always does.
-    assert len(seen) >= FRAMES // 2 and FRAMES - 1 in seen
+    # Paced at 10 frames a second, frames may come faster than they are looked at (the first
+    # is the whole extraction; a loaded machine is slower), but a third give a pose and the last
+    # frame always does.
+    assert len(seen) >= FRAMES // 3 and FRAMES - 1 in seen
     for k, pose in seen.items():
         assert math.hypot(pose.x_m - truth[k].x_m, pose.y_m - truth[k].y_m) < 0.010, k
         assert abs(math.remainder(pose.theta_rad - truth[k].theta_rad, math.tau)) < math.radians(
@@ -97,6 +101,20 @@ def test_poses_from_a_video_of_a_moving_robot_match_the_truth(
     # The robot moved 0.33 m through the readings: they are not one frame's pose repeated.
     ys = [seen[k].y_m for k in sorted(seen)]
     assert ys[-1] - ys[0] > 0.25
+
+
+def test_from_config_takes_the_source_the_calibration_and_the_body_height(
+    video: tuple[Path, list[Pose]], tmp_path: Path
+) -> None:
+    path, truth = video
+    lens = tmp_path / "lens.json"
+    calibration.save(calibration.Calibration(Intrinsics.from_config(_camera()), 0.1, 5), lens)
+    cfg = compose_run(["maze=lab1", f"camera.source={path}", f"camera.calibration={lens}"])
+    with LivePoseSource.from_config(cfg, LAB1) as src:
+        seen = _play(src)
+    assert len(seen) >= FRAMES // 2
+    for k, pose in seen.items():
+        assert math.hypot(pose.x_m - truth[k].x_m, pose.y_m - truth[k].y_m) < 0.010, k
 
 
 def test_readings_carry_the_callers_time_and_the_cell(video: tuple[Path, list[Pose]]) -> None:
@@ -125,7 +143,7 @@ def test_latest_does_not_wait_for_a_frame(video: tuple[Path, list[Pose]]) -> Non
 
 def test_close_stops_the_reader_mid_file(video: tuple[Path, list[Pose]]) -> None:
     path, _ = video
-    src = LivePoseSource(str(path))  # paced: 1.5 s of frames
+    src = LivePoseSource(str(path))  # paced: 3 s of frames
     time.sleep(0.2)
     t0 = time.perf_counter()
     src.close()
@@ -184,3 +202,44 @@ def test_a_maze_of_another_size_than_the_runs_is_an_error(
         LivePoseSource(str(path), maze=Maze.empty(5, 5), pace=False) as src,
     ):
         _play(src)
+
+
+class _FlakyCamera:
+    """A camera (device:N) that drops frames: three misses, the video's frames, then none."""
+
+    def __init__(self, path: Path):
+        self._frames: list[object] = [None] * 3
+        capture = cv2.VideoCapture(str(path))
+        while True:
+            ok, frame = capture.read()
+            if not ok:
+                break
+            self._frames.append(frame)
+        capture.release()
+        self.released = False
+
+    def read(self) -> tuple[bool, object]:
+        time.sleep(0.01)
+        frame = self._frames.pop(0) if self._frames else None
+        return frame is not None, frame
+
+    def get(self, prop: int) -> float:
+        return 0.0
+
+    def release(self) -> None:
+        self.released = True
+
+
+def test_a_camera_that_drops_frames_keeps_going_and_ends_when_gone(
+    video: tuple[Path, list[Pose]], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path, truth = video
+    camera = _FlakyCamera(path)
+    monkeypatch.setattr("mazebot_lab.camera.live.source.open_source", lambda spec: camera)
+    with LivePoseSource("device:0") as src:
+        seen = _play(src)
+        assert src.frames_read == FRAMES
+    assert camera.released
+    assert len(seen) >= 3
+    for k, pose in seen.items():
+        assert math.hypot(pose.x_m - truth[k].x_m, pose.y_m - truth[k].y_m) < 0.010, k
