@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import serial  # type: ignore[import-untyped]
 from composed import compose_run
 from subprocesses import python_m
 
@@ -76,6 +77,22 @@ def test_a_missing_device_is_tried_again_then_named_in_one_line() -> None:
     message = str(error.value)
     assert "/dev/no-such-robot" in message and "3 attempts" in message
     assert "\n" not in message
+
+
+def test_an_open_that_hangs_is_given_up_after_the_timeout() -> None:
+    import threading
+
+    release = threading.Event()
+
+    def hangs(url: str, baudrate: int) -> serial.SerialBase:
+        release.wait(10)  # an RFCOMM connect to a robot that is off
+        raise serial.SerialException("gone")
+
+    started = time.monotonic()
+    with pytest.raises(SerialLinkError, match=r"did not open within 0\.2 s"):
+        open_port("/dev/rfcomm0", 9600, attempts=3, retry_delay_s=0.0, timeout_s=0.2, opener=hangs)
+    assert time.monotonic() - started < 1.0  # not three attempts of it, nor the 10 s
+    release.set()
 
 
 def test_an_unknown_url_scheme_is_bad_input() -> None:

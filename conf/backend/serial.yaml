@@ -8,7 +8,7 @@ name: serial
 port: /dev/rfcomm0
 baudrate: 9600
 max_sim_time_s: 600       # wall-clock seconds on the real robot
-connect_timeout_s: 5.0    # per handshake attempt
+connect_timeout_s: 5.0    # opening the port (RFCOMM connects then), and each handshake attempt
 connect_attempts: 3       # opening the port and the handshake, each
 retry_delay_s: 1.0
 max_robot_resets: 1       # resets handshaken again and replanned; one more ends the run

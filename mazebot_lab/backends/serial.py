@@ -717,7 +717,13 @@ def drive_serial(
         url = backend.port
         pose_source = camera_pose_source(cfg, maze)
     try:
-        port = open_port(url, backend.baudrate, backend.connect_attempts, backend.retry_delay_s)
+        port = open_port(
+            url,
+            backend.baudrate,
+            backend.connect_attempts,
+            backend.retry_delay_s,
+            backend.connect_timeout_s,
+        )
         if recorder is not None:
             if standin is not None:
                 link_words = f"the robot stand-in on {url}: {describe(cfg)}"

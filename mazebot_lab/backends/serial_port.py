@@ -9,6 +9,7 @@ closed, the USB adapter pulled) raises ``PortClosed`` from ``read`` or ``write``
 from __future__ import annotations
 
 import contextlib
+import threading
 import time
 from collections.abc import Callable
 from typing import Protocol
@@ -84,16 +85,37 @@ class PySerialPort:
             self._handle.close()
 
 
+def _open(url: str, baudrate: int) -> serial.SerialBase:
+    return serial.serial_for_url(url, baudrate=baudrate, timeout=0, write_timeout=WRITE_TIMEOUT_S)
+
+
+def _attempt(
+    opener: Callable[[str, int], serial.SerialBase],
+    url: str,
+    baudrate: int,
+    outcome: list[serial.SerialBase | BaseException],
+) -> None:
+    try:
+        outcome.append(opener(url, baudrate))
+    except BaseException as exc:  # handed to the caller's thread
+        outcome.append(exc)
+
+
 def open_port(
     url: str,
     baudrate: int,
     attempts: int,
     retry_delay_s: float,
+    timeout_s: float = 10.0,
     sleep: Callable[[float], None] = time.sleep,
+    opener: Callable[[str, int], serial.SerialBase] = _open,
 ) -> PySerialPort:
     """Open ``url`` (a device path or a pyserial URL), ``attempts`` times at most.
 
-    SerialLinkError, naming the port and the last reason, when every attempt failed.
+    An attempt that has not returned after ``timeout_s`` (an RFCOMM device opens the
+    Bluetooth connection in ``open``, which can take long when the robot is off or out of
+    range) ends the trying: it cannot be abandoned and tried again meanwhile.
+    SerialLinkError, naming the port and the last reason, when no attempt succeeded.
     """
     if attempts < 1:
         raise SerialLinkError(f"backend.connect_attempts={attempts} must be at least 1")
@@ -101,16 +123,26 @@ def open_port(
     for attempt in range(attempts):
         if attempt:
             sleep(retry_delay_s)
-        try:
-            handle = serial.serial_for_url(
-                url, baudrate=baudrate, timeout=0, write_timeout=WRITE_TIMEOUT_S
+        outcome: list[serial.SerialBase | BaseException] = []
+        worker = threading.Thread(
+            target=_attempt, args=(opener, url, baudrate, outcome), name=f"open {url}", daemon=True
+        )
+        worker.start()
+        worker.join(timeout_s)
+        if not outcome:
+            raise SerialLinkError(
+                f"backend.port={url!r} did not open within {timeout_s:g} s "
+                "(backend.connect_timeout_s): is the robot switched on and in range?"
             )
-        except ValueError as exc:  # not a URL pyserial knows, a bad baud rate
-            raise SerialLinkError(f"backend.port={url!r}: {exc}") from None
-        except (serial.SerialException, OSError) as exc:
-            last = str(exc)
+        result = outcome[0]
+        if isinstance(result, ValueError):  # not a URL pyserial knows, a bad baud rate
+            raise SerialLinkError(f"backend.port={url!r}: {result}") from None
+        if isinstance(result, serial.SerialException | OSError):
+            last = str(result)
             continue
-        return PySerialPort(handle, url)
+        if isinstance(result, BaseException):
+            raise result
+        return PySerialPort(result, url)
     raise SerialLinkError(
         f"backend.port={url!r} could not be opened ({attempts} attempts, "
         f"{retry_delay_s} s apart): {last}"

@@ -506,8 +506,8 @@ class BackendConfig:
     live_port: int = 8765  # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)
     live_speed: float = 1.0  # live=true: sim seconds per wall second (0: as fast as it runs)
     # backend=serial (docs/real_robot.md): port is a device path or a pyserial URL (loop://,
-    # socket://HOST:PORT). Opening is tried connect_attempts times, retry_delay_s apart; each
-    # handshake attempt waits connect_timeout_s for the robot's reply.
+    # socket://HOST:PORT). Opening is tried connect_attempts times, retry_delay_s apart, each
+    # given connect_timeout_s; so is the handshake (the robot's reply to the host's hello).
     connect_timeout_s: float = 5.0
     connect_attempts: int = 3
     retry_delay_s: float = 1.0
