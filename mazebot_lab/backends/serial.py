@@ -751,6 +751,8 @@ def drive_serial(
         pose_source.close()
         if standin is not None:
             standin.stop()
+    if standin is not None and standin.error is not None:
+        raise RuntimeError(f"the robot stand-in failed: {standin.error}")
     return SerialRun(result, None if standin is None else standin_report(standin))
 
 
