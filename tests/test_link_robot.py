@@ -4,6 +4,7 @@ bytes, and a session of HostLink and a robot end through lost and corrupted byte
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -318,7 +319,6 @@ def test_a_chunk_out_of_order_is_refused() -> None:
 
 def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
     import re
-    from pathlib import Path
 
     from mazebot_lab.link import codec
     from mazebot_lab.link.messages import PROTOCOL_VERSION
@@ -346,3 +346,113 @@ def test_the_c_headers_state_the_same_constants_as_the_python() -> None:
     assert [n.removeprefix("MB_LC_").lower() for n in names[:-1]] == list(COUNTS)
     for name, value in re.findall(r"MB_T_(\w+) = (0x[0-9A-F]+)", text):
         assert getattr(codec, name) == int(value, 16), name
+
+
+# ------------------------------------------------------------------ in the simulator
+
+
+@pytest.mark.parametrize("implementation", ["python", "firmware"])
+def test_a_sim_run_over_a_bad_link_reaches_the_target_and_logs_the_thinning(
+    implementation: str, tmp_path: Path
+) -> None:
+    if implementation == "firmware":
+        needs_compiler()
+    from settings_probe import ROOT, composed
+
+    from mazebot_lab.backends.sim import drive_sim
+    from mazebot_lab.host.route import RoutePlanner
+    from mazebot_lab.host.task import resolve_task
+    from mazebot_lab.logs.loader import load_log
+    from mazebot_lab.logs.recorder import Recorder
+    from mazebot_lab.logs.topics import EVENTS, LINK
+    from mazebot_lab.maze.load import load_maze
+    from mazebot_lab.robot.tables import ControlTables
+
+    cfg = composed(
+        [
+            "maze=lab1",
+            f"controller.implementation={implementation}",
+            "backend.link.loss_rate=0.05",
+            "backend.link.corruption_rate=0.01",
+        ]
+    )
+    maze = load_maze(cfg.maze, ROOT)
+    log = tmp_path / "run.mcap"
+    with Recorder(log, {}) as recorder:
+        result = drive_sim(
+            maze,
+            cfg,
+            resolve_task(maze, cfg.maze, cfg.task),
+            RoutePlanner(maze, cfg.planner, ROOT),
+            ControlTables.from_config(cfg.controller),
+            np.random.default_rng(0),
+            recorder,
+        )
+    assert result.outcome == "reached_target"
+    link = result.link
+    assert link["baudrate"] == 9600 and link["tx_budget"] == 48
+    assert result.link_lost == sum(
+        link[d]["frames_lost"] for d in ("host_to_robot", "robot_to_host")
+    )
+    assert result.link_lost > 0 and link["robot_to_host"]["bytes_corrupted"] > 0
+    assert link["robot"]["telemetry_sent"] > 0 and link["robot"]["telemetry_deferred"] > 0
+    # At most what 9600 baud carries in the run's time, each way.
+    assert link["robot_to_host"]["bytes"] <= 960 * result.sim_time_s + 48
+    topics = load_log(log, [LINK, EVENTS])
+    events = topics[EVENTS]
+    types = set(events["type"])
+    assert {"link_config", "link_stats", "link_lost"} <= types
+    config = events[events["type"] == "link_config"]["detail"].iloc[0]
+    assert "telemetry every 2 ticks" in config and "48 bytes a tick" in config
+    records = topics[LINK]
+    telemetry = records[records["kind"] == "telemetry"]
+    assert len(telemetry) > 0
+    skipped = [p["skipped"] for p in telemetry["payload"]]
+    assert set(skipped) >= {1} and max(skipped) >= 2  # every 2nd tick, and some deferred
+    plans = records[(records["kind"] == "plan") & (records["direction"] == "host_to_robot")]
+    assert len(plans) >= 1  # the plan as the controller took it, once, whole
+
+
+@pytest.mark.usefixtures("_compiler")
+def test_both_robot_ends_agree_on_adversarial_host_frames() -> None:
+    """Frames with good CRCs but any type, sequence number and payload (chunks out of
+    order, repeats, plans too long, stops), and raw noise: the same bytes back, always."""
+    from mazebot_lab.link.codec import HOST_TYPES, cobs_encode, crc16
+
+    rng = np.random.default_rng(7)
+    params = RobotLinkParams(tables_hash=5, watchdog_ms=300, telemetry_every=1)
+    ends: list[RobotLink | CoreRobotLink] = [RobotLink(params), CoreRobotLink(params)]
+    controller = OnboardController(params_from_config(paper_run_config()))
+    types = sorted(HOST_TYPES | {0x82, 0x7F})
+    for tick in range(3000):
+        data = bytearray()
+        for _ in range(int(rng.integers(0, 4))):
+            if rng.random() < 0.1:
+                data += rng.integers(0, 256, int(rng.integers(1, 30))).astype(np.uint8).tobytes()
+                continue
+            kind = int(rng.choice(types))
+            if kind == 0x02 and rng.random() < 0.8:
+                count = int(rng.integers(1, 33))
+                total = int(rng.choice([count, 40, 64, 287, 300]))
+                offset = int(rng.choice([0, 0, 32, count]))
+                codes = [*rng.integers(0, 5, count).tolist(), 0]
+                packed = bytes(codes[i] | codes[i + 1] << 4 for i in range(0, count, 2))
+                body = bytes([1, 0, total & 255, total >> 8, offset & 255, offset >> 8, count])
+                payload = body + packed
+            else:
+                payload = rng.integers(0, 256, int(rng.integers(0, 4))).astype(np.uint8).tobytes()
+            seq = int(rng.choice([0, 1, 2, 3, int(rng.integers(0, 256))]))
+            head = bytes([len(payload), seq, kind]) + payload
+            data += cobs_encode(head + crc16(head).to_bytes(2, "little")) + b"\x00"
+        now_ms = 50 * tick + int(rng.integers(0, 2)) * 400 * (tick % 50 == 0)
+        for end in ends:
+            end.receive(bytes(data), now_ms)
+        inboxes = [end.take() for end in ends]
+        assert inboxes[0] == inboxes[1], f"tick {tick}"
+        frame = SensorFrame(now_ms / 1000, (500, 500, 60, 60), (0.0, 20.0, -45.0), tick, tick)
+        out = controller.step(frame, inboxes[0])
+        assert ends[0].hold(now_ms) == ends[1].hold(now_ms)
+        sent = [end.transmit(out, ControlFrame.of(frame), now_ms, tick % 40) for end in ends]
+        assert sent[0] == sent[1], f"tick {tick}"
+    assert ends[0].counters == ends[1].counters
+    assert ends[0].counters["rejected"] > 0 and ends[0].counters["duplicates"] > 0
