@@ -165,6 +165,8 @@ def drive(
             f"backend={cfg.backend.name} cannot drive a run yet; backend=sim, "
             "backend=serial and backend=simavr can (or dry_run=true to plan only)"
         )
+    if cfg.backend.name == "serial" and observer is not None:
+        raise BadInputError("the lab console watches simulated runs: backend=sim")
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
 
     if cfg.backend.name == "simavr":

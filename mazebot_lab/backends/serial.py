@@ -717,7 +717,13 @@ def drive_serial(
         url = backend.port
         pose_source = camera_pose_source(cfg, maze)
     try:
-        port = open_port(url, backend.baudrate, backend.connect_attempts, backend.retry_delay_s)
+        port = open_port(
+            url,
+            backend.baudrate,
+            backend.connect_attempts,
+            backend.retry_delay_s,
+            backend.connect_timeout_s,
+        )
         if recorder is not None:
             if standin is not None:
                 link_words = f"the robot stand-in on {url}: {describe(cfg)}"
@@ -745,6 +751,8 @@ def drive_serial(
         pose_source.close()
         if standin is not None:
             standin.stop()
+    if standin is not None and standin.error is not None:
+        raise RuntimeError(f"the robot stand-in failed: {standin.error}")
     return SerialRun(result, None if standin is None else standin_report(standin))
 
 

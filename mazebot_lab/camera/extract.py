@@ -1,16 +1,20 @@
 """The maze and the robot from one overhead frame.
 
 1. Outline: the wall tops are the brightest thin things in view; dividing the frame by
-   its floor level (a grey opening wider than a wall, narrower than a cell) leaves them
-   at 2-3 times the floor. The outer contour of the largest bright region, in ideal
-   (distortion-free) pixels, gives four sides, each fitted as a line.
+   its floor level (a grey opening wider than a wall, narrower than a cell, at six
+   headings) leaves them at 2-3 times the floor; in a sunlit patch they are the saturated
+   pixels. The outer contour of the largest bright region (and pieces of it a stretch of
+   lost outer wall cut off), in ideal (distortion-free) pixels, gives four sides, each
+   fitted as a line along the outer edge most of its stretches share. The grid found
+   sets the opening's width (half a cell) and the walls are found again with it.
 2. Grid size: on the wall-top plane every cell corner has a post, so the lattice lines
    of the right width and height are brighter than the lines midway between them.
 3. Camera pose: the outline's corners are the outer faces of the corner partitions at the
    wall-top height (h = 0.100 m); with the lens known, solvePnP places the camera.
-4. Slots: a partition's top is brighter than the wall-top plane 16 mm to either side of
-   it. Where the robot's marker card hides the plane the slot is judged from the rest of
-   it, and a slot hidden whole runs under the robot, so it is open.
+4. Slots: a partition's top is brighter than the wall-top plane 16 mm beyond it (the
+   floor the ray meets past it), or than the floor on the near side where the far side
+   looks onto the robot. Where the robot's marker card hides the plane the slot is judged
+   from the rest of it, and a slot hidden whole runs under the robot, so it is open.
 5. The walls make a Maze, which validation checks to be closed (naming a bad cell).
 """
 
@@ -57,7 +61,7 @@ SIDE_BINS = 24  # stretches of a side whose outermost points are fitted
 SIDE_TOLERANCE = 0.003  # of a side's length: a point on the side's line
 MIN_SIDE_STRETCHES = 6
 MAPS_REUSE_PX = 0.3  # outline corners this close share their square maps
-PIECE_REACH = 0.05  # of the outline's size: how far a piece of it may lie from the rest
+PIECE_REACH = 0.1  # of the outline's size: how far a piece of it may lie from the rest
 MIN_PIECE_PX = 20  # contour points of a piece of wall top (less: noise)
 CLEAR_RATIO = 1.6  # a slot's score beyond doubt
 SIDE_M = 0.016  # where the plane beside a slot is sampled, from its centre line
@@ -527,6 +531,31 @@ def classify_slots(
     return h_walls, v_walls, h_ratio, v_ratio
 
 
+def slot_out_of_view(
+    pose: CameraPose, intrinsics: Intrinsics, width: int, height: int
+) -> str | None:
+    """The first slot (as "south side of cell (x, y)") whose top is partly outside the
+    frame; None when every slot's top is in view."""
+    centres, _, _ = _slot_samples(width, height)
+    w, h = intrinsics.width_px, intrinsics.height_px
+    for horizontal, xy in zip((True, False), centres, strict=True):
+        flat = xy.reshape(-1, 2)
+        px = project(pose, intrinsics, np.column_stack([flat, np.full(len(flat), WALL_HEIGHT_M)]))
+        ok = (px[:, 0] >= 0) & (px[:, 0] <= w - 1) & (px[:, 1] >= 0) & (px[:, 1] <= h - 1)
+        inside = ok.reshape(len(xy), -1).all(axis=1)
+        if inside.all():
+            continue
+        k = int(np.argmin(inside))
+        if horizontal:  # slot k = j * width + x: the south side of row j, or the maze's north
+            j, x = divmod(k, width)
+            if j < height:
+                return f"south side of cell ({x}, {j})"
+            return f"north side of cell ({x}, {j - 1})"
+        i, y = divmod(k, height)  # slot k = i * height + y
+        return f"west side of cell ({i}, {y})" if i < width else f"east side of cell ({i - 1}, {y})"
+    return None
+
+
 def extract(
     gray: Gray,
     intrinsics: Intrinsics,
@@ -541,6 +570,12 @@ def extract(
     corners, (width, height) = outline_and_grid(gray, intrinsics)
     pose = camera_pose(corners, width, height, intrinsics)
     area = (0.0, 0.0, width * CELL_M, height * CELL_M)
+    outside = slot_out_of_view(pose, intrinsics, width, height)
+    if outside is not None:
+        raise ExtractionError(
+            f"the maze is not all in view: the {outside} is outside the frame "
+            f"({width}x{height} cells found)"
+        )
     fix = MarkerLocator(pose, intrinsics, robot_height_m, area).locate(gray)
     robot = None if fix is None else fix.pose
     h_walls, v_walls, h_ratio, v_ratio = classify_slots(
