@@ -23,6 +23,7 @@ import argparse
 import contextlib
 import io
 import json
+import os
 import platform
 import statistics
 import sys
@@ -77,6 +78,7 @@ def main() -> int:
     if reason is not None:
         print(f"error: backend=simavr: {reason}", file=sys.stderr)
         return 2
+    load_before = os.getloadavg()[0]
     firmware_alone(0.1, False)  # build, and warm the caches
     whole_run("simavr", False)
     rows: dict[str, dict[str, list[float]]] = {
@@ -134,12 +136,15 @@ def main() -> int:
                 "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
                 "python": platform.python_version(),
                 "repeats": args.repeats,
+                # other work on the machine slows every row alike; the ratios stand
+                "load_average_1m": [round(load_before, 2), round(os.getloadavg()[0], 2)],
                 "rows": table,
             },
             indent=1,
         )
         + "\n"
     )
+    print(f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after (2 cores here)")
     print(f"wrote {RESULTS.relative_to(ROOT)}")
     return 0
 
