@@ -439,3 +439,17 @@ def test_a_robot_that_resets_mid_run_is_handshaken_again_and_replanned(
     last = pose.iloc[-10:]
     assert last["x_m"].max() - last["x_m"].min() < 0.005  # at rest at the end
     assert last["y_m"].max() - last["y_m"].min() < 0.005
+
+
+@needs_simavr
+def test_the_image_camera_finds_the_emulated_robot_in_simulated_time(tmp_path: Path) -> None:
+    _, log = _run(
+        tmp_path, "image", "backend=simavr", "sensors.camera.mode=image",
+        "backend.max_sim_time_s=2",
+    )  # fmt: skip
+    topics = load_log(log, ["/camera/pose", "/truth/pose"])
+    camera, truth = topics["/camera/pose"], topics["/truth/pose"]
+    assert len(camera) >= 15
+    near = pd.merge_asof(camera, truth, left_index=True, right_index=True, suffixes=("", "_t"))
+    error_m = ((near["x_m"] - near["x_m_t"]) ** 2 + (near["y_m"] - near["y_m_t"]) ** 2) ** 0.5
+    assert error_m.max() < 0.03, error_m.describe()

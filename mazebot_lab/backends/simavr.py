@@ -36,6 +36,7 @@ import select
 import subprocess
 import time
 import tty
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -44,10 +45,10 @@ from mazebot_lab.backends.serial import STOP_GRACE_S, expected_identity, new_ses
 from mazebot_lab.backends.serial_port import PortClosed
 from mazebot_lab.backends.sim import DriveResult, Observer
 from mazebot_lab.backends.simavr_harness import F_CPU_HZ, Harness, build_firmware
-from mazebot_lab.config.schema import RunConfig
+from mazebot_lab.config.schema import CameraConfig, RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware.controller import NO_DECISION
-from mazebot_lab.geometry import nearest_cell
+from mazebot_lab.geometry import Pose, nearest_cell
 from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task
@@ -61,6 +62,7 @@ from mazebot_lab.robot.operation import OPERATIONS
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
+from mazebot_lab.sim.camera import CameraReading
 from mazebot_lab.sim.motors import MotorState, motor_steps
 from mazebot_lab.sim.simulator import Simulator
 
@@ -412,6 +414,27 @@ class PtyPort:
         self._handle.close()
         os.close(self._master)
         self._master = -1
+
+
+class ImagePoseSource(SimulatedPoseSource):
+    """``sensors.camera.mode=image`` in simulated time: each camera period a frame of the
+    world is rendered and the robot found in it, in the host's step (the sim backend's way;
+    the serial backend's stand-in renders on the wall clock instead)."""
+
+    def __init__(
+        self,
+        truth: Callable[[], Pose],
+        see: Callable[[float, Pose], CameraReading | None],
+        cfg: CameraConfig,
+        rng: np.random.Generator,
+    ) -> None:
+        super().__init__(truth, cfg, rng)
+        self._see = see
+
+    def latest(self, t_s: float) -> CameraReading | None:
+        if super().latest(t_s) is None:  # not due yet (a due one is replaced by the frame's)
+            return None
+        return self._see(t_s, self._truth())
 
 
 def _ns(t_s: float) -> int:
