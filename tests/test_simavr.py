@@ -400,16 +400,17 @@ def test_the_command_line_runs_the_firmware_and_writes_the_summary(tmp_path: Pat
 @needs_simavr
 def test_a_lossy_link_costs_resends_not_the_run(tmp_path: Path) -> None:
     """backend.link's loss and corruption act on the firmware's UART bytes as on the sim
-    backend's link: frames are lost both ways, plans are sent again, lab1 is still reached."""
+    backend's link: frames are lost both ways, lost reliable frames are sent again, lab1 is
+    still reached (15 % of the frames lost: 11 to the robot, 45 to the host, 5 resends)."""
     summary, _ = _run(
-        tmp_path, "lossy", "backend=simavr", "backend.link.loss_rate=0.05",
+        tmp_path, "lossy", "backend=simavr", "backend.link.loss_rate=0.15",
         "backend.link.corruption_rate=0.001",
     )  # fmt: skip
     link = summary["extra"]["link"]  # type: ignore[index]
     assert summary["outcome"] == "reached_target", summary
-    assert link["to_host_frames_lost"] > 5 and link["to_host_bytes_corrupted"] > 0
-    assert link["to_robot_frames_lost"] + link["to_robot_bytes_corrupted"] > 0
-    assert link["resends"] >= 1
+    assert link["to_host_frames_lost"] > 20 and link["to_robot_frames_lost"] > 3
+    assert link["to_host_bytes_corrupted"] + link["to_robot_bytes_corrupted"] > 0
+    assert link.get("resends", 0) >= 1, link
 
 
 @needs_simavr
