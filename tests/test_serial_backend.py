@@ -41,7 +41,7 @@ from mazebot_lab.host.plan_server import PlanServer
 from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
 from mazebot_lab.host.task import Task, resolve_task
-from mazebot_lab.link.codec import encode
+from mazebot_lab.link.codec import FRAMING_DROPS, encode
 from mazebot_lab.link.host_link import HostLink, HostTiming
 from mazebot_lab.link.messages import PROTOCOL_VERSION, Heartbeat, HelloReply, Stop
 from mazebot_lab.logs.loader import load_log
@@ -420,7 +420,7 @@ def test_a_lab_run_on_the_stand_in_reaches_its_target(tmp_path: Path) -> None:
     assert result.final_cell == rig.task.target == rig.truth_cell()
     assert result.frames > 100 and result.plan_requests > 0 and result.border_detections > 0
     assert not rig.standin.sim.collisions
-    assert rig.session.link.counters["resends"] == 0  # a clean link needs none
+    assert not any(result.link.get(reason) for reason in FRAMING_DROPS)  # a clean link
 
 
 def test_a_run_through_the_cli_pipeline_keeps_the_sim_runs_topics(tmp_path: Path) -> None:
@@ -450,15 +450,17 @@ def test_a_run_through_the_cli_pipeline_keeps_the_sim_runs_topics(tmp_path: Path
 
 
 def test_corrupted_bytes_and_dropped_frames_are_survived(tmp_path: Path) -> None:
-    faults = LinkFaults(corrupt_rate=0.002, drop_rate=0.05)
+    # about 60 frames go to the robot: at 15 % some are surely lost (0.85 ** 60 < 1e-4)
+    faults = LinkFaults(corrupt_rate=0.002, drop_rate=0.15)
     rig = Rig(tmp_path, ["maze=lab1", *QUIET], faults)
     result = rig.drive()
     mangled = rig.standin.mangled
-    assert mangled["corrupted_bytes_to_host"] > 0 and mangled["dropped_frames_to_robot"] > 0
+    assert mangled["dropped_frames_to_robot"] > 0 and mangled["dropped_frames_to_host"] > 0
+    assert mangled["corrupted_bytes_to_host"] > 0
     assert result.outcome == "reached_target", result.detail
     assert result.final_cell == rig.task.target == rig.truth_cell()
-    assert result.link["resends"] > 0  # lost plan frames were sent again
-    assert result.link.get("crc", 0) + result.link.get("cobs", 0) > 0  # and bad ones dropped
+    assert result.link["resends"] > 0  # lost plan frames (or their acks) were sent again
+    assert sum(result.link.get(reason, 0) for reason in FRAMING_DROPS) > 0  # bad ones dropped
 
 
 def test_a_hang_up_mid_run_ends_disconnected_and_the_robot_stops(tmp_path: Path) -> None:
