@@ -268,3 +268,23 @@ def test_a_setting_changes_the_log_or_is_listed_as_inert(key: str, tmp_path: Pat
 def test_every_listed_key_is_a_shipped_setting() -> None:
     keys = set(leaf_keys()) | {k for k in FIXED}
     assert set(INERT) <= keys and set(FIXED) <= keys and set(PERTURB) <= keys
+
+
+# backend=serial's own keys act only in a run on the robot or its stand-in, never in the sim
+# runs above: tests/test_serial_backend.py shows each acting, in the test named.
+SERIAL_ONLY = {
+    "backend.connect_timeout_s": "test_each_serial_setting_reaches_the_session",
+    "backend.connect_attempts": "test_each_serial_setting_reaches_the_session",
+    "backend.max_robot_resets": "test_one_reset_too_many_ends_the_run_robot_reset",
+    "backend.retry_delay_s": "test_the_retry_delay_spaces_the_attempts_to_open",
+    "backend.standin_speed": "test_the_stand_ins_speed_sets_both_clocks",
+}
+
+
+def test_the_serial_backends_keys_are_shown_acting_by_its_tests() -> None:
+    import test_serial_backend
+
+    backend_keys = dict(numeric_leaves(composed(BASE).backend, "backend"))
+    for key, test in SERIAL_ONLY.items():
+        assert key in backend_keys, key
+        assert callable(getattr(test_serial_backend, test, None)), test

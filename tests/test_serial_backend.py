@@ -722,3 +722,64 @@ def test_a_robot_on_a_socket_with_a_video_for_its_camera(tmp_path: Path) -> None
     camera = load_log(tmp_path / "run" / "run.mcap")["/camera/pose"]
     assert 5 <= len(camera) <= 30  # from the video's 30 frames
     assert camera["y_m"].max() < 0.092 + 0.006 * 30 + 0.02  # where the video shows it
+
+
+# --------------------------------------------------------------------------- its settings
+
+SERIAL_SETTINGS = {
+    "backend.connect_timeout_s": 2.5,
+    "backend.connect_attempts": 4,
+    "backend.max_robot_resets": 3,
+}
+
+
+def test_each_serial_setting_reaches_the_session() -> None:
+    """backend=serial's own numeric keys (tests/test_dead_settings.py's SERIAL_ONLY): each
+    moves the session's limit it names; the tests above show each limit acting."""
+    from mazebot_lab.backends.serial import session_settings
+
+    base = session_settings(compose_run(["backend=serial"]))
+    for key, value in SERIAL_SETTINGS.items():
+        moved = session_settings(compose_run(["backend=serial", f"{key}={value}"]))
+        name = key.removeprefix("backend.")
+        assert getattr(moved, name) == value != getattr(base, name), key
+    limit = session_settings(compose_run(["backend=serial", "backend.max_sim_time_s=42"]))
+    assert limit.max_time_s == 42 != base.max_time_s
+
+
+def test_the_retry_delay_spaces_the_attempts_to_open() -> None:
+    sleeps: list[float] = []
+    cfg = compose_run(
+        ["backend=serial", "backend.retry_delay_s=0.25", "backend.connect_attempts=2"]
+    )
+    with pytest.raises(SerialLinkError):
+        open_port(
+            "/dev/no-such-robot",
+            cfg.backend.baudrate,
+            cfg.backend.connect_attempts,
+            cfg.backend.retry_delay_s,
+            sleep=sleeps.append,
+        )
+    assert sleeps == [0.25]
+
+
+def test_the_stand_ins_speed_sets_both_clocks(tmp_path: Path) -> None:
+    """standin_speed: the same lab run at twice the speed takes about half the wall time
+    for the same robot time."""
+    walls = {}
+    for speed in (4.0, 8.0):
+        cfg = compose_run(
+            [
+                "backend=serial",
+                "backend.port=null",
+                "backend.standin=true",
+                f"backend.standin_speed={speed}",
+                "maze=lab1",
+                "backend.max_sim_time_s=12",
+                *QUIET,
+            ]
+        )
+        summary = run(cfg, tmp_path / str(speed), REPO, show_maze=False)
+        assert summary.outcome == "timeout" and 12 <= summary.sim_time_s < 12 + STOP_GRACE_S + 1
+        walls[speed] = summary.wall_time_s
+    assert walls[8.0] < 0.8 * walls[4.0]
