@@ -160,12 +160,17 @@ def drive(
     observer: Observer | None = None,
 ) -> None:
     """Drive the planned run on the configured backend and fill in the summary."""
-    if cfg.backend.name != "sim":
+    if cfg.backend.name not in ("sim", "serial", "simavr"):
         raise BadInputError(
-            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim can "
-            "(or dry_run=true to plan only)"
+            f"backend={cfg.backend.name} cannot drive a run yet; backend=sim, "
+            "backend=serial and backend=simavr can (or dry_run=true to plan only)"
         )
+    if cfg.backend.name == "serial" and observer is not None:
+        raise BadInputError("the lab console watches simulated runs: backend=sim")
     from mazebot_lab.backends.sim import drive_sim  # the physics stack, only when driving
+
+    if cfg.backend.name == "simavr":
+        from mazebot_lab.backends.simavr import drive_simavr as drive_sim
 
     rng = np.random.default_rng(cfg.seed)
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -182,12 +187,25 @@ def drive(
         recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
     try:
         with install_signal_close(recorder):
-            result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
+            if cfg.backend.name == "serial":
+                from mazebot_lab.backends.serial import drive_serial
+
+                run = drive_serial(maze, cfg, task, planner, tables, rng, recorder)
+            else:
+                result = drive_sim(maze, cfg, task, planner, tables, rng, recorder, observer)
     finally:
         if recorder is not None:
             recorder.close()
         if live is not None:
             live.close()
+    if cfg.backend.name == "serial":
+        from mazebot_lab.backends.serial import fill_summary
+
+        fill_summary(summary, run, maze, task, run_dir, cfg.seed)
+        return
+    if cfg.backend.name == "simavr":  # the firmware's .elf ran the controller, on the AVR
+        summary.implementation = "firmware"
+        summary.extra["controller_on"] = "simavr atmega328p"
     summary.outcome = result.outcome
     summary.reached_target = result.outcome == "reached_target"
     summary.collisions = result.collisions
@@ -197,6 +215,7 @@ def drive(
     summary.frames = result.frames
     summary.reason = result.detail or None
     summary.extra["link_lost"] = result.link_lost
+    summary.extra["link"] = result.link
     summary.border_detections = len(result.border_times_s)
     match = match_to_truth(cfg, result)
     summary.false_borders, summary.missed_borders = len(match.false_s), len(match.missed_s)

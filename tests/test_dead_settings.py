@@ -42,6 +42,8 @@ SCENARIOS = {
     ],
     # a weaker left motor: the robot yaws, and its heading correction acts
     "asymmetric": [*BASE, "robot.motors.left_gain=0.85"],
+    # a bad link: frames lost and bytes corrupted, so frames are sent again
+    "lossy": [*BASE, "backend.link.loss_rate=0.3", "backend.link.corruption_rate=0.01"],
 }
 
 # key -> (why it does not act in the base run, the scenario it acts in, or None: nowhere
@@ -138,6 +140,11 @@ INERT: dict[str, tuple[str, str | None]] = {
         )
     },
     "localization.z_threshold_uT": ("read by y_and_z only", "y_and_z_both"),
+    "backend.link.resend_s": (
+        "no frame is lost in the base run: every acknowledgement comes within 0.2 s",
+        "lossy",
+    ),
+    "backend.link.max_resends": ("no frame is lost in the base run", "lossy"),
     "localization.min_pulses_between_borders": (
         "0 to 1 pulse: no border shows within a pulse of the exit's start",
         None,
@@ -177,6 +184,12 @@ PERTURB: dict[str, float | int] = {
     "controller.detection_lead_m": 0.03,  # 16 to 19 mm is still 9 pulses; 30 mm is 10
     "lighting.direct_half_power_rad": 1.0,  # sensors further off the window's axis get its light
     "lighting.wall_height_m": 0.05,  # half-height walls shade less of the floor
+    # the host heartbeats every 0.5 s when it has nothing else to say: a watchdog shorter
+    # than that stops the motors between heartbeats
+    "backend.link.watchdog_s": 0.3,
+    # telemetry comes every 0.1 s: a host that calls 0.05 s of quiet silence says so
+    "backend.link.silence_s": 0.05,
+    "backend.link.max_resends": 1,  # a frame lost twice is given up
 }
 
 # Keys no value but the shipped one composes, with the rule that fixes them.
@@ -243,6 +256,7 @@ def scenario_digest(name: str, log_dir: Path) -> str:
 def leaf_keys() -> list[str]:
     cfg = composed(BASE)
     keys = [key for group in GROUPS for key, _ in numeric_leaves(getattr(cfg, group), group)]
+    keys += [key for key, _ in numeric_leaves(cfg.backend.link, "backend.link")]
     return [k for k in keys if not (k.endswith("][0]") and "bins_us[" in k and "[0][0]" not in k)]
 
 
@@ -266,3 +280,23 @@ def test_a_setting_changes_the_log_or_is_listed_as_inert(key: str, tmp_path: Pat
 def test_every_listed_key_is_a_shipped_setting() -> None:
     keys = set(leaf_keys()) | {k for k in FIXED}
     assert set(INERT) <= keys and set(FIXED) <= keys and set(PERTURB) <= keys
+
+
+# backend=serial's own keys act only in a run on the robot or its stand-in, never in the sim
+# runs above: tests/test_serial_backend.py shows each acting, in the test named.
+SERIAL_ONLY = {
+    "backend.connect_timeout_s": "test_each_serial_setting_reaches_the_session",
+    "backend.connect_attempts": "test_each_serial_setting_reaches_the_session",
+    "backend.max_robot_resets": "test_one_reset_too_many_ends_the_run_robot_reset",
+    "backend.retry_delay_s": "test_the_retry_delay_spaces_the_attempts_to_open",
+    "backend.standin_speed": "test_the_stand_ins_speed_sets_both_clocks",
+}
+
+
+def test_the_serial_backends_keys_are_shown_acting_by_its_tests() -> None:
+    import test_serial_backend
+
+    backend_keys = dict(numeric_leaves(composed(BASE).backend, "backend"))
+    for key, test in SERIAL_ONLY.items():
+        assert key in backend_keys, key
+        assert callable(getattr(test_serial_backend, test, None)), test
