@@ -79,6 +79,7 @@ def test_the_studies_sweep_what_they_study() -> None:
         "competition_mazes",
         "lighting_study",
         "localization_study",
+        "paper_region",
         "paper_results",
         "planner_grading",
         "sensitivity",
@@ -97,6 +98,11 @@ def test_the_studies_sweep_what_they_study() -> None:
     competition = composed("+experiment=competition_mazes")
     assert competition.maze.name == "file"
     assert len(competition.hydra.sweeper.params["maze.path"].split(",")) == 22
+    region = composed("+experiment=paper_region")
+    assert region.controller.name == "paper" and region.lighting.name == "standard"
+    grid = region.hydra.sweeper.params
+    assert len(grid["robot.magnetometer_x_m"].split(",")) == 5
+    assert len(grid["sensors.reflectance.post_glint_range_m"].split(",")) == 5
 
 
 # A tiny version of each study: one value per swept key but one, one seed, a short run.
@@ -111,6 +117,12 @@ TINY = {
     "planner_grading": ["maze=lab1,lab2", "planner.entry=mazebot_lab.planning.builtin:bfs"],
     "calibration": ["maze=lab1", "seed=0,1"],
     "paper_results": ["maze=lab1", "seed=0,1"],
+    "paper_region": [
+        "robot.magnetometer_x_m=0.031",
+        "sensors.reflectance.post_glint_range_m=0.05,0.15",
+        "maze=lab1",
+        "seed=0",
+    ],
     "competition_mazes": [
         "maze.path=../shared/mazes/apec2017.txt,../shared/mazes/japan2018.txt",
         "seed=0",

@@ -646,10 +646,9 @@ def test_a_device_path_works_and_its_hang_up_is_a_closed_port() -> None:
 
 
 def test_the_simulated_pose_source_reads_once_per_camera_period() -> None:
-    from mazebot_lab.config.schema import CameraConfig
     from mazebot_lab.geometry import Pose
 
-    cfg = CameraConfig(rate_hz=10.0)
+    cfg = compose_run(["sensors.camera.rate_hz=10"]).sensors.camera
     source = SimulatedPoseSource(lambda: Pose(0.1, 0.2, 0.0), cfg, np.random.default_rng(0))
     times = [i * 0.01 for i in range(100)]  # 1 s polled at 100 Hz
     readings = [r for r in (source.latest(t) for t in times) if r is not None]

@@ -32,7 +32,8 @@ template: |-
     console       default (python -m mazebot_lab.console: host, port, planners offered)
     assumptions   paper (every assumed model value with its range, for the sensitivity study)
     +experiment   paper_results competition_mazes lighting_study localization_study
-                  planner_grading calibration sensitivity (studies to run with -m)
+                  planner_grading calibration sensitivity paper_region (studies to run
+                  with -m)
 
   Other keys: seed=N  dry_run=true  live=true (serve the run to Foxglove)
               task.start=[x,y] task.heading=N|E|S|W task.target=[x,y]
