@@ -143,7 +143,11 @@ def test_a_worker_processs_traceback_is_left_out_of_the_one_line_message() -> No
 
 # The groups whose options give the paper's tables, thresholds and model values: none of
 # their fields has a value in the schema (a nested group is built from its own fields).
-MODEL_GROUPS = ("robot", "sensors", "lighting", "landmarks", "controller", "localization", "camera")
+# The backends' settings too (conf/backend/common/run.yaml and each backend's own).
+MODEL_GROUPS = (
+    "robot", "sensors", "lighting", "landmarks", "controller", "localization", "camera",
+    "backend",
+)  # fmt: skip
 
 
 def schema_classes(cls: type) -> list[type]:
@@ -165,6 +169,7 @@ def test_the_yaml_is_the_only_source_of_the_papers_values() -> None:
     assert {c.__name__ for c in classes} >= {
         "RobotConfig", "SensorMount", "MotorConfig", "EncoderConfig", "CameraConfig",
         "Table3Config", "Table3Row", "LocalizationConfig", "SpotTurn", "CameraSceneConfig",
+        "BackendConfig", "LinkConfig",
     }  # fmt: skip
     for cls in classes:
         for f in dataclasses.fields(cls):

@@ -1,19 +1,8 @@
+# The pymunk world, the sensor models and the onboard controller (python or the firmware's
+# core), the link between it and the host carrying the protocol's bytes at backend.baudrate.
 defaults:
   - /schema/backend/base@_here_
+  - /backend/common/run@_here_  # what every backend shares
   - _self_
 
 name: sim
-physics_rate_hz: 200
-max_sim_time_s: 300
-link:
-  latency_s: 0.02
-  loss_rate: 0.0
-  corruption_rate: 0.0
-  telemetry_every: 2
-  tx_budget: 0
-  watchdog_s: 2.0
-  silence_s: 3.0
-  heartbeat_s: 0.5
-  resend_s: 0.4
-  max_resends: 20
-record: true

@@ -517,46 +517,46 @@ class LocalizationConfig:
 class LinkConfig:
     """The link (docs/link_protocol.md); its rate is ``backend.baudrate``."""
 
-    latency_s: float = 0.02  # sim: from the last bit sent to the bytes' arrival
-    loss_rate: float = 0.0  # sim: the share of frames lost whole (drawn per frame)
-    corruption_rate: float = 0.0  # sim: the share of bytes with one bit flipped (per byte)
-    telemetry_every: int = 2  # control ticks per telemetry frame (0: no telemetry)
-    tx_budget: int = 0  # bytes the robot sends in a tick at most; 0: baudrate / 10 per tick
-    watchdog_s: float = 2.0  # robot: the host unheard this long stops the motors (0: off)
-    silence_s: float = 3.0  # host: the robot unheard this long is silent
-    heartbeat_s: float = 0.5  # either side: nothing else sent this long, a heartbeat
-    resend_s: float = 0.4  # either side: an unacknowledged frame is sent again after this
-    max_resends: int = 20  # then given up (0: never)
+    latency_s: float = MISSING  # sim: from the last bit sent to the bytes' arrival
+    loss_rate: float = MISSING  # sim: the share of frames lost whole (drawn per frame)
+    corruption_rate: float = MISSING  # sim: the share of bytes with one bit flipped (per byte)
+    telemetry_every: int = MISSING  # control ticks per telemetry frame (0: no telemetry)
+    tx_budget: int = MISSING  # bytes the robot sends in a tick at most; 0: baudrate / 10 per tick
+    watchdog_s: float = MISSING  # robot: the host unheard this long stops the motors (0: off)
+    silence_s: float = MISSING  # host: the robot unheard this long is silent
+    heartbeat_s: float = MISSING  # either side: nothing else sent this long, a heartbeat
+    resend_s: float = MISSING  # either side: an unacknowledged frame is sent again after this
+    max_resends: int = MISSING  # then given up (0: never)
 
 
 @dataclass
 class BackendConfig:
-    name: BackendName = BackendName.sim
-    physics_rate_hz: float = 500.0
-    max_sim_time_s: float = 300.0
+    name: BackendName = MISSING
+    physics_rate_hz: float = MISSING
+    max_sim_time_s: float = MISSING
     link: LinkConfig = field(default_factory=LinkConfig)
-    port: str | None = None
-    baudrate: int = 9600
-    uart: SimavrUart = SimavrUart.queue  # backend=simavr: where the firmware's UART goes
-    log: str | None = None
-    record: bool = True
+    port: str | None = MISSING
+    baudrate: int = MISSING
+    uart: SimavrUart = MISSING  # backend=simavr: where the firmware's UART goes
+    log: str | None = MISSING
+    record: bool = MISSING
     # Log time = this date + sim time (Foxglove shows a date; the same seed, the same log).
-    log_epoch: str = "2026-01-01T00:00:00Z"
-    live_port: int = 8765  # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)
-    live_speed: float = 1.0  # live=true: sim seconds per wall second (0: as fast as it runs)
+    log_epoch: str = MISSING
+    live_port: int = MISSING  # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)
+    live_speed: float = MISSING  # live=true: sim seconds per wall second (0: as fast as it runs)
     # backend=serial (docs/real_robot.md): port is a device path or a pyserial URL (loop://,
     # socket://HOST:PORT). Opening is tried connect_attempts times, retry_delay_s apart, each
     # given connect_timeout_s; so is the handshake (the robot's reply to the host's hello).
-    connect_timeout_s: float = 5.0
-    connect_attempts: int = 3
-    retry_delay_s: float = 1.0
+    connect_timeout_s: float = MISSING
+    connect_attempts: int = MISSING
+    retry_delay_s: float = MISSING
     # A robot that resets mid-run is handshaken again and replanned from the camera's cell,
     # this many times; one more reset ends the run robot_reset.
-    max_robot_resets: int = 1
+    max_robot_resets: int = MISSING
     # The robot stand-in (sim world + onboard controller + the robot's link end) on a local
     # socket:// in place of the robot, with the simulated camera as the pose source.
-    standin: bool = False
-    standin_speed: float = 1.0  # the stand-in's and the host's clock, times real time
+    standin: bool = MISSING
+    standin_speed: float = MISSING  # the stand-in's and the host's clock, times real time
 
 
 # --------------------------------------------------------------------------- console
