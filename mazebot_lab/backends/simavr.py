@@ -47,7 +47,7 @@ from mazebot_lab.backends.sim import DriveResult, Observer
 from mazebot_lab.backends.simavr_harness import F_CPU_HZ, Harness, build_firmware
 from mazebot_lab.config.schema import CameraConfig, RunConfig
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.firmware.controller import NO_DECISION
+from mazebot_lab.firmware.controller import tick_output
 from mazebot_lab.geometry import Pose, nearest_cell
 from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
@@ -55,10 +55,7 @@ from mazebot_lab.host.task import Task
 from mazebot_lab.link.channel import ByteChannel
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.robot.actions import DECISIONS
-from mazebot_lab.robot.events import ARITY, ControllerEvent, EventCode
 from mazebot_lab.robot.frames import MotorCommand, SensorFrame
-from mazebot_lab.robot.operation import OPERATIONS
 from mazebot_lab.robot.supervisor import TickOutput
 from mazebot_lab.robot.tables import ControlTables
 from mazebot_lab.run_progress import PROGRESS_LOGGER, RunProgress
@@ -156,34 +153,6 @@ def check_layout(elf: Path) -> None:
                 f"the firmware's {symbol} is {sizes.get(symbol)} bytes, backend=simavr reads "
                 f"{ctypes.sizeof(mirror)}: mb_types.h changed (update backends/simavr.py)"
             )
-
-
-def tick_output(out: AvrOutput) -> TickOutput:
-    """The firmware's tick output as the Python controller's (its messages go by the UART)."""
-    c = out.command
-    events = []
-    for e in out.events[: min(out.n_events, MAX_EVENTS)]:
-        code = EventCode(e.code)
-        events.append(ControllerEvent(code, tuple(e.args[: ARITY[code]])))
-    return TickOutput(
-        command=MotorCommand(
-            c.duty_left,
-            c.duty_right,
-            c.dir_left,
-            c.dir_right,
-            c.stop_left_at,
-            c.stop_right_at,
-            c.stop_sum_at,
-        ),
-        outbox=(),
-        operation=OPERATIONS[out.operation].value,
-        action_index=out.action_index,
-        action_code=None if out.action_code < 0 else out.action_code,
-        decision=None if out.decision == NO_DECISION else DECISIONS[out.decision].value,
-        enc_left_since_reset=out.enc_left_since_reset,
-        enc_right_since_reset=out.enc_right_since_reset,
-        events=tuple(events),
-    )
 
 
 def check_config(cfg: RunConfig) -> None:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import ctypes
 from collections.abc import Sequence
 from functools import cache
+from typing import Any
 
 from mazebot_lab.firmware.build import build_library
 from mazebot_lab.firmware.structs import (
@@ -115,22 +116,28 @@ def _robot_message(c: MbMessage) -> RobotMessage:
 
 
 def from_output(out: MbOutput) -> TickOutput:
-    command = out.command
+    return tick_output(out, tuple(_robot_message(m) for m in out.outbox[: out.n_outbox]))
+
+
+def tick_output(out: Any, outbox: tuple[RobotMessage, ...] = ()) -> TickOutput:
+    """A tick's output struct of the core (the host library's, or one read from the AVR's
+    memory: the same fields) as the Python controller's, with ``outbox`` its messages."""
+    c = out.command
     events = []
-    for e in out.events[: out.n_events]:
+    for e in out.events[: min(out.n_events, len(out.events))]:
         code = EventCode(e.code)
         events.append(ControllerEvent(code, tuple(e.args[: ARITY[code]])))
     return TickOutput(
         command=MotorCommand(
-            command.duty_left,
-            command.duty_right,
-            command.dir_left,
-            command.dir_right,
-            command.stop_left_at,
-            command.stop_right_at,
-            command.stop_sum_at,
+            c.duty_left,
+            c.duty_right,
+            c.dir_left,
+            c.dir_right,
+            c.stop_left_at,
+            c.stop_right_at,
+            c.stop_sum_at,
         ),
-        outbox=tuple(_robot_message(m) for m in out.outbox[: out.n_outbox]),
+        outbox=outbox,
         operation=OPERATIONS[out.operation].value,
         action_index=out.action_index,
         action_code=None if out.action_code < 0 else out.action_code,
