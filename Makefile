@@ -23,11 +23,12 @@ setup: $(STAMP)
 run: $(STAMP)
 	$(BIN)/python -m mazebot_lab
 
-## Set up and run the checks: lint, types, tests (pytest -rs names every skipped test and why).
+## Set up and run the checks: lint, types, tests (on up to 4 cores; pytest -rs names every
+## skipped test and why).
 test: $(STAMP)
 	$(BIN)/ruff check mazebot_lab hydra_plugins tests benchmarks calibration notebooks
 	$(BIN)/mypy
-	$(BIN)/pytest -rs
+	$(BIN)/pytest -rs -n auto --maxprocesses 4
 
 lint: $(STAMP)
 	$(BIN)/ruff check mazebot_lab hydra_plugins tests benchmarks calibration notebooks

@@ -118,6 +118,10 @@ INERT: dict[str, tuple[str, str | None]] = {
         "no yaw in the base run asks for a correction",
         "asymmetric",
     ),
+    "controller.heading_baseline_m": (
+        "no yaw in the base run asks for a correction",
+        "asymmetric",
+    ),
     "controller.max_correction_ticks": ("no yaw in the base run reaches the cap", "asymmetric"),
     "controller.border.y_threshold_uT": (
         "with both posts needed, the posts time the detection, not the depth of the dip",
@@ -179,6 +183,7 @@ PERTURB: dict[str, float | int] = {
     "controller.hold_below_uT": -75.0,  # the hold begins further from the landmark
     "controller.correction_deg_per_tick": 7.8,  # half the ticks per degree of yaw
     "controller.max_correction_ticks": 1,
+    "controller.heading_baseline_m": 0.094,  # the side sensors' spacing: twice the ticks
     "controller.border.post_right_us[1]": 100,  # a partition within 7 cm reads as a post
     "localization.z_threshold_uT": 50.0,
     "controller.detection_lead_m": 0.03,  # 16 to 19 mm is still 9 pulses; 30 mm is 10

@@ -60,7 +60,8 @@ def decisions_after_border(outputs: list[TickOutput]) -> list[str | None]:
 
 def test_the_gain_is_the_yaw_of_a_pulse_gap_over_one_ticks_turn() -> None:
     q8 = correction_q8(paper_tables(), CFG.localization, CFG.robot)
-    yaw_per_sum_deg = math.degrees(math.atan(pulse_length_m(CFG.robot) / 2 / 0.094))
+    baseline_m = CFG.controller.heading_baseline_m
+    yaw_per_sum_deg = math.degrees(math.atan(pulse_length_m(CFG.robot) / 2 / baseline_m))
     assert q8 / 256 == pytest.approx(
         yaw_per_sum_deg / CFG.controller.correction_deg_per_tick, abs=0.01
     )
@@ -70,16 +71,16 @@ def test_the_gain_is_the_yaw_of_a_pulse_gap_over_one_ticks_turn() -> None:
 def test_a_robot_that_meets_its_left_post_first_turns_left_after_the_border(
     implementation: str,
 ) -> None:
-    # 2 ticks apart: 4 in the pulse sum, 2 pulses, 12 degrees: 3 ticks of TL (the cap).
+    # 2 ticks apart: 4 in the pulse sum, 2 pulses over the posts' 172 mm, 6.6 degrees: 2 TL.
     decisions = decisions_after_border(drive_past_posts(2, implementation=implementation))
-    assert decisions == ["TL", "TL", "TL", "KD", "KD", "KD"]
+    assert decisions == ["TL", "TL", "KD", "KD", "KD", "KD"]
 
 
 @pytest.mark.parametrize("implementation", ["python", "firmware"])
 def test_a_robot_that_meets_its_right_post_first_turns_right(implementation: str) -> None:
-    # 1 tick apart: 2 in the sum, 1 pulse, 6 degrees: 2 ticks of TR.
+    # 1 tick apart: 2 in the sum, 1 pulse, 3.3 degrees: 1 tick of TR.
     decisions = decisions_after_border(drive_past_posts(-1, implementation=implementation))
-    assert decisions == ["TR", "TR", "KD", "KD", "KD", "KD"]
+    assert decisions == ["TR", "KD", "KD", "KD", "KD", "KD"]
 
 
 def test_posts_seen_together_mean_no_yaw_and_no_correction() -> None:

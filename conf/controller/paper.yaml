@@ -55,6 +55,7 @@ hold_below_uT: -150  # unused while hold_at_borders is false
 # Nor does it correct the heading from the posts (controller=yaw_tolerant does).
 heading_from_posts: false
 correction_deg_per_tick: 3.9  # unused while heading_from_posts is false
+heading_baseline_m: 0.172     # unused while heading_from_posts is false
 max_correction_ticks: 3       # unused while heading_from_posts is false
 
 border:                      # section 6.3

@@ -14,8 +14,9 @@ combine: either      # unused by this strategy (y_and_z's)
 min_pulses_between_borders: 0
 # How "simultaneous" is read (mazebot_lab/robot/localization.py): same_frame (the paper),
 # both posts and the dip in one reading; within_dip, each post seen while y is below the
-# threshold. At a yaw psi the side sensors pass their posts 94 mm * sin(psi) apart (1.6 cm
-# at 10 deg) and a post glints over about 2 cm: same_frame misses borders after an
+# threshold. At a yaw psi the side sensors first see their posts about 172 mm * tan(psi)
+# apart (their beams turn with the body; 2.1 cm at 10 deg in the model, calibration/
+# heading.py) and a post glints over about 2 cm: same_frame misses borders after an
 # imprecise turn. controller=yaw_tolerant sets within_dip.
 post_pairing: same_frame
 # Where the entrance's 15 pulses count from: detection, the reading that completes the

@@ -37,7 +37,7 @@
     .turn_settle_quiet_ticks = 3, \
     .hold_at_borders = 1, \
     .hold_below_uT = -150, \
-    .correction_q8 = 202, \
+    .correction_q8 = 110, \
     .max_correction_ticks = 3, \
 }
 

@@ -109,6 +109,7 @@ RANGES: dict[str, Range] = {
     "controller.plan_request_body_fraction": Range(0.0, 1.0, low_open=True, high_open=True),
     "controller.detection_lead_m": NON_NEGATIVE,
     "controller.correction_deg_per_tick": POSITIVE,
+    "controller.heading_baseline_m": POSITIVE,
     "controller.max_correction_ticks": NON_NEGATIVE,
     "controller.turn_settle_ticks": NON_NEGATIVE,
     "controller.turn_settle_quiet_ticks": AT_LEAST_ONE,

@@ -487,6 +487,7 @@ class ControllerConfig:
     # yaw; after the detection the robot turns back by TL/TR ticks (Table 5's duties).
     heading_from_posts: bool = MISSING
     correction_deg_per_tick: float = MISSING  # the heading one TL or TR tick turns the robot
+    heading_baseline_m: float = MISSING  # travel between the posts' readings = this * tan(yaw)
     max_correction_ticks: int = MISSING
     border: BorderConfig = field(default_factory=BorderConfig)
 

@@ -73,8 +73,13 @@ def correction_q8(
     """Heading from the posts: TL/TR ticks per unit of pulse-sum gap, in 1/256 (0: off).
 
     A gap of g in the left + right pulse sums is g/2 pulses of travel between the two
-    posts' readings; the side sensors w apart then lead each other by yaw = atan(g/2 *
-    pulse / w), and one tick of TL or TR turns ``correction_deg_per_tick``.
+    posts' readings, a yaw of atan(g/2 * pulse / b) for the baseline b
+    (``controller.heading_baseline_m``); one tick of TL or TR turns
+    ``correction_deg_per_tick``. A side sensor looks square out of the body, so its beam
+    turns with the body: at a yaw psi the left beam meets its post's face (y_f from the
+    line) y_f * tan(psi) later and the right beam as much earlier, whatever the sensors' own
+    spacing, so b is near the distance between the posts' faces (2 y_f), not between the
+    sensors (calibration/heading.py measures b in the model).
     """
     if not tables.heading_from_posts or localization.strategy != "y_and_posts":
         return 0  # y_and_z reads no posts
@@ -83,11 +88,7 @@ def correction_q8(
             "controller.heading_from_posts needs each post's own reading: "
             f"localization.post_pairing=within_dip, not {localization.post_pairing}"
         )
-    ys = [s.y_m for s in robot.sensors if s.name in SIDE_SENSORS]
-    spacing_m = abs(ys[0] - ys[1])
-    if not spacing_m > 0:
-        raise ConfigError("robot.sensors: the side sensors must sit apart across the body")
-    yaw_deg = math.degrees(math.atan(pulse_length_m(robot) / 2 / spacing_m))
+    yaw_deg = math.degrees(math.atan(pulse_length_m(robot) / 2 / tables.heading_baseline_m))
     return round(256 * yaw_deg / tables.correction_deg_per_tick)
 
 

@@ -6,8 +6,10 @@ Two strategies (``ControllerParams.strategy``):
   side sensors see the border's posts (near-zero td). ``within_dip`` says how strictly
   "simultaneous" is read: 0 (``same_frame``), both posts and the dip in one 20 Hz reading;
   1 (``within_dip``), each post seen while y is below the threshold, not necessarily in
-  the same reading as the other one. A robot that crosses the border at a yaw psi passes
-  its two posts w sin(psi) apart (w = 94 mm: 1.6 cm at 10 degrees), and a post glints for
+  the same reading as the other one. A robot that crosses the border at a yaw psi sees
+  its two posts about b tan(psi) apart (the side sensors' beams turn with the body, so b
+  is the 172 mm between the posts' faces: 2.1 cm at 10 degrees in the model,
+  calibration/heading.py), and a post glints for
   only about 3 cm of travel, so ``same_frame`` misses borders that the dip (about 4 cm
   long) still brackets.
 - ``y_and_z`` (Skrabanek and Vodicka 2016): the y and z axes, no reflective sensors.

@@ -67,6 +67,7 @@ class ControlTables:
     hold_below_uT: float  # ... that is, while y is below this
     heading_from_posts: bool  # turn back by the yaw the two posts' readings show at a border
     correction_deg_per_tick: float  # the heading one TL or TR tick turns the robot
+    heading_baseline_m: float  # travel between the two posts' readings = this * tan(yaw)
     max_correction_ticks: int
 
     @classmethod
@@ -95,6 +96,7 @@ class ControlTables:
             hold_below_uT=_hold_threshold(controller.hold_below_uT),
             heading_from_posts=bool(controller.heading_from_posts),
             correction_deg_per_tick=float(controller.correction_deg_per_tick),
+            heading_baseline_m=float(controller.heading_baseline_m),
             max_correction_ticks=int(controller.max_correction_ticks),
         )
 
