@@ -341,7 +341,8 @@ def test_what_is_written_loads_back_the_same(tmp_path: Path) -> None:
     np.testing.assert_allclose(pose["theta_rad"], math.pi / 2 - np.arange(n) * 1e-2)
     assert len(log[CAMERA_POSE]) == n and len(log[TF]) == n
     link = log[LINK]
-    assert link["payload"].tolist() == [{"actions": [0, 1, 4]}, "P?"]
+    assert link["payload_actions"].tolist() == [[0, 1, 4], None]  # one column per field
+    assert link["payload"].tolist() == [None, "P?"]  # raw text stays in the column
     assert log[EVENTS]["type"].tolist() == ["border_detected"]
 
 

@@ -318,7 +318,7 @@ def _link_by_time(
     outboxes: dict[float, list[RobotMessage]] = {}
     if not len(link):
         return inboxes, outboxes
-    payloads = link["payload"] if "payload" in link.columns else [None] * len(link)
+    payloads = _payloads(link)
     rows = zip(link.index.tolist(), link["direction"], link["kind"], payloads, strict=True)
     for t_s, direction, kind, payload in rows:
         if kind in LINK_KINDS:
@@ -335,6 +335,26 @@ def _link_by_time(
                 f"{where}: direction {direction!r} is not host_to_robot or robot_to_host"
             )
     return inboxes, outboxes
+
+
+def _payloads(link: pd.DataFrame) -> list[Any]:
+    """Each /link message's payload as recorded: its fields from the loader's
+    ``payload_<field>`` columns (absent ones left out), else its raw text, else None."""
+    import pandas as pd  # at run time only here: the module imports it for its types
+
+    prefix = "payload_"
+    names = [c for c in link.columns if c.startswith(prefix)]
+    raw = link["payload"].tolist() if "payload" in link.columns else [None] * len(link)
+    columns = [(c[len(prefix) :], link[c].tolist()) for c in names]
+    out: list[Any] = []
+    for i, text in enumerate(raw):
+        fields = {
+            key: _plain(values[i])
+            for key, values in columns
+            if isinstance(values[i], list) or not pd.isna(values[i])
+        }
+        out.append(fields if fields else text)
+    return out
 
 
 M = TypeVar("M", HostMessage, RobotMessage)

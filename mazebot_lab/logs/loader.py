@@ -16,10 +16,11 @@ from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from io import BytesIO
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import lz4.frame  # type: ignore[import-untyped]  # no stubs; mcap depends on it
 import numpy as np
+import numpy.typing as npt
 import yaml
 import zstandard
 from mcap.data_stream import ReadDataStream
@@ -267,6 +268,7 @@ def _frame(
     for name in _pair_fields(messages.schema):
         if name in df.columns:
             df = _split_pair(df, name)
+    df = _split_objects(df)
     if not df.index.is_monotonic_increasing:
         df = df.sort_index(kind="stable")
     return df
@@ -280,6 +282,51 @@ def _pair_fields(schema: Schema | None) -> tuple[str, ...]:
     except ValueError:
         return ()
     return xy_fields(parsed) if isinstance(parsed, dict) else ()
+
+
+def _split_objects(df: pd.DataFrame) -> pd.DataFrame:
+    """A column of objects (``/link``'s ``payload``) becomes a column per field,
+    ``payload_seq``, ``payload_td_us``, ... where it was; whole numbers stay whole (pandas'
+    nullable Int64). A value that is not an object (a raw text payload) stays in the column
+    itself, which is kept only if it holds one."""
+    import pandas as pd
+
+    for name in [c for c in df.columns if df[c].dtype == object]:
+        values = df[name].tolist()
+        if not any(isinstance(v, dict) for v in values):
+            continue
+        fields: dict[str, None] = {}
+        for v in values:
+            if isinstance(v, dict):
+                fields.update(dict.fromkeys(v))
+        at = df.columns.get_loc(name)
+        rest = [None if isinstance(v, dict) else v for v in values]
+        df = df.drop(columns=name)
+        if any(v is not None for v in rest):
+            df.insert(at, name, pd.Series(_objects(rest), dtype=object, index=df.index))
+            at += 1
+        for i, key in enumerate(fields):
+            column = [v.get(key) if isinstance(v, dict) else None for v in values]
+            present = [v for v in column if v is not None]
+            whole = bool(present) and all(
+                isinstance(v, int) and not isinstance(v, bool) for v in present
+            )
+            if whole:
+                df.insert(at + i, f"{name}_{key}", pd.array(column, dtype="Int64"))
+                continue
+            df.insert(
+                at + i, f"{name}_{key}", pd.Series(_objects(column), dtype=object, index=df.index)
+            )
+    return df
+
+
+def _objects(values: list[Any]) -> npt.NDArray[np.object_]:
+    """``values`` as an array of Python objects: a list stays one value, None stays None
+    (put in a Series of dtype object: pandas 3 would make strings and None a str column)."""
+    column = np.empty(len(values), dtype=object)
+    for i, v in enumerate(values):
+        column[i] = v
+    return column
 
 
 def _split_pair(df: pd.DataFrame, name: str) -> pd.DataFrame:
