@@ -160,13 +160,13 @@ def make_sweep(sweep_dir: Path, jobs: int) -> None:
 
 
 def aggregate_dir(sweep_dir: Path) -> dict[str, Any]:
-    from mazebot_lab.sweep.aggregate import aggregate
+    from mazebot_lab.sweep.aggregate import write_results
 
     before_mb = peak_mb()
     begin = time.perf_counter()
-    table = aggregate(sweep_dir)
+    results = write_results(sweep_dir)
     return {
-        "jobs": len(table),
+        "jobs": results.jobs,
         "aggregate_s": round(time.perf_counter() - begin, 2),
         "peak_MB": round(peak_mb(), 1),
         "peak_before_MB": round(before_mb, 1),

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from mazebot_lab.errors import BadInputError
-from mazebot_lab.sweep.aggregate import aggregate
+from mazebot_lab.sweep.aggregate import write_results
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -15,13 +15,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("sweep_dir", type=Path)
     args = parser.parse_args(argv)
     try:
-        table = aggregate(args.sweep_dir)
+        results = write_results(args.sweep_dir)
     except BadInputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    print(f"{len(table)} jobs -> {args.sweep_dir / 'results.csv'}, results.parquet")
-    if "outcome" in table:
-        print(table["outcome"].value_counts().to_string())
+    print(f"{results.jobs} jobs -> {args.sweep_dir / 'results.csv'}, results.parquet")
+    for outcome, count in sorted(results.outcomes.items(), key=lambda kv: -kv[1]):
+        print(f"{outcome:<16} {count}")
     return 0
 
 

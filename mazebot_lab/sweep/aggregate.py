@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -80,23 +81,120 @@ def job_row(job_dir: Path) -> dict[str, Any]:
     return row
 
 
-def aggregate(sweep_dir: Path) -> pd.DataFrame:
-    """Build the table and write results.csv and results.parquet into the sweep directory."""
+BATCH_JOBS = 1000  # rows held at a time: the memory does not grow with the job count
+
+
+@dataclass(frozen=True)
+class Results:
+    """What ``write_results`` wrote: the job count and how many jobs had each outcome."""
+
+    jobs: int
+    outcomes: dict[str, int]
+
+
+def _plain_row(job_dir: Path) -> dict[str, Any]:
+    """``job_row`` with lists and dicts as JSON text (csv and parquet agree on them)."""
+    return {
+        k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in job_row(job_dir).items()
+    }
+
+
+def _column_types(kinds: dict[str, set[type]], nulls: dict[str, bool]) -> dict[str, str]:
+    """Each column's type over the whole sweep, as pandas would infer it from every row at
+    once: a column that mixes words with numbers (seed=1,abc) is text; whole numbers with a
+    gap are floats; booleans with a gap stay booleans (nullable)."""
+    out = {}
+    for column, found in kinds.items():
+        if not found:
+            out[column] = "null"
+        elif str in found:
+            out[column] = "str"
+        elif found == {bool}:
+            out[column] = "bool"
+        elif found <= {int} and not nulls[column]:
+            out[column] = "int"
+        elif found <= {int, float}:
+            out[column] = "float"
+        else:  # booleans with numbers
+            out[column] = "object"
+    return out
+
+
+def _arrow_schema(types: dict[str, str]) -> Any:
+    import pyarrow as pa  # type: ignore[import-untyped]
+
+    arrow = {
+        "null": pa.null(),
+        "str": pa.string(),
+        "bool": pa.bool_(),
+        "int": pa.int64(),
+        "float": pa.float64(),
+        "object": pa.string(),
+    }
+    return pa.schema([(column, arrow[t]) for column, t in types.items()])
+
+
+def _batch_frame(rows: list[dict[str, Any]], types: dict[str, str]) -> pd.DataFrame:
+    table = pd.DataFrame(rows, columns=list(types))
+    for column, t in types.items():
+        values = table[column]
+        if t in ("str", "object"):
+            table[column] = values.map(lambda v: v if v is None or v != v else str(v)).astype(
+                object
+            )
+        elif t == "float":
+            table[column] = values.astype("float64")
+        elif t == "int":
+            table[column] = values.astype("int64")
+        elif t == "bool":
+            table[column] = values.astype("boolean")
+    return table
+
+
+def write_results(sweep_dir: Path) -> Results:
+    """Write results.csv and results.parquet into the sweep directory, a batch of jobs at a
+    time (two passes over the jobs: the columns and their types, then the rows)."""
+    import pyarrow.parquet as pq  # type: ignore[import-untyped]
+
     check_sweep_dir(sweep_dir)
     jobs = job_dirs(sweep_dir)
     if not jobs:
         raise BadInputError(f"'{sweep_dir}' holds no sweep jobs (no */.hydra/overrides.yaml)")
-    table = pd.DataFrame([job_row(j) for j in jobs])
-    for column in table.columns:
-        # A column that mixes words with numbers (seed=1,abc) is written as text.
-        kinds = {type(v) for v in table[column] if v is not None and v == v}
-        if str in kinds and len(kinds) > 1:
-            table[column] = table[column].map(lambda v: v if v is None or v != v else str(v))
-    for column in table.columns:  # lists and dicts as JSON text: csv and parquet agree
-        if table[column].map(lambda v: isinstance(v, (list, dict))).any():
-            table[column] = table[column].map(
-                lambda v: json.dumps(v) if isinstance(v, (list, dict)) else v
-            )
-    table.to_csv(sweep_dir / RESULTS_CSV, index=False)
-    table.to_parquet(sweep_dir / RESULTS_PARQUET, index=False)
-    return table
+    kinds: dict[str, set[type]] = {}
+    nulls: dict[str, bool] = {}
+    outcomes: dict[str, int] = {}
+    for i, job in enumerate(jobs):
+        row = _plain_row(job)
+        for column in kinds.keys() - row.keys():
+            nulls[column] = True
+        for column, value in row.items():
+            if column not in kinds:
+                kinds[column], nulls[column] = set(), i > 0
+            if value is None or value != value:
+                nulls[column] = True
+            else:
+                kinds[column].add(type(value))
+        outcome = row.get("outcome")
+        if outcome is not None:
+            outcomes[str(outcome)] = outcomes.get(str(outcome), 0) + 1
+    types = _column_types(kinds, nulls)
+    schema = _arrow_schema(types)
+    csv_path = sweep_dir / RESULTS_CSV
+    with pq.ParquetWriter(sweep_dir / RESULTS_PARQUET, schema) as parquet:
+        for start in range(0, len(jobs), BATCH_JOBS):
+            batch = _batch_frame([_plain_row(j) for j in jobs[start : start + BATCH_JOBS]], types)
+            batch.to_csv(csv_path, index=False, header=start == 0, mode="w" if start == 0 else "a")
+            parquet.write_table(_to_arrow(batch, schema))
+    return Results(len(jobs), outcomes)
+
+
+def _to_arrow(batch: pd.DataFrame, schema: Any) -> Any:
+    import pyarrow as pa
+
+    return pa.Table.from_pandas(batch, schema=schema, preserve_index=False)
+
+
+def aggregate(sweep_dir: Path) -> pd.DataFrame:
+    """Write results.csv and results.parquet (``write_results``) and return the table."""
+    write_results(sweep_dir)
+    return pd.read_parquet(sweep_dir / RESULTS_PARQUET)

@@ -15,7 +15,7 @@ from hydra.experimental.callback import Callback
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from mazebot_lab.sweep.aggregate import RESULTS_CSV, aggregate
+from mazebot_lab.sweep.aggregate import RESULTS_CSV, write_results
 from mazebot_lab.sweep.bar import SweepBar, WorkerStreams, bar_is_shown
 from mazebot_lab.sweep.progress import sweep_progress, write_total
 
@@ -49,12 +49,12 @@ ERRORED_SWEEPS: list[SweepErrors] = []
 class AggregateResults(Callback):
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)
-        table = aggregate(sweep_dir)
-        done = table["outcome"].value_counts().to_dict() if "outcome" in table else {}
-        print(f"sweep: {len(table)} jobs {done} -> {sweep_dir / RESULTS_CSV}")
+        results = write_results(sweep_dir)
+        done = dict(sorted(results.outcomes.items(), key=lambda kv: -kv[1]))
+        print(f"sweep: {results.jobs} jobs {done} -> {sweep_dir / RESULTS_CSV}")
         errors = int(done.get("error", 0))
         if errors:
-            ERRORED_SWEEPS.append(SweepErrors(errors, len(table), sweep_dir / RESULTS_CSV))
+            ERRORED_SWEEPS.append(SweepErrors(errors, results.jobs, sweep_dir / RESULTS_CSV))
 
 
 def sweep_job_count(sweeper_params: dict[str, str], task_overrides: Iterable[str]) -> int | None:
