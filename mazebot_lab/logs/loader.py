@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import struct
 import zlib
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from io import BytesIO
@@ -40,6 +40,7 @@ from mazebot_lab.logs.topics import (
     METADATA_NAME,
     PROTOBUF,
     SCHEMA_ENCODING,
+    object_fields,
     xy_fields,
 )
 
@@ -268,55 +269,68 @@ def _frame(
     for name in _pair_fields(messages.schema):
         if name in df.columns:
             df = _split_pair(df, name)
-    df = _split_objects(df)
+    df = _split_objects(df, _schema_fields(messages.schema, object_fields))
     if not df.index.is_monotonic_increasing:
         df = df.sort_index(kind="stable")
     return df
 
 
 def _pair_fields(schema: Schema | None) -> tuple[str, ...]:
+    return _schema_fields(schema, xy_fields)
+
+
+def _schema_fields(
+    schema: Schema | None, which: Callable[[dict[str, Any]], tuple[str, ...]]
+) -> tuple[str, ...]:
     if schema is None or schema.encoding != SCHEMA_ENCODING:
         return ()
     try:
         parsed = json.loads(schema.data)
     except ValueError:
         return ()
-    return xy_fields(parsed) if isinstance(parsed, dict) else ()
+    return which(parsed) if isinstance(parsed, dict) else ()
 
 
-def _split_objects(df: pd.DataFrame) -> pd.DataFrame:
+def _split_objects(df: pd.DataFrame, names: tuple[str, ...]) -> pd.DataFrame:
     """A column of objects (``/link``'s ``payload``) becomes a column per field,
-    ``payload_seq``, ``payload_td_us``, ... where it was; whole numbers stay whole (pandas'
-    nullable Int64). A value that is not an object (a raw text payload) stays in the column
-    itself, which is kept only if it holds one."""
+    ``payload_seq``, ``payload_td_us``, ... where it was, absent (NA) in a row whose object
+    has no such field; whole numbers stay whole (pandas' nullable Int64). A value that is not
+    an object (a raw text payload) stays in the column itself, which is kept only if it
+    holds one."""
     import pandas as pd
 
-    for name in [c for c in df.columns if df[c].dtype == object]:
-        values = df[name].tolist()
-        if not any(isinstance(v, dict) for v in values):
+    for name in names:
+        if name not in df.columns:
             continue
-        fields: dict[str, None] = {}
-        for v in values:
-            if isinstance(v, dict):
-                fields.update(dict.fromkeys(v))
+        values = df[name].tolist()
+        is_object = [isinstance(v, dict) for v in values]
+        if not any(is_object):
+            continue
+        parts = pd.DataFrame.from_records(
+            [v if o else {} for v, o in zip(values, is_object, strict=True)], index=df.index
+        )
+        rest = [None if o else v for v, o in zip(values, is_object, strict=True)]
         at = df.columns.get_loc(name)
-        rest = [None if isinstance(v, dict) else v for v in values]
         df = df.drop(columns=name)
         if any(v is not None for v in rest):
             df.insert(at, name, pd.Series(_objects(rest), dtype=object, index=df.index))
             at += 1
-        for i, key in enumerate(fields):
-            column = [v.get(key) if isinstance(v, dict) else None for v in values]
-            present = [v for v in column if v is not None]
-            whole = bool(present) and all(
-                isinstance(v, int) and not isinstance(v, bool) for v in present
-            )
-            if whole:
-                df.insert(at + i, f"{name}_{key}", pd.array(column, dtype="Int64"))
-                continue
-            df.insert(
-                at + i, f"{name}_{key}", pd.Series(_objects(column), dtype=object, index=df.index)
-            )
+        samples: dict[str, Any] = {}  # each field's first value, as the JSON gave it
+        for v in values:
+            if isinstance(v, dict):
+                for key, value in v.items():
+                    if value is not None:
+                        samples.setdefault(key, value)
+                if len(samples) == len(parts.columns):
+                    break
+        for i, key in enumerate(parts.columns):
+            column = parts[key]
+            sample = samples.get(key)
+            if isinstance(sample, int) and not isinstance(sample, bool):
+                column = column.astype("Int64")  # from float64 where a row lacks the field
+            elif column.dtype == object:
+                column = column.where(column.notna(), None)
+            df.insert(at + i, f"{name}_{key}", column)
     return df
 
 

@@ -117,6 +117,16 @@ TOPICS: dict[str, Topic] = {
 }
 
 
+def object_fields(schema: dict[str, Any]) -> tuple[str, ...]:
+    """Top-level fields that may hold an object (``/link``'s ``payload``)."""
+    out = []
+    for name, prop in schema.get("properties", {}).items():
+        kind = prop.get("type") if isinstance(prop, dict) else None
+        if kind == "object" or (isinstance(kind, list) and "object" in kind):
+            out.append(name)
+    return tuple(out)
+
+
 def xy_fields(schema: dict[str, Any]) -> tuple[str, ...]:
     """Top-level fields that hold an [x, y] pair (e.g. ``cell``): two-item integer arrays."""
     return tuple(
