@@ -407,7 +407,7 @@ def test_a_sim_run_over_a_bad_link_reaches_the_target_and_logs_the_thinning(
     records = topics[LINK]
     telemetry = records[records["kind"] == "telemetry"]
     assert len(telemetry) > 0
-    skipped = [p["skipped"] for p in telemetry["payload"]]
+    skipped = telemetry["payload_skipped"].tolist()
     assert set(skipped) >= {1} and max(skipped) >= 2  # every 2nd tick, and some deferred
     plans = records[(records["kind"] == "plan") & (records["direction"] == "host_to_robot")]
     assert len(plans) >= 1  # the plan as the controller took it, once, whole
