@@ -44,7 +44,7 @@ controller:
   # about 3 degrees of yaw, not 6). In the model, calibration/heading.py
   # fits 0.12 m at 1 mm steps; in closed loop (100 lab runs, 20 Hz readings, whole
   # pulses) a one-pulse gap comes with 2.9 +- 1.5 degrees (b = 0.19 m) and a two-pulse gap
-  # with 8.5 +- 1.7 (b = 0.13 m). On the real robot measure it as calibration/heading.py
+  # with 8.5 +- 2.0 (b = 0.13 m). On the real robot measure it as calibration/heading.py
   # does, driving past posts at known yaws.
   heading_baseline_m: 0.172
   # at most this many ticks per border (12 degrees): a reading further apart than that is
