@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import struct
 import zlib
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from io import BytesIO
@@ -266,29 +266,25 @@ def _frame(
         df = pd.DataFrame.from_records(rows, index=index) if rows else pd.DataFrame(index=index)
     # The index is the log time; a payload's own t_s repeats it for readability.
     df = df.drop(columns="t_s", errors="ignore")
-    for name in _pair_fields(messages.schema):
+    schema = _json_schema(messages.schema)
+    for name in xy_fields(schema):
         if name in df.columns:
             df = _split_pair(df, name)
-    df = _split_objects(df, _schema_fields(messages.schema, object_fields))
+    df = _split_objects(df, object_fields(schema))
     if not df.index.is_monotonic_increasing:
         df = df.sort_index(kind="stable")
     return df
 
 
-def _pair_fields(schema: Schema | None) -> tuple[str, ...]:
-    return _schema_fields(schema, xy_fields)
-
-
-def _schema_fields(
-    schema: Schema | None, which: Callable[[dict[str, Any]], tuple[str, ...]]
-) -> tuple[str, ...]:
+def _json_schema(schema: Schema | None) -> dict[str, Any]:
+    """A JSON topic's schema as a dict (empty when it has none, or none that parses)."""
     if schema is None or schema.encoding != SCHEMA_ENCODING:
-        return ()
+        return {}
     try:
         parsed = json.loads(schema.data)
     except ValueError:
-        return ()
-    return which(parsed) if isinstance(parsed, dict) else ()
+        return {}
+    return parsed if isinstance(parsed, dict) else {}
 
 
 def _split_objects(df: pd.DataFrame, names: tuple[str, ...]) -> pd.DataFrame:
