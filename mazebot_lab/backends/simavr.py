@@ -48,6 +48,13 @@ from mazebot_lab.backends.simavr_harness import F_CPU_HZ, Harness, build_firmwar
 from mazebot_lab.config.schema import CameraConfig, RunConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.firmware.controller import tick_output
+from mazebot_lab.firmware.structs import (
+    COMMAND_FIELDS,
+    EVENT_FIELDS,
+    FRAME_FIELDS,
+    message_fields,
+    output_fields,
+)
 from mazebot_lab.geometry import Pose, nearest_cell
 from mazebot_lab.host.pose_source import SimulatedPoseSource
 from mazebot_lab.host.route import RoutePlanner
@@ -73,68 +80,33 @@ FRAME_SYMBOL = "_ZL5frame"
 OUTPUT_SYMBOL = "_ZL3out"
 # The firmware's bytes reach the wire model already paced by its UART: the wire only delays.
 UART_PACED_BAUD = 10_000_000
-MAX_EVENTS = 8  # MB_MAX_EVENTS
-MAX_OUTBOX = 4  # MB_MAX_OUTBOX
-EVENT_ARGS = 5  # MB_EVENT_ARGS
 
 
-# The core's structs as avr-gcc lays them out: no padding, 16-bit pointers.
+# The core's structs as avr-gcc lays them out: the host library's fields (firmware/structs.py),
+# packed, with 16-bit pointers.
 class AvrFrame(ctypes.LittleEndianStructure):
     _pack_ = 1
-    _fields_ = [
-        ("td_us", ctypes.c_uint16 * 4),
-        ("mag_uT", ctypes.c_int16 * 3),
-        ("enc_left", ctypes.c_int32),
-        ("enc_right", ctypes.c_int32),
-    ]
+    _fields_ = FRAME_FIELDS
 
 
 class AvrCommand(ctypes.LittleEndianStructure):
     _pack_ = 1
-    _fields_ = [
-        ("duty_left", ctypes.c_uint8),
-        ("duty_right", ctypes.c_uint8),
-        ("dir_left", ctypes.c_uint8),
-        ("dir_right", ctypes.c_uint8),
-        ("stop_left_at", ctypes.c_int32),
-        ("stop_right_at", ctypes.c_int32),
-        ("stop_sum_at", ctypes.c_int32),
-    ]
+    _fields_ = COMMAND_FIELDS
 
 
 class AvrEvent(ctypes.LittleEndianStructure):
     _pack_ = 1
-    _fields_ = [("code", ctypes.c_uint8), ("args", ctypes.c_int32 * EVENT_ARGS)]
+    _fields_ = EVENT_FIELDS
 
 
 class AvrMessage(ctypes.LittleEndianStructure):
     _pack_ = 1
-    _fields_ = [
-        ("kind", ctypes.c_uint8),
-        ("reason", ctypes.c_uint8),
-        ("plan_id", ctypes.c_uint16),
-        ("action_index", ctypes.c_uint16),
-        ("n_actions", ctypes.c_uint16),
-        ("actions", ctypes.c_uint16),
-        ("packed", ctypes.c_uint8),
-    ]
+    _fields_ = message_fields(ctypes.c_uint16)
 
 
 class AvrOutput(ctypes.LittleEndianStructure):
     _pack_ = 1
-    _fields_ = [
-        ("command", AvrCommand),
-        ("operation", ctypes.c_uint8),
-        ("decision", ctypes.c_uint8),
-        ("action_code", ctypes.c_int16),
-        ("action_index", ctypes.c_int32),
-        ("enc_left_since_reset", ctypes.c_int32),
-        ("enc_right_since_reset", ctypes.c_int32),
-        ("n_events", ctypes.c_uint8),
-        ("n_outbox", ctypes.c_uint8),
-        ("events", AvrEvent * MAX_EVENTS),
-        ("outbox", AvrMessage * MAX_OUTBOX),
-    ]
+    _fields_ = output_fields(AvrCommand, AvrEvent, AvrMessage)
 
 
 def check_layout(elf: Path) -> None:

@@ -18,6 +18,7 @@ from ctypes import (
     c_uint32,
 )
 from pathlib import Path
+from typing import Any
 
 from mazebot_lab.robot.params import MAX_BINS, N_ACTIONS, N_DECISIONS, ControllerParams
 
@@ -69,41 +70,71 @@ class MbParams(Structure):
     ]
 
 
-class MbFrame(Structure):
-    _fields_ = [
-        ("td_us", c_uint16 * 4),
-        ("mag_uT", c_int16 * 3),
-        ("enc_left", c_int32),
-        ("enc_right", c_int32),
-    ]
+# The fields of the structs a tick reads and writes, once: the host library's layout below,
+# and the AVR's (packed, 16-bit pointers) in backends/simavr.py, which reads them from the
+# emulated chip's memory.
+FRAME_FIELDS: list[tuple[str, Any]] = [
+    ("td_us", c_uint16 * 4),
+    ("mag_uT", c_int16 * 3),
+    ("enc_left", c_int32),
+    ("enc_right", c_int32),
+]
+COMMAND_FIELDS: list[tuple[str, Any]] = [
+    ("duty_left", c_uint8),
+    ("duty_right", c_uint8),
+    ("dir_left", c_uint8),
+    ("dir_right", c_uint8),
+    ("stop_left_at", c_int32),
+    ("stop_right_at", c_int32),
+    ("stop_sum_at", c_int32),
+]
+EVENT_FIELDS: list[tuple[str, Any]] = [("code", c_uint8), ("args", c_int32 * EVENT_ARGS)]
 
 
-class MbCommand(Structure):
-    _fields_ = [
-        ("duty_left", c_uint8),
-        ("duty_right", c_uint8),
-        ("dir_left", c_uint8),
-        ("dir_right", c_uint8),
-        ("stop_left_at", c_int32),
-        ("stop_right_at", c_int32),
-        ("stop_sum_at", c_int32),
-    ]
-
-
-class MbMessage(Structure):
-    _fields_ = [
+def message_fields(actions_pointer: Any) -> list[tuple[str, Any]]:
+    """``mb_message_t``'s fields, ``actions`` a pointer of the target's width."""
+    return [
         ("kind", c_uint8),
         ("reason", c_uint8),
         ("plan_id", c_uint16),
         ("action_index", c_uint16),
         ("n_actions", c_uint16),
-        ("actions", POINTER(c_uint8)),
+        ("actions", actions_pointer),
         ("packed", c_uint8),
     ]
 
 
+def output_fields(command: Any, event: Any, message: Any) -> list[tuple[str, Any]]:
+    """``mb_output_t``'s fields, with the target's command, event and message structs."""
+    return [
+        ("command", command),
+        ("operation", c_uint8),
+        ("decision", c_uint8),
+        ("action_code", c_int16),
+        ("action_index", c_int32),
+        ("enc_left_since_reset", c_int32),
+        ("enc_right_since_reset", c_int32),
+        ("n_events", c_uint8),
+        ("n_outbox", c_uint8),
+        ("events", event * MAX_EVENTS),
+        ("outbox", message * MAX_OUTBOX),
+    ]
+
+
+class MbFrame(Structure):
+    _fields_ = FRAME_FIELDS
+
+
+class MbCommand(Structure):
+    _fields_ = COMMAND_FIELDS
+
+
+class MbMessage(Structure):
+    _fields_ = message_fields(POINTER(c_uint8))
+
+
 class MbEvent(Structure):
-    _fields_ = [("code", c_uint8), ("args", c_int32 * EVENT_ARGS)]
+    _fields_ = EVENT_FIELDS
 
 
 class MbState(Structure):
@@ -134,19 +165,7 @@ class MbState(Structure):
 
 
 class MbOutput(Structure):
-    _fields_ = [
-        ("command", MbCommand),
-        ("operation", c_uint8),
-        ("decision", c_uint8),
-        ("action_code", c_int16),
-        ("action_index", c_int32),
-        ("enc_left_since_reset", c_int32),
-        ("enc_right_since_reset", c_int32),
-        ("n_events", c_uint8),
-        ("n_outbox", c_uint8),
-        ("events", MbEvent * MAX_EVENTS),
-        ("outbox", MbMessage * MAX_OUTBOX),
-    ]
+    _fields_ = output_fields(MbCommand, MbEvent, MbMessage)
 
 
 class MbDecoder(Structure):
