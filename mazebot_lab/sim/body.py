@@ -14,16 +14,36 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pymunk
+from pymunk._chipmunk import ffi, lib
 
 from mazebot_lab.config.schema import RobotConfig
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Pose
+from mazebot_lab.sim import _kernels
 from mazebot_lab.sim.world import PARTITION, POST, ROBOT_GROUP
 
 ROBOT = 3  # collision type of the robot's shape (the world's walls use 1 and 2)
 WALL_KINDS = {PARTITION: "partition", POST: "post"}
 CONTACT_SLOP_M = 0.0002  # overlap left uncorrected between the robot and a wall
+# Chipmunk's functions that RobotBody.drive's compiled loop calls, by address (pymunk's own
+# build of Chipmunk), in _kernels.drive's order.
+_CHIPMUNK = tuple(
+    int(ffi.cast("uintptr_t", ffi.addressof(lib, name)))
+    for name in (
+        "cpSpaceStep",
+        "cpBodyGetAngle",
+        "cpBodySetVelocity",
+        "cpBodySetAngularVelocity",
+        "cpBodyGetVelocity",
+        "cpBodyGetAngularVelocity",
+    )
+)
+
+
+def _address(cdata: Any) -> int:
+    return int(ffi.cast("uintptr_t", cdata))
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,7 +68,7 @@ class RobotBody:
                 raise ConfigError(f"robot.{name} {getattr(cfg, name)} must be positive")
         self.space = space
         self.half_track_m = cfg.wheel_track_m / 2
-        self.t_s = 0.0
+        self._clock = np.zeros(1)  # the body's time, s: advanced by each physics step
         self.collisions: list[Collision] = []
 
         size = (cfg.body_length_m, cfg.body_width_m)
@@ -80,6 +100,20 @@ class RobotBody:
 
         for wall_type, hit in WALL_KINDS.items():
             space.on_collision(ROBOT, wall_type, begin=self._on_begin, data=hit)
+        self._addresses = (
+            _address(space._space),
+            _address(self.body._body),
+            _address(self.control._body),
+        )
+
+    @property
+    def t_s(self) -> float:
+        """The time of the physics step being run (collisions are stamped with it), s."""
+        return float(self._clock[0])
+
+    @t_s.setter
+    def t_s(self, value: float) -> None:
+        self._clock[0] = value
 
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, hit: Any) -> None:
         points = arbiter.contact_point_set.points
@@ -102,7 +136,31 @@ class RobotBody:
 
         Returns each wheel's ground speed (m/s) over each step, from the body's actual
         motion: what the wheel really rolled, however hard the motor pushed.
+
+        The steps run in C (``_kernels.drive``) through pymunk's Chipmunk, as pymunk's
+        ``Space.step`` runs them: the collision callbacks are called from inside each step.
+        The space holds no post-step callbacks and adds or removes nothing while stepping,
+        which is all ``Space.step`` does besides. ``drive_reference`` is the same loop in
+        Python.
         """
+        space, body, control = self._addresses
+        return _kernels.drive(
+            _CHIPMUNK,
+            space,
+            body,
+            control,
+            np.ascontiguousarray(left_mps, dtype=np.float64),
+            np.ascontiguousarray(right_mps, dtype=np.float64),
+            dt_s,
+            self.half_track_m,
+            self._clock,
+        )
+
+    def drive_reference(
+        self, left_mps: Sequence[float], right_mps: Sequence[float], dt_s: float
+    ) -> tuple[list[float], list[float]]:
+        """``drive`` written in Python through pymunk's API (the reference it is tested
+        against)."""
         body = self.body
         control = self.control
         step = self.space.step

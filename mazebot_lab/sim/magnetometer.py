@@ -21,6 +21,7 @@ from mazebot_lab.config.schema import LandmarksConfig, MagnetometerConfig, Robot
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.sim import _kernels
 from mazebot_lab.sim.landmarks import Dipoles, maze_dipoles
 
 FloatArray = npt.NDArray[np.float64]
@@ -86,6 +87,7 @@ class Magnetometer:
         self.dipoles = maze_dipoles(maze, landmarks, rng)
         self.earth_uT = np.asarray(landmarks.earth_field_uT, dtype=float)
         self.axes = axes_matrix(robot.magnetometer_axes)
+        self._earth = tuple(float(v) for v in self.earth_uT)
         self._axes_rows = [tuple(float(v) for v in row) for row in self.axes]
         self._offset = [float(v) for v in self.offset_uT]
         self.mount_xy_m = (robot.magnetometer_x_m, robot.magnetometer_y_m)
@@ -100,7 +102,10 @@ class Magnetometer:
             inside = (np.abs(self._cell_x - cx) <= REACH_CELLS) & (
                 np.abs(self._cell_y - cy) <= REACH_CELLS
             )
-            block = Dipoles(self.dipoles.position_m[inside], self.dipoles.moment_Am2[inside])
+            block = Dipoles(
+                np.ascontiguousarray(self.dipoles.position_m[inside]),
+                np.ascontiguousarray(self.dipoles.moment_Am2[inside]),
+            )
             self._blocks[(cx, cy)] = block
         return block
 
@@ -143,19 +148,16 @@ class Magnetometer:
         c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
         sx, sy = pose.x_m + mx * c - my * s, pose.y_m + mx * s + my * c
         near = self._near(math.floor(sx / CELL_M), math.floor(sy / CELL_M))
-        maze_uT = self.earth_uT.copy()
+        bx, by, bz = self._earth
         if len(near):
-            r = np.array([sx, sy, self.height_m]) - near.position_m  # (N, 3)
-            inv_r2 = 1.0 / np.einsum("nk,nk->n", r, r)
-            inv_r3 = inv_r2 * np.sqrt(inv_r2)
-            m_dot_r = np.einsum("nk,nk->n", r, near.moment_Am2)
-            maze_uT += (MU0_OVER_4PI * 1.0e6) * (
-                (3.0 * m_dot_r * inv_r3 * inv_r2) @ r - inv_r3 @ near.moment_Am2
+            fx, fy, fz = _kernels.dipole_field_uT(
+                near.position_m, near.moment_Am2, sx, sy, self.height_m
             )
-        # The rest in plain floats, in numpy's order of operations: the same numbers, without
-        # a dozen array calls on three values. The axes are a signed permutation, so the
-        # matrix product is exact either way.
-        bx, by, bz = (float(v) for v in maze_uT)
+            bx, by, bz = bx + fx, by + fy, bz + fz
+        # The dipoles' sum in C (_kernels.c), the rest in plain floats, in numpy's order of
+        # operations (``field_uT``, the reference): the same numbers to within rounding,
+        # without a dozen array calls on three values. The axes are a signed permutation,
+        # so the matrix product is exact either way.
         robot_uT = (bx * c + by * s, -bx * s + by * c, bz)
         noise = self.cfg.noise_uT * rng.standard_normal(3)
         lim = self.cfg.range_uT

@@ -2,7 +2,8 @@
 
 The maze's partitions and posts are axis-aligned boxes, so rays are traced against their
 bounding boxes with the slab method, vectorised with numpy over every ray of a reading
-and only the boxes near the robot. The boxes are read once from a space's static shapes
+and only the boxes near the robot; ``_kernels.c`` does the same trace one ray at a time in C for
+the reflective sensors' readings. The boxes are read once from a space's static shapes
 (those whose collision_type is a material; the robot's own shapes are never seen).
 Called at sensor rates (20 Hz), never per physics step. Metres and radians, maze frame.
 """
@@ -18,6 +19,7 @@ import numpy.typing as npt
 import pymunk
 
 from mazebot_lab.geometry import CELL_M
+from mazebot_lab.sim import _kernels
 from mazebot_lab.sim.world import MATERIALS, POST
 
 FloatArray = npt.NDArray[np.float64]
@@ -133,6 +135,21 @@ class MazeBoxes:
         self.hi = hi
         self.material = material
         self._blocks: dict[tuple[int, int, int], _Nearby] = {}
+        self._compiled: _kernels.Boxes | None = None
+
+    @property
+    def compiled(self) -> _kernels.Boxes:
+        """The same boxes for the compiled trace (``_kernels.Boxes``), built on first use."""
+        if self._compiled is None:
+            self._compiled = _kernels.Boxes(
+                np.ascontiguousarray(self.lo[:, 0]),
+                np.ascontiguousarray(self.lo[:, 1]),
+                np.ascontiguousarray(self.hi[:, 0]),
+                np.ascontiguousarray(self.hi[:, 1]),
+                np.ascontiguousarray(self.material, dtype=np.int64),
+                CELL_M,
+            )
+        return self._compiled
 
     @classmethod
     def from_space(cls, space: pymunk.Space) -> MazeBoxes:

@@ -15,6 +15,11 @@ sources add as currents (1/td):
 Then per-sensor gain (drawn once), read noise, the timer's 4 us ticks and the 2000 us
 timeout. In ``on_and_off`` mode a second reading with the emitters off is taken and the
 ambient current is subtracted: 1/td_comp = 1/td_on - 1/td_off.
+
+A reading runs in C (``_kernels.c``: the rays, the glint, the timer), one call each; the
+numpy methods below (``reference_current``, ``reference_digitise``) are the same model
+written out array by array, the reference the compiled kernel is tested against
+(tests/test_kernels.py: the same readings to within rounding).
 """
 
 from __future__ import annotations
@@ -28,13 +33,14 @@ import pymunk
 
 from mazebot_lab.config.schema import LightingConfig, ReflectanceConfig, SensorMount
 from mazebot_lab.errors import ConfigError
-from mazebot_lab.geometry import Pose
-from mazebot_lab.sim import rays
+from mazebot_lab.geometry import CELL_M, Pose
+from mazebot_lab.sim import _kernels, rays
 from mazebot_lab.sim.lighting import ambient_td_us
 from mazebot_lab.sim.rays import FloatArray, IntArray
 
 Td4 = tuple[float, float, float, float]
 MODES = ("on", "on_and_off")
+MAX_RAYS = 64  # rays across one beam (_kernels.c MAX_RAYS)
 # How long the emitters-off reading starts after the emitters-on one (s): QTR reads both
 # within one loop iteration, about one timeout apart.
 _OFF_READ_DELAY_S = 0.002
@@ -85,8 +91,8 @@ class ReflectanceArray:
             )
         if cfg.mode not in MODES:
             raise ConfigError(f"sensors.reflectance.mode={cfg.mode!r} is not one of {MODES}")
-        if cfg.n_rays < 1:
-            raise ConfigError(f"sensors.reflectance.n_rays={cfg.n_rays} must be at least 1")
+        if not 1 <= cfg.n_rays <= MAX_RAYS:
+            raise ConfigError(f"sensors.reflectance.n_rays={cfg.n_rays} must be in 1..{MAX_RAYS}")
         self.mounts = tuple(mounts)
         self.cfg = cfg
         self.lighting = lighting
@@ -109,8 +115,36 @@ class ReflectanceArray:
         # Without direct sun the ambient light is the same everywhere; without flicker it
         # is also the same at all times, and is worked out once.
         self._ambient_uniform = lighting.window_azimuth_rad is None or lighting.direct_td_us is None
-        self._steady_ambient_td_us: FloatArray | None = None
+        self._steady_ambient_td_us: Td4 | None = None
         self._steady = self._ambient_uniform and lighting.flicker_hz <= 0.0
+        self._optics = _kernels.Optics(self.optics_params())
+        self._gain4 = _td4(self.gains)
+
+    def optics_params(self) -> tuple[float, ...]:
+        """The constants of ``_kernels.Optics``, in its order."""
+        cfg = self.cfg
+        wide_reach = math.ceil((cfg.max_range_m + rays.ORIGIN_SPREAD_M) / CELL_M)
+        return (
+            float(cfg.n_rays),
+            *self._mount_x.tolist(),
+            *self._mount_y.tolist(),
+            *self._mount_angle.tolist(),
+            *self._offsets.tolist(),
+            *self._weights.tolist(),
+            self._norm,
+            cfg.beam_half_angle_rad,
+            cfg.max_range_m,
+            cfg.post_specular_width_rad,
+            cfg.post_glint_range_m,
+            cfg.partition_intercept_us,
+            cfg.partition_slope_us_per_cm,
+            cfg.partition_far_slope_us_per_cm,
+            cfg.partition_linear_max_cm,
+            0.5 * cfg.resolution_us,
+            cfg.post_mean_us,
+            self._glint_sigma,
+            float(wide_reach),
+        )
 
     def sensor_origins(self, pose: Pose) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Each sensor's position (m) and beam direction (rad) in the maze frame."""
@@ -119,15 +153,22 @@ class ReflectanceArray:
         y = pose.y_m + self._mount_x * sin_t + self._mount_y * cos_t
         return x, y, pose.theta_rad + self._mount_angle
 
-    def _reflected_current(
+    def reflected_current(self, space: pymunk.Space, pose: Pose, z: Sequence[float]) -> Td4:
+        """The emitters' light that comes back to each sensor (1/us, nominal gain) at
+        ``pose``, ``z`` the glint's four standard normal draws (compiled)."""
+        z0, z1, z2, z3 = z
+        boxes = rays.boxes_of(space).compiled
+        return self._optics.current(boxes, pose.x_m, pose.y_m, pose.theta_rad, z0, z1, z2, z3)
+
+    def reference_current(
         self,
         space: pymunk.Space,
         x: FloatArray,
         y: FloatArray,
         beam: FloatArray,
-        rng: np.random.Generator,
+        z: FloatArray,
     ) -> FloatArray:
-        """The emitters' light that comes back to each sensor (1/us, nominal gain)."""
+        """``reflected_current`` in numpy, from the sensors' origins and beams."""
         cfg = self.cfg
         boxes = rays.boxes_of(space)
         n = len(self._offsets)
@@ -150,7 +191,7 @@ class ReflectanceArray:
         td_us = np.maximum(partition_td_us(dist, cfg), 0.5 * cfg.resolution_us)
         diffuse = np.where(met, cos_incidence / td_us, 0.0)
         diffuse_current: FloatArray = (diffuse * self._weights).sum(axis=1) / self._norm
-        glint_td_us = cfg.post_mean_us * np.exp(self._glint_sigma * rng.standard_normal(4))
+        glint_td_us = cfg.post_mean_us * np.exp(self._glint_sigma * np.asarray(z))
         if len(rows):  # a wall between the sensor and the glint point blocks it
             blocked = traced.distance_m[rays_n:] < glint_dist - 1e-3
             glint[rows[blocked], cols[blocked]] = 0.0
@@ -202,85 +243,91 @@ class ReflectanceArray:
         rows, cols = np.nonzero(weight > 1e-4)
         return weight, rows, cols, aim[rows, cols], dist[rows, cols]
 
-    def _digitise(self, td_us: FloatArray, rng: np.random.Generator) -> FloatArray:
+    def _digitise(self, td_us: Sequence[float], rng: np.random.Generator) -> Td4:
         """Noise, then the timer: td counted in whole ticks from a random tick phase (so the
-        count is unbiased), clipped to [0, timeout]."""
+        count is unbiased), clipped to [0, timeout] (compiled)."""
         cfg = self.cfg
-        noisy = np.minimum(td_us, cfg.timeout_us) + cfg.read_noise_us * rng.standard_normal(4)
-        phase = rng.uniform(0.0, cfg.resolution_us, 4)
+        z0, z1, z2, z3 = rng.standard_normal(4).tolist()
+        p0, p1, p2, p3 = rng.uniform(0.0, cfg.resolution_us, 4).tolist()
+        a, b, c, d = td_us
+        return _kernels.digitise(
+            a, b, c, d, z0, z1, z2, z3, p0, p1, p2, p3,
+            cfg.timeout_us, cfg.read_noise_us, cfg.resolution_us,
+        )  # fmt: skip
+
+    def reference_digitise(self, td_us: FloatArray, z: FloatArray, phase: FloatArray) -> FloatArray:
+        """``_digitise`` in numpy, from its draws: ``z`` standard normal, ``phase`` in
+        [0, resolution)."""
+        cfg = self.cfg
+        noisy = np.minimum(td_us, cfg.timeout_us) + cfg.read_noise_us * z
         ticks = np.floor((noisy + phase) / cfg.resolution_us) * cfg.resolution_us
         # The read gives up at the timeout: no light seen is exactly the timeout.
         return np.where(
             td_us >= cfg.timeout_us, cfg.timeout_us, np.clip(ticks, 0.0, cfg.timeout_us)
         )
 
-    def _ambient_td_us(
-        self, x: FloatArray, y: FloatArray, beam: FloatArray, t_s: float, space: pymunk.Space
-    ) -> FloatArray:
+    def _ambient_td_us(self, pose: Pose, t_s: float, space: pymunk.Space) -> Td4:
         lighting = self.lighting
         if self._ambient_uniform:  # no sun: the diffuse level alone, the same at every pose
             if self._steady_ambient_td_us is not None:
                 return self._steady_ambient_td_us
-            td_us = np.array(
-                [
-                    ambient_td_us(lighting, (0.0, 0.0), 0.0, t_s, space, float(g))
-                    for g in self._ambient_gain
-                ]
+            a, b, c, d = (
+                ambient_td_us(lighting, (0.0, 0.0), 0.0, t_s, space, float(g))
+                for g in self._ambient_gain
             )
             if self._steady:
-                self._steady_ambient_td_us = td_us
-            return td_us
-        return np.array(
-            [
-                ambient_td_us(
-                    lighting,
-                    (float(x[i]), float(y[i])),
-                    float(beam[i]),
-                    t_s,
-                    space,
-                    float(self._ambient_gain[i]),
-                    self.mounts[i].height_m,
-                )
-                for i in range(4)
-            ]
+                self._steady_ambient_td_us = (a, b, c, d)
+            return (a, b, c, d)
+        x, y, beam = self.sensor_origins(pose)
+        a, b, c, d = (
+            ambient_td_us(
+                lighting,
+                (float(x[i]), float(y[i])),
+                float(beam[i]),
+                t_s,
+                space,
+                float(self._ambient_gain[i]),
+                self.mounts[i].height_m,
+            )
+            for i in range(4)
         )
+        return (a, b, c, d)
 
     def read(
         self, space: pymunk.Space, pose: Pose, t_s: float, rng: np.random.Generator
     ) -> ReflectanceReading:
         """One reading of all four sensors at ``pose`` (maze frame) and sim time ``t_s``."""
-        x, y, beam = self.sensor_origins(pose)
-        reflected = self.gains * self._reflected_current(space, x, y, beam, rng)
-        ambient_td = self._ambient_td_us(x, y, beam, t_s, space)
-        on_td = self._digitise(1.0 / (reflected + 1.0 / ambient_td), rng)
+        current = self.reflected_current(space, pose, rng.standard_normal(4).tolist())
+        reflected = [g * c for g, c in zip(self._gain4, current, strict=True)]
+        ambient_td = self._ambient_td_us(pose, t_s, space)
+        on_td = self._digitise(_sum_td(reflected, ambient_td), rng)
         if self.cfg.mode == "on":
-            return ReflectanceReading(_td4(on_td), None, self._read_time_us(on_td))
+            return ReflectanceReading(on_td, None, self._read_time_us(on_td))
         # on_and_off: pairs of readings a few ms apart (the robot moves < 1 mm meanwhile);
         # the ambient-free currents 1/td_on - 1/td_off are averaged, then read as a td.
         pairs = max(1, self.cfg.on_and_off_pairs)
-        current = np.zeros(4)
+        current_sum = np.zeros(4)
         read_time_us = 0.0
+        off_td = on_td
         for k in range(pairs):
             t_k = t_s + 2 * k * _OFF_READ_DELAY_S
             if k:
-                ambient = 1.0 / self._ambient_td_us(x, y, beam, t_k, space)
-                on_td = self._digitise(1.0 / (reflected + ambient), rng)
-            off_td = self._digitise(
-                self._ambient_td_us(x, y, beam, t_k + _OFF_READ_DELAY_S, space), rng
-            )
-            current += self.ambient_free_current(on_td, off_td)
+                ambient_td = self._ambient_td_us(pose, t_k, space)
+                on_td = self._digitise(_sum_td(reflected, ambient_td), rng)
+            off_td = self._digitise(self._ambient_td_us(pose, t_k + _OFF_READ_DELAY_S, space), rng)
+            current_sum += self.ambient_free_current(np.array(on_td), np.array(off_td))
             read_time_us += self._read_time_us(on_td) + self._read_time_us(off_td)
-        mean = current / pairs
+        mean = current_sum / pairs
         timeout = self.cfg.timeout_us
         floor_us = 0.5 * self.cfg.resolution_us
         compensated = np.where(
             mean <= 1.0 / timeout, timeout, 1.0 / np.minimum(mean, 1.0 / floor_us)
         )
-        return ReflectanceReading(_td4(compensated), _td4(off_td), read_time_us)
+        return ReflectanceReading(_td4(compensated), off_td, read_time_us)
 
-    def _read_time_us(self, td_us: FloatArray) -> float:
+    def _read_time_us(self, td_us: Sequence[float]) -> float:
         """One QTR-RC read's duration: the charge, then the slowest sensor or the timeout."""
-        return self.cfg.charge_time_us + min(float(td_us.max()), self.cfg.timeout_us)
+        return self.cfg.charge_time_us + min(max(td_us), self.cfg.timeout_us)
 
     def ambient_free_current(self, on_td_us: FloatArray, off_td_us: FloatArray) -> FloatArray:
         """Subtract the ambient current: 1/td_on - 1/td_off (1/us), at least 1/timeout.
@@ -296,6 +343,17 @@ class ReflectanceArray:
             on_td_us >= timeout, 1.0 / timeout, np.maximum(on_current - off_current, 1.0 / timeout)
         )
         return current
+
+
+def _sum_td(current: Sequence[float], ambient_td_us: Sequence[float]) -> Td4:
+    """td of the reflected currents (1/us) and the ambient light together: currents add
+    (as numpy's 1 / (current + 1 / td_ambient), a zero read as infinite)."""
+    a, b, c, d = (_inverse(r + _inverse(t)) for r, t in zip(current, ambient_td_us, strict=True))
+    return (a, b, c, d)
+
+
+def _inverse(value: float) -> float:
+    return 1.0 / value if value != 0.0 else math.inf
 
 
 def _td4(values: FloatArray) -> Td4:

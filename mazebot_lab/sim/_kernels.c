@@ -1,0 +1,689 @@
+/* The simulator's inner loops in C: one call per sensor reading or per control period.
+ *
+ * Each function does exactly what its numpy (or plain Python) counterpart does, in the
+ * same order of operations, so a reading differs from the reference by rounding only
+ * (tests/test_kernels.py holds them side by side):
+ *
+ *   Boxes.current     sim/reference.py reflected_current: the beams' rays and the posts'
+ *                     glint against the maze's boxes (sim/rays.py's slab trace)
+ *   digitise          ReflectanceArray's noise, 4 us timer and timeout
+ *   dipole_field_uT   Magnetometer.read's sum over the dipoles near the sensor
+ *   drive             RobotBody.drive's physics steps, through Chipmunk's own functions
+ *                     (pymunk's, by address), so no Python runs between two steps
+ *
+ * No randomness here: the caller draws every random number, in its fixed order.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#define NO_MATERIAL 0
+#define POST_MATERIAL 2 /* sim/world.py POST */
+#define TINY 1e-12
+#define MAX_RAYS 64     /* rays across one beam */
+
+static PyTypeObject BoxesType;
+
+static inline double dmin(double a, double b) { return b < a ? b : a; }
+static inline double dmax(double a, double b) { return b > a ? b : a; }
+
+/* ---------------------------------------------------------------- boxes and their blocks */
+
+typedef struct {
+    int cx, cy, reach; /* the block: cells within reach of (cx, cy); reach 0 = not built */
+    double x0, y0, x1, y1;
+    Py_ssize_t n;
+    Py_ssize_t *index; /* the boxes touching it, in the maze's order */
+} Block;
+
+typedef struct {
+    PyObject_HEAD
+    Py_ssize_t n;
+    double *lo_x, *lo_y, *hi_x, *hi_y;
+    long *material;
+    double cell_m;
+    Block near, wide;
+} BoxesObject;
+
+static void block_free(Block *b) {
+    PyMem_Free(b->index);
+    b->index = NULL;
+}
+
+static void Boxes_dealloc(BoxesObject *self) {
+    PyMem_Free(self->lo_x);
+    PyMem_Free(self->material);
+    block_free(&self->near);
+    block_free(&self->wide);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+/* A 1-d buffer of n items of the given format ("d" double, "q"/"l" 64-bit int). */
+static int read_buffer(PyObject *obj, const char *name, char kind, Py_ssize_t n, void *out) {
+    Py_buffer view;
+    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
+    int ok = view.ndim == 1 && view.shape[0] == n && view.itemsize == 8 && view.format &&
+             (kind == 'd' ? strcmp(view.format, "d") == 0
+                          : (strcmp(view.format, "q") == 0 || strcmp(view.format, "l") == 0));
+    if (ok) memcpy(out, view.buf, (size_t)n * 8);
+    PyBuffer_Release(&view);
+    if (!ok) {
+        PyErr_Format(PyExc_ValueError, "%s must be %zd %s", name, n,
+                     kind == 'd' ? "float64 values" : "int64 values");
+        return -1;
+    }
+    return 0;
+}
+
+static Py_ssize_t buffer_length(PyObject *obj) {
+    Py_buffer view;
+    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS) < 0) return -1;
+    Py_ssize_t n = view.ndim == 1 ? view.shape[0] : -1;
+    PyBuffer_Release(&view);
+    if (n < 0) PyErr_SetString(PyExc_ValueError, "box arrays must be 1-d");
+    return n;
+}
+
+static int Boxes_init(BoxesObject *self, PyObject *args, PyObject *kwds) {
+    static char *names[] = {"lo_x", "lo_y", "hi_x", "hi_y", "material", "cell_m", NULL};
+    PyObject *lo_x, *lo_y, *hi_x, *hi_y, *material;
+    double cell_m;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OOOOOd", names, &lo_x, &lo_y, &hi_x, &hi_y,
+                                     &material, &cell_m))
+        return -1;
+    Py_ssize_t n = buffer_length(lo_x);
+    if (n < 0) return -1;
+    if (!(cell_m > 0)) {
+        PyErr_SetString(PyExc_ValueError, "cell_m must be positive");
+        return -1;
+    }
+    size_t count = n > 0 ? (size_t)n : 1;
+    self->lo_x = PyMem_Calloc(4 * count, sizeof(double));
+    self->material = PyMem_Calloc(count, sizeof(long));
+    self->near.index = PyMem_Calloc(count, sizeof(Py_ssize_t));
+    self->wide.index = PyMem_Calloc(count, sizeof(Py_ssize_t));
+    if (!self->lo_x || !self->material || !self->near.index || !self->wide.index) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    self->lo_y = self->lo_x + count;
+    self->hi_x = self->lo_x + 2 * count;
+    self->hi_y = self->lo_x + 3 * count;
+    self->n = n;
+    self->cell_m = cell_m;
+    if (read_buffer(lo_x, "lo_x", 'd', n, self->lo_x) < 0 ||
+        read_buffer(lo_y, "lo_y", 'd', n, self->lo_y) < 0 ||
+        read_buffer(hi_x, "hi_x", 'd', n, self->hi_x) < 0 ||
+        read_buffer(hi_y, "hi_y", 'd', n, self->hi_y) < 0 ||
+        read_buffer(material, "material", 'q', n, self->material) < 0)
+        return -1;
+    return 0;
+}
+
+/* rays.MazeBoxes._block: the boxes touching the cells within reach of the one holding
+ * (x, y), kept until a query falls in another cell. */
+static Block *block_at(BoxesObject *self, Block *b, double x, double y, int reach) {
+    int cx = (int)floor(x / self->cell_m), cy = (int)floor(y / self->cell_m);
+    if (b->reach == reach && b->cx == cx && b->cy == cy) return b;
+    double cell = self->cell_m;
+    b->cx = cx;
+    b->cy = cy;
+    b->reach = reach;
+    b->x0 = (cx - reach) * cell;
+    b->y0 = (cy - reach) * cell;
+    b->x1 = (cx + 1 + reach) * cell;
+    b->y1 = (cy + 1 + reach) * cell;
+    Py_ssize_t k = 0;
+    for (Py_ssize_t i = 0; i < self->n; i++) {
+        if (self->hi_x[i] >= b->x0 && self->lo_x[i] <= b->x1 && self->hi_y[i] >= b->y0 &&
+            self->lo_y[i] <= b->y1)
+            b->index[k++] = i;
+    }
+    b->n = k;
+    return b;
+}
+
+typedef struct {
+    double distance_m, cos_incidence;
+    long material;
+} Hit;
+
+/* rays._Nearby.slab for one ray: the first box it meets (inf: none). dx, dy already kept
+ * away from 0. */
+static Hit slab(const BoxesObject *boxes, const Block *b, double px, double py, double dx,
+                double dy) {
+    Hit hit = {INFINITY, 0.0, NO_MATERIAL};
+    if (b->n == 0) return hit;
+    double inv_x = 1.0 / dx, inv_y = 1.0 / dy;
+    double best_t = INFINITY, best_tx_in = 0.0, best_ty_in = 0.0;
+    Py_ssize_t best = -1;
+    for (Py_ssize_t k = 0; k < b->n; k++) {
+        Py_ssize_t i = b->index[k];
+        double tx1 = (boxes->lo_x[i] - px) * inv_x;
+        double tx2 = (boxes->hi_x[i] - px) * inv_x;
+        double ty1 = (boxes->lo_y[i] - py) * inv_y;
+        double ty2 = (boxes->hi_y[i] - py) * inv_y;
+        double tx_in = dmin(tx1, tx2), ty_in = dmin(ty1, ty2);
+        double t_out = dmin(dmax(tx1, tx2), dmax(ty1, ty2));
+        double t = dmax(dmax(tx_in, ty_in), 0.0);
+        if (t_out < t) t = INFINITY;
+        if (best < 0 || t < best_t) { /* the first of equals, as argmin */
+            best = k;
+            best_t = t;
+            best_tx_in = tx_in;
+            best_ty_in = ty_in;
+        }
+    }
+    hit.distance_m = best_t;
+    hit.material = boxes->material[b->index[best]];
+    /* The face entered last (the larger entering t) is the one the ray met. */
+    hit.cos_incidence = best_tx_in >= best_ty_in ? fabs(dx) : fabs(dy);
+    return hit;
+}
+
+typedef struct {
+    double max_range_m;
+    int wide_reach;
+} TraceSpec;
+
+/* rays.MazeBoxes.trace for one ray of a reading whose first ray started at the origin of
+ * the near block: a hit nearer than the block's edge is final, the rest are traced again
+ * against the wide block; then nothing beyond range. */
+static Hit trace(BoxesObject *boxes, const Block *near, double x0, double y0, double px,
+                 double py, double angle, const TraceSpec *spec) {
+    double dx = cos(angle), dy = sin(angle);
+    if (fabs(dx) < TINY) dx = TINY;
+    if (fabs(dy) < TINY) dy = TINY;
+    Hit hit = slab(boxes, near, px, py, dx, dy);
+    double edge = dmin(dmin(px - near->x0, near->x1 - px), dmin(py - near->y0, near->y1 - py));
+    if (hit.distance_m > edge && edge < spec->max_range_m) {
+        const Block *wide = block_at(boxes, &boxes->wide, x0, y0, spec->wide_reach);
+        hit = slab(boxes, wide, px, py, dx, dy);
+    }
+    if (!(hit.distance_m <= spec->max_range_m)) {
+        hit.distance_m = INFINITY;
+        hit.material = NO_MATERIAL;
+        hit.cos_incidence = 0.0;
+    }
+    return hit;
+}
+
+/* ---------------------------------------------------------------- the beams */
+
+static double arg(PyObject *const *args, Py_ssize_t i, int *failed) {
+    double v = PyFloat_AsDouble(args[i]);
+    if (v == -1.0 && PyErr_Occurred()) *failed = 1;
+    return v;
+}
+
+/* The reflective sensors' optics (ReflectanceArray's constants), for Boxes.current. */
+typedef struct {
+    double mount_x[4], mount_y[4], mount_angle[4];
+    int n_rays;
+    double offsets[MAX_RAYS], weights[MAX_RAYS], norm;
+    double half_angle, max_range, specular_width, glint_range;
+    double intercept, slope, far_slope, linear_max, floor_td; /* floor_td: 0.5 resolution */
+    double post_mean, glint_sigma;
+    int wide_reach;
+} Optics;
+
+static int parse_optics(PyObject *seq, Optics *o) {
+    /* A flat tuple of floats, in reflectance.py _optics_params()'s order. */
+    PyObject *fast = PySequence_Fast(seq, "optics must be a sequence of numbers");
+    if (!fast) return -1;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(fast);
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    int failed = 0;
+    if (n < 1) goto bad;
+    int n_rays = (int)arg(items, 0, &failed);
+    Py_ssize_t want = 1 + 12 + 2 * (Py_ssize_t)n_rays + 13;
+    if (failed || n_rays < 1 || n_rays > MAX_RAYS || n != want) goto bad;
+    o->n_rays = n_rays;
+    Py_ssize_t k = 1;
+    for (int i = 0; i < 4; i++) o->mount_x[i] = arg(items, k++, &failed);
+    for (int i = 0; i < 4; i++) o->mount_y[i] = arg(items, k++, &failed);
+    for (int i = 0; i < 4; i++) o->mount_angle[i] = arg(items, k++, &failed);
+    for (int i = 0; i < n_rays; i++) o->offsets[i] = arg(items, k++, &failed);
+    for (int i = 0; i < n_rays; i++) o->weights[i] = arg(items, k++, &failed);
+    o->norm = arg(items, k++, &failed);
+    o->half_angle = arg(items, k++, &failed);
+    o->max_range = arg(items, k++, &failed);
+    o->specular_width = arg(items, k++, &failed);
+    o->glint_range = arg(items, k++, &failed);
+    o->intercept = arg(items, k++, &failed);
+    o->slope = arg(items, k++, &failed);
+    o->far_slope = arg(items, k++, &failed);
+    o->linear_max = arg(items, k++, &failed);
+    o->floor_td = arg(items, k++, &failed);
+    o->post_mean = arg(items, k++, &failed);
+    o->glint_sigma = arg(items, k++, &failed);
+    o->wide_reach = (int)arg(items, k++, &failed);
+    if (failed) goto bad;
+    Py_DECREF(fast);
+    return 0;
+bad:
+    Py_DECREF(fast);
+    if (!PyErr_Occurred())
+        PyErr_Format(PyExc_ValueError, "optics: %zd numbers is not a valid parameter set", n);
+    return -1;
+}
+
+typedef struct {
+    PyObject_HEAD
+    Optics o;
+} OpticsObject;
+
+static int Optics_init(OpticsObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *params;
+    static char *names[] = {"params", NULL};
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O", names, &params)) return -1;
+    return parse_optics(params, &self->o);
+}
+
+/* reflectance.partition_td_us */
+static inline double partition_td_us(const Optics *o, double distance_m) {
+    double l_cm = dmax(distance_m, 0.0) * 100.0;
+    if (l_cm <= o->linear_max) return o->intercept + o->slope * l_cm;
+    return o->intercept + o->slope * o->linear_max + o->far_slope * (l_cm - o->linear_max);
+}
+
+#define MAX_FACES 4096
+
+/* Optics.current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3): the emitters' light that comes
+ * back to each sensor (1/us, nominal gain) at the robot's pose, z the glint's four standard
+ * normal draws. As reflectance.py's reference, ReflectanceArray.reflected_current_reference. */
+static PyObject *Optics_current(OpticsObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 8) {
+        PyErr_SetString(PyExc_TypeError, "current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3)");
+        return NULL;
+    }
+    if (!PyObject_TypeCheck(args[0], &BoxesType)) {
+        PyErr_SetString(PyExc_TypeError, "current: boxes must be a Boxes");
+        return NULL;
+    }
+    BoxesObject *boxes = (BoxesObject *)args[0];
+    const Optics *o = &self->o;
+    int failed = 0;
+    double px = arg(args, 1, &failed), py = arg(args, 2, &failed), theta = arg(args, 3, &failed);
+    double z[4];
+    for (int i = 0; i < 4; i++) z[i] = arg(args, 4 + i, &failed);
+    if (failed) return NULL;
+
+    /* sensor_origins */
+    double cos_t = cos(theta), sin_t = sin(theta);
+    double sx[4], sy[4], beam[4];
+    for (int i = 0; i < 4; i++) {
+        sx[i] = px + o->mount_x[i] * cos_t - o->mount_y[i] * sin_t;
+        sy[i] = py + o->mount_x[i] * sin_t + o->mount_y[i] * cos_t;
+        beam[i] = theta + o->mount_angle[i];
+    }
+    TraceSpec spec = {o->max_range, o->wide_reach};
+    const Block *near = block_at(boxes, &boxes->near, sx[0], sy[0], 1);
+
+    /* The beams' rays: Lambert's cosine over the partitions and the posts' diffuse part. */
+    double current[4];
+    for (int i = 0; i < 4; i++) {
+        double sum = 0.0;
+        for (int k = 0; k < o->n_rays; k++) {
+            Hit hit = trace(boxes, near, sx[0], sy[0], sx[i], sy[i], beam[i] + o->offsets[k],
+                            &spec);
+            double diffuse = 0.0;
+            if (hit.material != NO_MATERIAL) {
+                double td = dmax(partition_td_us(o, hit.distance_m), o->floor_td);
+                diffuse = hit.cos_incidence / td;
+            }
+            sum += diffuse * o->weights[k];
+        }
+        current[i] = sum / o->norm;
+    }
+
+    /* The posts' glint (ReflectanceArray._glint): per sensor and face pair near the first
+     * sensor, specular lobe x beam profile x 1/l^3 fade, unless a wall stands between. */
+    Py_ssize_t posts = 0;
+    for (Py_ssize_t k = 0; k < near->n; k++)
+        if (boxes->material[near->index[k]] == POST_MATERIAL) posts++;
+    double profile_sigma = dmax(o->half_angle / 2, 1e-9);
+    /* the beams' axes, for the glint's cone test (a cone past 90 degrees tests nothing) */
+    double cos_half = o->half_angle < 1.5 ? cos(o->half_angle) : -2.0;
+    double beam_x[4], beam_y[4];
+    for (int i = 0; i < 4; i++) {
+        beam_x[i] = cos(beam[i]);
+        beam_y[i] = sin(beam[i]);
+    }
+    for (int i = 0; i < 4; i++) {
+        double glint = 0.0;
+        for (int normal_x = 1; normal_x >= 0; normal_x--) {
+            for (Py_ssize_t k = 0; k < near->n && posts; k++) {
+                Py_ssize_t b = near->index[k];
+                if (boxes->material[b] != POST_MATERIAL) continue;
+                double n_lo = normal_x ? boxes->lo_x[b] : boxes->lo_y[b];
+                double n_hi = normal_x ? boxes->hi_x[b] : boxes->hi_y[b];
+                double t_lo = normal_x ? boxes->lo_y[b] : boxes->lo_x[b];
+                double t_hi = normal_x ? boxes->hi_y[b] : boxes->hi_x[b];
+                double s_n = normal_x ? sx[i] : sy[i];
+                double s_t = normal_x ? sy[i] : sx[i];
+                int beyond = s_n > n_hi;
+                double d = beyond ? s_n - n_hi : n_lo - s_n;
+                double face_n = beyond ? n_hi : n_lo;
+                double t = dmin(dmax(s_t, t_lo), t_hi);
+                double u = fabs(s_t - t);
+                double gx = normal_x ? face_n : t, gy = normal_x ? t : face_n;
+                /* the sensor behind this face, or the face out of range: no glint */
+                if (!(d > 0) || d > o->max_range) continue;
+                double vx = gx - sx[i], vy = gy - sy[i];
+                /* A face well outside the beam has no profile (weight exactly 0): skipped
+                 * before the trigonometry; near the cone's edge the exact test decides. */
+                double along = vx * beam_x[i] + vy * beam_y[i];
+                if (along < (cos_half - 1e-9) * sqrt(vx * vx + vy * vy)) continue;
+                double dist = hypot(d, u);
+                if (!(dist <= o->max_range)) continue;
+                double aim = atan2(vy, vx);
+                double a = aim - beam[i];
+                double off_axis = atan2(sin(a), cos(a));
+                if (!(fabs(off_axis) <= o->half_angle)) continue;
+                double q_off = off_axis / profile_sigma;
+                double profile = exp(-0.5 * (q_off * q_off));
+                double q = atan2(u, d) / o->specular_width;
+                double lobe = exp(-0.5 * (q * q));
+                double fade = pow(o->glint_range / dmax(dist, 1e-3), 3.0);
+                double weight = lobe * profile * fade;
+                if (weight > 1e-4) { /* worth a line of sight: a wall between blocks it */
+                    Hit hit = trace(boxes, near, sx[0], sy[0], sx[i], sy[i], aim, &spec);
+                    if (hit.distance_m < dist - 1e-3) weight = 0.0;
+                }
+                glint += weight;
+            }
+        }
+        double glint_td_us = o->post_mean * exp(o->glint_sigma * z[i]);
+        current[i] = current[i] + glint / glint_td_us;
+    }
+    return Py_BuildValue("(dddd)", current[0], current[1], current[2], current[3]);
+}
+
+static PyMethodDef Optics_methods[] = {
+    {"current", (PyCFunction)(void (*)(void))Optics_current, METH_FASTCALL,
+     "current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3) -> the 4 sensors' reflected "
+     "currents (1/us, nominal gain)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject OpticsType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "mazebot_lab.sim._kernels.Optics",
+    .tp_basicsize = sizeof(OpticsObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "The reflective sensors' optics: Optics(params), params as "
+              "reflectance.optics_params gives them.",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Optics_init,
+    .tp_methods = Optics_methods,
+};
+
+/* Boxes.trace(x_m, y_m, angle_rad, x0_m, y0_m, max_range_m, wide_reach) -> (distance, material,
+ * cos_incidence) of one ray, the near block around (x0, y0). For the tests. */
+static PyObject *Boxes_trace(BoxesObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 7) {
+        PyErr_SetString(PyExc_TypeError,
+                        "trace(x_m, y_m, angle_rad, x0_m, y0_m, max_range_m, wide_reach)");
+        return NULL;
+    }
+    int failed = 0;
+    double x = arg(args, 0, &failed), y = arg(args, 1, &failed), angle = arg(args, 2, &failed);
+    double x0 = arg(args, 3, &failed), y0 = arg(args, 4, &failed);
+    TraceSpec spec = {arg(args, 5, &failed), (int)arg(args, 6, &failed)};
+    if (failed) return NULL;
+    const Block *near = block_at(self, &self->near, x0, y0, 1);
+    Hit hit = trace(self, near, x0, y0, x, y, angle, &spec);
+    return Py_BuildValue("(dld)", hit.distance_m, hit.material, hit.cos_incidence);
+}
+
+static PyMethodDef Boxes_methods[] = {
+    {"trace", (PyCFunction)(void (*)(void))Boxes_trace, METH_FASTCALL,
+     "trace(x_m, y_m, angle_rad, x0_m, y0_m, max_range_m, wide_reach) -> (distance_m, "
+     "material, cos_incidence)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject BoxesType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "mazebot_lab.sim._kernels.Boxes",
+    .tp_basicsize = sizeof(BoxesObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "The maze's static boxes: Boxes(lo_x, lo_y, hi_x, hi_y, material, cell_m).",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Boxes_init,
+    .tp_dealloc = (destructor)Boxes_dealloc,
+    .tp_methods = Boxes_methods,
+};
+
+/* ---------------------------------------------------------------- the timer */
+
+/* digitise(td0..td3, z0..z3, phase0..phase3, timeout_us, read_noise_us, resolution_us):
+ * noise, then the timer counting whole ticks from a random phase, clipped to [0, timeout];
+ * a td at or past the timeout reads exactly the timeout. */
+static PyObject *digitise(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 15) {
+        PyErr_SetString(PyExc_TypeError,
+                        "digitise(4 td_us, 4 z, 4 phase_us, timeout_us, read_noise_us, "
+                        "resolution_us)");
+        return NULL;
+    }
+    int failed = 0;
+    double timeout = arg(args, 12, &failed), noise = arg(args, 13, &failed);
+    double res = arg(args, 14, &failed);
+    double out[4];
+    for (int i = 0; i < 4; i++) {
+        double td = arg(args, i, &failed), z = arg(args, 4 + i, &failed);
+        double phase = arg(args, 8 + i, &failed);
+        double noisy = dmin(td, timeout) + noise * z;
+        double ticks = floor((noisy + phase) / res) * res;
+        out[i] = td >= timeout ? timeout : dmin(dmax(ticks, 0.0), timeout);
+    }
+    if (failed) return NULL;
+    return Py_BuildValue("(dddd)", out[0], out[1], out[2], out[3]);
+}
+
+/* ---------------------------------------------------------------- the magnetometer */
+
+/* dipole_field_uT(positions, moments, x, y, z) -> (bx, by, bz): the dipoles' summed field
+ * at (x, y, z) in uT, mu0 / (4 pi) (3 (m . r) r / r^5 - m / r^3); positions and moments
+ * float64 buffers of N x 3. */
+static PyObject *dipole_field_uT(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "dipole_field_uT(positions, moments, x, y, z)");
+        return NULL;
+    }
+    int failed = 0;
+    double p[3] = {arg(args, 2, &failed), arg(args, 3, &failed), arg(args, 4, &failed)};
+    if (failed) return NULL;
+    Py_buffer pos, mom;
+    if (PyObject_GetBuffer(args[0], &pos, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
+    if (PyObject_GetBuffer(args[1], &mom, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyBuffer_Release(&pos);
+        return NULL;
+    }
+    PyObject *result = NULL;
+    if (pos.itemsize != 8 || mom.itemsize != 8 || !pos.format || !mom.format ||
+        strcmp(pos.format, "d") || strcmp(mom.format, "d") || pos.len != mom.len ||
+        pos.len % 24) {
+        PyErr_SetString(PyExc_ValueError, "positions and moments must be float64 N x 3");
+        goto done;
+    }
+    const double *r0 = pos.buf, *m = mom.buf;
+    Py_ssize_t n = pos.len / 24;
+    /* (3 m.r / r^5) summed against r, and 1 / r^3 against m, as numpy's two products */
+    double a[3] = {0.0, 0.0, 0.0}, b[3] = {0.0, 0.0, 0.0};
+    for (Py_ssize_t j = 0; j < n; j++) {
+        double r[3] = {p[0] - r0[3 * j], p[1] - r0[3 * j + 1], p[2] - r0[3 * j + 2]};
+        double inv_r2 = 1.0 / (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        double inv_r3 = inv_r2 * sqrt(inv_r2);
+        double m_dot_r = r[0] * m[3 * j] + r[1] * m[3 * j + 1] + r[2] * m[3 * j + 2];
+        double s = 3.0 * m_dot_r * inv_r3 * inv_r2;
+        for (int k = 0; k < 3; k++) {
+            a[k] += s * r[k];
+            b[k] += inv_r3 * m[3 * j + k];
+        }
+    }
+    const double scale = 1.0e-7 * 1.0e6; /* mu0 / 4 pi in T m / A, T to uT */
+    result = Py_BuildValue("(ddd)", scale * (a[0] - b[0]), scale * (a[1] - b[1]),
+                           scale * (a[2] - b[2]));
+done:
+    PyBuffer_Release(&pos);
+    PyBuffer_Release(&mom);
+    return result;
+}
+
+/* ---------------------------------------------------------------- the physics steps */
+
+typedef struct {
+    double x, y;
+} cpVect;
+typedef void (*space_step_fn)(void *space, double dt);
+typedef double (*body_get_double_fn)(const void *body);
+typedef void (*body_set_double_fn)(void *body, double value);
+typedef cpVect (*body_get_vect_fn)(const void *body);
+typedef void (*body_set_vect_fn)(void *body, cpVect value);
+
+static void *pointer_arg(PyObject *obj, int *failed) {
+    void *p = PyLong_AsVoidPtr(obj);
+    if (!p) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "a null pointer");
+        *failed = 1;
+    }
+    return p;
+}
+
+/* drive(functions, space, body, control, left, right, dt_s, half_track_m, t_s) ->
+ * (t_s, ground_left, ground_right): RobotBody.drive's steps. functions: the addresses of
+ * Chipmunk's cpSpaceStep, cpBodyGetAngle, cpBodySetVelocity, cpBodySetAngularVelocity,
+ * cpBodyGetVelocity, cpBodyGetAngularVelocity; space, body, control: their addresses;
+ * left, right: rim speeds per step (float64 buffers, m/s); t_s: the body's clock, a
+ * writable float64 buffer of one, advanced before each step (collision callbacks read it).
+ * Collision callbacks run inside cpSpaceStep as they do under pymunk's Space.step. */
+static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 9) {
+        PyErr_SetString(PyExc_TypeError,
+                        "drive(functions, space, body, control, left, right, dt_s, "
+                        "half_track_m, clock)");
+        return NULL;
+    }
+    PyObject *fast = PySequence_Fast(args[0], "functions must be a sequence");
+    if (!fast) return NULL;
+    if (PySequence_Fast_GET_SIZE(fast) != 6) {
+        Py_DECREF(fast);
+        PyErr_SetString(PyExc_ValueError, "functions must hold 6 addresses");
+        return NULL;
+    }
+    int failed = 0;
+    uintptr_t fn[6];
+    for (int i = 0; i < 6; i++)
+        fn[i] = (uintptr_t)pointer_arg(PySequence_Fast_GET_ITEM(fast, i), &failed);
+    Py_DECREF(fast);
+    void *space = pointer_arg(args[1], &failed);
+    void *body = pointer_arg(args[2], &failed);
+    void *control = pointer_arg(args[3], &failed);
+    double dt = arg(args, 6, &failed), half_track = arg(args, 7, &failed);
+    if (failed) return NULL;
+    space_step_fn step = (space_step_fn)fn[0];
+    body_get_double_fn get_angle = (body_get_double_fn)fn[1];
+    body_set_vect_fn set_velocity = (body_set_vect_fn)fn[2];
+    body_set_double_fn set_angular = (body_set_double_fn)fn[3];
+    body_get_vect_fn get_velocity = (body_get_vect_fn)fn[4];
+    body_get_double_fn get_angular = (body_get_double_fn)fn[5];
+
+    Py_buffer left, right, clock;
+    if (PyObject_GetBuffer(args[4], &left, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
+    if (PyObject_GetBuffer(args[5], &right, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyBuffer_Release(&left);
+        return NULL;
+    }
+    if (PyObject_GetBuffer(args[8], &clock, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) <
+        0) {
+        PyBuffer_Release(&left);
+        PyBuffer_Release(&right);
+        return NULL;
+    }
+    PyObject *result = NULL, *ground_left = NULL, *ground_right = NULL;
+    if (left.itemsize != 8 || right.itemsize != 8 || clock.itemsize != 8 || !left.format ||
+        !right.format || !clock.format || strcmp(left.format, "d") || strcmp(right.format, "d") ||
+        strcmp(clock.format, "d") || left.len != right.len || clock.len != 8) {
+        PyErr_SetString(PyExc_ValueError,
+                        "left and right must be float64 buffers of one length, clock one float64");
+        goto done;
+    }
+    Py_ssize_t n = left.len / 8;
+    ground_left = PyList_New(n);
+    ground_right = PyList_New(n);
+    if (!ground_left || !ground_right) goto done;
+    const double *vl = left.buf, *vr = right.buf;
+    double *t_s = clock.buf;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double angle = get_angle(body);
+        double cos_a = cos(angle), sin_a = sin(angle);
+        double v = (vl[i] + vr[i]) * 0.5;
+        set_velocity(control, (cpVect){v * cos_a, v * sin_a});
+        set_angular(control, (vr[i] - vl[i]) / (2 * half_track));
+        *t_s += dt;
+        step(space, dt);
+        if (PyErr_Occurred()) goto done; /* a collision callback failed */
+        cpVect vel = get_velocity(body);
+        double forward = vel.x * cos_a + vel.y * sin_a;
+        double spin = get_angular(body) * half_track;
+        PyObject *gl = PyFloat_FromDouble(forward - spin);
+        PyObject *gr = PyFloat_FromDouble(forward + spin);
+        if (!gl || !gr) {
+            Py_XDECREF(gl);
+            Py_XDECREF(gr);
+            goto done;
+        }
+        PyList_SET_ITEM(ground_left, i, gl);
+        PyList_SET_ITEM(ground_right, i, gr);
+    }
+    result = PyTuple_Pack(2, ground_left, ground_right);
+done:
+    Py_XDECREF(ground_left);
+    Py_XDECREF(ground_right);
+    PyBuffer_Release(&left);
+    PyBuffer_Release(&right);
+    PyBuffer_Release(&clock);
+    return result;
+}
+
+/* ---------------------------------------------------------------- the module */
+
+static PyMethodDef module_methods[] = {
+    {"digitise", (PyCFunction)(void (*)(void))digitise, METH_FASTCALL,
+     "digitise(4 td_us, 4 z, 4 phase_us, timeout_us, read_noise_us, resolution_us) -> 4 td_us"},
+    {"dipole_field_uT", (PyCFunction)(void (*)(void))dipole_field_uT, METH_FASTCALL,
+     "dipole_field_uT(positions, moments, x, y, z) -> (bx, by, bz), uT"},
+    {"drive", (PyCFunction)(void (*)(void))drive, METH_FASTCALL,
+     "drive(functions, space, body, control, left, right, dt_s, half_track_m, clock) -> "
+     "(ground_left, ground_right)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module_def = {
+    PyModuleDef_HEAD_INIT,
+    .m_name = "_kernels",
+    .m_doc = "The simulator's inner loops in C (see _kernels.c).",
+    .m_size = -1,
+    .m_methods = module_methods,
+};
+
+PyMODINIT_FUNC PyInit__kernels(void) {
+    if (PyType_Ready(&BoxesType) < 0 || PyType_Ready(&OpticsType) < 0) return NULL;
+    PyObject *m = PyModule_Create(&module_def);
+    if (!m) return NULL;
+    Py_INCREF(&BoxesType);
+    Py_INCREF(&OpticsType);
+    if (PyModule_AddObject(m, "Boxes", (PyObject *)&BoxesType) < 0 ||
+        PyModule_AddObject(m, "Optics", (PyObject *)&OpticsType) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

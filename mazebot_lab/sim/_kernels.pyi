@@ -1,0 +1,77 @@
+"""The simulator's inner loops in C (_kernels.c)."""
+
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+_Floats = npt.NDArray[np.float64]
+_Ints = npt.NDArray[np.int64]
+_Four = tuple[float, float, float, float]
+
+class Boxes:
+    def __init__(
+        self,
+        lo_x: _Floats,
+        lo_y: _Floats,
+        hi_x: _Floats,
+        hi_y: _Floats,
+        material: _Ints,
+        cell_m: float,
+    ) -> None: ...
+    def trace(
+        self,
+        x_m: float,
+        y_m: float,
+        angle_rad: float,
+        x0_m: float,
+        y0_m: float,
+        max_range_m: float,
+        wide_reach: int,
+    ) -> tuple[float, int, float]: ...
+
+class Optics:
+    def __init__(self, params: Sequence[float]) -> None: ...
+    def current(
+        self,
+        boxes: Boxes,
+        x_m: float,
+        y_m: float,
+        theta_rad: float,
+        z0: float,
+        z1: float,
+        z2: float,
+        z3: float,
+    ) -> _Four: ...
+
+def digitise(
+    td0: float,
+    td1: float,
+    td2: float,
+    td3: float,
+    z0: float,
+    z1: float,
+    z2: float,
+    z3: float,
+    phase0: float,
+    phase1: float,
+    phase2: float,
+    phase3: float,
+    timeout_us: float,
+    read_noise_us: float,
+    resolution_us: float,
+) -> _Four: ...
+def dipole_field_uT(
+    positions: _Floats, moments: _Floats, x: float, y: float, z: float
+) -> tuple[float, float, float]: ...
+def drive(
+    functions: Sequence[int],
+    space: int,
+    body: int,
+    control: int,
+    left: _Floats,
+    right: _Floats,
+    dt_s: float,
+    half_track_m: float,
+    clock: _Floats,
+) -> tuple[list[float], list[float]]: ...

@@ -1,0 +1,206 @@
+"""The compiled kernels (sim/_kernels.c) against the numpy and pymunk code they replace.
+
+Each kernel is checked side by side with its reference on the same inputs: the reflective
+sensors' currents and timer, the magnetometer's dipole sum, a ray's trace and the physics
+steps. The reflectance (at the paper's 5 rays a beam), trace and physics do the same
+operations in the same order, so they agree exactly; the dipole sum, and a beam of 8 rays
+or more, add in another order than numpy does, so they agree to the last digit.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from composed import compose_run
+
+from mazebot_lab.geometry import CELL_M, Heading, Pose, cell_centre_m
+from mazebot_lab.maze.load import load_maze
+from mazebot_lab.maze.model import Maze
+from mazebot_lab.robot.frames import MotorCommand
+from mazebot_lab.sim import _kernels, rays
+from mazebot_lab.sim.body import RobotBody
+from mazebot_lab.sim.magnetometer import dipole_field_uT
+from mazebot_lab.sim.simulator import Simulator
+from mazebot_lab.sim.world import build_space
+
+LABS = ("lab1", "lab3", "lab5")
+
+
+def simulator(maze_name: str, *overrides: str, seed: int = 0) -> Simulator:
+    cfg = compose_run([f"maze={maze_name}", *overrides])
+    maze = load_maze(cfg.maze, Path("."), cfg.camera)
+    sim = Simulator(maze, cfg, np.random.default_rng(seed))
+    sim.reset(maze.start or (0, 0), Heading.N)
+    return sim
+
+
+def random_poses(maze: Maze, rng: np.random.Generator, n: int) -> list[Pose]:
+    """Poses anywhere on the floor, walls and posts included (a sensor may start inside)."""
+    return [
+        Pose(
+            float(rng.uniform(0.0, maze.width * CELL_M)),
+            float(rng.uniform(0.0, maze.height * CELL_M)),
+            float(rng.uniform(-math.pi, math.pi)),
+        )
+        for _ in range(n)
+    ]
+
+
+@pytest.mark.parametrize("maze_name", LABS)
+def test_reflected_current_is_the_numpy_models(maze_name: str) -> None:
+    sim = simulator(maze_name)
+    optics, space = sim.reflectance, sim.body.space
+    rng = np.random.default_rng(7)
+    seen_glint = 0
+    for pose in random_poses(sim.maze, rng, 400):
+        z = rng.standard_normal(4)
+        compiled = np.array(optics.reflected_current(space, pose, z.tolist()))
+        x, y, beam = optics.sensor_origins(pose)
+        reference = optics.reference_current(space, x, y, beam, z)
+        np.testing.assert_array_equal(compiled, reference, err_msg=f"{pose}")
+        # the glint changes the current with z; a pose where it shows tests that part
+        other = np.array(optics.reflected_current(space, pose, (z + 1.0).tolist()))
+        seen_glint += int(np.any(other != compiled))
+    assert seen_glint > 10  # posts' glint seen at some of the poses
+
+
+def test_reflected_current_with_a_wide_narrow_beam_and_one_ray() -> None:
+    for overrides in (
+        ("sensors.reflectance.n_rays=1",),
+        ("sensors.reflectance.n_rays=9", "sensors.reflectance.beam_half_angle_rad=0.6"),
+        ("sensors.reflectance.max_range_m=0.9",),
+    ):
+        sim = simulator("lab3", *overrides)
+        optics, space = sim.reflectance, sim.body.space
+        rng = np.random.default_rng(3)
+        for pose in random_poses(sim.maze, rng, 150):
+            z = rng.standard_normal(4)
+            x, y, beam = optics.sensor_origins(pose)
+            # numpy sums 8 or more rays pairwise, the kernel in turn: a last-digit difference
+            np.testing.assert_allclose(
+                np.array(optics.reflected_current(space, pose, z.tolist())),
+                optics.reference_current(space, x, y, beam, z),
+                rtol=1e-14,
+                atol=0.0,
+                err_msg=f"{overrides} {pose}",
+            )
+
+
+def test_digitise_is_the_numpy_timer() -> None:
+    sim = simulator("lab3")
+    optics = sim.reflectance
+    cfg = optics.cfg
+    rng = np.random.default_rng(11)
+    edge = [0.0, 1e-9, cfg.timeout_us, cfg.timeout_us - 1e-9, math.inf, 3.9, 4.0, 1999.0]
+    for i in range(500):
+        td = rng.uniform(0.0, 1.2 * cfg.timeout_us, 4) if i % 5 else rng.choice(edge, 4)
+        draws = np.random.default_rng(i)
+        z = draws.standard_normal(4)
+        phase = draws.uniform(0.0, cfg.resolution_us, 4)
+        compiled = optics._digitise(td.tolist(), np.random.default_rng(i))
+        np.testing.assert_array_equal(
+            np.array(compiled), optics.reference_digitise(td, z, phase), err_msg=f"{td}"
+        )
+
+
+@pytest.mark.parametrize("landmarks", ["type_a", "type_b"])
+def test_dipole_sum_is_the_numpy_sum_to_rounding(landmarks: str) -> None:
+    sim = simulator("lab3", f"landmarks={landmarks}")
+    dipoles = sim.magnetometer.dipoles
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        point = np.array([rng.uniform(0.0, 0.72), rng.uniform(0.0, 0.72), rng.uniform(0.005, 0.05)])
+        reference = dipole_field_uT(point[None, :], dipoles)[0]
+        compiled = _kernels.dipole_field_uT(dipoles.position_m, dipoles.moment_Am2, *point.tolist())
+        np.testing.assert_allclose(compiled, reference, rtol=1e-12, atol=1e-9)
+
+
+def test_magnetometer_reading_is_its_array_field_plus_noise_to_rounding() -> None:
+    sim = simulator("lab3", "sensors.magnetometer.noise_uT=0")
+    rng = np.random.default_rng(2)
+    for pose in random_poses(sim.maze, rng, 200):
+        read = sim.magnetometer.read(pose, np.random.default_rng(0))
+        lim = sim.magnetometer.cfg.range_uT
+        field = sim.magnetometer.field_uT(
+            np.array([[pose.x_m, pose.y_m]]), np.array([pose.theta_rad])
+        )
+        np.testing.assert_allclose(read, np.clip(field[0], -lim, lim), rtol=1e-12, atol=1e-9)
+
+
+def test_a_rays_trace_is_the_slab_trace() -> None:
+    sim = simulator("lab5")
+    boxes = rays.boxes_of(sim.body.space)
+    rng = np.random.default_rng(9)
+    wide = math.ceil((0.4 + rays.ORIGIN_SPREAD_M) / CELL_M)
+    for _ in range(300):
+        x0, y0 = rng.uniform(0.0, 0.9, 2)
+        n = 6
+        xs = x0 + rng.uniform(-0.05, 0.05, n)
+        ys = y0 + rng.uniform(-0.05, 0.05, n)
+        xs[0], ys[0] = x0, y0
+        angles = rng.uniform(-math.pi, math.pi, n)
+        angles[1] = 0.0  # along an axis: the slab's guard against 1 / 0
+        angles[2] = math.pi / 2
+        traced = boxes.trace(xs, ys, angles, 0.4)
+        for i in range(n):
+            dist, material, cos_inc = boxes.compiled.trace(
+                float(xs[i]), float(ys[i]), float(angles[i]), float(x0), float(y0), 0.4, wide
+            )
+            assert (dist, material, cos_inc) == (
+                float(traced.distance_m[i]),
+                int(traced.material[i]),
+                float(traced.cos_incidence[i]),
+            )
+
+
+def test_physics_steps_are_pymunks_steps() -> None:
+    """The compiled loop and pymunk's Python API drive two robots along the same path,
+    into a wall and along it: the same poses, speeds and collisions, exactly."""
+    cfg = compose_run(["maze=lab3"])
+    maze = load_maze(cfg.maze, Path("."), cfg.camera)
+    robots = []
+    for _ in range(2):
+        robot = RobotBody(build_space(maze), cfg.robot)
+        robot.place(Pose(*cell_centre_m(maze.start or (0, 0)), Heading.N.theta_rad))
+        robots.append(robot)
+    compiled, reference = robots
+    dt_s = 1.0 / cfg.backend.physics_rate_hz
+    rng = np.random.default_rng(4)
+    for _ in range(300):  # 15 s of random wheel speeds: it hits walls
+        left = rng.uniform(-0.1, 0.4, 10).tolist()
+        right = rng.uniform(-0.1, 0.4, 10).tolist()
+        assert compiled.drive(left, right, dt_s) == reference.drive_reference(left, right, dt_s)
+        assert compiled.pose() == reference.pose()
+        assert compiled.t_s == reference.t_s
+    assert compiled.collisions == reference.collisions
+    assert len(compiled.collisions) > 0
+
+
+def test_bad_kernel_input_is_a_clear_error() -> None:
+    sim = simulator("lab3")
+    params = list(sim.reflectance.optics_params())
+    with pytest.raises(ValueError, match="optics"):
+        _kernels.Optics(params[:-1])
+    with pytest.raises(ValueError, match="optics"):
+        _kernels.Optics([1000.0, *params[1:]])
+    ones = np.ones(3)
+    with pytest.raises(ValueError, match="hi_y must be 3 float64"):
+        _kernels.Boxes(ones, ones, ones, np.ones(2), np.ones(3, np.int64), CELL_M)
+    with pytest.raises(ValueError, match="material must be 3 int64"):
+        _kernels.Boxes(ones, ones, ones, ones, ones, CELL_M)
+    with pytest.raises(ValueError, match="cell_m"):
+        _kernels.Boxes(ones, ones, ones, ones, np.ones(3, np.int64), 0.0)
+    with pytest.raises(ValueError, match="N x 3"):
+        _kernels.dipole_field_uT(np.ones(4), np.ones(4), 0.0, 0.0, 0.0)
+    with pytest.raises(TypeError, match="digitise"):
+        _kernels.digitise(1.0, 2.0)
+
+
+def test_on_and_off_mode_reads_through_the_kernels() -> None:
+    sim = simulator("lab3", "sensors.reflectance.mode=on_and_off", "lighting=sunlight")
+    frames = [sim.step_control(MotorCommand(90, 90, 1, 1)) for _ in range(5)]
+    assert all(f.td_off_us is not None for f in frames)
+    assert all(0 <= td <= 2000 for f in frames for td in (*f.td_us, *(f.td_off_us or ())))
