@@ -22,6 +22,7 @@ from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import MotorCommand
 from mazebot_lab.sim import _kernels, rays
 from mazebot_lab.sim.body import RobotBody
+from mazebot_lab.sim.encoders import EncoderState
 from mazebot_lab.sim.magnetometer import dipole_field_uT
 from mazebot_lab.sim.simulator import Simulator
 from mazebot_lab.sim.world import build_space
@@ -204,3 +205,36 @@ def test_on_and_off_mode_reads_through_the_kernels() -> None:
     frames = [sim.step_control(MotorCommand(90, 90, 1, 1)) for _ in range(5)]
     assert all(f.td_off_us is not None for f in frames)
     assert all(0 <= td <= 2000 for f in frames for td in (*f.td_us, *(f.td_off_us or ())))
+
+
+@pytest.mark.parametrize("poll_rate_hz", [200, 1000, 20000])
+def test_encoder_polling_is_the_numpy_polling(poll_rate_hz: int) -> None:
+    sim = simulator("lab3", f"sensors.encoders.poll_rate_hz={poll_rate_hz}")
+    rng = np.random.default_rng(poll_rate_hz)
+    counted = 0
+    for i in range(600):
+        steps = int(rng.integers(1, sim.substeps + 1))
+        sim._step_index = int(rng.integers(steps, 10_000))
+        t0_s = (sim._step_index - steps) * sim.dt_s
+        # forward, backward, stalled, or turning back within the period
+        kind = i % 4
+        base = rng.uniform(-0.5, 0.5, 2)
+        rims = [
+            (np.full(steps, b) if kind < 2 else b * np.cos(np.linspace(0, 3, steps))).tolist()
+            if kind != 2
+            else [0.0] * steps
+            for b in base
+        ]
+        travel = tuple(float(v) for v in rng.uniform(-2.0, 2.0, 2))
+        state = tuple(
+            EncoderState(int(rng.integers(0, 2)), int(rng.integers(0, 500))) for _ in "lr"
+        )
+        resume = t0_s + float(rng.uniform(-0.01, 0.003))
+        results = []
+        for method in (sim._poll_encoders, sim._poll_encoders_reference):
+            sim._travel_m, sim._encoders, sim._polls_resume_s = travel, state, resume
+            method(t0_s, rims[0], rims[1])
+            results.append((sim._travel_m, sim._encoders))
+        assert results[0] == results[1], (i, rims, travel, state)
+        counted += sum(s.count for s in results[0][1]) - sum(s.count for s in state)
+    assert counted > 100  # pulses were counted, not only the quiet periods' shortcut

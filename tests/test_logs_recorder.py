@@ -475,14 +475,20 @@ def test_sigterm_and_sigint_close_the_log_and_restore_the_handlers(
 def test_a_signal_inside_a_write_waits_for_the_record_to_be_whole(tmp_path: Path) -> None:
     path = tmp_path / "deferred.mcap"
     rec = Recorder(path, META)
-    real_add = rec._writer.add_message
+    channel = rec._register(EVENTS)
 
-    def add_message_interrupted(*args: Any, **kwargs: Any) -> None:
-        rec._on_signal(signal.SIGTERM)  # as if SIGTERM arrived inside the writer
-        assert not rec.closed
-        real_add(*args, **kwargs)
+    class Interrupted:
+        """The channel, as if SIGTERM arrived inside its writer."""
 
-    rec._writer.add_message = add_message_interrupted  # type: ignore[method-assign]
+        def log(self, *args: Any, **kwargs: Any) -> None:
+            rec._on_signal(signal.SIGTERM)
+            assert not rec.closed
+            channel.log(*args, **kwargs)
+
+        def close(self) -> None:
+            channel.close()
+
+    rec._channels[EVENTS] = Interrupted()  # type: ignore[assignment]
     with pytest.raises(SystemExit):
         rec.write_event(5, "interrupted")
     assert rec.closed

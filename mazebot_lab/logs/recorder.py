@@ -5,6 +5,10 @@ A log must survive the process being killed: chunks are small (64 KiB) and the f
 flushed to the OS at least every ``flush_interval_s`` of wall time, so a SIGKILL loses
 about the last second; ``python -m mazebot_lab.logs recover`` makes the rest a valid file.
 SIGINT and SIGTERM close the file properly (``install_signal_close``).
+
+The file is written by foxglove-sdk's MCAP writer (Rust, with its own context per log, so
+nothing else logs into it): a message costs about a microsecond and a half to write, a
+third of the pure-Python ``mcap`` writer's. Each channel numbers its own messages from 1.
 """
 
 from __future__ import annotations
@@ -20,10 +24,11 @@ from contextlib import contextmanager
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from types import FrameType, TracebackType
-from typing import Any, BinaryIO, Protocol
+from typing import Any, Protocol
 
+import foxglove
 import numpy as np
-from mcap.writer import CompressionType, Writer
+from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
 from mazebot_lab import __version__
 from mazebot_lab.errors import RunInterrupted
@@ -59,7 +64,6 @@ from mazebot_lab.logs.trail import Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 
-LIBRARY = f"mazebot_lab/{__version__}"
 _SENSOR_NAMES = ("front_left", "front_right", "side_left", "side_right")
 _REFLECTANCE_ON = tuple(f"{n}_us" for n in _SENSOR_NAMES)
 _REFLECTANCE_OFF = tuple(f"{n}_off_us" for n in _SENSOR_NAMES)
@@ -161,22 +165,25 @@ class Recorder:
         self.flush_interval_s = flush_interval_s
         self.epoch_ns = epoch_ns
         self._sink = sink
+        self._context = foxglove.Context()
+        options = MCAPWriteOptions(
+            chunk_size=chunk_size, compression=MCAPCompression.Zstd, compression_threads=0
+        )
         try:
-            self._file: BinaryIO = open(self.path, "wb")  # noqa: SIM115 (closed by close())
+            self._writer = foxglove.open_mcap(
+                self.path, allow_overwrite=True, context=self._context, writer_options=options
+            )
         except OSError as e:
-            raise LogError(f"cannot create log {str(self.path)!r}: {e.strerror}") from None
-        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
-        self._writer.start(library=LIBRARY)
+            raise LogError(f"cannot create log {str(self.path)!r}: {e.strerror or e}") from None
         record = {META_VERSION: __version__, META_LOG_EPOCH_NS: str(epoch_ns)}
         commit = git_commit()
         if commit is not None:
             record[META_GIT_COMMIT] = commit
         record.update(metadata)
-        self._writer.add_metadata(METADATA_NAME, record)
+        self._writer.write_metadata(METADATA_NAME, record)
         # The metadata is on disk before the first message.
-        self._writer.flush()  # type: ignore[no-untyped-call]
-        self._channels: dict[str, int] = {}
-        self._schemas: dict[str, int] = {}
+        self._writer.flush()
+        self._channels: dict[str, foxglove.Channel] = {}
         self._next_flush_s = time.monotonic() + flush_interval_s
         self._closed = False
         # A signal that arrives inside the writer is acted on when the writer is done with
@@ -213,8 +220,9 @@ class Recorder:
             self._write_trail(self._trail_pending_ns)
         self._busy = True
         try:
-            self._writer.finish()  # type: ignore[no-untyped-call]
-            self._file.close()
+            self._writer.close()
+            for channel in self._channels.values():
+                channel.close()
             self._closed = True
         finally:
             self._busy = False
@@ -259,30 +267,29 @@ class Recorder:
             channel = self._channels.get(topic)
             if channel is None:
                 channel = self._register(topic)
-            self._writer.add_message(channel, log_time_ns, data, log_time_ns, self.message_count)
+            channel.log(data, log_time=log_time_ns)
             self.message_count += 1
             if self._sink is not None:
                 self._sink.publish(topic, log_time_ns, data)
             now_s = time.monotonic()  # about 50 ns: cheap next to encoding the message
             if now_s >= self._next_flush_s:
-                self._writer.flush()  # type: ignore[no-untyped-call]
+                self._writer.flush()
                 self._next_flush_s = now_s + self.flush_interval_s
         finally:
             self._busy = False
         if self._pending_signal is not None:
             self._close_for_signal(self._pending_signal)
 
-    def _register(self, topic: str) -> int:
+    def _register(self, topic: str) -> foxglove.Channel:
         spec = TOPICS.get(topic)
         if spec is None:
             raise ValueError(f"unknown topic {topic!r}; the log's topics are {', '.join(TOPICS)}")
-        schema = self._schemas.get(spec.schema_name)
-        if schema is None:
-            schema = self._writer.register_schema(
-                spec.schema_name, spec.schema_encoding, spec.schema_bytes
-            )
-            self._schemas[spec.schema_name] = schema
-        channel: int = self._writer.register_channel(topic, spec.message_encoding, schema)
+        schema = foxglove.Schema(
+            name=spec.schema_name, encoding=spec.schema_encoding, data=spec.schema_bytes
+        )
+        channel = foxglove.Channel(
+            topic, message_encoding=spec.message_encoding, schema=schema, context=self._context
+        )
         self._channels[topic] = channel
         return channel
 

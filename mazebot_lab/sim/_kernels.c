@@ -10,6 +10,7 @@
  *   dipole_field_uT   Magnetometer.read's sum over the dipoles near the sensor
  *   drive             RobotBody.drive's physics steps, through Chipmunk's own functions
  *                     (pymunk's, by address), so no Python runs between two steps
+ *   poll_encoder      Simulator's encoder polling over one control period, one wheel
  *
  * No randomness here: the caller draws every random number, in its fixed order.
  */
@@ -653,6 +654,111 @@ done:
     return result;
 }
 
+
+/* ---------------------------------------------------------------- the wheel encoders */
+
+/* np.interp at x over strictly increasing xp (n points): the end values outside, an exact
+ * point's own value, else the slope from the point below. */
+static double interp(double x, const double *xp, const double *fp, Py_ssize_t n) {
+    if (x > xp[n - 1]) return fp[n - 1];
+    if (x < xp[0]) return fp[0];
+    Py_ssize_t lo = 0, hi = n - 1; /* the last j with xp[j] <= x */
+    while (hi - lo > 1) {
+        Py_ssize_t mid = (lo + hi) / 2;
+        if (xp[mid] <= x) lo = mid;
+        else hi = mid;
+    }
+    Py_ssize_t j = xp[hi] <= x ? hi : lo;
+    if (j == n - 1 || xp[j] == x) return fp[j];
+    double slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]);
+    return slope * (x - xp[j]) + fp[j];
+}
+
+static inline int disc_pin(double travel_m, double per_m) {
+    return (int)((int64_t)floor(travel_m * per_m) & 1);
+}
+
+#define MAX_SUBSTEPS 4096
+
+/* poll_encoder(rim, dt_s, start_m, per_m, pin, count, t0_s, t1_s, poll_rate_hz, resume_s)
+ * -> (travel_m, pin, count): Simulator._poll_encoders for one wheel. rim: the rim's speed
+ * over each physics step of the period (float64 buffer, m/s); start_m its travel before
+ * (disc phase included); the main loop polls every 1 / poll_rate_hz from resume_s, and a
+ * pin change since the last poll counts one pulse. */
+static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 10) {
+        PyErr_SetString(PyExc_TypeError,
+                        "poll_encoder(rim, dt_s, start_m, per_m, pin, count, t0_s, t1_s, "
+                        "poll_rate_hz, resume_s)");
+        return NULL;
+    }
+    int failed = 0;
+    double dt = arg(args, 1, &failed), start = arg(args, 2, &failed);
+    double per_m = arg(args, 3, &failed);
+    long pin = PyLong_AsLong(args[4]);
+    if (pin == -1 && PyErr_Occurred()) failed = 1;
+    long long count = PyLong_AsLongLong(args[5]);
+    if (count == -1 && PyErr_Occurred()) failed = 1;
+    double t0 = arg(args, 6, &failed), t1 = arg(args, 7, &failed);
+    double rate = arg(args, 8, &failed), resume = arg(args, 9, &failed);
+    if (failed) return NULL;
+    Py_buffer rim;
+    if (PyObject_GetBuffer(args[0], &rim, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
+    Py_ssize_t n = rim.len / 8;
+    if (rim.itemsize != 8 || !rim.format || strcmp(rim.format, "d") || n < 1 ||
+        n > MAX_SUBSTEPS) {
+        PyBuffer_Release(&rim);
+        PyErr_SetString(PyExc_ValueError, "rim must be 1 to 4096 float64 speeds");
+        return NULL;
+    }
+    const double *v = rim.buf;
+    double total = 0.0, lowest = v[0], highest = v[0];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        total += v[i];
+        lowest = dmin(lowest, v[i]);
+        highest = dmax(highest, v[i]);
+    }
+    double end = start + total * dt, low, high;
+    if (lowest >= 0.0 || highest <= 0.0) { /* one way */
+        low = dmin(start, end);
+        high = dmax(start, end);
+    } else {
+        double reach = 0.0;
+        for (Py_ssize_t i = 0; i < n; i++) reach += fabs(v[i]);
+        reach *= dt;
+        low = start - reach;
+        high = start + reach;
+    }
+    double segment = floor(low * per_m);
+    if (segment == floor(high * per_m) && disc_pin(low, per_m) == pin) {
+        /* No segment edge passed, and the last poll saw the pin as it is: nothing to count. */
+        PyBuffer_Release(&rim);
+        return Py_BuildValue("(dlL)", end, pin, count);
+    }
+    double path[MAX_SUBSTEPS + 1], offsets[MAX_SUBSTEPS + 1];
+    double sum = 0.0;
+    path[0] = 0.0 * dt + start;
+    offsets[0] = 0.0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        sum += v[i];
+        path[i + 1] = sum * dt + start;
+        offsets[i + 1] = (double)(i + 1) * dt;
+    }
+    PyBuffer_Release(&rim);
+    /* encoders.poll_times_s: every 1 / rate from resume, in (t0, t1] */
+    long long first = (long long)floor((t0 - resume) * rate + 1e-9) + 1;
+    if (first < 0) first = 0;
+    long long last = (long long)floor((t1 - resume) * rate + 1e-9);
+    for (long long k = first; k <= last; k++) {
+        double at = resume + (double)k / rate - t0;
+        int seen = disc_pin(interp(at, offsets, path, n + 1), per_m);
+        if (seen != pin) count++;
+        pin = seen;
+    }
+    return Py_BuildValue("(dlL)", path[n], pin, count);
+}
+
 /* ---------------------------------------------------------------- the module */
 
 static PyMethodDef module_methods[] = {
@@ -663,6 +769,9 @@ static PyMethodDef module_methods[] = {
     {"drive", (PyCFunction)(void (*)(void))drive, METH_FASTCALL,
      "drive(functions, space, body, control, left, right, dt_s, half_track_m, clock) -> "
      "(ground_left, ground_right)"},
+    {"poll_encoder", (PyCFunction)(void (*)(void))poll_encoder, METH_FASTCALL,
+     "poll_encoder(rim, dt_s, start_m, per_m, pin, count, t0_s, t1_s, poll_rate_hz, resume_s) "
+     "-> (travel_m, pin, count)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -75,3 +75,15 @@ def drive(
     half_track_m: float,
     clock: _Floats,
 ) -> tuple[list[float], list[float]]: ...
+def poll_encoder(
+    rim: _Floats,
+    dt_s: float,
+    start_m: float,
+    per_m: float,
+    pin: int,
+    count: int,
+    t0_s: float,
+    t1_s: float,
+    poll_rate_hz: float,
+    resume_s: float,
+) -> tuple[float, int, int]: ...

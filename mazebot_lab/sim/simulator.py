@@ -20,6 +20,7 @@ from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Cell, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import NO_LIMIT, MotorCommand, SensorFrame
+from mazebot_lab.sim import _kernels
 from mazebot_lab.sim.body import Collision, RobotBody
 from mazebot_lab.sim.camera import CameraReading, observe
 from mazebot_lab.sim.encoders import (
@@ -179,7 +180,29 @@ class Simulator:
         self._poll_encoders(t0_s, left_mps, right_mps)
 
     def _poll_encoders(self, t0_s: float, rim_left: list[float], rim_right: list[float]) -> None:
-        """Poll both encoders over the period just run (rim speeds per substep, m/s)."""
+        """Poll both encoders over the period just run (rim speeds per substep, m/s), in C
+        (``_kernels.poll_encoder``, one call a wheel; ``_poll_encoders_reference`` is the
+        same in Python and numpy)."""
+        dt_s, per_m, t1_s = self.dt_s, self.segments_per_m, self.t_s
+        rate_hz = self.cfg.sensors.encoders.poll_rate_hz
+        resume_s = self._polls_resume_s
+        (left_m, right_m), (left, right) = self._travel_m, self._encoders
+        left_m, pin_l, count_l = _kernels.poll_encoder(
+            np.array(rim_left), dt_s, left_m, per_m, left.pin, left.count,
+            t0_s, t1_s, rate_hz, resume_s,
+        )  # fmt: skip
+        right_m, pin_r, count_r = _kernels.poll_encoder(
+            np.array(rim_right), dt_s, right_m, per_m, right.pin, right.count,
+            t0_s, t1_s, rate_hz, resume_s,
+        )  # fmt: skip
+        self._travel_m = (left_m, right_m)
+        self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
+
+    def _poll_encoders_reference(
+        self, t0_s: float, rim_left: list[float], rim_right: list[float]
+    ) -> None:
+        """``_poll_encoders`` written in Python and numpy (the reference it is tested
+        against)."""
         dt_s = self.dt_s
         per_m = self.segments_per_m
         travel_m = list(self._travel_m)
