@@ -7,7 +7,7 @@
  *   Boxes.current     sim/reference.py reflected_current: the beams' rays and the posts'
  *                     glint against the maze's boxes (sim/rays.py's slab trace)
  *   digitise          ReflectanceArray's noise, 4 us timer and timeout
- *   dipole_field_uT   Magnetometer.read's sum over the dipoles near the sensor
+ *   magnetometer_reading  Magnetometer.read: the dipoles near the sensor, Earth, axes, noise
  *   drive             RobotBody.drive's physics steps, through Chipmunk's own functions
  *                     (pymunk's, by address), so no Python runs between two steps
  *   poll_encoder      Simulator's encoder polling over one control period, one wheel
@@ -488,34 +488,11 @@ static PyObject *digitise(PyObject *module, PyObject *const *args, Py_ssize_t na
 
 /* ---------------------------------------------------------------- the magnetometer */
 
-/* dipole_field_uT(positions, moments, x, y, z) -> (bx, by, bz): the dipoles' summed field
- * at (x, y, z) in uT, mu0 / (4 pi) (3 (m . r) r / r^5 - m / r^3); positions and moments
- * float64 buffers of N x 3. */
-static PyObject *dipole_field_uT(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
-    (void)module;
-    if (nargs != 5) {
-        PyErr_SetString(PyExc_TypeError, "dipole_field_uT(positions, moments, x, y, z)");
-        return NULL;
-    }
-    int failed = 0;
-    double p[3] = {arg(args, 2, &failed), arg(args, 3, &failed), arg(args, 4, &failed)};
-    if (failed) return NULL;
-    Py_buffer pos, mom;
-    if (PyObject_GetBuffer(args[0], &pos, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
-    if (PyObject_GetBuffer(args[1], &mom, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
-        PyBuffer_Release(&pos);
-        return NULL;
-    }
-    PyObject *result = NULL;
-    if (pos.itemsize != 8 || mom.itemsize != 8 || !pos.format || !mom.format ||
-        strcmp(pos.format, "d") || strcmp(mom.format, "d") || pos.len != mom.len ||
-        pos.len % 24) {
-        PyErr_SetString(PyExc_ValueError, "positions and moments must be float64 N x 3");
-        goto done;
-    }
-    const double *r0 = pos.buf, *m = mom.buf;
-    Py_ssize_t n = pos.len / 24;
-    /* (3 m.r / r^5) summed against r, and 1 / r^3 against m, as numpy's two products */
+/* The dipoles' summed field at p in uT, mu0 / (4 pi) (3 (m . r) r / r^5 - m / r^3); pos and
+ * mom n x 3. Summed as (3 m.r / r^5) against r and 1 / r^3 against m, numpy's two
+ * products. */
+static void dipole_sum(const double *r0, const double *m, Py_ssize_t n, const double p[3],
+                       double out[3]) {
     double a[3] = {0.0, 0.0, 0.0}, b[3] = {0.0, 0.0, 0.0};
     for (Py_ssize_t j = 0; j < n; j++) {
         double r[3] = {p[0] - r0[3 * j], p[1] - r0[3 * j + 1], p[2] - r0[3 * j + 2]};
@@ -529,12 +506,99 @@ static PyObject *dipole_field_uT(PyObject *module, PyObject *const *args, Py_ssi
         }
     }
     const double scale = 1.0e-7 * 1.0e6; /* mu0 / 4 pi in T m / A, T to uT */
-    result = Py_BuildValue("(ddd)", scale * (a[0] - b[0]), scale * (a[1] - b[1]),
-                           scale * (a[2] - b[2]));
-done:
+    for (int k = 0; k < 3; k++) out[k] = scale * (a[k] - b[k]);
+}
+
+/* The positions and moments of N dipoles, float64 buffers of N x 3; 0 or -1 (error set). */
+static int get_dipoles(PyObject *positions, PyObject *moments, Py_buffer *pos, Py_buffer *mom) {
+    if (PyObject_GetBuffer(positions, pos, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
+    if (PyObject_GetBuffer(moments, mom, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyBuffer_Release(pos);
+        return -1;
+    }
+    if (pos->itemsize != 8 || mom->itemsize != 8 || !pos->format || !mom->format ||
+        strcmp(pos->format, "d") || strcmp(mom->format, "d") || pos->len != mom->len ||
+        pos->len % 24) {
+        PyBuffer_Release(pos);
+        PyBuffer_Release(mom);
+        PyErr_SetString(PyExc_ValueError, "positions and moments must be float64 N x 3");
+        return -1;
+    }
+    return 0;
+}
+
+/* dipole_field_uT(positions, moments, x, y, z) -> (bx, by, bz): the dipoles' summed field
+ * at (x, y, z), uT. */
+static PyObject *dipole_field_uT(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "dipole_field_uT(positions, moments, x, y, z)");
+        return NULL;
+    }
+    int failed = 0;
+    double p[3] = {arg(args, 2, &failed), arg(args, 3, &failed), arg(args, 4, &failed)};
+    if (failed) return NULL;
+    Py_buffer pos, mom;
+    if (get_dipoles(args[0], args[1], &pos, &mom) < 0) return NULL;
+    double field[3];
+    dipole_sum(pos.buf, mom.buf, pos.len / 24, p, field);
     PyBuffer_Release(&pos);
     PyBuffer_Release(&mom);
-    return result;
+    return Py_BuildValue("(ddd)", field[0], field[1], field[2]);
+}
+
+/* magnetometer_reading(positions, moments, x, y, cos_t, sin_t, constants, z0, z1, z2) ->
+ * (x_uT, y_uT, z_uT): Magnetometer.read at the sensor's point (x, y) for a robot heading
+ * of cos_t, sin_t: Earth's field plus the dipoles', turned into the robot's frame and the
+ * sensor's axes, plus the offset and noise_uT * z, clipped to +-range. constants: height,
+ * the earth field (3), the axes' rows (9), the offset (3), noise_uT, range_uT. */
+static PyObject *magnetometer_reading(PyObject *module, PyObject *const *args,
+                                      Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 10) {
+        PyErr_SetString(PyExc_TypeError,
+                        "magnetometer_reading(positions, moments, x, y, cos_t, sin_t, "
+                        "constants, z0, z1, z2)");
+        return NULL;
+    }
+    int failed = 0;
+    double x = arg(args, 2, &failed), y = arg(args, 3, &failed);
+    double c = arg(args, 4, &failed), s = arg(args, 5, &failed);
+    double z[3] = {arg(args, 7, &failed), arg(args, 8, &failed), arg(args, 9, &failed)};
+    if (failed) return NULL;
+    PyObject *fast = PySequence_Fast(args[6], "constants must be a sequence of numbers");
+    if (!fast) return NULL;
+    if (PySequence_Fast_GET_SIZE(fast) != 18) {
+        Py_DECREF(fast);
+        PyErr_SetString(PyExc_ValueError, "constants must be 18 numbers");
+        return NULL;
+    }
+    double k[18];
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    for (int i = 0; i < 18; i++) k[i] = arg(items, i, &failed);
+    Py_DECREF(fast);
+    if (failed) return NULL;
+    const double *earth = k + 1, *axes = k + 4, *offset = k + 13;
+    double noise = k[16], lim = k[17];
+    double b[3] = {earth[0], earth[1], earth[2]};
+    Py_buffer pos, mom;
+    if (get_dipoles(args[0], args[1], &pos, &mom) < 0) return NULL;
+    if (pos.len) {
+        double p[3] = {x, y, k[0]}, field[3];
+        dipole_sum(pos.buf, mom.buf, pos.len / 24, p, field);
+        for (int i = 0; i < 3; i++) b[i] = b[i] + field[i];
+    }
+    PyBuffer_Release(&pos);
+    PyBuffer_Release(&mom);
+    double robot[3] = {b[0] * c + b[1] * s, -b[0] * s + b[1] * c, b[2]};
+    double out[3];
+    for (int i = 0; i < 3; i++) {
+        double v = 0.0;
+        for (int j = 0; j < 3; j++) v += axes[3 * i + j] * robot[j];
+        v = v + offset[i] + noise * z[i];
+        out[i] = dmin(dmax(v, -lim), lim);
+    }
+    return Py_BuildValue("(ddd)", out[0], out[1], out[2]);
 }
 
 /* ---------------------------------------------------------------- the physics steps */
@@ -766,6 +830,9 @@ static PyMethodDef module_methods[] = {
      "digitise(4 td_us, 4 z, 4 phase_us, timeout_us, read_noise_us, resolution_us) -> 4 td_us"},
     {"dipole_field_uT", (PyCFunction)(void (*)(void))dipole_field_uT, METH_FASTCALL,
      "dipole_field_uT(positions, moments, x, y, z) -> (bx, by, bz), uT"},
+    {"magnetometer_reading", (PyCFunction)(void (*)(void))magnetometer_reading, METH_FASTCALL,
+     "magnetometer_reading(positions, moments, x, y, cos_t, sin_t, constants, z0, z1, z2) -> "
+     "(x_uT, y_uT, z_uT)"},
     {"drive", (PyCFunction)(void (*)(void))drive, METH_FASTCALL,
      "drive(functions, space, body, control, left, right, dt_s, half_track_m, clock) -> "
      "(ground_left, ground_right)"},

@@ -87,3 +87,15 @@ def poll_encoder(
     poll_rate_hz: float,
     resume_s: float,
 ) -> tuple[float, int, int]: ...
+def magnetometer_reading(
+    positions: _Floats,
+    moments: _Floats,
+    x: float,
+    y: float,
+    cos_t: float,
+    sin_t: float,
+    constants: Sequence[float],
+    z0: float,
+    z1: float,
+    z2: float,
+) -> tuple[float, float, float]: ...

@@ -22,12 +22,11 @@ class CameraReading:
 
 def observe(truth: Pose, t_s: float, cfg: CameraConfig, rng: np.random.Generator) -> CameraReading:
     """What the camera reports for the robot at ``truth`` (theta wrapped to [-pi, pi])."""
-    dx_m, dy_m, dtheta_rad = rng.normal(
-        0.0, (cfg.position_noise_m, cfg.position_noise_m, cfg.heading_noise_rad)
-    )
+    # rng.normal(0, sigmas) draws these very numbers (0 + sigma z), at a ninth of the cost
+    z_x, z_y, z_theta = rng.standard_normal(3).tolist()
     pose = Pose(
-        truth.x_m + float(dx_m),
-        truth.y_m + float(dy_m),
-        math.remainder(truth.theta_rad + float(dtheta_rad), math.tau),
+        truth.x_m + cfg.position_noise_m * z_x,
+        truth.y_m + cfg.position_noise_m * z_y,
+        math.remainder(truth.theta_rad + cfg.heading_noise_rad * z_theta, math.tau),
     )
     return CameraReading(t_s, pose, nearest_cell(pose.x_m, pose.y_m))

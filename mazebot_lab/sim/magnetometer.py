@@ -87,9 +87,15 @@ class Magnetometer:
         self.dipoles = maze_dipoles(maze, landmarks, rng)
         self.earth_uT = np.asarray(landmarks.earth_field_uT, dtype=float)
         self.axes = axes_matrix(robot.magnetometer_axes)
-        self._earth = tuple(float(v) for v in self.earth_uT)
-        self._axes_rows = [tuple(float(v) for v in row) for row in self.axes]
-        self._offset = [float(v) for v in self.offset_uT]
+        # _kernels.magnetometer_reading's constants, in its order
+        self._constants = (
+            float(robot.magnetometer_height_m),
+            *self.earth_uT.tolist(),
+            *self.axes.ravel().tolist(),
+            *self.offset_uT.tolist(),
+            float(cfg.noise_uT),
+            float(cfg.range_uT),
+        )
         self.mount_xy_m = (robot.magnetometer_x_m, robot.magnetometer_y_m)
         self.height_m = robot.magnetometer_height_m
         cells = np.floor(self.dipoles.position_m[:, :2] / CELL_M).astype(np.int64)
@@ -143,26 +149,16 @@ class Magnetometer:
         return sensor_uT
 
     def read(self, pose: Pose, rng: np.random.Generator) -> tuple[float, float, float]:
-        """One reading (x_uT, y_uT, z_uT) in the sensor's axes: field + noise, clipped."""
+        """One reading (x_uT, y_uT, z_uT) in the sensor's axes: field + noise, clipped.
+
+        In C (``_kernels.magnetometer_reading``) in ``field_uT``'s order of operations
+        (the reference): the same numbers to within rounding (the dipoles' sum is added in
+        another order than numpy's products)."""
         mx, my = self.mount_xy_m
         c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
         sx, sy = pose.x_m + mx * c - my * s, pose.y_m + mx * s + my * c
         near = self._near(math.floor(sx / CELL_M), math.floor(sy / CELL_M))
-        bx, by, bz = self._earth
-        if len(near):
-            fx, fy, fz = _kernels.dipole_field_uT(
-                near.position_m, near.moment_Am2, sx, sy, self.height_m
-            )
-            bx, by, bz = bx + fx, by + fy, bz + fz
-        # The dipoles' sum in C (_kernels.c), the rest in plain floats, in numpy's order of
-        # operations (``field_uT``, the reference): the same numbers to within rounding,
-        # without a dozen array calls on three values. The axes are a signed permutation,
-        # so the matrix product is exact either way.
-        robot_uT = (bx * c + by * s, -bx * s + by * c, bz)
-        noise = self.cfg.noise_uT * rng.standard_normal(3)
-        lim = self.cfg.range_uT
-        x, y, z = (
-            min(max(sum(a * r for a, r in zip(row, robot_uT, strict=True)) + off + n, -lim), lim)
-            for row, off, n in zip(self._axes_rows, self._offset, noise.tolist(), strict=True)
+        z0, z1, z2 = rng.standard_normal(3).tolist()
+        return _kernels.magnetometer_reading(
+            near.position_m, near.moment_Am2, sx, sy, c, s, self._constants, z0, z1, z2
         )
-        return (x, y, z)
