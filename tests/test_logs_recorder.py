@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from conftest import closed_mazes
 from hypothesis import given, settings
+from hypothesis import strategies as st
 from mcap.records import Channel, Schema
 from mcap_protobuf.decoder import DecoderFactory
 
@@ -504,3 +505,82 @@ def test_the_last_poses_are_drawn_when_the_log_closes(tmp_path: Path) -> None:
     trail = load_log(path, [SCENE_TRAIL])[SCENE_TRAIL]
     assert trail.index.tolist() == [1.0, 1.45]
     assert trail["points"].tolist() == [21, 30]
+
+
+def _messages(path: Path) -> dict[str, list[bytes]]:
+    from mcap.reader import make_reader
+
+    found: dict[str, list[bytes]] = {}
+    with open(path, "rb") as f:
+        for _schema, channel, message in make_reader(f).iter_messages():
+            found.setdefault(channel.topic, []).append(message.data)
+    return found
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    td=st.lists(st.integers(0, 2000), min_size=4, max_size=4),
+    off=st.none() | st.lists(st.integers(0, 2000), min_size=4, max_size=4),
+    mag=st.lists(
+        st.floats(allow_nan=True, allow_infinity=True) | st.integers(-800, 800),
+        min_size=3,
+        max_size=3,
+    ),
+    pose=st.lists(st.floats(-1e6, 1e6), min_size=3, max_size=3),  # /tf needs a finite one
+    decision=st.none() | st.text(max_size=12),
+    t_ns=st.integers(0, 10**13),
+)
+def test_the_per_tick_messages_are_the_json_encoders_bytes(
+    td: list[int],
+    off: list[int] | None,
+    mag: list[float],
+    pose: list[float],
+    decision: str | None,
+    t_ns: int,
+) -> None:
+    """The sensor, control-state and pose messages are written without json; byte for byte
+    they are what json.dumps (compact) gives for the same values, of any type."""
+    frame = SensorFrame(
+        t_s=t_ns / 1e9,
+        td_us=(td[0], td[1], td[2], np.int64(td[3])),  # type: ignore[arg-type]
+        mag_uT=(mag[0], mag[1], mag[2]),
+        enc_left=3,
+        enc_right=np.int32(4),  # type: ignore[arg-type]
+        td_off_us=None if off is None else (off[0], off[1], off[2], off[3]),
+    )
+    cmd = MotorCommand(90, 80, 1, 0, stop_sum_at=12)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "run.mcap"
+        with Recorder(path, META) as rec:
+            rec.write_frame(t_ns, frame, (1, 2))
+            rec.write_control_state(t_ns, "forward", 2, -1, decision, cmd)
+            rec.write_pose(t_ns, Pose(pose[0], pose[1], pose[2]), (3, 4))
+        got = _messages(path)
+
+    def dumps(payload: dict[str, Any]) -> bytes:
+        return json.dumps(payload, separators=(",", ":"), default=lambda v: v.tolist()).encode()
+
+    t_s = t_ns / 1e9
+    names = ("front_left", "front_right", "side_left", "side_right")
+    reflectance: dict[str, Any] = {
+        "t_s": t_s,
+        **{f"{n}_us": v for n, v in zip(names, td, strict=True)},
+    }
+    if off is not None:
+        reflectance.update({f"{n}_off_us": v for n, v in zip(names, off, strict=True)})
+    assert got[REFLECTANCE] == [dumps(reflectance)]
+    assert got[MAGNETOMETER] == [
+        dumps({"t_s": t_s, "x_uT": mag[0], "y_uT": mag[1], "z_uT": mag[2]})
+    ]
+    assert got[ENCODERS] == [
+        dumps({"t_s": t_s, "left": 1, "right": 2, "left_total": 3, "right_total": 4})
+    ]
+    state = {
+        "t_s": t_s, "operation": "forward", "action_index": 2, "action_code": -1,
+        "decision": decision, "duty_left": 90, "duty_right": 80, "dir_left": 1, "dir_right": 0,
+        "stop_left_at": cmd.stop_left_at, "stop_right_at": cmd.stop_right_at, "stop_sum_at": 12,
+    }  # fmt: skip
+    assert got[CONTROL_STATE] == [dumps(state)]
+    assert got[TRUTH_POSE] == [
+        dumps({"t_s": t_s, "x_m": pose[0], "y_m": pose[1], "theta_rad": pose[2], "cell": [3, 4]})
+    ]

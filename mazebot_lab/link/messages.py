@@ -114,9 +114,25 @@ M = TypeVar("M", bound=Message)
 
 
 def to_payload(message: Message | WireMessage) -> dict[str, Any]:
-    """The message's fields as JSON values (tuples as lists): the log's /link payload."""
-    fields = dataclasses.asdict(message)
-    return {k: list(v) if isinstance(v, tuple) else v for k, v in fields.items()}
+    """The message's fields as JSON values (tuples as lists): the log's /link payload.
+
+    Every field is a number, a string or a flat tuple of numbers, so this is
+    ``dataclasses.asdict`` without its deep copy (a tenth of its cost)."""
+    payload: dict[str, Any] = {}
+    for name in _field_names(type(message)):
+        value = getattr(message, name)
+        payload[name] = list(value) if isinstance(value, tuple) else value
+    return payload
+
+
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
+
+
+def _field_names(cls: type) -> tuple[str, ...]:
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
+    return names
 
 
 def from_payload(cls: type[M], fields: Mapping[str, Any]) -> M:

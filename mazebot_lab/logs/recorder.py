@@ -64,9 +64,6 @@ from mazebot_lab.logs.trail import Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 
-_SENSOR_NAMES = ("front_left", "front_right", "side_left", "side_right")
-_REFLECTANCE_ON = tuple(f"{n}_us" for n in _SENSOR_NAMES)
-_REFLECTANCE_OFF = tuple(f"{n}_off_us" for n in _SENSOR_NAMES)
 _POSE_TOPICS = (TRUTH_POSE, CAMERA_POSE)
 _PROTOBUF_TOPICS = frozenset(t.name for t in TOPICS.values() if t.message_encoding == PROTOBUF)
 TRAIL_EVERY_NS = 1_000_000_000  # the trail is drawn anew once a second of sim time
@@ -136,6 +133,21 @@ def _plain(value: Any) -> Any:
 
 # One encoder for every message: json.dumps with options would build a new one each call.
 _JSON = json.JSONEncoder(separators=(",", ":"), default=_plain)
+_NON_FINITE = {"nan": "NaN", "inf": "Infinity", "-inf": "-Infinity"}  # as json writes them
+_ENCODE_STR = json.encoder.encode_basestring_ascii  # what _JSON writes a str with
+
+
+def _v(value: Any) -> str:
+    """One value as ``_JSON`` writes it, quicker for the plain numbers and strings."""
+    kind = type(value)
+    if kind is float:
+        text = float.__repr__(value)
+        return _NON_FINITE.get(text, text)
+    if kind is int:
+        return int.__repr__(value)
+    if kind is str:
+        return _ENCODE_STR(value)
+    return _JSON.encode(value)
 
 
 class Recorder:
@@ -295,30 +307,34 @@ class Recorder:
 
     # ------------------------------------------------------------------ typed helpers
 
+    # The three sensor topics, the control state and the poses come every tick: their JSON
+    # is written out directly, the same bytes ``_JSON`` gives (tests/test_logs_recorder.py),
+    # at a quarter of its cost.
+
     def write_frame(self, t_ns: int, frame: SensorFrame, enc_since_reset: tuple[int, int]) -> None:
         """One sensor frame: reflectance (with the emitters-off values if read),
         magnetometer and encoders (pulses since the controller's last reset, and totals)."""
-        t_s = t_ns / 1e9
-        reflectance: dict[str, Any] = {
-            "t_s": t_s,
-            **dict(zip(_REFLECTANCE_ON, frame.td_us, strict=True)),
-        }
-        if frame.td_off_us is not None:
-            reflectance.update(zip(_REFLECTANCE_OFF, frame.td_off_us, strict=True))
-        self.write(REFLECTANCE, t_ns, reflectance)
-        x_uT, y_uT, z_uT = frame.mag_uT
-        self.write(MAGNETOMETER, t_ns, {"t_s": t_s, "x_uT": x_uT, "y_uT": y_uT, "z_uT": z_uT})
-        self.write(
-            ENCODERS,
-            t_ns,
-            {
-                "t_s": t_s,
-                "left": enc_since_reset[0],
-                "right": enc_since_reset[1],
-                "left_total": frame.enc_left,
-                "right_total": frame.enc_right,
-            },
+        t = _v(t_ns / 1e9)
+        a, b, c, d = frame.td_us
+        reflectance = (
+            f'{{"t_s":{t},"front_left_us":{_v(a)},"front_right_us":{_v(b)},'
+            f'"side_left_us":{_v(c)},"side_right_us":{_v(d)}'
         )
+        if frame.td_off_us is not None:
+            a, b, c, d = frame.td_off_us
+            reflectance += (
+                f',"front_left_off_us":{_v(a)},"front_right_off_us":{_v(b)},'
+                f'"side_left_off_us":{_v(c)},"side_right_off_us":{_v(d)}'
+            )
+        self._write_bytes(REFLECTANCE, t_ns, (reflectance + "}").encode())
+        x_uT, y_uT, z_uT = frame.mag_uT
+        magnetometer = f'{{"t_s":{t},"x_uT":{_v(x_uT)},"y_uT":{_v(y_uT)},"z_uT":{_v(z_uT)}}}'
+        self._write_bytes(MAGNETOMETER, t_ns, magnetometer.encode())
+        encoders = (
+            f'{{"t_s":{t},"left":{_v(enc_since_reset[0])},"right":{_v(enc_since_reset[1])},'
+            f'"left_total":{_v(frame.enc_left)},"right_total":{_v(frame.enc_right)}}}'
+        )
+        self._write_bytes(ENCODERS, t_ns, encoders.encode())
 
     def write_control_state(
         self,
@@ -329,24 +345,16 @@ class Recorder:
         decision: str | None,
         command: MotorCommand,
     ) -> None:
-        self.write(
-            CONTROL_STATE,
-            t_ns,
-            {
-                "t_s": t_ns / 1e9,
-                "operation": operation,
-                "action_index": action_index,
-                "action_code": action_code,
-                "decision": decision,
-                "duty_left": command.duty_left,
-                "duty_right": command.duty_right,
-                "dir_left": command.dir_left,
-                "dir_right": command.dir_right,
-                "stop_left_at": command.stop_left_at,
-                "stop_right_at": command.stop_right_at,
-                "stop_sum_at": command.stop_sum_at,
-            },
+        c = command
+        state = (
+            f'{{"t_s":{_v(t_ns / 1e9)},"operation":{_v(operation)},'
+            f'"action_index":{_v(action_index)},"action_code":{_v(action_code)},'
+            f'"decision":{_v(decision)},"duty_left":{_v(c.duty_left)},'
+            f'"duty_right":{_v(c.duty_right)},"dir_left":{_v(c.dir_left)},'
+            f'"dir_right":{_v(c.dir_right)},"stop_left_at":{_v(c.stop_left_at)},'
+            f'"stop_right_at":{_v(c.stop_right_at)},"stop_sum_at":{_v(c.stop_sum_at)}}}'
         )
+        self._write_bytes(CONTROL_STATE, t_ns, state.encode())
 
     def write_pose(
         self,
@@ -361,14 +369,11 @@ class Recorder:
         that moves the robot in Foxglove. The true poses draw the trail."""
         if topic not in _POSE_TOPICS:
             raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
-        payload = {
-            "t_s": t_ns / 1e9,
-            "x_m": pose.x_m,
-            "y_m": pose.y_m,
-            "theta_rad": pose.theta_rad,
-            "cell": [cell[0], cell[1]],
-        }
-        self.write(topic, t_ns, payload)
+        payload = (
+            f'{{"t_s":{_v(t_ns / 1e9)},"x_m":{_v(pose.x_m)},"y_m":{_v(pose.y_m)},'
+            f'"theta_rad":{_v(pose.theta_rad)},"cell":[{_v(cell[0])},{_v(cell[1])}]}}'
+        )
+        self._write_bytes(topic, t_ns, payload.encode())
         stamp_ns = self.epoch_ns + t_ns
         if topic == CAMERA_POSE:
             self.write_foxglove(CAMERA_POSE_IN_FRAME, t_ns, scene.pose_in_frame(stamp_ns, pose))
