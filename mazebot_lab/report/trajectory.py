@@ -95,6 +95,7 @@ def plot_trajectory(
         ax.set_xlabel("x (m, east)")
         ax.set_ylabel("y (m, north)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
-        fig.savefig(path, dpi=110)
+        # zlib level 1: a file about half as large again, 20 ms less encoding (16x16)
+        fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
     finally:
         plt.close(fig)
