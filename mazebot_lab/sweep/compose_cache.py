@@ -1,0 +1,104 @@
+"""A sweep's configs composed once per choice of config groups, not once per job (the
+sweeper in hydra_plugins/mazebot_lab_launchers hands it to every launcher).
+
+Hydra composes every job of a sweep from scratch: it reads and merges the 22 YAML files and
+the typed schemas again for each (about half a second here, more than a lab3 run). Most
+sweeps vary values only (``seed=range(100)``, ``robot.mass_kg=0.4,0.5``, a sensitivity
+study's points): every one of their jobs starts from the same composition. ``SweepConfigs``
+wraps the sweep's config loader and, for a job whose overrides beyond its config-group
+choices are plain value assignments (``key=value`` of a key that is not a config group),
+composes the group choices once, then gives each job a copy with its values applied the
+way Hydra applies them (``ConfigLoaderImpl._apply_overrides_to_config``) and the job's
+bookkeeping (``hydra.overrides.task``, ``hydra.job.override_dirname``) as Hydra writes it.
+Every other job (``+key``, ``~key``, ``++key``, hydra keys, group choices alone) is
+composed by Hydra itself. tests/test_sweep.py checks that both give the same config.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra.core.config_loader import ConfigLoader
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override, OverrideType, ValueType
+from omegaconf import DictConfig, OmegaConf
+
+# The compositions, per process: a worker process of the joblib launcher gets the loader
+# pickled with each job, and its jobs share the compositions it made for the earlier ones.
+# (Here, not in hydra_plugins: Hydra's plugin scan runs those modules again for each job.)
+_BASES: dict[tuple[Any, ...], DictConfig] = {}
+
+
+class SweepConfigs:
+    """A config loader that composes a sweep's jobs from a cached composition where it can;
+    everything but ``load_sweep_config`` is the wrapped loader's."""
+
+    def __init__(self, inner: ConfigLoader) -> None:
+        self.inner = inner
+        self._parser = OverridesParser.create()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.inner, name)
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"inner": self.inner}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(state["inner"])  # type: ignore[misc]
+
+    def load_sweep_config(
+        self, master_config: DictConfig, sweep_overrides: list[str]
+    ) -> DictConfig:
+        parsed = self._parser.parse_overrides(list(sweep_overrides))
+        values = [o for o in parsed if self._plain_value(o)]
+        choices = [str(o.input_line) for o in parsed if self._group_choice(o)]
+        if not values or len(values) + len(choices) != len(parsed):
+            return self.inner.load_sweep_config(master_config, list(sweep_overrides))
+        key = (
+            id(type(self.inner)),
+            tuple(str(p) for p in self.inner.get_search_path().get_path()),
+            master_config.hydra.job.config_name,
+            tuple(OmegaConf.to_container(master_config.hydra.overrides.hydra)),  # type: ignore[arg-type]
+            tuple(choices),
+        )
+        base = _BASES.get(key)
+        if base is None:
+            base = self.inner.load_sweep_config(master_config, choices)
+            _BASES[key] = base
+        cfg = copy.deepcopy(base)
+        ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
+        app = [o for o in parsed if not o.is_hydra_override()]
+        cfg.hydra.overrides.task = [o.input_line for o in app]
+        dirname = cfg.hydra.job.config.override_dirname
+        cfg.hydra.job.override_dirname = get_overrides_dirname(
+            overrides=app,
+            kv_sep=dirname.kv_sep,
+            item_sep=dirname.item_sep,
+            exclude_keys=dirname.exclude_keys,
+        )
+        OmegaConf.copy_cache(from_config=master_config, to_config=cfg)
+        return cfg
+
+    def _plain_value(self, override: Override) -> bool:
+        """``key=value`` of a key that no config group answers to."""
+        return self._assignment(override) and not self._is_group(override)
+
+    def _group_choice(self, override: Override) -> bool:
+        """``group=option``: it decides which files make up the config."""
+        return self._assignment(override) and self._is_group(override)
+
+    @staticmethod
+    def _assignment(override: Override) -> bool:
+        return (
+            override.type == OverrideType.CHANGE
+            and override.package is None
+            and override.value_type == ValueType.ELEMENT
+            and not override.is_hydra_override()
+        )
+
+    def _is_group(self, override: Override) -> bool:
+        group = override.key_or_group.replace(".", "/")
+        repository = self.inner.repository  # type: ignore[attr-defined]
+        return bool(repository.group_exists(group))
