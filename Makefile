@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 
 .PHONY: setup run test lint bench clean
 
-$(STAMP): pyproject.toml mazebot_lab/sim/_kernels.c
+$(STAMP): pyproject.toml setup.py mazebot_lab/sim/_kernels.c
 	@echo "setting up $(VENV): mazebot_lab and its dependencies (hydra, pymunk, pandas, mcap,"
 	@echo "foxglove-sdk, jupyter, opencv, ... see pyproject.toml); the first time takes a minute or two"
 	$(PY) -m venv $(VENV)

@@ -4,7 +4,10 @@ Both drive the robot in lab3's walls with one scripted command sequence (drive, 
 stop, reverse), measured side by side in one process:
 - floor: the same pymunk steps, the control body following the wheels each step at each
   command's steady speed, and nothing else (no motor model, encoders, sensors or
-  recording); also ``space.step`` alone, the control body set once a period;
+  recording), as ``RobotBody.drive`` steps them (in C, through pymunk's Chipmunk); also
+  the same loop in Python through pymunk's API (``drive_reference``: the floor as it was
+  measured before the loop was compiled), and ``space.step`` alone, the control body set
+  once a period;
 - simulator: ``Simulator.step_control``, with the reflective sensors and the
   magnetometer read once a control period and the camera at its rate.
 Target: the simulator at most 2x the floor and at least 300x real time.
@@ -62,12 +65,13 @@ def start_of(maze: Maze) -> tuple[int, int]:
     return maze.start or (0, 0)
 
 
-def floor(maze: Maze, cfg: RunConfig, periods: int, drive: bool) -> float:
+def floor(maze: Maze, cfg: RunConfig, periods: int, drive: str | None) -> float:
     """Wall seconds for the bare pymunk steps of ``periods`` control periods.
 
-    With ``drive``, the control body follows the wheels every step (``RobotBody.drive``,
-    the least the robot needs to move right) at each command's steady speed; without it,
-    the control body is set once a period and only ``space.step`` runs.
+    With ``drive`` ("drive": ``RobotBody.drive``, compiled; "drive_reference": the same in
+    Python), the control body follows the wheels every step (the least the robot needs to
+    move right) at each command's steady speed; with None, the control body is set once a
+    period and only ``space.step`` runs.
     """
     robot = RobotBody(build_space(maze), cfg.robot)
     robot.place(Pose(*cell_centre_m(start_of(maze)), Heading.N.theta_rad))
@@ -80,8 +84,8 @@ def floor(maze: Maze, cfg: RunConfig, periods: int, drive: bool) -> float:
         cmd = command(i)
         v_left = target_speed_mps(cmd.duty_left, cmd.dir_left, motors.left_gain, motors)
         v_right = target_speed_mps(cmd.duty_right, cmd.dir_right, motors.right_gain, motors)
-        if drive:
-            robot.drive([v_left] * substeps, [v_right] * substeps, dt_s)
+        if drive is not None:
+            getattr(robot, drive)([v_left] * substeps, [v_right] * substeps, dt_s)
             continue
         v_mps = (v_left + v_right) / 2
         control.velocity = (v_mps * math.cos(body.angle), v_mps * math.sin(body.angle))
@@ -124,10 +128,11 @@ def measure(maze: Maze, cfg: RunConfig, seconds: float, repeats: int) -> dict[st
     periods = round(seconds * cfg.controller.loop_rate_hz)
     steps = periods * round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
     # Interleaved, best of each: other work on the machine only ever slows a run down.
-    step_only_s = floor_s = sim_s = math.inf
+    step_only_s = floor_s = python_s = sim_s = math.inf
     for _ in range(repeats):
-        step_only_s = min(step_only_s, floor(maze, cfg, periods, drive=False))
-        floor_s = min(floor_s, floor(maze, cfg, periods, drive=True))
+        step_only_s = min(step_only_s, floor(maze, cfg, periods, drive=None))
+        floor_s = min(floor_s, floor(maze, cfg, periods, drive="drive"))
+        python_s = min(python_s, floor(maze, cfg, periods, drive="drive_reference"))
         run_s, collisions = simulator(maze, cfg, periods)
         sim_s = min(sim_s, run_s)
     return {
@@ -138,6 +143,9 @@ def measure(maze: Maze, cfg: RunConfig, seconds: float, repeats: int) -> dict[st
         "floor_steps_per_s": steps / floor_s,
         "simulator_steps_per_s": steps / sim_s,
         "ratio_simulator_to_floor": sim_s / floor_s,
+        "floor_python_steps_per_s": steps / python_s,
+        "ratio_simulator_to_floor_python": sim_s / python_s,
+        "floor_python_us_per_control_period": 1e6 * python_s / periods,
         "ratio_simulator_to_space_step_only": sim_s / step_only_s,
         "floor_real_time_factor": seconds / floor_s,
         "simulator_real_time_factor": seconds / sim_s,
@@ -169,7 +177,10 @@ def main() -> None:
             f"{row['simulator_steps_per_s']:8.0f} steps/s "
             f"({row['simulator_real_time_factor']:5.0f}x real time, "
             f"{row['simulator_us_per_control_period']:4.0f} us a period); "
-            f"ratio to floor {row['ratio_simulator_to_floor']:.2f}"
+            f"ratio to floor {row['ratio_simulator_to_floor']:.2f}; the floor stepped from "
+            f"Python {row['floor_python_steps_per_s']:8.0f} steps/s "
+            f"({row['floor_python_us_per_control_period']:4.0f} us a period), ratio to it "
+            f"{row['ratio_simulator_to_floor_python']:.2f}"
         )
     sensors = sensor_reads_us(maze, cfg)
     # A reading's cost beside the floor: what one control period of bare physics costs.

@@ -9,7 +9,8 @@ workers, every run and the results table included. The two alternate, the best o
 counts.
 
 Then the fixed cost a job pays besides its run, measured in this process: composing its
-config (Hydra's compose and the typed schema), the set-up before the robot moves (maze,
+config (Hydra's compose and the typed schema; and what a sweep's job pays, a copy of the
+sweep's composition with its values applied), the set-up before the robot moves (maze,
 task, plan: a dry run), opening and closing the log with its maze and metadata, and drawing
 ``trajectory.png``. Prints a table and writes benchmarks/results/sweep.json.
 Usage: python benchmarks/bench_sweep.py [--runs 40] [--repeats 1]
@@ -32,6 +33,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from hydra import compose, initialize_config_module
+from hydra.core.global_hydra import GlobalHydra
+from hydra.types import RunMode
 
 from mazebot_lab.config.build import build_run_config, to_yaml
 from mazebot_lab.config.store import register
@@ -40,6 +43,7 @@ from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.report.trajectory import plot_trajectory
 from mazebot_lab.runner import run
+from mazebot_lab.sweep.compose_cache import SweepConfigs
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "sweep.json"
@@ -82,6 +86,17 @@ def fixed_costs(tmp: Path) -> dict[str, float]:
 
         cfg = composed()
         compose_ms = best_ms(composed)
+        # what a sweep job pays (mazebot_lab.sweep.compose_cache): a copy of the sweep's
+        # composition with the job's values applied
+        loader = GlobalHydra.instance().config_loader()
+        master = loader.load_configuration(
+            "config", overrides=[f"hydra.sweep.dir={tmp}/s"], run_mode=RunMode.MULTIRUN
+        )
+        cached = SweepConfigs(loader)
+        seeds = iter(range(10**6))
+        sweep_compose_ms = best_ms(
+            lambda: cached.load_sweep_config(master, ["maze=lab3", f"seed={next(seeds)}"])
+        )
     dry = build_run_config_dry(cfg)
     maze = load_maze(cfg.maze, ROOT)
     summary = run(cfg, tmp / "lab3", ROOT, show_maze=False)  # a whole run, for the picture
@@ -102,6 +117,7 @@ def fixed_costs(tmp: Path) -> dict[str, float]:
     )  # fmt: skip
     return {
         "compose_ms": compose_ms,
+        "sweep_compose_ms": sweep_compose_ms,
         "setup_dry_run_ms": setup_ms,
         "log_open_close_ms": best_ms(log),
         "trajectory_png_ms": picture_ms,

@@ -71,10 +71,16 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
 
     physics, run, sweep, scale = read("physics"), read("run"), read("sweep"), read("scale")
     add(
-        "simulator step / physics floor",
+        "simulator step / physics floor (compiled steps)",
         "<= 2",
         lambda: physics["runs"][0]["ratio_simulator_to_floor"],
         lambda v: v <= 2,
+    )
+    add(
+        "simulator step / the floor stepped from Python",
+        "(reported)",
+        lambda: physics["runs"][0]["ratio_simulator_to_floor_python"],
+        lambda v: True,
     )
     add(
         "reflectance read / floor's control period",
@@ -116,6 +122,12 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         lambda v: v >= 200,
     )
     add("joblib / basic launcher", ">= 1.8", lambda: sweep["joblib_over_basic"], lambda v: v >= 1.8)
+    add(
+        "a job's composition, Hydra's / a sweep job's (ms)",
+        "(reported)",
+        lambda: "{compose_ms} / {sweep_compose_ms}".format(**sweep["fixed_cost_ms"]),
+        lambda v: True,
+    )
     add(
         "longest run's peak memory (MB)",
         "< 400",

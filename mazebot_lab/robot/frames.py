@@ -96,12 +96,23 @@ class ControlFrame:
 
     @classmethod
     def of(cls, frame: SensorFrame) -> ControlFrame:
-        """The frame in the core's types: td as a uint16, flux in whole uT."""
+        """The frame in the core's types: td as a uint16, flux in whole uT. A tick asks
+        twice (the controller, the telemetry) of one frame: the last answer is kept (both
+        are immutable, and the kept frame cannot be freed, so ``is`` tells it)."""
+        last_frame, last = _LAST_OF[0]  # one tuple, read at once: safe between threads
+        if frame is last_frame and last is not None:
+            return last
         a, b, c, d = frame.td_us
         x, y, z = frame.mag_uT
-        return cls(
+        converted = cls(
             (_uint16(a), _uint16(b), _uint16(c), _uint16(d)),
             (whole_uT(x), whole_uT(y), whole_uT(z)),
             frame.enc_left,
             frame.enc_right,
         )
+        _LAST_OF[0] = (frame, converted)
+        return converted
+
+
+# ControlFrame.of's last frame and its conversion
+_LAST_OF: list[tuple[SensorFrame | None, ControlFrame | None]] = [(None, None)]
