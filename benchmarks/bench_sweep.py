@@ -12,7 +12,8 @@ Then the fixed cost a job pays besides its run, measured in this process: compos
 config (Hydra's compose and the typed schema; and what a sweep's job pays, a copy of the
 sweep's composition with its values applied), the set-up before the robot moves (maze,
 task, plan: a dry run), opening and closing the log with its maze and metadata, and drawing
-``trajectory.png``. Prints a table and writes benchmarks/results/sweep.json.
+``trajectory.png``; and what a sweep command costs besides its jobs (a one-job sweep's wall
+time less its job's). Prints a table and writes benchmarks/results/sweep.json.
 Usage: python benchmarks/bench_sweep.py [--runs 40] [--repeats 1]
 """
 
@@ -154,6 +155,14 @@ def main() -> None:
                 table = pd.read_csv(sweep_dir / "results.csv")
                 outcomes = table["outcome"].value_counts().to_dict()
                 run_wall_s = float(table["wall_time_s"].mean())
+        # what a sweep command costs besides its jobs: a one-job sweep's wall time less its
+        # job's (start-up, the master config, the workers, the results table at the end)
+        startup_s = {}
+        for launcher in LAUNCHERS:
+            one_dir = tmp / f"one_{launcher}"
+            wall_s = sweep(1, launcher, one_dir)
+            job_s = float(pd.read_csv(one_dir / "results.csv")["wall_time_s"].iloc[0])
+            startup_s[launcher] = round(wall_s - job_s, 2)
         costs = fixed_costs(tmp)
     per_minute = {k: round(60.0 * args.runs / v, 1) for k, v in best.items()}
     results = {
@@ -165,6 +174,7 @@ def main() -> None:
         "run_wall_s_mean": round(run_wall_s, 3),
         "outcomes": outcomes,
         "fixed_cost_ms": costs,
+        "sweep_startup_s": startup_s,
     }
     print(f"{args.runs} lab3 runs, recording on, {results['cores']} cores:")
     for launcher in LAUNCHERS:
@@ -176,6 +186,10 @@ def main() -> None:
         f"{results['run_wall_s_mean']} s (its wall_time_s); outcomes {outcomes}"
     )
     print("  fixed cost a job pays (ms): " + ", ".join(f"{k} {v}" for k, v in costs.items()))
+    print(
+        "  a sweep command besides its jobs (a one-job sweep less its job, s): "
+        + ", ".join(f"{k} {v}" for k, v in startup_s.items())
+    )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(results, indent=2) + "\n")
     print(f"wrote {RESULTS.relative_to(ROOT)}")

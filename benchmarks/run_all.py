@@ -123,6 +123,12 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
     )
     add("joblib / basic launcher", ">= 1.8", lambda: sweep["joblib_over_basic"], lambda v: v >= 1.8)
     add(
+        "a sweep command besides its jobs, basic / joblib (s)",
+        "(reported)",
+        lambda: "{basic} / {joblib}".format(**sweep["sweep_startup_s"]),
+        lambda v: True,
+    )
+    add(
         "a job's composition, Hydra's / a sweep job's (ms)",
         "(reported)",
         lambda: "{compose_ms} / {sweep_compose_ms}".format(**sweep["fixed_cost_ms"]),
