@@ -36,6 +36,7 @@ from mazebot_lab.logs.topics import (
     ENCODERS,
     EVENT_LOG,
     EVENTS,
+    FOXGLOVE_UNREADABLE,
     LINK,
     MAGNETOMETER,
     MAZE,
@@ -76,10 +77,14 @@ def _is_type(value: Any, name: str) -> bool:
 
 def violations(value: Any, schema: dict[str, Any], where: str = "$") -> list[str]:
     """What is wrong with ``value`` under the subset of JSON Schema the log's schemas use:
-    type, enum, properties, required, additionalProperties: false, items, min/maxItems."""
+    type, enum, properties, required, additionalProperties: false, items, min/maxItems.
+    A null that a field's enum lists stands for itself: the type names the field's other
+    values (Foxglove reads one type a field; topics.py)."""
     errors: list[str] = []
     if "enum" in schema and value not in schema["enum"]:
         errors.append(f"{where}: {value!r} not in {schema['enum']}")
+    if value is None and None in schema.get("enum", ()):
+        return errors
     if "type" in schema:
         types = schema["type"] if isinstance(schema["type"], list) else [schema["type"]]
         if not any(_is_type(value, t) for t in types):
@@ -111,6 +116,47 @@ def test_the_validator_catches_what_it_checks() -> None:
     assert violations({k: v for k, v in good.items() if k != "x_m"}, schema)
     assert violations({**good, "x_m": "0.1"}, schema)
     assert violations({"operation": "dancing"}, TOPICS[CONTROL_STATE].schema)
+
+
+_FOXGLOVE_TYPES = {"boolean", "string", "number", "integer", "object", "array"}
+
+
+def foxglove_unreadable(schema: dict[str, Any], where: str = "$") -> list[str]:
+    """The fields whose types Foxglove's JSON Schema reader does not know: it wants one type
+    of these a field, an object's fields alike, an array's items of a type other than
+    array (its rule, written out here; not its code)."""
+    problems = []
+    for name, prop in schema.get("properties", {}).items():
+        kind = prop.get("type")
+        at = f"{where}.{name}"
+        if not isinstance(kind, str) or kind not in _FOXGLOVE_TYPES:
+            problems.append(f"{at}: type {kind!r}")
+        elif kind == "object":
+            problems += foxglove_unreadable(prop, at)
+        elif kind == "array":
+            items = prop.get("items", {})
+            item_kind = items.get("type")
+            if not isinstance(item_kind, str) or item_kind not in _FOXGLOVE_TYPES - {"array"}:
+                problems.append(f"{at}: items of type {items.get('type')!r}")
+            elif items.get("type") == "object":
+                problems += foxglove_unreadable(items, f"{at}[]")
+    return problems
+
+
+def test_foxglove_reads_the_schema_of_every_topic_its_layout_can_show() -> None:
+    json_topics = {name: t for name, t in TOPICS.items() if t.schema is not None}
+    for name, topic in json_topics.items():
+        assert topic.schema is not None
+        problems = foxglove_unreadable(topic.schema)
+        if name in FOXGLOVE_UNREADABLE:
+            assert problems, f"{name} is readable now: take it off FOXGLOVE_UNREADABLE"
+        else:
+            assert problems == [], f"{name}: {problems}"
+    # the rule catches what Foxglove refused before (an enum with no type, a union, 2-D)
+    assert foxglove_unreadable({"properties": {"op": {"enum": ["a", "b"]}}})
+    assert foxglove_unreadable({"properties": {"p": {"type": ["object", "string"]}}})
+    nested = {"type": "array", "items": {"type": "array", "items": {"type": "boolean"}}}
+    assert foxglove_unreadable({"properties": {"walls": nested}})
 
 
 # --------------------------------------------------------------------------- a sample run

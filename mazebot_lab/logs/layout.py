@@ -68,7 +68,7 @@ def _plot(title: str, paths: list[Json], max_y: float | None = None) -> Json:
         "foxglovePanelTitle": title,
         "paths": paths,
         "showLegend": True,
-        "legendDisplay": "floating",
+        "legendDisplay": "left",  # beside the plot: a floating legend hides its start
         "isSynced": True,
         "xAxisVal": "timestamp",
         "showXAxisLabels": True,
@@ -116,7 +116,12 @@ def layout(controller: Json) -> Json:
                 SCENE_MAZE: {"visible": True},
                 SCENE_ROBOT: {"visible": True},
                 SCENE_TRAIL: {"visible": True},
-                CAMERA_POSE_IN_FRAME: {"visible": True, "type": "arrow"},
+                # an arrow the robot's size (the 3D panel's default is a metre long)
+                CAMERA_POSE_IN_FRAME: {
+                    "visible": True,
+                    "type": "arrow",
+                    "arrowScale": [0.08, 0.015, 0.015],
+                },
             },
             "layers": {},
             "transforms": {},

@@ -6,6 +6,13 @@ frames and lens) are
 protobuf with Foxglove's official schemas, as foxglove-sdk ships and encodes them. Every
 log carries the schemas of its topics, so it describes itself. Units are in the JSON field
 names (DESIGN section 3).
+
+Foxglove reads a JSON schema for its fields' types and hides a topic whose schema it cannot
+read: it takes one type a field (no union types, no ``null``, no arrays of arrays), so every
+field of the topics its layout shows names a single type, and a field that may be null
+(``/control/state``'s ``decision``) names its other values' type and lists null in its enum.
+``/maze`` (2-D wall arrays) and ``/link`` (a payload that is an object or raw text) are
+beyond what it reads: Foxglove draws the maze from ``/scene/maze``, and pandas reads both.
 """
 
 from __future__ import annotations
@@ -115,6 +122,10 @@ TOPICS: dict[str, Topic] = {
         _foxglove_topic(SCENE_TRAIL, foxglove_messages.SceneUpdate),
     )
 }
+
+
+# The JSON topics Foxglove cannot read (see above), for tests/test_logs_recorder.py.
+FOXGLOVE_UNREADABLE = frozenset({MAZE, LINK})
 
 
 def object_fields(schema: dict[str, Any]) -> tuple[str, ...]:
