@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from composed import compose_run
 
+from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
@@ -198,6 +199,18 @@ def test_bad_kernel_input_is_a_clear_error() -> None:
         _kernels.dipole_field_uT(np.ones(4), np.ones(4), 0.0, 0.0, 0.0)
     with pytest.raises(TypeError, match="digitise"):
         _kernels.digitise(1.0, 2.0)
+    clock = np.zeros(1)
+    with pytest.raises(ValueError, match="rim must hold 1 to 1024 speeds, not 0"):
+        _kernels.poll_encoder([], 0.005, 0.0, 100.0, 0, 0, 0.0, 0.05, 1000.0, 0.0)
+    with pytest.raises(ValueError, match="left must hold 1 to 1024 speeds, not 1025"):
+        _kernels.drive([1] * 6, 1, 1, 1, [0.0] * 1025, [0.0] * 1025, 0.005, 0.05, clock)
+    with pytest.raises(ValueError, match="as many speeds"):
+        _kernels.drive([1] * 6, 1, 1, 1, [0.0] * 3, [0.0] * 2, 0.005, 0.05, clock)
+
+
+def test_more_physics_steps_a_period_than_the_kernels_take_is_a_config_error() -> None:
+    with pytest.raises(ConfigError, match=r"backend\.physics_rate_hz 40000"):
+        simulator("lab3", "backend.physics_rate_hz=40000")
 
 
 def test_on_and_off_mode_reads_through_the_kernels() -> None:

@@ -603,6 +603,28 @@ static PyObject *magnetometer_reading(PyObject *module, PyObject *const *args,
 
 /* ---------------------------------------------------------------- the physics steps */
 
+#define MAX_SUBSTEPS 1024 /* physics steps in one control period (simulator.MAX_SUBSTEPS) */
+
+/* A sequence of at most MAX_SUBSTEPS numbers (a list, a tuple, a numpy array) into out;
+ * its length, or -1 with the error set. */
+static Py_ssize_t read_speeds(PyObject *obj, const char *name, double *out) {
+    PyObject *fast = PySequence_Fast(obj, "speeds must be a sequence of numbers");
+    if (!fast) return -1;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(fast);
+    if (n < 1 || n > MAX_SUBSTEPS) {
+        Py_DECREF(fast);
+        PyErr_Format(PyExc_ValueError, "%s must hold 1 to %d speeds, not %zd", name, MAX_SUBSTEPS,
+                     n);
+        return -1;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    int failed = 0;
+    for (Py_ssize_t i = 0; i < n; i++) out[i] = arg(items, i, &failed);
+    Py_DECREF(fast);
+    return failed ? -1 : n;
+}
+
+
 typedef struct {
     double x, y;
 } cpVect;
@@ -625,7 +647,7 @@ static void *pointer_arg(PyObject *obj, int *failed) {
  * (t_s, ground_left, ground_right): RobotBody.drive's steps. functions: the addresses of
  * Chipmunk's cpSpaceStep, cpBodyGetAngle, cpBodySetVelocity, cpBodySetAngularVelocity,
  * cpBodyGetVelocity, cpBodyGetAngularVelocity; space, body, control: their addresses;
- * left, right: rim speeds per step (float64 buffers, m/s); t_s: the body's clock, a
+ * left, right: rim speeds per step (sequences of numbers, m/s); t_s: the body's clock, a
  * writable float64 buffer of one, advanced before each step (collision callbacks read it).
  * Collision callbacks run inside cpSpaceStep as they do under pymunk's Space.step. */
 static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
@@ -660,31 +682,26 @@ static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs
     body_get_vect_fn get_velocity = (body_get_vect_fn)fn[4];
     body_get_double_fn get_angular = (body_get_double_fn)fn[5];
 
-    Py_buffer left, right, clock;
-    if (PyObject_GetBuffer(args[4], &left, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
-    if (PyObject_GetBuffer(args[5], &right, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
-        PyBuffer_Release(&left);
+    double vl[MAX_SUBSTEPS], vr[MAX_SUBSTEPS];
+    Py_ssize_t n = read_speeds(args[4], "left", vl);
+    if (n < 0) return NULL;
+    if (read_speeds(args[5], "right", vr) != n) {
+        if (!PyErr_Occurred())
+            PyErr_SetString(PyExc_ValueError, "left and right must hold as many speeds");
         return NULL;
     }
+    Py_buffer clock;
     if (PyObject_GetBuffer(args[8], &clock, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) <
-        0) {
-        PyBuffer_Release(&left);
-        PyBuffer_Release(&right);
+        0)
         return NULL;
-    }
     PyObject *result = NULL, *ground_left = NULL, *ground_right = NULL;
-    if (left.itemsize != 8 || right.itemsize != 8 || clock.itemsize != 8 || !left.format ||
-        !right.format || !clock.format || strcmp(left.format, "d") || strcmp(right.format, "d") ||
-        strcmp(clock.format, "d") || left.len != right.len || clock.len != 8) {
-        PyErr_SetString(PyExc_ValueError,
-                        "left and right must be float64 buffers of one length, clock one float64");
+    if (clock.itemsize != 8 || !clock.format || strcmp(clock.format, "d") || clock.len != 8) {
+        PyErr_SetString(PyExc_ValueError, "clock must be one writable float64");
         goto done;
     }
-    Py_ssize_t n = left.len / 8;
     ground_left = PyList_New(n);
     ground_right = PyList_New(n);
     if (!ground_left || !ground_right) goto done;
-    const double *vl = left.buf, *vr = right.buf;
     double *t_s = clock.buf;
     for (Py_ssize_t i = 0; i < n; i++) {
         double angle = get_angle(body);
@@ -712,8 +729,6 @@ static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs
 done:
     Py_XDECREF(ground_left);
     Py_XDECREF(ground_right);
-    PyBuffer_Release(&left);
-    PyBuffer_Release(&right);
     PyBuffer_Release(&clock);
     return result;
 }
@@ -742,11 +757,9 @@ static inline int disc_pin(double travel_m, double per_m) {
     return (int)((int64_t)floor(travel_m * per_m) & 1);
 }
 
-#define MAX_SUBSTEPS 4096
-
 /* poll_encoder(rim, dt_s, start_m, per_m, pin, count, t0_s, t1_s, poll_rate_hz, resume_s)
  * -> (travel_m, pin, count): Simulator._poll_encoders for one wheel. rim: the rim's speed
- * over each physics step of the period (float64 buffer, m/s); start_m its travel before
+ * over each physics step of the period (a sequence of numbers, m/s); start_m its travel before
  * (disc phase included); the main loop polls every 1 / poll_rate_hz from resume_s, and a
  * pin change since the last poll counts one pulse. */
 static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
@@ -767,16 +780,9 @@ static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_
     double t0 = arg(args, 6, &failed), t1 = arg(args, 7, &failed);
     double rate = arg(args, 8, &failed), resume = arg(args, 9, &failed);
     if (failed) return NULL;
-    Py_buffer rim;
-    if (PyObject_GetBuffer(args[0], &rim, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
-    Py_ssize_t n = rim.len / 8;
-    if (rim.itemsize != 8 || !rim.format || strcmp(rim.format, "d") || n < 1 ||
-        n > MAX_SUBSTEPS) {
-        PyBuffer_Release(&rim);
-        PyErr_SetString(PyExc_ValueError, "rim must be 1 to 4096 float64 speeds");
-        return NULL;
-    }
-    const double *v = rim.buf;
+    double v[MAX_SUBSTEPS];
+    Py_ssize_t n = read_speeds(args[0], "rim", v);
+    if (n < 0) return NULL;
     double total = 0.0, lowest = v[0], highest = v[0];
     for (Py_ssize_t i = 0; i < n; i++) {
         total += v[i];
@@ -797,7 +803,6 @@ static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_
     double segment = floor(low * per_m);
     if (segment == floor(high * per_m) && disc_pin(low, per_m) == pin) {
         /* No segment edge passed, and the last poll saw the pin as it is: nothing to count. */
-        PyBuffer_Release(&rim);
         return Py_BuildValue("(dlL)", end, pin, count);
     }
     double path[MAX_SUBSTEPS + 1], offsets[MAX_SUBSTEPS + 1];
@@ -809,7 +814,6 @@ static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_
         path[i + 1] = sum * dt + start;
         offsets[i + 1] = (double)(i + 1) * dt;
     }
-    PyBuffer_Release(&rim);
     /* encoders.poll_times_s: every 1 / rate from resume, in (t0, t1] */
     long long first = (long long)floor((t0 - resume) * rate + 1e-9) + 1;
     if (first < 0) first = 0;

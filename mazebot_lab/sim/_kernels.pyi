@@ -69,14 +69,14 @@ def drive(
     space: int,
     body: int,
     control: int,
-    left: _Floats,
-    right: _Floats,
+    left: Sequence[float],
+    right: Sequence[float],
     dt_s: float,
     half_track_m: float,
     clock: _Floats,
 ) -> tuple[list[float], list[float]]: ...
 def poll_encoder(
-    rim: _Floats,
+    rim: Sequence[float],
     dt_s: float,
     start_m: float,
     per_m: float,

@@ -145,16 +145,9 @@ class RobotBody:
         """
         space, body, control = self._addresses
         return _kernels.drive(
-            _CHIPMUNK,
-            space,
-            body,
-            control,
-            np.ascontiguousarray(left_mps, dtype=np.float64),
-            np.ascontiguousarray(right_mps, dtype=np.float64),
-            dt_s,
-            self.half_track_m,
+            _CHIPMUNK, space, body, control, left_mps, right_mps, dt_s, self.half_track_m,
             self._clock,
-        )
+        )  # fmt: skip
 
     def drive_reference(
         self, left_mps: Sequence[float], right_mps: Sequence[float], dt_s: float

@@ -35,6 +35,8 @@ from mazebot_lab.sim.motors import MotorState, check_command, check_motor_config
 from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
 
+MAX_SUBSTEPS = 1024  # physics steps in one control period (_kernels.c MAX_SUBSTEPS)
+
 
 def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
     ratio = physics_rate_hz / loop_rate_hz
@@ -43,6 +45,11 @@ def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
         raise ConfigError(
             f"backend.physics_rate_hz {physics_rate_hz} must be a whole multiple of "
             f"controller.loop_rate_hz {loop_rate_hz}"
+        )
+    if substeps > MAX_SUBSTEPS:
+        raise ConfigError(
+            f"backend.physics_rate_hz {physics_rate_hz} is more than {MAX_SUBSTEPS} physics "
+            f"steps a control period at controller.loop_rate_hz {loop_rate_hz}"
         )
     return substeps
 
@@ -188,11 +195,11 @@ class Simulator:
         resume_s = self._polls_resume_s
         (left_m, right_m), (left, right) = self._travel_m, self._encoders
         left_m, pin_l, count_l = _kernels.poll_encoder(
-            np.array(rim_left), dt_s, left_m, per_m, left.pin, left.count,
+            rim_left, dt_s, left_m, per_m, left.pin, left.count,
             t0_s, t1_s, rate_hz, resume_s,
         )  # fmt: skip
         right_m, pin_r, count_r = _kernels.poll_encoder(
-            np.array(rim_right), dt_s, right_m, per_m, right.pin, right.count,
+            rim_right, dt_s, right_m, per_m, right.pin, right.count,
             t0_s, t1_s, rate_hz, resume_s,
         )  # fmt: skip
         self._travel_m = (left_m, right_m)
