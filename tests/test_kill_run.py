@@ -27,9 +27,11 @@ from mazebot_lab.logs.loader import LogReader, load_topic, read_info
 from mazebot_lab.logs.topics import CONTROL_STATE
 
 ROOT = Path(__file__).resolve().parents[1]
-# About 18 wall seconds here (about 85x real time, idle): the kill at about 6 s comes a third
-# of the way in, and a simulator up to 2.5 times faster still runs until it.
-MAX_SIM_TIME_S = 1500.0
+# The kill comes about 6 wall seconds in (the first progress line, 5 s, and 1.25 s more): at
+# the 220 to 250x real time this run goes here (idle), a fifth of the way through, and a
+# simulator up to 3.5 times faster still runs until it. (The run is killed, so the length
+# costs nothing.)
+MAX_SIM_TIME_S = 6000.0
 RUN = ("maze=lab5", "backend.link.loss_rate=1.0", f"backend.max_sim_time_s={MAX_SIM_TIME_S}")
 KILL_AFTER_PROGRESS_S = 1.25  # wall seconds from the progress line to the kill
 PROGRESS = re.compile(r"\.\.\. sim\s+(?P<t_s>\d+(\.\d+)?) s")
