@@ -23,7 +23,7 @@ from mazebot_lab.config.store import path_safe
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.summary import SUMMARY_FILE, Summary
 from mazebot_lab.sweep.aggregate import job_dirs
-from mazebot_lab.sweep.compose_cache import SweepConfigs
+from mazebot_lab.sweep.compose_cache import cached_context
 
 
 class RecordingLauncher(Launcher):
@@ -124,11 +124,7 @@ class MazebotBasicSweeper(Sweeper):
         self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig
     ) -> None:
         inner = self.inner
-        # every launcher composes its jobs through the sweep's loader: a cached one
-        hydra_context = HydraContext(
-            config_loader=SweepConfigs(hydra_context.config_loader),  # type: ignore[arg-type]
-            callbacks=hydra_context.callbacks,
-        )
+        hydra_context = cached_context(hydra_context)  # every job composed through the cache
         inner.setup(hydra_context=hydra_context, task_function=task_function, config=config)
         assert inner.launcher is not None
         inner.launcher = RecordingLauncher(inner.launcher, hydra_context, config)

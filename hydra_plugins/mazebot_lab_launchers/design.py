@@ -21,7 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from hydra_plugins.mazebot_lab_launchers import RecordingLauncher
 from mazebot_lab.config.schema import AssumptionsConfig
-from mazebot_lab.sweep.compose_cache import SweepConfigs
+from mazebot_lab.sweep.compose_cache import cached_context
 from mazebot_lab.sweep.design import Design, build_design, resolve
 from mazebot_lab.sweep.progress import write_total
 
@@ -38,11 +38,7 @@ class MazebotDesignSweeper(Sweeper):
         self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig
     ) -> None:
         self.config = config
-        # the jobs are composed through the sweep's cached loader, as the basic sweeper's
-        hydra_context = HydraContext(
-            config_loader=SweepConfigs(hydra_context.config_loader),  # type: ignore[arg-type]
-            callbacks=hydra_context.callbacks,
-        )
+        hydra_context = cached_context(hydra_context)  # every job composed through the cache
         self.hydra_context = hydra_context
         inner = Plugins.instance().instantiate_launcher(
             hydra_context=hydra_context, task_function=task_function, config=config

@@ -23,12 +23,22 @@ from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_d
 from hydra.core.config_loader import ConfigLoader
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override, OverrideType, ValueType
+from hydra.types import HydraContext
 from omegaconf import DictConfig, OmegaConf
 
 # The compositions, per process: a worker process of the joblib launcher gets the loader
 # pickled with each job, and its jobs share the compositions it made for the earlier ones.
 # (Here, not in hydra_plugins: Hydra's plugin scan runs those modules again for each job.)
 _BASES: dict[tuple[Any, ...], DictConfig] = {}
+
+
+def cached_context(hydra_context: HydraContext) -> HydraContext:
+    """``hydra_context`` with its config loader wrapped in ``SweepConfigs``: a sweeper hands
+    it to its launcher, and every job is composed through the cache."""
+    return HydraContext(
+        config_loader=SweepConfigs(hydra_context.config_loader),  # type: ignore[arg-type]
+        callbacks=hydra_context.callbacks,
+    )
 
 
 class SweepConfigs:
@@ -52,9 +62,16 @@ class SweepConfigs:
         self, master_config: DictConfig, sweep_overrides: list[str]
     ) -> DictConfig:
         parsed = self._parser.parse_overrides(list(sweep_overrides))
-        values = [o for o in parsed if self._plain_value(o)]
-        choices = [str(o.input_line) for o in parsed if self._group_choice(o)]
-        if not values or len(values) + len(choices) != len(parsed):
+        values: list[Override] = []
+        choices: list[str] = []
+        for override in parsed:
+            if not self._assignment(override):  # +key, ~key, a hydra key: Hydra composes it
+                return self.inner.load_sweep_config(master_config, list(sweep_overrides))
+            if self._is_group(override):
+                choices.append(str(override.input_line))
+            else:
+                values.append(override)
+        if not values:
             return self.inner.load_sweep_config(master_config, list(sweep_overrides))
         key = (
             id(type(self.inner)),
@@ -69,7 +86,7 @@ class SweepConfigs:
             _BASES[key] = base
         cfg = copy.deepcopy(base)
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
-        app = [o for o in parsed if not o.is_hydra_override()]
+        app = parsed  # every override is an assignment of a key that is not Hydra's
         cfg.hydra.overrides.task = [o.input_line for o in app]
         dirname = cfg.hydra.job.config.override_dirname
         cfg.hydra.job.override_dirname = get_overrides_dirname(
@@ -81,16 +98,10 @@ class SweepConfigs:
         OmegaConf.copy_cache(from_config=master_config, to_config=cfg)
         return cfg
 
-    def _plain_value(self, override: Override) -> bool:
-        """``key=value`` of a key that no config group answers to."""
-        return self._assignment(override) and not self._is_group(override)
-
-    def _group_choice(self, override: Override) -> bool:
-        """``group=option``: it decides which files make up the config."""
-        return self._assignment(override) and self._is_group(override)
-
     @staticmethod
     def _assignment(override: Override) -> bool:
+        """``key=value``: a group choice (it decides which files make up the config) or a
+        plain value, as ``_is_group`` tells."""
         return (
             override.type == OverrideType.CHANGE
             and override.package is None
