@@ -4,10 +4,13 @@
  * same order of operations, so a reading differs from the reference by rounding only
  * (tests/test_kernels.py holds them side by side):
  *
- *   Boxes.current     sim/reference.py reflected_current: the beams' rays and the posts'
- *                     glint against the maze's boxes (sim/rays.py's slab trace)
- *   digitise          ReflectanceArray's noise, 4 us timer and timeout
- *   magnetometer_reading  Magnetometer.read: the dipoles near the sensor, Earth, axes, noise
+ *   Optics.current    ReflectanceArray.reference_current (reflectance.py): the beams' rays
+ *                     and the posts' glint against the maze's Boxes (rays.py's slab trace;
+ *                     Boxes.trace, one ray, for the tests)
+ *   digitise          ReflectanceArray.reference_digitise: noise, 4 us timer and timeout
+ *   magnetometer_reading  Magnetometer.read as Magnetometer.field_uT: the dipoles near the
+ *                     sensor, Earth, axes, noise (dipole_field_uT, their sum alone, for the
+ *                     tests)
  *   drive             RobotBody.drive's physics steps, through Chipmunk's own functions
  *                     (pymunk's, by address), so no Python runs between two steps
  *   poll_encoder      Simulator's encoder polling over one control period, one wheel
@@ -30,6 +33,11 @@ static PyTypeObject BoxesType;
 
 static inline double dmin(double a, double b) { return b < a ? b : a; }
 static inline double dmax(double a, double b) { return b > a ? b : a; }
+
+/* A buffer of float64 values (numpy's "d"). */
+static int is_float64(const Py_buffer *view) {
+    return view->itemsize == 8 && view->format && strcmp(view->format, "d") == 0;
+}
 
 /* ---------------------------------------------------------------- boxes and their blocks */
 
@@ -67,7 +75,7 @@ static int read_buffer(PyObject *obj, const char *name, char kind, Py_ssize_t n,
     Py_buffer view;
     if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
     int ok = view.ndim == 1 && view.shape[0] == n && view.itemsize == 8 && view.format &&
-             (kind == 'd' ? strcmp(view.format, "d") == 0
+             (kind == 'd' ? is_float64(&view)
                           : (strcmp(view.format, "q") == 0 || strcmp(view.format, "l") == 0));
     if (ok) memcpy(out, view.buf, (size_t)n * 8);
     PyBuffer_Release(&view);
@@ -102,6 +110,12 @@ static int Boxes_init(BoxesObject *self, PyObject *args, PyObject *kwds) {
         return -1;
     }
     size_t count = n > 0 ? (size_t)n : 1;
+    /* __init__ called again on the same object: the old arrays go */
+    PyMem_Free(self->lo_x);
+    PyMem_Free(self->material);
+    block_free(&self->near);
+    block_free(&self->wide);
+    self->near.reach = self->wide.reach = 0;
     self->lo_x = PyMem_Calloc(4 * count, sizeof(double));
     self->material = PyMem_Calloc(count, sizeof(long));
     self->near.index = PyMem_Calloc(count, sizeof(Py_ssize_t));
@@ -290,8 +304,6 @@ static inline double partition_td_us(const Optics *o, double distance_m) {
     if (l_cm <= o->linear_max) return o->intercept + o->slope * l_cm;
     return o->intercept + o->slope * o->linear_max + o->far_slope * (l_cm - o->linear_max);
 }
-
-#define MAX_FACES 4096
 
 /* Optics.current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3): the emitters' light that comes
  * back to each sensor (1/us, nominal gain) at the robot's pose, z the glint's four standard
@@ -516,8 +528,7 @@ static int get_dipoles(PyObject *positions, PyObject *moments, Py_buffer *pos, P
         PyBuffer_Release(pos);
         return -1;
     }
-    if (pos->itemsize != 8 || mom->itemsize != 8 || !pos->format || !mom->format ||
-        strcmp(pos->format, "d") || strcmp(mom->format, "d") || pos->len != mom->len ||
+    if (!is_float64(pos) || !is_float64(mom) || pos->len != mom->len ||
         pos->len % 24) {
         PyBuffer_Release(pos);
         PyBuffer_Release(mom);
@@ -695,7 +706,7 @@ static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs
         0)
         return NULL;
     PyObject *result = NULL, *ground_left = NULL, *ground_right = NULL;
-    if (clock.itemsize != 8 || !clock.format || strcmp(clock.format, "d") || clock.len != 8) {
+    if (!is_float64(&clock) || clock.len != 8) {
         PyErr_SetString(PyExc_ValueError, "clock must be one writable float64");
         goto done;
     }
