@@ -25,9 +25,14 @@ from mazebot_lab.errors import BadInputError, RunInterrupted
 from mazebot_lab.interruption import signal_name
 from mazebot_lab.run_dir import cannot_make, claim_run_dir
 from mazebot_lab.runner import run_job
+from mazebot_lab.sweep import hydra_files
 from mazebot_lab.sweep.callback import ERRORED_SWEEPS
 
 EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT = 0, 1, 2
+
+# Every job's .hydra files through libyaml: here, because a joblib worker imports the task's
+# module before its first job.
+hydra_files.install()
 
 # The single run's failure, raised again by main() once Hydra has returned (a task function
 # that raises makes Hydra print its own report first).

@@ -10,7 +10,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from mazebot_lab.config.build import config_errors, one_line, to_yaml
 from mazebot_lab.config.schema import RunConfig
@@ -28,8 +27,8 @@ from mazebot_lab.maze.render import render_text
 from mazebot_lab.report.crossings import (
     DetectionMatch,
     body_fraction_past_border,
+    crossing_rows,
     match_detections,
-    true_crossings,
 )
 from mazebot_lab.report.trajectory import plot_trajectory
 from mazebot_lab.robot.tables import ControlTables
@@ -244,13 +243,10 @@ def match_to_truth(cfg: RunConfig, result: DriveResult) -> DetectionMatch:
     them: the crossings of the point between the side sensors, from the true trajectory."""
     side_x_m = [m.x_m for m in cfg.robot.sensors if m.name.startswith("side_")]
     lead_m = float(np.mean(side_x_m)) if side_x_m else cfg.robot.body_length_m / 2
-    pose = pd.DataFrame(
-        [(p.x_m, p.y_m, p.theta_rad) for p in result.trajectory],
-        columns=["x_m", "y_m", "theta_rad"],
-        index=np.arange(len(result.trajectory)) / cfg.controller.loop_rate_hz,
-    )
-    crossings = true_crossings(pose, lead_m)
-    return match_detections(result.border_times_s, list(crossings["t_s"]))
+    pose = np.array([(p.x_m, p.y_m, p.theta_rad) for p in result.trajectory]).reshape(-1, 3)
+    t_s = np.arange(len(pose)) / cfg.controller.loop_rate_hz
+    crossings = crossing_rows(t_s, pose[:, 0], pose[:, 1], pose[:, 2], lead_m)
+    return match_detections(result.border_times_s, [row[0] for row in crossings])
 
 
 def result_line(summary: Summary, run_dir: Path) -> str:

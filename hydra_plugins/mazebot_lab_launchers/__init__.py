@@ -22,6 +22,7 @@ from mazebot_lab.config.build import config_errors, one_line
 from mazebot_lab.config.store import path_safe
 from mazebot_lab.errors import BadInputError
 from mazebot_lab.summary import SUMMARY_FILE, Summary
+from mazebot_lab.sweep import hydra_files
 from mazebot_lab.sweep.aggregate import job_dirs
 from mazebot_lab.sweep.compose_cache import cached_context
 
@@ -124,6 +125,7 @@ class MazebotBasicSweeper(Sweeper):
         self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig
     ) -> None:
         inner = self.inner
+        hydra_files.install()  # every job's .hydra files through libyaml
         hydra_context = cached_context(hydra_context)  # every job composed through the cache
         inner.setup(hydra_context=hydra_context, task_function=task_function, config=config)
         assert inner.launcher is not None

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import enum
+import io
 import re
 from collections.abc import Iterable
 from typing import Any
@@ -84,15 +85,51 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def yaml_text(container: Any) -> str:
+    """Plain data (dicts, lists, scalars) as ``OmegaConf.to_yaml`` writes it, through
+    libyaml's emitter (a sixth of the pure-Python emitter's time)."""
+    text: str = yaml.dump(
+        container, Dumper=_YamlDumper, default_flow_style=False, allow_unicode=True,
+        sort_keys=False,
+    )  # fmt: skip
+    return text
+
+
 def to_yaml(cfg: RunConfig) -> str:
     """The whole config as YAML (for the log's metadata): ``OmegaConf.to_yaml`` of the
     structured config, written directly (a run pays a few ms for it, not a few tenths of a
     second of building OmegaConf nodes)."""
-    text: str = yaml.dump(
-        _plain(cfg), Dumper=_YamlDumper, default_flow_style=False, allow_unicode=True,
-        sort_keys=False,
-    )  # fmt: skip
-    return text
+    return yaml_text(_plain(cfg))
+
+
+# Decides how PyYAML's own emitter would quote a string (it reads only its argument).
+_ANALYSER = yaml.emitter.Emitter(io.StringIO(), allow_unicode=True)
+
+
+def _folds_differently(value: Any) -> bool:
+    """Whether ``value`` holds a string that PyYAML's emitter would write double-quoted
+    across lines: libyaml folds such a string at other points (the same string read back,
+    other text). Only a long string or one with a line break can be folded."""
+    if isinstance(value, str):
+        if len(value) < 30 and "\n" not in value:
+            return False
+        analysis = _ANALYSER.analyze_scalar(value)
+        return not analysis.allow_single_quoted and (analysis.multiline or len(value) > 40)
+    if isinstance(value, dict):
+        return any(_folds_differently(v) or _folds_differently(k) for k, v in value.items())
+    if isinstance(value, list):
+        return any(_folds_differently(v) for v in value)
+    return False
+
+
+def omegaconf_yaml(cfg: Any) -> str:
+    """``OmegaConf.to_yaml(cfg)`` (interpolations kept, Enums by name): the same text, in
+    about a third of the time through libyaml, or through OmegaConf itself when ``cfg``
+    holds a string libyaml would fold differently (Hydra's help texts)."""
+    container = OmegaConf.to_container(cfg, resolve=False, enum_to_str=True)
+    if _folds_differently(container):
+        return OmegaConf.to_yaml(cfg)
+    return yaml_text(container)
 
 
 def suggest(value: str, candidates: Iterable[str]) -> str:

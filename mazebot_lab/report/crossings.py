@@ -10,12 +10,18 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+import numpy.typing as npt
 
 from mazebot_lab.geometry import CELL_M, Pose
 from mazebot_lab.logs.topics import EVENTS, TRUTH_POSE
+
+if TYPE_CHECKING:  # pandas is imported where it is used: a run never needs it
+    import pandas as pd
+
+FloatArray = npt.NDArray[np.float64]
 
 BORDER_EVENT = "border_detected"
 # At the exit speed (duty 90, about 11 cm/s) a landmark's y window of about 4 cm lasts
@@ -23,37 +29,56 @@ BORDER_EVENT = "border_detected"
 DEFAULT_TOLERANCE_S = 0.4
 
 
-def true_crossings(pose: pd.DataFrame, lead_m: float) -> pd.DataFrame:
-    """Every cell change of the point ``lead_m`` ahead of the body (/truth/pose columns).
+CROSSING_COLUMNS = ("t_s", "x_m", "y_m", "from_x", "from_y", "to_x", "to_y")
 
-    Columns ``t_s`` (the first sample in the new cell), ``x_m``, ``y_m`` (midway between the
-    two samples), ``from_x``, ``from_y``, ``to_x``, ``to_y``. A step back over the same
-    border right after crossing it (jitter on the line) cancels the crossing.
+
+def crossing_rows(
+    t_s: FloatArray, x_m: FloatArray, y_m: FloatArray, theta_rad: FloatArray, lead_m: float
+) -> list[tuple[float, float, float, int, int, int, int]]:
+    """Every cell change of the point ``lead_m`` ahead of the body, from the pose samples,
+    as rows of ``CROSSING_COLUMNS``: the time of the first sample in the new cell, the
+    point midway between the two samples, the cell left and the cell entered. A step back
+    over the same border right after crossing it (jitter on the line) cancels the crossing.
     """
-    columns = ["t_s", "x_m", "y_m", "from_x", "from_y", "to_x", "to_y"]
-    if len(pose) < 2:
-        return pd.DataFrame(columns=columns)
-    theta = pose["theta_rad"].to_numpy()
-    x = pose["x_m"].to_numpy() + lead_m * np.cos(theta)
-    y = pose["y_m"].to_numpy() + lead_m * np.sin(theta)
+    if len(t_s) < 2:
+        return []
+    x = x_m + lead_m * np.cos(theta_rad)
+    y = y_m + lead_m * np.sin(theta_rad)
     cx = np.floor(x / CELL_M).astype(int)
     cy = np.floor(y / CELL_M).astype(int)
-    t = pose.index.to_numpy(dtype=float)
-    rows: list[list[float]] = []
-    for i in np.flatnonzero((np.diff(cx) != 0) | (np.diff(cy) != 0)):
-        row = [
-            t[i + 1],
-            (x[i] + x[i + 1]) / 2,
-            (y[i] + y[i + 1]) / 2,
-            cx[i],
-            cy[i],
-            cx[i + 1],
-            cy[i + 1],
-        ]
+    rows: list[tuple[float, float, float, int, int, int, int]] = []
+    for i in np.flatnonzero((np.diff(cx) != 0) | (np.diff(cy) != 0)).tolist():
+        row = (
+            float(t_s[i + 1]),
+            float((x[i] + x[i + 1]) / 2),
+            float((y[i] + y[i + 1]) / 2),
+            int(cx[i]),
+            int(cy[i]),
+            int(cx[i + 1]),
+            int(cy[i + 1]),
+        )
         if rows and rows[-1][3:5] == row[5:7] and rows[-1][5:7] == row[3:5]:
             rows.pop()  # back where it came from: neither step was a crossing
         else:
             rows.append(row)
+    return rows
+
+
+def true_crossings(pose: pd.DataFrame, lead_m: float) -> pd.DataFrame:
+    """``crossing_rows`` of a /truth/pose table (time as its index), as a table with the
+    columns ``CROSSING_COLUMNS``."""
+    import pandas as pd
+
+    columns = list(CROSSING_COLUMNS)
+    if len(pose) < 2:
+        return pd.DataFrame(columns=columns)
+    rows = crossing_rows(
+        pose.index.to_numpy(dtype=float),
+        pose["x_m"].to_numpy(),
+        pose["y_m"].to_numpy(),
+        pose["theta_rad"].to_numpy(),
+        lead_m,
+    )
     table = pd.DataFrame(rows, columns=columns)
     return table.astype({c: int for c in columns[3:]})
 
@@ -110,6 +135,8 @@ def run_detections(
     topics: dict[str, pd.DataFrame], lead_m: float, tolerance_s: float = DEFAULT_TOLERANCE_S
 ) -> tuple[pd.DataFrame, DetectionMatch]:
     """A run's true crossings and its detections matched against them."""
+    import pandas as pd
+
     crossings = true_crossings(topics.get(TRUTH_POSE, pd.DataFrame()), lead_m)
     events = topics.get(EVENTS, pd.DataFrame())
     match = match_detections(detection_times_s(events), list(crossings["t_s"]), tolerance_s)

@@ -5,12 +5,14 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
 import yaml
 
 from mazebot_lab.errors import BadInputError
+
+if TYPE_CHECKING:  # pandas is imported where it is used: a sweep job never needs it
+    import pandas as pd
 
 RESULTS_CSV = "results.csv"
 RESULTS_PARQUET = "results.parquet"
@@ -135,6 +137,8 @@ def _arrow_schema(types: dict[str, str]) -> Any:
 
 
 def _batch_frame(rows: list[dict[str, Any]], types: dict[str, str]) -> pd.DataFrame:
+    import pandas as pd
+
     table = pd.DataFrame(rows, columns=list(types))
     for column, t in types.items():
         values = table[column]
@@ -196,5 +200,7 @@ def _to_arrow(batch: pd.DataFrame, schema: Any) -> Any:
 
 def aggregate(sweep_dir: Path) -> pd.DataFrame:
     """Write results.csv and results.parquet (``write_results``) and return the table."""
+    import pandas as pd
+
     write_results(sweep_dir)
     return pd.read_parquet(sweep_dir / RESULTS_PARQUET)
