@@ -251,3 +251,55 @@ def test_encoder_polling_is_the_numpy_polling(poll_rate_hz: int) -> None:
         assert results[0] == results[1], (i, rims, travel, state)
         counted += sum(s.count for s in results[0][1]) - sum(s.count for s in state)
     assert counted > 100  # pulses were counted, not only the quiet periods' shortcut
+
+
+def _period_state(sim: Simulator) -> tuple[object, ...]:
+    return (sim._motor, sim._travel_m, sim._encoders, sim._step_index, sim.truth(), sim.body.t_s)
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [(), ("sensors.encoders.slip=0.1",), ("backend.physics_rate_hz=1000",), ("lighting=office",)],
+)
+def test_a_compiled_period_is_the_python_period(overrides: tuple[str, ...]) -> None:
+    """Two simulators held side by side, one stepped by ``_kernels.Period`` and one by the
+    Python period (``_advance``, pulse limits one step at a time): the same motor speeds,
+    wheel travel, encoder counts, poses, clock and collisions after every period, through
+    random commands with and without pulse limits, into walls."""
+    compiled, reference = simulator("lab3", *overrides), simulator("lab3", *overrides)
+    rng = np.random.default_rng(11)
+    limited = 0
+    for i in range(400):
+        duty = rng.integers(0, 256, 2)
+        rd = rng.integers(0, 2, 2)
+        left, right = compiled._encoders[0].count, compiled._encoders[1].count
+        limits = [-1, -1, -1]
+        if i % 3:  # a limit near the counts (reached within the period, or just after)
+            which = int(rng.integers(0, 3))
+            near = (left, right, left + right)[which]
+            limits[which] = near + int(rng.integers(0, 6))
+        cmd = MotorCommand(int(duty[0]), int(duty[1]), int(rd[0]), int(rd[1]), *limits)
+        limited += cmd.has_limits and compiled._limit_in_reach(cmd)
+        compiled._run_period(cmd)
+        reference._run_period_reference(cmd)
+        assert _period_state(compiled) == _period_state(reference), (i, cmd)
+        # both read the same frame, so the encoders' next polls start from the same time
+        compiled._sense()
+        reference._sense()
+    assert compiled.collisions == reference.collisions
+    assert len(compiled.collisions) > 0
+    assert limited > 100  # the one-step-at-a-time path ran, not only whole periods
+
+
+def test_bad_period_input_is_a_clear_error() -> None:
+    sim = simulator("lab3")
+    body = sim.body
+    good = [10, 0.005, 0.05, 1.0, 25, 0.4, 1.0, 1.0, 0.9, 0.95, 400.0, 1000.0, 5]
+    with pytest.raises(ValueError, match="13 numbers"):
+        body.period_kernel(good[:-1])
+    with pytest.raises(ValueError, match="substeps must be a whole number from 1 to 1024"):
+        body.period_kernel([2000, *good[1:]])
+    with pytest.raises(ValueError, match="clock must be one writable float64"):
+        _kernels.Period([1] * 6, 1, 1, 1, np.zeros(2), good)
+    with pytest.raises(TypeError, match="run takes 17 arguments"):
+        body.period_kernel(good).run(1, 2, 3)

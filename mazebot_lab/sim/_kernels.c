@@ -645,6 +645,70 @@ typedef void (*body_set_double_fn)(void *body, double value);
 typedef cpVect (*body_get_vect_fn)(const void *body);
 typedef void (*body_set_vect_fn)(void *body, cpVect value);
 
+typedef struct {
+    space_step_fn step;
+    body_get_double_fn get_angle;
+    body_set_vect_fn set_velocity;
+    body_set_double_fn set_angular;
+    body_get_vect_fn get_velocity;
+    body_get_double_fn get_angular;
+} Chipmunk;
+
+/* RobotBody.drive's steps: one physics step per pair of rim speeds, the body's clock t_s
+ * advanced before each; each wheel's ground speed into ground_left, ground_right (either
+ * may be NULL). -1 if a collision callback raised (the error is set). */
+static int drive_core(const Chipmunk *cp, void *space, void *body, void *control,
+                      const double *vl, const double *vr, Py_ssize_t n, double dt,
+                      double half_track, double *t_s, double *ground_left,
+                      double *ground_right) {
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double angle = cp->get_angle(body);
+        double cos_a = cos(angle), sin_a = sin(angle);
+        double v = (vl[i] + vr[i]) * 0.5;
+        cp->set_velocity(control, (cpVect){v * cos_a, v * sin_a});
+        cp->set_angular(control, (vr[i] - vl[i]) / (2 * half_track));
+        *t_s += dt;
+        cp->step(space, dt);
+        if (PyErr_Occurred()) return -1;
+        if (ground_left) {
+            cpVect vel = cp->get_velocity(body);
+            double forward = vel.x * cos_a + vel.y * sin_a;
+            double spin = cp->get_angular(body) * half_track;
+            ground_left[i] = forward - spin;
+            ground_right[i] = forward + spin;
+        }
+    }
+    return 0;
+}
+
+static int chipmunk_arg(PyObject *seq, Chipmunk *cp) {
+    PyObject *fast = PySequence_Fast(seq, "functions must be a sequence");
+    if (!fast) return -1;
+    if (PySequence_Fast_GET_SIZE(fast) != 6) {
+        Py_DECREF(fast);
+        PyErr_SetString(PyExc_ValueError, "functions must hold 6 addresses");
+        return -1;
+    }
+    int failed = 0;
+    void *fn[6];
+    for (int i = 0; i < 6; i++) {
+        fn[i] = PyLong_AsVoidPtr(PySequence_Fast_GET_ITEM(fast, i));
+        if (!fn[i]) failed = 1;
+    }
+    Py_DECREF(fast);
+    if (failed) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "a null pointer");
+        return -1;
+    }
+    cp->step = (space_step_fn)(uintptr_t)fn[0];
+    cp->get_angle = (body_get_double_fn)(uintptr_t)fn[1];
+    cp->set_velocity = (body_set_vect_fn)(uintptr_t)fn[2];
+    cp->set_angular = (body_set_double_fn)(uintptr_t)fn[3];
+    cp->get_velocity = (body_get_vect_fn)(uintptr_t)fn[4];
+    cp->get_angular = (body_get_double_fn)(uintptr_t)fn[5];
+    return 0;
+}
+
 static void *pointer_arg(PyObject *obj, int *failed) {
     void *p = PyLong_AsVoidPtr(obj);
     if (!p) {
@@ -669,29 +733,14 @@ static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs
                         "half_track_m, clock)");
         return NULL;
     }
-    PyObject *fast = PySequence_Fast(args[0], "functions must be a sequence");
-    if (!fast) return NULL;
-    if (PySequence_Fast_GET_SIZE(fast) != 6) {
-        Py_DECREF(fast);
-        PyErr_SetString(PyExc_ValueError, "functions must hold 6 addresses");
-        return NULL;
-    }
+    Chipmunk cp;
+    if (chipmunk_arg(args[0], &cp) < 0) return NULL;
     int failed = 0;
-    uintptr_t fn[6];
-    for (int i = 0; i < 6; i++)
-        fn[i] = (uintptr_t)pointer_arg(PySequence_Fast_GET_ITEM(fast, i), &failed);
-    Py_DECREF(fast);
     void *space = pointer_arg(args[1], &failed);
     void *body = pointer_arg(args[2], &failed);
     void *control = pointer_arg(args[3], &failed);
     double dt = arg(args, 6, &failed), half_track = arg(args, 7, &failed);
     if (failed) return NULL;
-    space_step_fn step = (space_step_fn)fn[0];
-    body_get_double_fn get_angle = (body_get_double_fn)fn[1];
-    body_set_vect_fn set_velocity = (body_set_vect_fn)fn[2];
-    body_set_double_fn set_angular = (body_set_double_fn)fn[3];
-    body_get_vect_fn get_velocity = (body_get_vect_fn)fn[4];
-    body_get_double_fn get_angular = (body_get_double_fn)fn[5];
 
     double vl[MAX_SUBSTEPS], vr[MAX_SUBSTEPS];
     Py_ssize_t n = read_speeds(args[4], "left", vl);
@@ -713,21 +762,13 @@ static PyObject *drive(PyObject *module, PyObject *const *args, Py_ssize_t nargs
     ground_left = PyList_New(n);
     ground_right = PyList_New(n);
     if (!ground_left || !ground_right) goto done;
-    double *t_s = clock.buf;
+    double gl_m[MAX_SUBSTEPS], gr_m[MAX_SUBSTEPS];
+    if (drive_core(&cp, space, body, control, vl, vr, n, dt, half_track, clock.buf, gl_m, gr_m) <
+        0)
+        goto done; /* a collision callback failed */
     for (Py_ssize_t i = 0; i < n; i++) {
-        double angle = get_angle(body);
-        double cos_a = cos(angle), sin_a = sin(angle);
-        double v = (vl[i] + vr[i]) * 0.5;
-        set_velocity(control, (cpVect){v * cos_a, v * sin_a});
-        set_angular(control, (vr[i] - vl[i]) / (2 * half_track));
-        *t_s += dt;
-        step(space, dt);
-        if (PyErr_Occurred()) goto done; /* a collision callback failed */
-        cpVect vel = get_velocity(body);
-        double forward = vel.x * cos_a + vel.y * sin_a;
-        double spin = get_angular(body) * half_track;
-        PyObject *gl = PyFloat_FromDouble(forward - spin);
-        PyObject *gr = PyFloat_FromDouble(forward + spin);
+        PyObject *gl = PyFloat_FromDouble(gl_m[i]);
+        PyObject *gr = PyFloat_FromDouble(gr_m[i]);
         if (!gl || !gr) {
             Py_XDECREF(gl);
             Py_XDECREF(gr);
@@ -768,6 +809,58 @@ static inline int disc_pin(double travel_m, double per_m) {
     return (int)((int64_t)floor(travel_m * per_m) & 1);
 }
 
+/* One wheel's encoder polled over a period: v, its rim speed over each of the n physics
+ * steps (m/s); start, its travel before (disc phase included). The main loop polls every
+ * 1 / rate from resume, and a pin change since the last poll counts one pulse (*pin, *count
+ * updated). Returns the travel after. */
+static double poll_core(const double *v, Py_ssize_t n, double dt, double start, double per_m,
+                        int *pin, long long *count, double t0, double t1, double rate,
+                        double resume) {
+    double total = 0.0, lowest = v[0], highest = v[0];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        total += v[i];
+        lowest = dmin(lowest, v[i]);
+        highest = dmax(highest, v[i]);
+    }
+    double end = start + total * dt, low, high;
+    if (lowest >= 0.0 || highest <= 0.0) { /* one way */
+        low = dmin(start, end);
+        high = dmax(start, end);
+    } else {
+        double reach = 0.0;
+        for (Py_ssize_t i = 0; i < n; i++) reach += fabs(v[i]);
+        reach *= dt;
+        low = start - reach;
+        high = start + reach;
+    }
+    double segment = floor(low * per_m);
+    if (segment == floor(high * per_m) && disc_pin(low, per_m) == *pin) {
+        /* No segment edge passed, and the last poll saw the pin as it is: nothing to count. */
+        return end;
+    }
+    double path[MAX_SUBSTEPS + 1], offsets[MAX_SUBSTEPS + 1];
+    double sum = 0.0;
+    path[0] = 0.0 * dt + start;
+    offsets[0] = 0.0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        sum += v[i];
+        path[i + 1] = sum * dt + start;
+        offsets[i + 1] = (double)(i + 1) * dt;
+    }
+    /* encoders.poll_times_s: every 1 / rate from resume, in (t0, t1] */
+    long long first = (long long)floor((t0 - resume) * rate + 1e-9) + 1;
+    if (first < 0) first = 0;
+    long long last = (long long)floor((t1 - resume) * rate + 1e-9);
+    for (long long k = first; k <= last; k++) {
+        double at = resume + (double)k / rate - t0;
+        int seen = disc_pin(interp(at, offsets, path, n + 1), per_m);
+        if (seen != *pin) (*count)++;
+        *pin = seen;
+    }
+    return path[n];
+}
+
+
 /* poll_encoder(rim, dt_s, start_m, per_m, pin, count, t0_s, t1_s, poll_rate_hz, resume_s)
  * -> (travel_m, pin, count): Simulator._poll_encoders for one wheel. rim: the rim's speed
  * over each physics step of the period (a sequence of numbers, m/s); start_m its travel before
@@ -794,49 +887,228 @@ static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_
     double v[MAX_SUBSTEPS];
     Py_ssize_t n = read_speeds(args[0], "rim", v);
     if (n < 0) return NULL;
-    double total = 0.0, lowest = v[0], highest = v[0];
-    for (Py_ssize_t i = 0; i < n; i++) {
-        total += v[i];
-        lowest = dmin(lowest, v[i]);
-        highest = dmax(highest, v[i]);
-    }
-    double end = start + total * dt, low, high;
-    if (lowest >= 0.0 || highest <= 0.0) { /* one way */
-        low = dmin(start, end);
-        high = dmax(start, end);
-    } else {
-        double reach = 0.0;
-        for (Py_ssize_t i = 0; i < n; i++) reach += fabs(v[i]);
-        reach *= dt;
-        low = start - reach;
-        high = start + reach;
-    }
-    double segment = floor(low * per_m);
-    if (segment == floor(high * per_m) && disc_pin(low, per_m) == pin) {
-        /* No segment edge passed, and the last poll saw the pin as it is: nothing to count. */
-        return Py_BuildValue("(dlL)", end, pin, count);
-    }
-    double path[MAX_SUBSTEPS + 1], offsets[MAX_SUBSTEPS + 1];
-    double sum = 0.0;
-    path[0] = 0.0 * dt + start;
-    offsets[0] = 0.0;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        sum += v[i];
-        path[i + 1] = sum * dt + start;
-        offsets[i + 1] = (double)(i + 1) * dt;
-    }
-    /* encoders.poll_times_s: every 1 / rate from resume, in (t0, t1] */
-    long long first = (long long)floor((t0 - resume) * rate + 1e-9) + 1;
-    if (first < 0) first = 0;
-    long long last = (long long)floor((t1 - resume) * rate + 1e-9);
-    for (long long k = first; k <= last; k++) {
-        double at = resume + (double)k / rate - t0;
-        int seen = disc_pin(interp(at, offsets, path, n + 1), per_m);
-        if (seen != pin) count++;
-        pin = seen;
-    }
-    return Py_BuildValue("(dlL)", path[n], pin, count);
+    int pin_now = (int)pin;
+    double travel = poll_core(v, n, dt, start, per_m, &pin_now, &count, t0, t1, rate, resume);
+    return Py_BuildValue("(diL)", travel, pin_now, count);
 }
+
+
+/* ---------------------------------------------------------------- a whole control period */
+
+#define NO_LIMIT (-1) /* robot.frames.NO_LIMIT */
+#define DUTY_MAX 255  /* sim.motors.DUTY_MAX */
+
+/* Period(functions, space, body, control, clock, constants): Simulator._advance and the
+ * pulse-limit loop of Simulator.step_control for one control period in one call (the
+ * motor model, RobotBody.drive's steps, both encoders' polls). functions, space, body,
+ * control, clock: as for drive. constants, in order: substeps, dt_s, half_track_m,
+ * ground_share, dead_zone_duty, max_wheel_speed_mps * battery_level, left_gain,
+ * right_gain, decay (exp(-dt_s / time_constant_s)), coast_decay (the same with
+ * coast_time_constant_s), segments_per_m, poll_rate_hz, max_pulses_per_period. */
+typedef struct {
+    PyObject_HEAD
+    Chipmunk cp;
+    void *space, *body, *control;
+    PyObject *clock_owner;
+    Py_buffer clock;
+    int has_clock;
+    int substeps;
+    double dt, half_track, share, dead_zone, top, gain[2], decay, coast_decay, per_m, rate;
+    long long reach;
+} PeriodObject;
+
+static void Period_dealloc(PeriodObject *self) {
+    if (self->has_clock) PyBuffer_Release(&self->clock);
+    Py_XDECREF(self->clock_owner);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Period_init(PeriodObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *functions, *space, *body, *control, *clock, *constants;
+    if (kwds && PyDict_Size(kwds)) {
+        PyErr_SetString(PyExc_TypeError, "Period takes no keyword arguments");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "OOOOOO", &functions, &space, &body, &control, &clock,
+                          &constants))
+        return -1;
+    if (chipmunk_arg(functions, &self->cp) < 0) return -1;
+    int failed = 0;
+    self->space = pointer_arg(space, &failed);
+    self->body = pointer_arg(body, &failed);
+    self->control = pointer_arg(control, &failed);
+    if (failed) return -1;
+    PyObject *fast = PySequence_Fast(constants, "constants must be a sequence");
+    if (!fast) return -1;
+    if (PySequence_Fast_GET_SIZE(fast) != 13) {
+        Py_DECREF(fast);
+        PyErr_SetString(PyExc_ValueError, "constants must hold 13 numbers");
+        return -1;
+    }
+    PyObject **c = PySequence_Fast_ITEMS(fast);
+    double substeps = arg(c, 0, &failed);
+    self->dt = arg(c, 1, &failed);
+    self->half_track = arg(c, 2, &failed);
+    self->share = arg(c, 3, &failed);
+    self->dead_zone = arg(c, 4, &failed);
+    self->top = arg(c, 5, &failed);
+    self->gain[0] = arg(c, 6, &failed);
+    self->gain[1] = arg(c, 7, &failed);
+    self->decay = arg(c, 8, &failed);
+    self->coast_decay = arg(c, 9, &failed);
+    self->per_m = arg(c, 10, &failed);
+    self->rate = arg(c, 11, &failed);
+    double reach = arg(c, 12, &failed);
+    Py_DECREF(fast);
+    if (failed) return -1;
+    if (!(substeps >= 1 && substeps <= MAX_SUBSTEPS && substeps == floor(substeps))) {
+        PyErr_Format(PyExc_ValueError, "substeps must be a whole number from 1 to %d",
+                     MAX_SUBSTEPS);
+        return -1;
+    }
+    self->substeps = (int)substeps;
+    self->reach = (long long)reach;
+    if (self->has_clock) {
+        PyBuffer_Release(&self->clock);
+        self->has_clock = 0;
+    }
+    if (PyObject_GetBuffer(clock, &self->clock,
+                           PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) < 0)
+        return -1;
+    self->has_clock = 1;
+    if (!is_float64(&self->clock) || self->clock.len != 8) {
+        PyErr_SetString(PyExc_ValueError, "clock must be one writable float64");
+        return -1;
+    }
+    Py_INCREF(clock);
+    Py_XSETREF(self->clock_owner, clock);
+    return 0;
+}
+
+/* sim.motors.target_speed_mps: the steady rim speed for a duty and direction, m/s */
+static double target_speed(const PeriodObject *p, long duty, long rd, int side) {
+    if ((double)duty <= p->dead_zone) return 0.0;
+    double fraction = ((double)duty - p->dead_zone) / ((double)DUTY_MAX - p->dead_zone);
+    double speed = p->top * p->gain[side] * fraction;
+    return rd == 1 ? speed : -speed;
+}
+
+/* sim.motors._side_speeds: the speed after each of n steps holding duty, rd */
+static double side_speeds(const PeriodObject *p, double v, long duty, long rd, int side,
+                          Py_ssize_t n, double *out) {
+    double decay = duty == 0 ? p->coast_decay : p->decay;
+    double target = target_speed(p, duty, rd, side);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        v = target + (v - target) * decay;
+        out[i] = v;
+    }
+    return v;
+}
+
+typedef struct {
+    double v[2], travel[2];
+    int pin[2];
+    long long count[2];
+    long long step_index;
+} PeriodState;
+
+/* Simulator._advance: hold duties for n steps from the state's step */
+static int advance(PeriodObject *p, PeriodState *st, const long duty[2], const long rd[2],
+                   Py_ssize_t n, double resume) {
+    double rim[2][MAX_SUBSTEPS], ground[2][MAX_SUBSTEPS];
+    double t0 = (double)st->step_index * p->dt;
+    for (int side = 0; side < 2; side++) {
+        st->v[side] = side_speeds(p, st->v[side], duty[side], rd[side], side, n, rim[side]);
+        for (Py_ssize_t i = 0; i < n; i++) ground[side][i] = rim[side][i] * p->share;
+    }
+    double *clock = p->clock.buf;
+    *clock = t0;
+    if (drive_core(&p->cp, p->space, p->body, p->control, ground[0], ground[1], n, p->dt,
+                   p->half_track, clock, NULL, NULL) < 0)
+        return -1;
+    st->step_index += n;
+    double t1 = (double)st->step_index * p->dt;
+    for (int side = 0; side < 2; side++)
+        st->travel[side] = poll_core(rim[side], n, p->dt, st->travel[side], p->per_m,
+                                     &st->pin[side], &st->count[side], t0, t1, p->rate, resume);
+    return 0;
+}
+
+static long long long_arg(PyObject *const *args, Py_ssize_t i, int *failed) {
+    long long v = PyLong_AsLongLong(args[i]);
+    if (v == -1 && PyErr_Occurred()) *failed = 1;
+    return v;
+}
+
+/* run(duty_left, duty_right, dir_left, dir_right, stop_left_at, stop_right_at, stop_sum_at,
+ *     v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right,
+ *     count_right, step_index, resume_s)
+ * -> (v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right,
+ *     count_right, step_index): one control period holding the command. */
+static PyObject *Period_run(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 17) {
+        PyErr_SetString(PyExc_TypeError, "run takes 17 arguments (see _kernels.c)");
+        return NULL;
+    }
+    int failed = 0;
+    long duty[2] = {(long)long_arg(args, 0, &failed), (long)long_arg(args, 1, &failed)};
+    long rd[2] = {(long)long_arg(args, 2, &failed), (long)long_arg(args, 3, &failed)};
+    long long stop_l = long_arg(args, 4, &failed), stop_r = long_arg(args, 5, &failed);
+    long long stop_sum = long_arg(args, 6, &failed);
+    PeriodState st;
+    st.v[0] = arg(args, 7, &failed);
+    st.v[1] = arg(args, 8, &failed);
+    st.travel[0] = arg(args, 9, &failed);
+    st.travel[1] = arg(args, 10, &failed);
+    st.pin[0] = (int)long_arg(args, 11, &failed);
+    st.count[0] = long_arg(args, 12, &failed);
+    st.pin[1] = (int)long_arg(args, 13, &failed);
+    st.count[1] = long_arg(args, 14, &failed);
+    st.step_index = long_arg(args, 15, &failed);
+    double resume = arg(args, 16, &failed);
+    if (failed) return NULL;
+    long long reach = self->reach;
+    int has_limits = stop_l > NO_LIMIT || stop_r > NO_LIMIT || stop_sum > NO_LIMIT;
+    int in_reach = (NO_LIMIT < stop_l && stop_l <= st.count[0] + reach) ||
+                   (NO_LIMIT < stop_r && stop_r <= st.count[1] + reach) ||
+                   (NO_LIMIT < stop_sum && stop_sum <= st.count[0] + st.count[1] + 2 * reach);
+    if (has_limits && in_reach) {
+        /* step_control's loop: one step at a time, a wheel's duty cut to 0 after the step
+         * in which its count reached its limit (MotorCommand.cut) */
+        for (int k = 0; k < self->substeps; k++) {
+            long long left = st.count[0], right = st.count[1];
+            int cut_sum = NO_LIMIT < stop_sum && stop_sum <= left + right;
+            long now[2] = {duty[0], duty[1]};
+            if (cut_sum || (NO_LIMIT < stop_l && stop_l <= left)) now[0] = 0;
+            if (cut_sum || (NO_LIMIT < stop_r && stop_r <= right)) now[1] = 0;
+            if (advance(self, &st, now, rd, 1, resume) < 0) return NULL;
+        }
+    } else if (advance(self, &st, duty, rd, self->substeps, resume) < 0) {
+        return NULL;
+    }
+    return Py_BuildValue("(ddddiLiLL)", st.v[0], st.v[1], st.travel[0], st.travel[1],
+                         st.pin[0], st.count[0], st.pin[1], st.count[1], st.step_index);
+}
+
+static PyMethodDef Period_methods[] = {
+    {"run", (PyCFunction)(void (*)(void))Period_run, METH_FASTCALL,
+     "run(duty_left, duty_right, dir_left, dir_right, stop_left_at, stop_right_at, "
+     "stop_sum_at, v_left, v_right, travel_left, travel_right, pin_left, count_left, "
+     "pin_right, count_right, step_index, resume_s) -> (v_left, v_right, travel_left, "
+     "travel_right, pin_left, count_left, pin_right, count_right, step_index)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject PeriodType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "mazebot_lab.sim._kernels.Period",
+    .tp_basicsize = sizeof(PeriodObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "One control period of the simulator's motors, physics and encoders.",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Period_init,
+    .tp_dealloc = (destructor)Period_dealloc,
+    .tp_methods = Period_methods,
+};
 
 /* ---------------------------------------------------------------- the module */
 
@@ -866,13 +1138,17 @@ static struct PyModuleDef module_def = {
 };
 
 PyMODINIT_FUNC PyInit__kernels(void) {
-    if (PyType_Ready(&BoxesType) < 0 || PyType_Ready(&OpticsType) < 0) return NULL;
+    if (PyType_Ready(&BoxesType) < 0 || PyType_Ready(&OpticsType) < 0 ||
+        PyType_Ready(&PeriodType) < 0)
+        return NULL;
     PyObject *m = PyModule_Create(&module_def);
     if (!m) return NULL;
     Py_INCREF(&BoxesType);
     Py_INCREF(&OpticsType);
+    Py_INCREF(&PeriodType);
     if (PyModule_AddObject(m, "Boxes", (PyObject *)&BoxesType) < 0 ||
-        PyModule_AddObject(m, "Optics", (PyObject *)&OpticsType) < 0) {
+        PyModule_AddObject(m, "Optics", (PyObject *)&OpticsType) < 0 ||
+        PyModule_AddObject(m, "Period", (PyObject *)&PeriodType) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -99,3 +99,34 @@ def magnetometer_reading(
     z1: float,
     z2: float,
 ) -> tuple[float, float, float]: ...
+
+class Period:
+    def __init__(
+        self,
+        functions: Sequence[int],
+        space: int,
+        body: int,
+        control: int,
+        clock: npt.NDArray[np.float64],
+        constants: Sequence[float],
+    ) -> None: ...
+    def run(
+        self,
+        duty_left: int,
+        duty_right: int,
+        dir_left: int,
+        dir_right: int,
+        stop_left_at: int,
+        stop_right_at: int,
+        stop_sum_at: int,
+        v_left: float,
+        v_right: float,
+        travel_left: float,
+        travel_right: float,
+        pin_left: int,
+        count_left: int,
+        pin_right: int,
+        count_right: int,
+        step_index: int,
+        resume_s: float,
+    ) -> tuple[float, float, float, float, int, int, int, int, int]: ...

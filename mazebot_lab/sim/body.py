@@ -149,6 +149,12 @@ class RobotBody:
             self._clock,
         )  # fmt: skip
 
+    def period_kernel(self, constants: Sequence[float]) -> _kernels.Period:
+        """A compiled control period (``_kernels.Period``: motors, these physics steps,
+        encoders) that steps this body; ``constants`` as ``_kernels.c`` lists them."""
+        space, body, control = self._addresses
+        return _kernels.Period(_CHIPMUNK, space, body, control, self._clock, constants)
+
     def drive_reference(
         self, left_mps: Sequence[float], right_mps: Sequence[float], dt_s: float
     ) -> tuple[list[float], list[float]]:

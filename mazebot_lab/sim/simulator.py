@@ -100,6 +100,7 @@ class Simulator:
             math.ceil(top_mps * self.substeps * self.dt_s * self.segments_per_m) + 1
         )
         self._body: RobotBody | None = None
+        self._period: _kernels.Period | None = None  # made with the body, at reset
         self._step_index = 0  # physics steps since reset
         self._motor = MotorState()
         self._travel_m = (0.0, 0.0)  # each wheel's signed rim travel, disc phase included
@@ -136,6 +137,24 @@ class Simulator:
         self._travel_m = (float(phase_l), float(phase_r))
         pins = disc_pins(np.array(self._travel_m), self.segments_per_m)
         self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
+        motors = self.cfg.robot.motors
+        self._period = self._body.period_kernel(
+            (
+                self.substeps,
+                self.dt_s,
+                self._body.half_track_m,
+                self._ground_share,
+                motors.dead_zone_duty,
+                motors.max_wheel_speed_mps * motors.battery_level,
+                motors.left_gain,
+                motors.right_gain,
+                math.exp(-self.dt_s / motors.time_constant_s),
+                math.exp(-self.dt_s / motors.coast_time_constant_s),
+                self.segments_per_m,
+                self.cfg.sensors.encoders.poll_rate_hz,
+                self._max_pulses_per_period,
+            )
+        )
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
         self._camera_frames = 1  # frames taken since reset, the first at t = 0
         return self._sense()
@@ -149,17 +168,42 @@ class Simulator:
         the physics steps, so the cut is at most one step late).
         """
         check_command(cmd)
+        self._run_period(cmd)
+        frames_due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
+        if frames_due > self._camera_frames:
+            self._camera = observe(self.body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
+            self._camera_frames = frames_due
+        return self._sense()
+
+    def _run_period(self, cmd: MotorCommand) -> None:
+        """The period's motors, physics steps and encoder polls, in C (``_kernels.Period``;
+        ``_run_period_reference`` is the same through ``_advance``)."""
+        if self._period is None:
+            raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
+        c, motor, (left, right) = cmd, self._motor, self._encoders
+        (
+            left_mps, right_mps, left_m, right_m, pin_l, count_l, pin_r, count_r,
+            self._step_index,
+        ) = self._period.run(
+            c.duty_left, c.duty_right, c.dir_left, c.dir_right,
+            c.stop_left_at, c.stop_right_at, c.stop_sum_at,
+            motor.left_mps, motor.right_mps, *self._travel_m,
+            left.pin, left.count, right.pin, right.count,
+            self._step_index, self._polls_resume_s,
+        )  # fmt: skip
+        self._motor = MotorState(left_mps, right_mps)
+        self._travel_m = (left_m, right_m)
+        self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
+
+    def _run_period_reference(self, cmd: MotorCommand) -> None:
+        """``_run_period`` in Python, through ``_advance`` (the reference it is tested
+        against)."""
         if cmd.has_limits and self._limit_in_reach(cmd):
             for _ in range(self.substeps):
                 left, right = self._encoders[0].count, self._encoders[1].count
                 self._advance(cmd.cut(left, right), 1)
         else:
             self._advance(cmd, self.substeps)
-        frames_due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
-        if frames_due > self._camera_frames:
-            self._camera = observe(self.body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
-            self._camera_frames = frames_due
-        return self._sense()
 
     def _limit_in_reach(self, cmd: MotorCommand) -> bool:
         """Whether a limit of ``cmd`` may be reached (or already is) within one period."""
