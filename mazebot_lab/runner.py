@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import gc
 import logging
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -102,7 +104,8 @@ def run(
             )
         if not cfg.dry_run:
             try:
-                drive(cfg, maze, task, planner, tables, summary, run_dir, observer)
+                with heap_frozen():
+                    drive(cfg, maze, task, planner, tables, summary, run_dir, observer)
             except RunInterrupted as stop:  # the log is closed: say how far it got, then stop
                 log_path = run_dir / "run.mcap" if cfg.backend.record else None
                 mark_interrupted(summary, stop.signum, log_path)
@@ -112,6 +115,20 @@ def run(
     summary.wall_time_s = time.perf_counter() - wall_start
     summary.write(run_dir)
     return summary
+
+
+@contextmanager
+def heap_frozen() -> Iterator[None]:
+    """The objects alive on entry (the modules, the config, the maze, ...) left out of the
+    cyclic garbage collector's passes until the block ends (``gc.freeze``): a full pass
+    over them costs tens of ms, and a run's objects are what come and go. On exit they
+    are collectable again (``gc.unfreeze``), so the runs of a sweep in one process leave
+    nothing behind."""
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
 
 
 def replay(cfg: RunConfig, run_dir: Path) -> Summary:

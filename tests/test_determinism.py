@@ -99,3 +99,19 @@ def test_another_seed_gives_another_log(runs: dict[str, Path]) -> None:
     # Sensor gains and read noise are drawn from the seeded generator.
     assert not a[REFLECTANCE].equals(c[REFLECTANCE])
     assert records(runs["a"] / "run.mcap") != records(runs["other_seed"] / "run.mcap")
+
+
+def test_a_run_leaves_the_garbage_collector_as_it_found_it() -> None:
+    """``heap_frozen`` keeps the objects alive at its start out of the collector's passes
+    while a run drives, and hands them back when it ends, even when the run fails."""
+    import gc
+
+    from mazebot_lab.runner import heap_frozen
+
+    assert gc.get_freeze_count() == 0
+    with heap_frozen():
+        assert gc.get_freeze_count() > 0
+    assert gc.get_freeze_count() == 0
+    with pytest.raises(RuntimeError), heap_frozen():
+        raise RuntimeError("the run failed")
+    assert gc.get_freeze_count() == 0

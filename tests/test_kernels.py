@@ -303,3 +303,49 @@ def test_bad_period_input_is_a_clear_error() -> None:
         _kernels.Period([1] * 6, 1, 1, 1, np.zeros(2), good)
     with pytest.raises(TypeError, match="run takes 17 arguments"):
         body.period_kernel(good).run(1, 2, 3)
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        (),
+        ("lighting=dark",),
+        ("sensors.reflectance.n_rays=1",),
+        ("sensors.reflectance.read_noise_us=6",),
+    ],
+)
+def test_a_compiled_reading_is_the_python_reading(overrides: tuple[str, ...]) -> None:
+    """Emitters on under steady light, ``_sense`` reads through ``Optics.read_on``: side by
+    side with ``_sense_reference`` from the same seed, every frame (td, magnetometer,
+    encoders) and the encoders' next polls are the same, over a drive that meets walls
+    and posts."""
+    compiled, reference = simulator("lab3", *overrides), simulator("lab3", *overrides)
+    assert compiled.reflectance.steady_on
+    rng = np.random.default_rng(3)
+    for i in range(300):
+        duty = rng.integers(60, 200, 2)
+        cmd = MotorCommand(int(duty[0]), int(duty[1]), int(i // 40 % 2), 1)
+        compiled._run_period(cmd)
+        reference._run_period(cmd)
+        assert compiled._sense() == reference._sense_reference(), i
+        assert compiled._polls_resume_s == reference._polls_resume_s
+    assert compiled.collisions == reference.collisions
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [("sensors.reflectance.mode=on_and_off",), ("lighting=sunlight",), ("lighting=office",)],
+)
+def test_other_readings_take_the_python_path(overrides: tuple[str, ...]) -> None:
+    assert not simulator("lab3", *overrides).reflectance.steady_on
+
+
+def test_read_on_needs_its_constants_first() -> None:
+    sim = simulator("lab3")
+    optics = _kernels.Optics(sim.reflectance.optics_params())
+    boxes = rays.boxes_of(sim.body.space).compiled
+    with pytest.raises(ValueError, match="set_reading must come first"):
+        optics.read_on(boxes, 0.1, 0.1, 0.0, np.zeros(8), np.zeros(4))
+    optics.set_reading(*[1.0] * 4, *[1e5] * 4, 2000.0, 1.0, 4.0, 10.0)
+    with pytest.raises(ValueError, match="z must be 8 float64 values"):
+        optics.read_on(boxes, 0.1, 0.1, 0.0, np.zeros(4), np.zeros(4))

@@ -20,6 +20,7 @@ from mazebot_lab.link.codec import (
     SHORT,
     Decoder,
     Frame,
+    cobs_decode,
     cobs_encode,
     crc16,
     encode,
@@ -306,3 +307,93 @@ def test_messages_refuse_values_the_link_cannot_carry(build: object, match: str)
 def test_a_message_round_trips_through_its_log_payload(actions: list[int], plan_id: int) -> None:
     plan = Plan(plan_id, tuple(actions))
     assert from_payload(Plan, json.loads(json.dumps(to_payload(plan)))) == plan
+
+
+def _cobs_encode_bytewise(data: bytes) -> bytes:
+    """COBS a byte at a time, as the firmware's encoder writes it."""
+    out, block = bytearray(), bytearray()
+    for byte in data:
+        if byte == 0:
+            out.append(len(block) + 1)
+            out += block
+            block.clear()
+        else:
+            block.append(byte)
+            if len(block) == 254:
+                out.append(255)
+                out += block
+                block.clear()
+    out.append(len(block) + 1)
+    out += block
+    return bytes(out)
+
+
+@given(st.binary(max_size=700))
+def test_cobs_encode_is_the_bytewise_encoder(data: bytes) -> None:
+    assert cobs_encode(data) == _cobs_encode_bytewise(data)
+    assert 0 not in cobs_encode(data)
+
+
+def _stream(draw: st.DrawFn) -> bytes:
+    """Frames of the robot's messages, some damaged, with stray bytes between them."""
+    out = bytearray()
+    for seq in range(draw(st.integers(0, 8))):
+        message = Heartbeat() if seq % 3 == 2 else Ack(seq % 256, seq % 2)
+        wire = bytearray(encode(seq % 256, message))
+        damage = draw(st.sampled_from(["none", "flip", "cut", "zero", "junk", "long"]))
+        if damage == "flip" and len(wire) > 2:
+            wire[draw(st.integers(0, len(wire) - 2))] ^= draw(st.integers(1, 255))
+        elif damage == "cut":
+            wire = wire[: draw(st.integers(0, len(wire) - 1))]
+        elif damage == "zero" and len(wire) > 2:
+            wire[draw(st.integers(0, len(wire) - 2))] = 0
+        elif damage == "junk":
+            wire[:0] = draw(st.binary(max_size=6))
+        elif damage == "long":
+            stray = draw(st.binary(min_size=MAX_WIRE, max_size=MAX_WIRE + 30))
+            wire[:0] = stray.replace(b"\0", b"\1")  # an oversize frame before this one
+        out += wire
+    return bytes(out)
+
+
+@st.composite
+def _stream_and_cuts(draw: st.DrawFn) -> tuple[bytes, list[int]]:
+    stream = _stream(draw)
+    cuts = sorted(draw(st.lists(st.integers(0, len(stream)), max_size=6)))
+    return stream, cuts
+
+
+@given(_stream_and_cuts())
+def test_whole_frames_at_once_are_the_bytewise_decoder(case: tuple[bytes, list[int]]) -> None:
+    """Fed in any pieces, the decoder's one-go path gives the frames, drop counts and
+    dropped bytes of feeding it a byte at a time."""
+    stream, cuts = case
+    fast, slow = Decoder(), Decoder()
+    got, want = [], []
+    for a, b in zip([0, *cuts], [*cuts, len(stream)], strict=True):
+        got += fast.feed_raw(stream[a:b])
+        want += slow._feed_bytes(stream[a:b])
+    assert got == want
+    assert (fast.dropped, fast.dropped_bytes, fast.frames) == (
+        slow.dropped,
+        slow.dropped_bytes,
+        slow.frames,
+    )
+    # a frame still under way: the one-go path holds its bytes undecoded, within bounds
+    assert fast.buffered <= MAX_BODY
+    # and ends it as the bytewise decoder does
+    assert fast.feed_raw(b"\x00") == slow._feed_bytes(b"\x00")
+    assert (fast.dropped, fast.dropped_bytes, fast.frames, fast.buffered) == (
+        slow.dropped,
+        slow.dropped_bytes,
+        slow.frames,
+        slow.buffered,
+    )
+
+
+@given(st.binary(max_size=700))
+def test_cobs_decode_undoes_the_encoder(data: bytes) -> None:
+    encoded = cobs_encode(data)
+    assert cobs_decode(encoded) == data
+    if encoded[0] > 1:  # a first block cut short: bytes were lost
+        assert cobs_decode(encoded[: encoded[0] - 1]) is None

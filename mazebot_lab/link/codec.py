@@ -88,22 +88,33 @@ def crc16(data: bytes) -> int:
 
 
 def cobs_encode(data: bytes) -> bytes:
-    """``data`` with its zero bytes stuffed away (no 0x00 in the result)."""
+    """``data`` with its zero bytes stuffed away (no 0x00 in the result): each run of
+    non-zero bytes after its length code, a run of 254 closed by the code 255."""
     out = bytearray()
-    block = bytearray()
-    for byte in data:
-        if byte == 0:
-            out.append(len(block) + 1)
-            out += block
-            block.clear()
-        else:
-            block.append(byte)
-            if len(block) == 254:
-                out.append(255)
-                out += block
-                block.clear()
-    out.append(len(block) + 1)
-    out += block
+    for run in bytes(data).split(b"\x00"):
+        while len(run) >= 254:
+            out.append(255)
+            out += run[:254]
+            run = run[254:]
+        out.append(len(run) + 1)
+        out += run
+    return bytes(out)
+
+
+def cobs_decode(encoded: bytes) -> bytes | None:
+    """The body of one whole frame's bytes (its 0x00 left off), or None when its blocks do
+    not end with it (bytes were lost)."""
+    out = bytearray()
+    i, n = 0, len(encoded)
+    while i < n:
+        code = encoded[i]
+        end = i + code
+        if end > n:
+            return None
+        out += encoded[i + 1 : end]
+        i = end
+        if i < n and code != 255:
+            out.append(0)
     return bytes(out)
 
 
@@ -290,10 +301,12 @@ class FrameDecoder:
         self.dropped: Counter[str] = Counter()
         self.dropped_bytes = 0  # bytes of dropped frames
         self.frames = 0  # frames that passed the framing checks
+        self._raw = bytearray()  # a frame's bytes before its 0x00 arrives, not yet decoded
 
     @property
     def buffered(self) -> int:
-        return len(self._body)
+        """Bytes held of the frame under way (at most MAX_BODY)."""
+        return len(self._body) + len(self._raw)
 
     def _reset(self) -> None:
         self._body.clear()
@@ -307,7 +320,41 @@ class FrameDecoder:
         self._reset()
 
     def feed_raw(self, data: bytes) -> list[RawFrame]:
-        """The frames completed by ``data`` that pass the framing checks; never raises."""
+        """The frames completed by ``data`` that pass the framing checks; never raises.
+
+        A frame is decoded in one go (``cobs_decode``) once its 0x00 has arrived: the
+        bytes of a frame still under way are held undecoded until then (at most MAX_BODY of
+        them). A frame whose bytes overflow that, or that is badly stuffed, goes a byte at a
+        time, as ``mb_decoder_feed`` does; both give the same frames and drop counts.
+        """
+        data = bytes(data)
+        if self._raw:  # the start of a frame held from an earlier call
+            data = bytes(self._raw) + data
+            self._raw.clear()
+        pieces = data.split(b"\x00")
+        out: list[RawFrame] = []
+        last = len(pieces) - 1
+        for k, piece in enumerate(pieces):
+            clean = not (self._encoded or self._discarding)
+            if k == last:  # no 0x00 yet: hold the frame's start, or take it a byte at a time
+                if clean and len(piece) <= MAX_BODY:
+                    self._raw += piece
+                else:
+                    out += self._feed_bytes(piece)
+                break
+            body = cobs_decode(piece) if clean and 0 < len(piece) <= MAX_ENCODED else None
+            if body is None:
+                out += self._feed_bytes(piece + b"\x00")
+                continue
+            self._body += body
+            self._encoded = len(piece)
+            frame = self._finish()
+            if frame is not None:
+                out.append(frame)
+        return out
+
+    def _feed_bytes(self, data: bytes) -> list[RawFrame]:
+        """``feed_raw`` a byte at a time."""
         out: list[RawFrame] = []
         body = self._body
         for byte in data:

@@ -289,6 +289,10 @@ bad:
 typedef struct {
     PyObject_HEAD
     Optics o;
+    /* Optics.read_on's constants (set_reading): each sensor's gain and steady ambient td,
+     * the timer's timeout, read noise and resolution, and the charge time, us */
+    int has_reading;
+    double gain[4], ambient_td[4], timeout, read_noise, resolution, charge;
 } OpticsObject;
 
 static int Optics_init(OpticsObject *self, PyObject *args, PyObject *kwds) {
@@ -308,6 +312,9 @@ static inline double partition_td_us(const Optics *o, double distance_m) {
 /* Optics.current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3): the emitters' light that comes
  * back to each sensor (1/us, nominal gain) at the robot's pose, z the glint's four standard
  * normal draws. As reflectance.py's reference, ReflectanceArray.reflected_current_reference. */
+static void optics_current(const Optics *o, BoxesObject *boxes, double px, double py,
+                           double theta, const double z[4], double current[4]);
+
 static PyObject *Optics_current(OpticsObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (nargs != 8) {
         PyErr_SetString(PyExc_TypeError, "current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3)");
@@ -317,14 +324,18 @@ static PyObject *Optics_current(OpticsObject *self, PyObject *const *args, Py_ss
         PyErr_SetString(PyExc_TypeError, "current: boxes must be a Boxes");
         return NULL;
     }
-    BoxesObject *boxes = (BoxesObject *)args[0];
-    const Optics *o = &self->o;
     int failed = 0;
     double px = arg(args, 1, &failed), py = arg(args, 2, &failed), theta = arg(args, 3, &failed);
     double z[4];
     for (int i = 0; i < 4; i++) z[i] = arg(args, 4 + i, &failed);
     if (failed) return NULL;
+    double current[4];
+    optics_current(&self->o, (BoxesObject *)args[0], px, py, theta, z, current);
+    return Py_BuildValue("(dddd)", current[0], current[1], current[2], current[3]);
+}
 
+static void optics_current(const Optics *o, BoxesObject *boxes, double px, double py,
+                           double theta, const double z[4], double current[4]) {
     /* sensor_origins */
     double cos_t = cos(theta), sin_t = sin(theta);
     double sx[4], sy[4], beam[4];
@@ -337,7 +348,6 @@ static PyObject *Optics_current(OpticsObject *self, PyObject *const *args, Py_ss
     const Block *near = block_at(boxes, &boxes->near, sx[0], sy[0], 1);
 
     /* The beams' rays: Lambert's cosine over the partitions and the posts' diffuse part. */
-    double current[4];
     for (int i = 0; i < 4; i++) {
         double sum = 0.0;
         for (int k = 0; k < o->n_rays; k++) {
@@ -413,10 +423,85 @@ static PyObject *Optics_current(OpticsObject *self, PyObject *const *args, Py_ss
         double glint_td_us = o->post_mean * exp(o->glint_sigma * z[i]);
         current[i] = current[i] + glint / glint_td_us;
     }
-    return Py_BuildValue("(dddd)", current[0], current[1], current[2], current[3]);
+}
+
+/* the timer (digitise): noise, then whole ticks from a random phase, clipped */
+static inline double timer_td(double td, double z, double phase, double timeout, double noise,
+                              double res) {
+    double noisy = dmin(td, timeout) + noise * z;
+    double ticks = floor((noisy + phase) / res) * res;
+    return td >= timeout ? timeout : dmin(dmax(ticks, 0.0), timeout);
+}
+
+static inline double inverse(double v) { return v != 0.0 ? 1.0 / v : INFINITY; }
+
+/* Optics.set_reading(gain0..3, ambient_td0..3, timeout_us, read_noise_us, resolution_us,
+ * charge_time_us): the constants of read_on. */
+static PyObject *Optics_set_reading(OpticsObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 12) {
+        PyErr_SetString(PyExc_TypeError,
+                        "set_reading(4 gains, 4 ambient_td_us, timeout_us, read_noise_us, "
+                        "resolution_us, charge_time_us)");
+        return NULL;
+    }
+    int failed = 0;
+    for (int i = 0; i < 4; i++) {
+        self->gain[i] = arg(args, i, &failed);
+        self->ambient_td[i] = arg(args, 4 + i, &failed);
+    }
+    self->timeout = arg(args, 8, &failed);
+    self->read_noise = arg(args, 9, &failed);
+    self->resolution = arg(args, 10, &failed);
+    self->charge = arg(args, 11, &failed);
+    if (failed) return NULL;
+    self->has_reading = 1;
+    Py_RETURN_NONE;
+}
+
+/* Optics.read_on(boxes, x_m, y_m, theta_rad, z, u) -> (td0, td1, td2, td3, read_time_us):
+ * ReflectanceArray.read in "on" mode under steady light, its td quantised as
+ * Simulator._sense does. z: 8 standard normal draws (the glint's four, then the timer's
+ * noise), u: 4 uniform draws in [0, 1) (the timer's phases, in ticks), float64 buffers. */
+static PyObject *Optics_read_on(OpticsObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 6) {
+        PyErr_SetString(PyExc_TypeError, "read_on(boxes, x_m, y_m, theta_rad, z, u)");
+        return NULL;
+    }
+    if (!self->has_reading) {
+        PyErr_SetString(PyExc_ValueError, "read_on: set_reading must come first");
+        return NULL;
+    }
+    if (!PyObject_TypeCheck(args[0], &BoxesType)) {
+        PyErr_SetString(PyExc_TypeError, "read_on: boxes must be a Boxes");
+        return NULL;
+    }
+    int failed = 0;
+    double px = arg(args, 1, &failed), py = arg(args, 2, &failed), theta = arg(args, 3, &failed);
+    if (failed) return NULL;
+    double z[8], u[4];
+    if (read_buffer(args[4], "z", 'd', 8, z) < 0 || read_buffer(args[5], "u", 'd', 4, u) < 0)
+        return NULL;
+    double current[4], td[4];
+    optics_current(&self->o, (BoxesObject *)args[0], px, py, theta, z, current);
+    long out[4];
+    double slowest = 0.0;
+    for (int i = 0; i < 4; i++) {
+        double total = inverse(self->gain[i] * current[i] + inverse(self->ambient_td[i]));
+        td[i] = timer_td(total, z[4 + i], self->resolution * u[i], self->timeout,
+                         self->read_noise, self->resolution);
+        slowest = i ? dmax(slowest, td[i]) : td[i];
+        out[i] = (long)nearbyint(td[i]);
+    }
+    double read_time = self->charge + dmin(slowest, self->timeout);
+    return Py_BuildValue("(lllld)", out[0], out[1], out[2], out[3], read_time);
 }
 
 static PyMethodDef Optics_methods[] = {
+    {"set_reading", (PyCFunction)(void (*)(void))Optics_set_reading, METH_FASTCALL,
+     "set_reading(4 gains, 4 ambient_td_us, timeout_us, read_noise_us, resolution_us, "
+     "charge_time_us)"},
+    {"read_on", (PyCFunction)(void (*)(void))Optics_read_on, METH_FASTCALL,
+     "read_on(boxes, x_m, y_m, theta_rad, z, u) -> (td0, td1, td2, td3, read_time_us)"},
     {"current", (PyCFunction)(void (*)(void))Optics_current, METH_FASTCALL,
      "current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3) -> the 4 sensors' reflected "
      "currents (1/us, nominal gain)"},
@@ -490,9 +575,7 @@ static PyObject *digitise(PyObject *module, PyObject *const *args, Py_ssize_t na
     for (int i = 0; i < 4; i++) {
         double td = arg(args, i, &failed), z = arg(args, 4 + i, &failed);
         double phase = arg(args, 8 + i, &failed);
-        double noisy = dmin(td, timeout) + noise * z;
-        double ticks = floor((noisy + phase) / res) * res;
-        out[i] = td >= timeout ? timeout : dmin(dmax(ticks, 0.0), timeout);
+        out[i] = timer_td(td, z, phase, timeout, noise, res);
     }
     if (failed) return NULL;
     return Py_BuildValue("(dddd)", out[0], out[1], out[2], out[3]);

@@ -298,6 +298,20 @@ class Simulator:
     def _sense(self) -> SensorFrame:
         pose = self.body.pose()
         t_s = self.t_s
+        if self.reflectance.steady_on:  # the usual case, compiled
+            td_us, reflectance_us = self.reflectance.read_steady_on(self.body.space, pose, self.rng)
+            x_uT, y_uT, z_uT = self.magnetometer.read(pose, self.rng)
+            read_us = reflectance_us + self.cfg.sensors.magnetometer.read_time_us
+            self._polls_resume_s = t_s + read_us * 1e-6
+            left, right = self._encoders
+            return SensorFrame(t_s, td_us, (x_uT, y_uT, z_uT), left.count, right.count)
+        return self._sense_reference()
+
+    def _sense_reference(self) -> SensorFrame:
+        """``_sense`` through ``ReflectanceArray.read`` (every mode and lighting; the
+        reference the compiled reading is tested against)."""
+        pose = self.body.pose()
+        t_s = self.t_s
         reflectance = self.reflectance.read(self.body.space, pose, t_s, self.rng)
         x_uT, y_uT, z_uT = self.magnetometer.read(pose, self.rng)
         off = reflectance.off_td_us
