@@ -32,6 +32,24 @@ class Boxes:
 
 class Optics:
     def __init__(self, params: Sequence[float]) -> None: ...
+    def set_reading(
+        self,
+        gain0: float,
+        gain1: float,
+        gain2: float,
+        gain3: float,
+        ambient_td0_us: float,
+        ambient_td1_us: float,
+        ambient_td2_us: float,
+        ambient_td3_us: float,
+        timeout_us: float,
+        read_noise_us: float,
+        resolution_us: float,
+        charge_time_us: float,
+    ) -> None: ...
+    def read_on(
+        self, boxes: Boxes, x_m: float, y_m: float, theta_rad: float, z: _Floats, u: _Floats
+    ) -> tuple[int, int, int, int, float]: ...
     def current(
         self,
         boxes: Boxes,
