@@ -630,3 +630,30 @@ def test_the_per_tick_messages_are_the_json_encoders_bytes(
     assert got[TRUTH_POSE] == [
         dumps({"t_s": t_s, "x_m": pose[0], "y_m": pose[1], "theta_rad": pose[2], "cell": [3, 4]})
     ]
+
+
+_JSON_VALUES = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(2**70), 2**70)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=8)
+    | st.builds(np.int64, st.integers(-(2**40), 2**40))
+    | st.builds(np.float32, st.floats(-1e6, 1e6, width=32)),
+    lambda inner: st.lists(inner, max_size=3)
+    | st.tuples(inner, inner)
+    | st.dictionaries(st.text(max_size=4), inner, max_size=3),
+    max_leaves=10,
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.dictionaries(st.text(max_size=10), _JSON_VALUES, max_size=6))
+def test_compiled_messages_are_the_json_encoders_bytes(message: dict[str, Any]) -> None:
+    """``_kernels.json_object`` (every per-tick message, /link and /events) writes what the
+    recorder's json encoder writes, for values of any kind."""
+    from mazebot_lab.logs import recorder
+
+    keys = recorder._keys(*message)
+    got = recorder._json(tuple(message.values()), keys) if message else b"{}"
+    assert got == recorder._JSON.encode(message).encode()

@@ -63,6 +63,7 @@ from mazebot_lab.logs.topics import (
 from mazebot_lab.logs.trail import Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import MotorCommand, SensorFrame
+from mazebot_lab.sim import _kernels
 
 _POSE_TOPICS = (TRUTH_POSE, CAMERA_POSE)
 _PROTOBUF_TOPICS = frozenset(t.name for t in TOPICS.values() if t.message_encoding == PROTOBUF)
@@ -133,21 +134,34 @@ def _plain(value: Any) -> Any:
 
 # One encoder for every message: json.dumps with options would build a new one each call.
 _JSON = json.JSONEncoder(separators=(",", ":"), default=_plain)
-_NON_FINITE = {"nan": "NaN", "inf": "Infinity", "-inf": "-Infinity"}  # as json writes them
 _ENCODE_STR = json.encoder.encode_basestring_ascii  # what _JSON writes a str with
 
 
-def _v(value: Any) -> str:
-    """One value as ``_JSON`` writes it, quicker for the plain numbers and strings."""
-    kind = type(value)
-    if kind is float:
-        text = float.__repr__(value)
-        return _NON_FINITE.get(text, text)
-    if kind is int:
-        return int.__repr__(value)
-    if kind is str:
-        return _ENCODE_STR(value)
-    return _JSON.encode(value)
+def _keys(*names: str) -> tuple[str, ...]:
+    """The text before each value of a message with these fields: '{"a":', ',"b":', ..."""
+    return tuple(("{" if i == 0 else ",") + json.dumps(n) + ":" for i, n in enumerate(names))
+
+
+# The per-tick messages' fields, in the order they are written.
+_SENSORS = ("front_left", "front_right", "side_left", "side_right")
+_REFLECTANCE_KEYS = _keys("t_s", *(f"{n}_us" for n in _SENSORS))
+_REFLECTANCE_OFF_KEYS = _REFLECTANCE_KEYS + _keys("", *(f"{n}_off_us" for n in _SENSORS))[1:]
+_MAGNETOMETER_KEYS = _keys("t_s", "x_uT", "y_uT", "z_uT")
+_ENCODERS_KEYS = _keys("t_s", "left", "right", "left_total", "right_total")
+_CONTROL_STATE_KEYS = _keys(
+    "t_s", "operation", "action_index", "action_code", "decision", "duty_left", "duty_right",
+    "dir_left", "dir_right", "stop_left_at", "stop_right_at", "stop_sum_at",
+)  # fmt: skip
+_POSE_KEYS = _keys("t_s", "x_m", "y_m", "theta_rad", "cell")
+_LINK_KEYS = _keys("t_s", "direction", "kind", "payload")
+_EVENT_KEYS = _keys("t_s", "type", "detail")
+
+
+def _json(values: tuple[Any, ...], keys: tuple[str, ...]) -> bytes:
+    """The message with these fields and values, the bytes ``_JSON`` writes for it (in C:
+    ``_kernels.json_object``; anything but numbers, strings, None and lists of them goes to
+    ``_JSON`` itself)."""
+    return _kernels.json_object(keys, values, _ENCODE_STR, _JSON.encode)
 
 
 class Recorder:
@@ -262,6 +276,15 @@ class Recorder:
             raise TypeError(f"message on {topic!r} cannot be JSON-encoded: {e}") from None
         self._write_bytes(topic, t_ns, data)
 
+    def _write_json(
+        self, topic: str, t_ns: int, values: tuple[Any, ...], keys: tuple[str, ...]
+    ) -> None:
+        try:
+            data = _json(values, keys)
+        except TypeError as e:
+            raise TypeError(f"message on {topic!r} cannot be JSON-encoded: {e}") from None
+        self._write_bytes(topic, t_ns, data)
+
     def write_foxglove(self, topic: str, t_ns: int, message: FoxgloveMessage) -> None:
         """Record a foxglove-sdk message on a Foxglove topic of ``topics.py``; sim time in ns."""
         if topic in TOPICS and topic not in _PROTOBUF_TOPICS:
@@ -314,27 +337,17 @@ class Recorder:
     def write_frame(self, t_ns: int, frame: SensorFrame, enc_since_reset: tuple[int, int]) -> None:
         """One sensor frame: reflectance (with the emitters-off values if read),
         magnetometer and encoders (pulses since the controller's last reset, and totals)."""
-        t = _v(t_ns / 1e9)
+        t = t_ns / 1e9
         a, b, c, d = frame.td_us
-        reflectance = (
-            f'{{"t_s":{t},"front_left_us":{_v(a)},"front_right_us":{_v(b)},'
-            f'"side_left_us":{_v(c)},"side_right_us":{_v(d)}'
-        )
-        if frame.td_off_us is not None:
-            a, b, c, d = frame.td_off_us
-            reflectance += (
-                f',"front_left_off_us":{_v(a)},"front_right_off_us":{_v(b)},'
-                f'"side_left_off_us":{_v(c)},"side_right_off_us":{_v(d)}'
-            )
-        self._write_bytes(REFLECTANCE, t_ns, (reflectance + "}").encode())
+        if frame.td_off_us is None:
+            reflectance = _json((t, a, b, c, d), _REFLECTANCE_KEYS)
+        else:
+            reflectance = _json((t, a, b, c, d, *frame.td_off_us), _REFLECTANCE_OFF_KEYS)
+        self._write_bytes(REFLECTANCE, t_ns, reflectance)
         x_uT, y_uT, z_uT = frame.mag_uT
-        magnetometer = f'{{"t_s":{t},"x_uT":{_v(x_uT)},"y_uT":{_v(y_uT)},"z_uT":{_v(z_uT)}}}'
-        self._write_bytes(MAGNETOMETER, t_ns, magnetometer.encode())
-        encoders = (
-            f'{{"t_s":{t},"left":{_v(enc_since_reset[0])},"right":{_v(enc_since_reset[1])},'
-            f'"left_total":{_v(frame.enc_left)},"right_total":{_v(frame.enc_right)}}}'
-        )
-        self._write_bytes(ENCODERS, t_ns, encoders.encode())
+        self._write_bytes(MAGNETOMETER, t_ns, _json((t, x_uT, y_uT, z_uT), _MAGNETOMETER_KEYS))
+        encoders = (t, enc_since_reset[0], enc_since_reset[1], frame.enc_left, frame.enc_right)
+        self._write_bytes(ENCODERS, t_ns, _json(encoders, _ENCODERS_KEYS))
 
     def write_control_state(
         self,
@@ -347,14 +360,11 @@ class Recorder:
     ) -> None:
         c = command
         state = (
-            f'{{"t_s":{_v(t_ns / 1e9)},"operation":{_v(operation)},'
-            f'"action_index":{_v(action_index)},"action_code":{_v(action_code)},'
-            f'"decision":{_v(decision)},"duty_left":{_v(c.duty_left)},'
-            f'"duty_right":{_v(c.duty_right)},"dir_left":{_v(c.dir_left)},'
-            f'"dir_right":{_v(c.dir_right)},"stop_left_at":{_v(c.stop_left_at)},'
-            f'"stop_right_at":{_v(c.stop_right_at)},"stop_sum_at":{_v(c.stop_sum_at)}}}'
-        )
-        self._write_bytes(CONTROL_STATE, t_ns, state.encode())
+            t_ns / 1e9, operation, action_index, action_code, decision, c.duty_left,
+            c.duty_right, c.dir_left, c.dir_right, c.stop_left_at, c.stop_right_at,
+            c.stop_sum_at,
+        )  # fmt: skip
+        self._write_bytes(CONTROL_STATE, t_ns, _json(state, _CONTROL_STATE_KEYS))
 
     def write_pose(
         self,
@@ -369,11 +379,8 @@ class Recorder:
         that moves the robot in Foxglove. The true poses draw the trail."""
         if topic not in _POSE_TOPICS:
             raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
-        payload = (
-            f'{{"t_s":{_v(t_ns / 1e9)},"x_m":{_v(pose.x_m)},"y_m":{_v(pose.y_m)},'
-            f'"theta_rad":{_v(pose.theta_rad)},"cell":[{_v(cell[0])},{_v(cell[1])}]}}'
-        )
-        self._write_bytes(topic, t_ns, payload.encode())
+        payload = _json((t_ns / 1e9, pose.x_m, pose.y_m, pose.theta_rad, cell), _POSE_KEYS)
+        self._write_bytes(topic, t_ns, payload)
         stamp_ns = self.epoch_ns + t_ns
         if topic == CAMERA_POSE:
             self.write_foxglove(CAMERA_POSE_IN_FRAME, t_ns, scene.pose_in_frame(stamp_ns, pose))
@@ -419,14 +426,14 @@ class Recorder:
         payload: Mapping[str, Any] | str | None = None,
     ) -> None:
         """A message that crossed the link: ``host_to_robot`` or ``robot_to_host``."""
-        message: dict[str, Any] = {"t_s": t_ns / 1e9, "direction": direction, "kind": kind}
-        if payload is not None:
-            message["payload"] = payload
-        self.write(LINK, t_ns, message)
+        if payload is None:
+            self._write_json(LINK, t_ns, (t_ns / 1e9, direction, kind), _LINK_KEYS[:3])
+        else:
+            self._write_json(LINK, t_ns, (t_ns / 1e9, direction, kind, payload), _LINK_KEYS)
 
     def write_event(self, t_ns: int, event_type: str, detail: str = "") -> None:
         """An event on ``/events`` and, for Foxglove's Log panel, on ``/events/log``."""
-        self.write(EVENTS, t_ns, {"t_s": t_ns / 1e9, "type": event_type, "detail": detail})
+        self._write_json(EVENTS, t_ns, (t_ns / 1e9, event_type, detail), _EVENT_KEYS)
         log = scene.event_log(self.epoch_ns + t_ns, event_type, detail)
         self.write_foxglove(EVENT_LOG, t_ns, log)
 

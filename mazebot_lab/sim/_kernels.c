@@ -1,4 +1,5 @@
-/* The simulator's inner loops in C: one call per sensor reading or per control period.
+/* The simulator's inner loops in C: one call per sensor reading or per control period
+ * (and the log's per-tick JSON messages, json_object).
  *
  * Each function does exactly what its numpy (or plain Python) counterpart does, in the
  * same order of operations, so a reading differs from the reference by rounding only
@@ -14,6 +15,11 @@
  *   drive             RobotBody.drive's physics steps, through Chipmunk's own functions
  *                     (pymunk's, by address), so no Python runs between two steps
  *   poll_encoder      Simulator's encoder polling over one control period, one wheel
+ *   Period.run        Simulator._run_period_reference: a whole control period's motors,
+ *                     physics steps and encoder polls, pulse limits one step at a time
+ *   Optics.read_on    Simulator._sense_reference in "on" mode under steady light: current,
+ *                     gains, ambient, timer, whole us
+ *   json_object       logs/recorder.py's _JSON.encode of one flat message
  *
  * No randomness here: the caller draws every random number, in its fixed order.
  */
@@ -1193,9 +1199,116 @@ static PyTypeObject PeriodType = {
     .tp_methods = Period_methods,
 };
 
+
+/* ---------------------------------------------------------------- the log's JSON messages */
+
+typedef struct {
+    char *data;
+    Py_ssize_t len, cap;
+    char local[1024];
+} Text;
+
+static int text_add(Text *t, const char *s, Py_ssize_t n) {
+    if (t->len + n > t->cap) {
+        Py_ssize_t cap = t->cap * 2;
+        while (cap < t->len + n) cap *= 2;
+        char *grown;
+        if (t->data == t->local) {
+            grown = PyMem_Malloc((size_t)cap);
+            if (grown) memcpy(grown, t->local, (size_t)t->len);
+        } else {
+            grown = PyMem_Realloc(t->data, (size_t)cap);
+        }
+        if (!grown) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        t->data = grown;
+        t->cap = cap;
+    }
+    memcpy(t->data + t->len, s, (size_t)n);
+    t->len += n;
+    return 0;
+}
+
+static int text_add_str(Text *t, PyObject *str) { /* a str; NULL (an error) passes through */
+    if (!str) return -1;
+    Py_ssize_t n;
+    const char *s = PyUnicode_AsUTF8AndSize(str, &n);
+    int r = s ? text_add(t, s, n) : -1;
+    Py_DECREF(str);
+    return r;
+}
+
+/* one value as json.JSONEncoder(separators=(",", ":")) writes it; what it does not know
+ * (dicts, numpy scalars, ...) goes to fallback, the encoder's own encode */
+static int json_value(Text *t, PyObject *v, PyObject *escape, PyObject *fallback, int depth) {
+    if (v == Py_None) return text_add(t, "null", 4);
+    if (v == Py_True) return text_add(t, "true", 4);
+    if (v == Py_False) return text_add(t, "false", 5);
+    if (PyFloat_Check(v)) {
+        double d = PyFloat_AS_DOUBLE(v);
+        if (d != d) return text_add(t, "NaN", 3);
+        if (isinf(d)) return d > 0 ? text_add(t, "Infinity", 8) : text_add(t, "-Infinity", 9);
+        return text_add_str(t, PyFloat_Type.tp_repr(v));
+    }
+    if (PyLong_Check(v)) return text_add_str(t, PyLong_Type.tp_repr(v));
+    if (PyUnicode_Check(v)) return text_add_str(t, PyObject_CallOneArg(escape, v));
+    if ((PyList_Check(v) || PyTuple_Check(v)) && depth < 8) {
+        PyObject *fast = PySequence_Fast(v, "a list");
+        if (!fast) return -1;
+        Py_ssize_t n = PySequence_Fast_GET_SIZE(fast);
+        int r = text_add(t, "[", 1);
+        for (Py_ssize_t i = 0; i < n && r == 0; i++) {
+            if (i) r = text_add(t, ",", 1);
+            if (r == 0) r = json_value(t, PySequence_Fast_GET_ITEM(fast, i), escape, fallback,
+                                       depth + 1);
+        }
+        Py_DECREF(fast);
+        return r == 0 ? text_add(t, "]", 1) : -1;
+    }
+    return text_add_str(t, PyObject_CallOneArg(fallback, v));
+}
+
+/* json_object(keys, values, escape, fallback) -> bytes: {"k0":v0,...}, keys the pieces
+ * before each value ('{"k0":', ',"k1":', ...), as logs/recorder.py's _JSON writes the dict
+ * (escape: json.encoder.encode_basestring_ascii; fallback: _JSON.encode). */
+static PyObject *json_object(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 4 || !PyTuple_Check(args[0]) || !PyTuple_Check(args[1]) ||
+        PyTuple_GET_SIZE(args[0]) != PyTuple_GET_SIZE(args[1])) {
+        PyErr_SetString(PyExc_TypeError,
+                        "json_object(keys, values, escape, fallback): keys and values tuples "
+                        "of one length");
+        return NULL;
+    }
+    Text t = {NULL, 0, (Py_ssize_t)sizeof t.local, {0}};
+    t.data = t.local;
+    PyObject *keys = args[0], *values = args[1];
+    int r = 0;
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(keys) && r == 0; i++) {
+        PyObject *key = PyTuple_GET_ITEM(keys, i);
+        Py_ssize_t n;
+        const char *s = PyUnicode_Check(key) ? PyUnicode_AsUTF8AndSize(key, &n) : NULL;
+        if (!s) {
+            if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "keys must be str");
+            r = -1;
+            break;
+        }
+        r = text_add(&t, s, n);
+        if (r == 0) r = json_value(&t, PyTuple_GET_ITEM(values, i), args[2], args[3], 0);
+    }
+    if (r == 0) r = text_add(&t, "}", 1);
+    PyObject *out = r == 0 ? PyBytes_FromStringAndSize(t.data, t.len) : NULL;
+    if (t.data != t.local) PyMem_Free(t.data);
+    return out;
+}
+
 /* ---------------------------------------------------------------- the module */
 
 static PyMethodDef module_methods[] = {
+    {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,
+     "json_object(keys, values, escape, fallback) -> bytes: one JSON object"},
     {"digitise", (PyCFunction)(void (*)(void))digitise, METH_FASTCALL,
      "digitise(4 td_us, 4 z, 4 phase_us, timeout_us, read_noise_us, resolution_us) -> 4 td_us"},
     {"dipole_field_uT", (PyCFunction)(void (*)(void))dipole_field_uT, METH_FASTCALL,

@@ -1,6 +1,7 @@
 """The simulator's inner loops in C (_kernels.c)."""
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -148,3 +149,10 @@ class Period:
         step_index: int,
         resume_s: float,
     ) -> tuple[float, float, float, float, int, int, int, int, int]: ...
+
+def json_object(
+    keys: tuple[str, ...],
+    values: tuple[Any, ...],
+    escape: Callable[[str], str],
+    fallback: Callable[[Any], str],
+) -> bytes: ...
