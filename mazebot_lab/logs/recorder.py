@@ -210,6 +210,9 @@ class Recorder:
         # The metadata is on disk before the first message.
         self._writer.flush()
         self._channels: dict[str, foxglove.Channel] = {}
+        # each channel's foxglove-sdk core, which logs bytes as Channel.log does for bytes
+        # (without its checks of the message's type, a microsecond a message)
+        self._logs: dict[str, Any] = {}
         self._next_flush_s = time.monotonic() + flush_interval_s
         self._closed = False
         # A signal that arrives inside the writer is acted on when the writer is done with
@@ -299,10 +302,11 @@ class Recorder:
         log_time_ns = self.epoch_ns + t_ns
         self._busy = True
         try:
-            channel = self._channels.get(topic)
-            if channel is None:
-                channel = self._register(topic)
-            channel.log(data, log_time=log_time_ns)
+            log = self._logs.get(topic)
+            if log is None:
+                log = self._register(topic).base.log
+                self._logs[topic] = log
+            log(data, log_time_ns)
             self.message_count += 1
             if self._sink is not None:
                 self._sink.publish(topic, log_time_ns, data)
