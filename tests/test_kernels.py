@@ -349,3 +349,59 @@ def test_read_on_needs_its_constants_first() -> None:
     optics.set_reading(*[1.0] * 4, *[1e5] * 4, 2000.0, 1.0, 4.0, 10.0)
     with pytest.raises(ValueError, match="z must be 8 float64 values"):
         optics.read_on(boxes, 0.1, 0.1, 0.0, np.zeros(4), np.zeros(4))
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [(), ("lighting=dark",), ("sensors.encoders.slip=0.1",), ("sensors.camera.rate_hz=20",)],
+)
+def test_a_compiled_step_is_the_python_step(overrides: tuple[str, ...]) -> None:
+    """``step_control`` in one call (``_kernels.Period.step``) against the Python step
+    through the references (``_run_period_reference``, the camera, ``_sense_reference``),
+    from one seed: the same frames, camera frames, state and collisions after every
+    period, through random commands with and without pulse limits, into walls."""
+    compiled, reference = simulator("lab3", *overrides), simulator("lab3", *overrides)
+    assert compiled._compiled_step
+    reference._compiled_step = False
+    reference._run_period = reference._run_period_reference  # type: ignore[method-assign]
+    reference._sense = reference._sense_reference  # type: ignore[method-assign]
+    rng = np.random.default_rng(5)
+    cameras = 0
+    for i in range(400):
+        duty = rng.integers(0, 256, 2)
+        rd = rng.integers(0, 2, 2)
+        left, right = compiled._encoders[0].count, compiled._encoders[1].count
+        limits = [-1, -1, -1]
+        if i % 3:
+            which = int(rng.integers(0, 3))
+            limits[which] = (left, right, left + right)[which] + int(rng.integers(0, 6))
+        cmd = MotorCommand(int(duty[0]), int(duty[1]), int(rd[0]), int(rd[1]), *limits)
+        assert compiled.step_control(cmd) == reference.step_control(cmd), (i, cmd)
+        assert _period_state(compiled) == _period_state(reference), i
+        assert compiled._polls_resume_s == reference._polls_resume_s
+        seen = compiled.camera()
+        assert seen == reference.camera()
+        cameras += seen is not None
+    assert compiled.collisions == reference.collisions
+    assert len(compiled.collisions) > 0
+    assert cameras > 20
+
+
+def test_bad_step_input_is_a_clear_error() -> None:
+    sim = simulator("lab3")
+    period = sim.body.period_kernel(
+        [10, 0.005, 0.05, 1.0, 25, 0.4, 1.0, 1.0, 0.9, 0.95, 400.0, 1000.0, 5]
+    )
+    args = [90, 90, 1, 1, -1, -1, -1, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0, 0, 0.0]
+    draws = [np.zeros(8), np.zeros(4), np.zeros(3)]
+    with pytest.raises(ValueError, match="set_sensing must come first"):
+        period.step(*args, *draws)
+    with pytest.raises(TypeError, match="step takes 20 arguments"):
+        period.step(*args)
+    optics = _kernels.Optics(sim.reflectance.optics_params())
+    boxes = rays.boxes_of(sim.body.space).compiled
+    sensing = sim.magnetometer.sensing_args()
+    with pytest.raises(ValueError, match="set_reading must come first"):
+        period.set_sensing(1, optics, boxes, *sensing)
+    with pytest.raises(TypeError, match="optics must be an Optics"):
+        period.set_sensing(1, boxes, boxes, *sensing)

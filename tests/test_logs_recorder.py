@@ -522,20 +522,15 @@ def test_sigterm_and_sigint_close_the_log_and_restore_the_handlers(
 def test_a_signal_inside_a_write_waits_for_the_record_to_be_whole(tmp_path: Path) -> None:
     path = tmp_path / "deferred.mcap"
     rec = Recorder(path, META)
-    channel = rec._register(EVENTS)
+    log = rec._register(EVENTS).base.log
 
-    class Interrupted:
-        """The channel, as if SIGTERM arrived inside its writer."""
+    def interrupted(*args: Any) -> None:
+        """The channel's writer, as if SIGTERM arrived inside it."""
+        rec._on_signal(signal.SIGTERM)
+        assert not rec.closed
+        log(*args)
 
-        def log(self, *args: Any, **kwargs: Any) -> None:
-            rec._on_signal(signal.SIGTERM)
-            assert not rec.closed
-            channel.log(*args, **kwargs)
-
-        def close(self) -> None:
-            channel.close()
-
-    rec._channels[EVENTS] = Interrupted()  # type: ignore[assignment]
+    rec._logs[EVENTS] = interrupted
     with pytest.raises(SystemExit):
         rec.write_event(5, "interrupted")
     assert rec.closed
@@ -640,9 +635,11 @@ _JSON_VALUES = st.recursive(
     | st.text(max_size=8)
     | st.builds(np.int64, st.integers(-(2**40), 2**40))
     | st.builds(np.float32, st.floats(-1e6, 1e6, width=32)),
-    lambda inner: st.lists(inner, max_size=3)
-    | st.tuples(inner, inner)
-    | st.dictionaries(st.text(max_size=4), inner, max_size=3),
+    lambda inner: (
+        st.lists(inner, max_size=3)
+        | st.tuples(inner, inner)
+        | st.dictionaries(st.text(max_size=4), inner, max_size=3)
+    ),
     max_leaves=10,
 )
 

@@ -464,6 +464,22 @@ static PyObject *Optics_set_reading(OpticsObject *self, PyObject *const *args, P
     Py_RETURN_NONE;
 }
 
+/* Optics.read_on's reading: each sensor's td in whole us into out; the read's duration */
+static double read_on(const OpticsObject *self, BoxesObject *boxes, double px, double py,
+                      double theta, const double z[8], const double u[4], long out[4]) {
+    double current[4], td[4];
+    optics_current(&self->o, boxes, px, py, theta, z, current);
+    double slowest = 0.0;
+    for (int i = 0; i < 4; i++) {
+        double total = inverse(self->gain[i] * current[i] + inverse(self->ambient_td[i]));
+        td[i] = timer_td(total, z[4 + i], self->resolution * u[i], self->timeout,
+                         self->read_noise, self->resolution);
+        slowest = i ? dmax(slowest, td[i]) : td[i];
+        out[i] = (long)nearbyint(td[i]);
+    }
+    return self->charge + dmin(slowest, self->timeout);
+}
+
 /* Optics.read_on(boxes, x_m, y_m, theta_rad, z, u) -> (td0, td1, td2, td3, read_time_us):
  * ReflectanceArray.read in "on" mode under steady light, its td quantised as
  * Simulator._sense does. z: 8 standard normal draws (the glint's four, then the timer's
@@ -487,18 +503,8 @@ static PyObject *Optics_read_on(OpticsObject *self, PyObject *const *args, Py_ss
     double z[8], u[4];
     if (read_buffer(args[4], "z", 'd', 8, z) < 0 || read_buffer(args[5], "u", 'd', 4, u) < 0)
         return NULL;
-    double current[4], td[4];
-    optics_current(&self->o, (BoxesObject *)args[0], px, py, theta, z, current);
     long out[4];
-    double slowest = 0.0;
-    for (int i = 0; i < 4; i++) {
-        double total = inverse(self->gain[i] * current[i] + inverse(self->ambient_td[i]));
-        td[i] = timer_td(total, z[4 + i], self->resolution * u[i], self->timeout,
-                         self->read_noise, self->resolution);
-        slowest = i ? dmax(slowest, td[i]) : td[i];
-        out[i] = (long)nearbyint(td[i]);
-    }
-    double read_time = self->charge + dmin(slowest, self->timeout);
+    double read_time = read_on(self, (BoxesObject *)args[0], px, py, theta, z, u, out);
     return Py_BuildValue("(lllld)", out[0], out[1], out[2], out[3], read_time);
 }
 
@@ -647,6 +653,27 @@ static PyObject *dipole_field_uT(PyObject *module, PyObject *const *args, Py_ssi
     return Py_BuildValue("(ddd)", field[0], field[1], field[2]);
 }
 
+/* magnetometer_reading's sums: constants k (its 18), the n dipoles near the sensor */
+static void magnetometer_core(const double k[18], const double *pos, const double *mom,
+                              Py_ssize_t n, double x, double y, double c, double s,
+                              const double z[3], double out[3]) {
+    const double *earth = k + 1, *axes = k + 4, *offset = k + 13;
+    double noise = k[16], lim = k[17];
+    double b[3] = {earth[0], earth[1], earth[2]};
+    if (n) {
+        double p[3] = {x, y, k[0]}, field[3];
+        dipole_sum(pos, mom, n, p, field);
+        for (int i = 0; i < 3; i++) b[i] = b[i] + field[i];
+    }
+    double robot[3] = {b[0] * c + b[1] * s, -b[0] * s + b[1] * c, b[2]};
+    for (int i = 0; i < 3; i++) {
+        double v = 0.0;
+        for (int j = 0; j < 3; j++) v += axes[3 * i + j] * robot[j];
+        v = v + offset[i] + noise * z[i];
+        out[i] = dmin(dmax(v, -lim), lim);
+    }
+}
+
 /* magnetometer_reading(positions, moments, x, y, cos_t, sin_t, constants, z0, z1, z2) ->
  * (x_uT, y_uT, z_uT): Magnetometer.read at the sensor's point (x, y) for a robot heading
  * of cos_t, sin_t: Earth's field plus the dipoles', turned into the robot's frame and the
@@ -678,26 +705,12 @@ static PyObject *magnetometer_reading(PyObject *module, PyObject *const *args,
     for (int i = 0; i < 18; i++) k[i] = arg(items, i, &failed);
     Py_DECREF(fast);
     if (failed) return NULL;
-    const double *earth = k + 1, *axes = k + 4, *offset = k + 13;
-    double noise = k[16], lim = k[17];
-    double b[3] = {earth[0], earth[1], earth[2]};
     Py_buffer pos, mom;
     if (get_dipoles(args[0], args[1], &pos, &mom) < 0) return NULL;
-    if (pos.len) {
-        double p[3] = {x, y, k[0]}, field[3];
-        dipole_sum(pos.buf, mom.buf, pos.len / 24, p, field);
-        for (int i = 0; i < 3; i++) b[i] = b[i] + field[i];
-    }
+    double out[3];
+    magnetometer_core(k, pos.buf, mom.buf, pos.len / 24, x, y, c, s, z, out);
     PyBuffer_Release(&pos);
     PyBuffer_Release(&mom);
-    double robot[3] = {b[0] * c + b[1] * s, -b[0] * s + b[1] * c, b[2]};
-    double out[3];
-    for (int i = 0; i < 3; i++) {
-        double v = 0.0;
-        for (int j = 0; j < 3; j++) v += axes[3 * i + j] * robot[j];
-        v = v + offset[i] + noise * z[i];
-        out[i] = dmin(dmax(v, -lim), lim);
-    }
     return Py_BuildValue("(ddd)", out[0], out[1], out[2]);
 }
 
@@ -1004,9 +1017,37 @@ typedef struct {
     int substeps;
     double dt, half_track, share, dead_zone, top, gain[2], decay, coast_decay, per_m, rate;
     long long reach;
+    /* the sensors (set_sensing): the body's position, the reflective sensors' optics and
+     * the maze's boxes, the magnetometer's dipoles (n, with their cells), constants and
+     * mount */
+    int has_sensing;
+    body_get_vect_fn get_position;
+    OpticsObject *optics;
+    BoxesObject *boxes;
+    Py_ssize_t n_dipoles;
+    double *dipole_pos, *dipole_mom, *near_pos, *near_mom;
+    long long *dipole_cx, *dipole_cy;
+    double mag[18], mount_x, mount_y, cell_m;
+    long long reach_cells;
 } PeriodObject;
 
+static void period_free_sensing(PeriodObject *self) {
+    Py_CLEAR(self->optics);
+    Py_CLEAR(self->boxes);
+    PyMem_Free(self->dipole_pos);
+    PyMem_Free(self->dipole_mom);
+    PyMem_Free(self->near_pos);
+    PyMem_Free(self->near_mom);
+    PyMem_Free(self->dipole_cx);
+    PyMem_Free(self->dipole_cy);
+    self->dipole_pos = self->dipole_mom = self->near_pos = self->near_mom = NULL;
+    self->dipole_cx = self->dipole_cy = NULL;
+    self->n_dipoles = 0;
+    self->has_sensing = 0;
+}
+
 static void Period_dealloc(PeriodObject *self) {
+    period_free_sensing(self);
     if (self->has_clock) PyBuffer_Release(&self->clock);
     Py_XDECREF(self->clock_owner);
     Py_TYPE(self)->tp_free((PyObject *)self);
@@ -1134,52 +1175,209 @@ static long long long_arg(PyObject *const *args, Py_ssize_t i, int *failed) {
  *     count_right, step_index, resume_s)
  * -> (v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right,
  *     count_right, step_index): one control period holding the command. */
+static int period_state_args(PeriodObject *self, PyObject *const *args, long duty[2],
+                             long rd[2], long long stops[3], PeriodState *st, double *resume) {
+    (void)self;
+    int failed = 0;
+    duty[0] = (long)long_arg(args, 0, &failed);
+    duty[1] = (long)long_arg(args, 1, &failed);
+    rd[0] = (long)long_arg(args, 2, &failed);
+    rd[1] = (long)long_arg(args, 3, &failed);
+    for (int i = 0; i < 3; i++) stops[i] = long_arg(args, 4 + i, &failed);
+    st->v[0] = arg(args, 7, &failed);
+    st->v[1] = arg(args, 8, &failed);
+    st->travel[0] = arg(args, 9, &failed);
+    st->travel[1] = arg(args, 10, &failed);
+    st->pin[0] = (int)long_arg(args, 11, &failed);
+    st->count[0] = long_arg(args, 12, &failed);
+    st->pin[1] = (int)long_arg(args, 13, &failed);
+    st->count[1] = long_arg(args, 14, &failed);
+    st->step_index = long_arg(args, 15, &failed);
+    *resume = arg(args, 16, &failed);
+    return failed ? -1 : 0;
+}
+
+/* one control period holding the command: Simulator._run_period_reference */
+static int period_advance(PeriodObject *self, PeriodState *st, const long duty[2],
+                          const long rd[2], const long long stops[3], double resume) {
+    long long stop_l = stops[0], stop_r = stops[1], stop_sum = stops[2];
+    long long reach = self->reach;
+    int has_limits = stop_l > NO_LIMIT || stop_r > NO_LIMIT || stop_sum > NO_LIMIT;
+    int in_reach = (NO_LIMIT < stop_l && stop_l <= st->count[0] + reach) ||
+                   (NO_LIMIT < stop_r && stop_r <= st->count[1] + reach) ||
+                   (NO_LIMIT < stop_sum && stop_sum <= st->count[0] + st->count[1] + 2 * reach);
+    if (!(has_limits && in_reach)) return advance(self, st, duty, rd, self->substeps, resume);
+    /* step_control's loop: one step at a time, a wheel's duty cut to 0 after the step in
+     * which its count reached its limit (MotorCommand.cut) */
+    for (int k = 0; k < self->substeps; k++) {
+        long long left = st->count[0], right = st->count[1];
+        int cut_sum = NO_LIMIT < stop_sum && stop_sum <= left + right;
+        long now[2] = {duty[0], duty[1]};
+        if (cut_sum || (NO_LIMIT < stop_l && stop_l <= left)) now[0] = 0;
+        if (cut_sum || (NO_LIMIT < stop_r && stop_r <= right)) now[1] = 0;
+        if (advance(self, st, now, rd, 1, resume) < 0) return -1;
+    }
+    return 0;
+}
+
+/* run(duty_left, duty_right, dir_left, dir_right, stop_left_at, stop_right_at, stop_sum_at,
+ *     v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right,
+ *     count_right, step_index, resume_s)
+ * -> (v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right,
+ *     count_right, step_index): one control period holding the command. */
 static PyObject *Period_run(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (nargs != 17) {
         PyErr_SetString(PyExc_TypeError, "run takes 17 arguments (see _kernels.c)");
         return NULL;
     }
-    int failed = 0;
-    long duty[2] = {(long)long_arg(args, 0, &failed), (long)long_arg(args, 1, &failed)};
-    long rd[2] = {(long)long_arg(args, 2, &failed), (long)long_arg(args, 3, &failed)};
-    long long stop_l = long_arg(args, 4, &failed), stop_r = long_arg(args, 5, &failed);
-    long long stop_sum = long_arg(args, 6, &failed);
+    long duty[2], rd[2];
+    long long stops[3];
     PeriodState st;
-    st.v[0] = arg(args, 7, &failed);
-    st.v[1] = arg(args, 8, &failed);
-    st.travel[0] = arg(args, 9, &failed);
-    st.travel[1] = arg(args, 10, &failed);
-    st.pin[0] = (int)long_arg(args, 11, &failed);
-    st.count[0] = long_arg(args, 12, &failed);
-    st.pin[1] = (int)long_arg(args, 13, &failed);
-    st.count[1] = long_arg(args, 14, &failed);
-    st.step_index = long_arg(args, 15, &failed);
-    double resume = arg(args, 16, &failed);
-    if (failed) return NULL;
-    long long reach = self->reach;
-    int has_limits = stop_l > NO_LIMIT || stop_r > NO_LIMIT || stop_sum > NO_LIMIT;
-    int in_reach = (NO_LIMIT < stop_l && stop_l <= st.count[0] + reach) ||
-                   (NO_LIMIT < stop_r && stop_r <= st.count[1] + reach) ||
-                   (NO_LIMIT < stop_sum && stop_sum <= st.count[0] + st.count[1] + 2 * reach);
-    if (has_limits && in_reach) {
-        /* step_control's loop: one step at a time, a wheel's duty cut to 0 after the step
-         * in which its count reached its limit (MotorCommand.cut) */
-        for (int k = 0; k < self->substeps; k++) {
-            long long left = st.count[0], right = st.count[1];
-            int cut_sum = NO_LIMIT < stop_sum && stop_sum <= left + right;
-            long now[2] = {duty[0], duty[1]};
-            if (cut_sum || (NO_LIMIT < stop_l && stop_l <= left)) now[0] = 0;
-            if (cut_sum || (NO_LIMIT < stop_r && stop_r <= right)) now[1] = 0;
-            if (advance(self, &st, now, rd, 1, resume) < 0) return NULL;
-        }
-    } else if (advance(self, &st, duty, rd, self->substeps, resume) < 0) {
-        return NULL;
-    }
+    double resume;
+    if (period_state_args(self, args, duty, rd, stops, &st, &resume) < 0) return NULL;
+    if (period_advance(self, &st, duty, rd, stops, resume) < 0) return NULL;
     return Py_BuildValue("(ddddiLiLL)", st.v[0], st.v[1], st.travel[0], st.travel[1],
                          st.pin[0], st.count[0], st.pin[1], st.count[1], st.step_index);
 }
 
+/* set_sensing(position_fn, optics, boxes, positions, moments, cells_x, cells_y, constants,
+ *             mount_x_m, mount_y_m, cell_m, reach_cells): what step reads the sensors with.
+ * position_fn: cpBodyGetPosition's address; optics: an Optics with its reading set
+ * (set_reading); positions, moments: the magnetometer's dipoles (3N float64, x y z each), cells_x,
+ * cells_y: their cells (N int64); constants: magnetometer_reading's 18; the sensor's mount
+ * on the robot; the dipoles within reach_cells cells of the sensor's count. */
+static PyObject *Period_set_sensing(PeriodObject *self, PyObject *const *args,
+                                    Py_ssize_t nargs) {
+    if (nargs != 12) {
+        PyErr_SetString(PyExc_TypeError,
+                        "set_sensing(position_fn, optics, boxes, positions, moments, cells_x, "
+                        "cells_y, constants, mount_x_m, mount_y_m, cell_m, reach_cells)");
+        return NULL;
+    }
+    int failed = 0;
+    void *position = pointer_arg(args[0], &failed);
+    if (failed) return NULL;
+    if (!PyObject_TypeCheck(args[1], &OpticsType) || !PyObject_TypeCheck(args[2], &BoxesType)) {
+        PyErr_SetString(PyExc_TypeError, "set_sensing: optics must be an Optics, boxes Boxes");
+        return NULL;
+    }
+    if (!((OpticsObject *)args[1])->has_reading) {
+        PyErr_SetString(PyExc_ValueError, "set_sensing: the optics' set_reading must come first");
+        return NULL;
+    }
+    PyObject *fast = PySequence_Fast(args[7], "constants must be a sequence of numbers");
+    if (!fast) return NULL;
+    if (PySequence_Fast_GET_SIZE(fast) != 18) {
+        Py_DECREF(fast);
+        PyErr_SetString(PyExc_ValueError, "constants must be 18 numbers");
+        return NULL;
+    }
+    double k[18];
+    for (int i = 0; i < 18; i++) k[i] = arg(PySequence_Fast_ITEMS(fast), i, &failed);
+    Py_DECREF(fast);
+    double mount_x = arg(args, 8, &failed), mount_y = arg(args, 9, &failed);
+    double cell_m = arg(args, 10, &failed), reach = arg(args, 11, &failed);
+    if (failed) return NULL;
+    Py_ssize_t n = buffer_length(args[5]); /* the dipoles' cells_x */
+    if (n < 0) return NULL;
+    period_free_sensing(self);
+    size_t bytes3 = (size_t)(n ? n : 1) * 3 * sizeof(double);
+    size_t bytes1 = (size_t)(n ? n : 1) * sizeof(long long);
+    self->dipole_pos = PyMem_Malloc(bytes3);
+    self->dipole_mom = PyMem_Malloc(bytes3);
+    self->near_pos = PyMem_Malloc(bytes3);
+    self->near_mom = PyMem_Malloc(bytes3);
+    self->dipole_cx = PyMem_Malloc(bytes1);
+    self->dipole_cy = PyMem_Malloc(bytes1);
+    if (!self->dipole_pos || !self->dipole_mom || !self->near_pos || !self->near_mom ||
+        !self->dipole_cx || !self->dipole_cy) {
+        period_free_sensing(self);
+        PyErr_NoMemory();
+        return NULL;
+    }
+    if (n && (read_buffer(args[3], "positions", 'd', 3 * n, self->dipole_pos) < 0 ||
+              read_buffer(args[4], "moments", 'd', 3 * n, self->dipole_mom) < 0 ||
+              read_buffer(args[5], "cells_x", 'q', n, self->dipole_cx) < 0 ||
+              read_buffer(args[6], "cells_y", 'q', n, self->dipole_cy) < 0)) {
+        period_free_sensing(self);
+        return NULL;
+    }
+    self->n_dipoles = n;
+    self->get_position = (body_get_vect_fn)(uintptr_t)position;
+    Py_INCREF(args[1]);
+    self->optics = (OpticsObject *)args[1];
+    Py_INCREF(args[2]);
+    self->boxes = (BoxesObject *)args[2];
+    memcpy(self->mag, k, sizeof k);
+    self->mount_x = mount_x;
+    self->mount_y = mount_y;
+    self->cell_m = cell_m;
+    self->reach_cells = (long long)reach;
+    self->has_sensing = 1;
+    Py_RETURN_NONE;
+}
+
+static int period_state_args(PeriodObject *self, PyObject *const *args, long duty[2],
+                             long rd[2], long long stops[3], PeriodState *st, double *resume);
+static int period_advance(PeriodObject *self, PeriodState *st, const long duty[2],
+                          const long rd[2], const long long stops[3], double resume);
+
+/* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
+ * td2, td3, x_uT, y_uT, z_uT, read_time_us): run, then the reflective sensors (Optics.read_on,
+ * z its 8 and u its 4 draws) and the magnetometer (z_mag its 3 draws) at the pose the
+ * period ends in, as Simulator._sense_reference reads them; theta in [-pi, pi]. */
+static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 20) {
+        PyErr_SetString(PyExc_TypeError, "step takes 20 arguments (see _kernels.c)");
+        return NULL;
+    }
+    if (!self->has_sensing) {
+        PyErr_SetString(PyExc_ValueError, "step: set_sensing must come first");
+        return NULL;
+    }
+    long duty[2], rd[2];
+    long long stops[3];
+    PeriodState st;
+    double resume, z[8], u[4], zm[3];
+    if (period_state_args(self, args, duty, rd, stops, &st, &resume) < 0) return NULL;
+    if (read_buffer(args[17], "z", 'd', 8, z) < 0 || read_buffer(args[18], "u", 'd', 4, u) < 0 ||
+        read_buffer(args[19], "z_mag", 'd', 3, zm) < 0)
+        return NULL;
+    if (period_advance(self, &st, duty, rd, stops, resume) < 0) return NULL;
+    /* RobotBody.pose */
+    cpVect at = self->get_position(self->body);
+    double theta = remainder(self->cp.get_angle(self->body), 2 * M_PI);
+    long td[4];
+    double read_time = read_on(self->optics, self->boxes, at.x, at.y, theta, z, u, td);
+    /* Magnetometer.read: the dipoles within reach of the sensor's cell, in their order */
+    double c = cos(theta), s = sin(theta);
+    double sx = at.x + self->mount_x * c - self->mount_y * s;
+    double sy = at.y + self->mount_x * s + self->mount_y * c;
+    long long cx = (long long)floor(sx / self->cell_m), cy = (long long)floor(sy / self->cell_m);
+    Py_ssize_t m = 0;
+    for (Py_ssize_t j = 0; j < self->n_dipoles; j++) {
+        if (llabs(self->dipole_cx[j] - cx) > self->reach_cells ||
+            llabs(self->dipole_cy[j] - cy) > self->reach_cells)
+            continue;
+        memcpy(self->near_pos + 3 * m, self->dipole_pos + 3 * j, 3 * sizeof(double));
+        memcpy(self->near_mom + 3 * m, self->dipole_mom + 3 * j, 3 * sizeof(double));
+        m++;
+    }
+    double field[3];
+    magnetometer_core(self->mag, self->near_pos, self->near_mom, m, sx, sy, c, s, zm, field);
+    return Py_BuildValue("(ddddiLiLLdddlllldddd)", st.v[0], st.v[1], st.travel[0],
+                         st.travel[1], st.pin[0], st.count[0], st.pin[1], st.count[1],
+                         st.step_index, at.x, at.y, theta, td[0], td[1], td[2], td[3],
+                         field[0], field[1], field[2], read_time);
+}
+
 static PyMethodDef Period_methods[] = {
+    {"set_sensing", (PyCFunction)(void (*)(void))Period_set_sensing, METH_FASTCALL,
+     "set_sensing(position_fn, optics, boxes, positions, moments, cells_x, cells_y, "
+     "constants, mount_x_m, mount_y_m, cell_m, reach_cells)"},
+    {"step", (PyCFunction)(void (*)(void))Period_step, METH_FASTCALL,
+     "step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, 4 td, "
+     "3 uT, read_time_us)"},
     {"run", (PyCFunction)(void (*)(void))Period_run, METH_FASTCALL,
      "run(duty_left, duty_right, dir_left, dir_right, stop_left_at, stop_right_at, "
      "stop_sum_at, v_left, v_right, travel_left, travel_right, pin_left, count_left, "

@@ -149,6 +149,22 @@ class Period:
         step_index: int,
         resume_s: float,
     ) -> tuple[float, float, float, float, int, int, int, int, int]: ...
+    def set_sensing(
+        self,
+        position_fn: int,
+        optics: Optics,
+        boxes: Boxes,
+        positions: _Floats,
+        moments: _Floats,
+        cells_x: _Ints,
+        cells_y: _Ints,
+        constants: Sequence[float],
+        mount_x_m: float,
+        mount_y_m: float,
+        cell_m: float,
+        reach_cells: int,
+    ) -> None: ...
+    def step(self, *args: Any) -> tuple[Any, ...]: ...
 
 def json_object(
     keys: tuple[str, ...],

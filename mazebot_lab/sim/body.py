@@ -42,6 +42,10 @@ _CHIPMUNK = tuple(
 )
 
 
+# cpBodyGetPosition, for _kernels.Period.step's reading of the pose
+BODY_POSITION_FN = int(ffi.cast("uintptr_t", ffi.addressof(lib, "cpBodyGetPosition")))
+
+
 def _address(cdata: Any) -> int:
     return int(ffi.cast("uintptr_t", cdata))
 

@@ -24,6 +24,14 @@ def observe(truth: Pose, t_s: float, cfg: CameraConfig, rng: np.random.Generator
     """What the camera reports for the robot at ``truth`` (theta wrapped to [-pi, pi])."""
     # rng.normal(0, sigmas) draws these very numbers (0 + sigma z), at a ninth of the cost
     z_x, z_y, z_theta = rng.standard_normal(3).tolist()
+    return observe_drawn(truth, t_s, cfg, (z_x, z_y, z_theta))
+
+
+def observe_drawn(
+    truth: Pose, t_s: float, cfg: CameraConfig, z: tuple[float, float, float]
+) -> CameraReading:
+    """``observe`` from its three standard normal draws ``z`` (x, y, heading)."""
+    z_x, z_y, z_theta = z
     pose = Pose(
         truth.x_m + cfg.position_noise_m * z_x,
         truth.y_m + cfg.position_noise_m * z_y,

@@ -13,6 +13,7 @@ so the dipoles are bucketed per cell once and a read sums a few dozen of them.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -101,6 +102,21 @@ class Magnetometer:
         cells = np.floor(self.dipoles.position_m[:, :2] / CELL_M).astype(np.int64)
         self._cell_x, self._cell_y = cells[:, 0], cells[:, 1]
         self._blocks: dict[tuple[int, int], Dipoles] = {}
+
+    def sensing_args(self) -> tuple[Any, ...]:
+        """The magnetometer's part of ``_kernels.Period.set_sensing``: every dipole with
+        its cell, ``read``'s constants, the mount, the cell size and ``REACH_CELLS``."""
+        return (
+            np.ascontiguousarray(self.dipoles.position_m, dtype=np.float64).ravel(),
+            np.ascontiguousarray(self.dipoles.moment_Am2, dtype=np.float64).ravel(),
+            np.ascontiguousarray(self._cell_x, dtype=np.int64),
+            np.ascontiguousarray(self._cell_y, dtype=np.int64),
+            self._constants,
+            float(self.mount_xy_m[0]),
+            float(self.mount_xy_m[1]),
+            CELL_M,
+            REACH_CELLS,
+        )
 
     def _near(self, cx: int, cy: int) -> Dipoles:
         block = self._blocks.get((cx, cy))

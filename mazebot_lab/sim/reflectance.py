@@ -118,6 +118,7 @@ class ReflectanceArray:
         self._steady_ambient_td_us: Td4 | None = None
         self._steady = self._ambient_uniform and lighting.flicker_hz <= 0.0
         self._optics = _kernels.Optics(self.optics_params())
+        self._reading_set = False  # steady_on_optics has set the optics' reading
         self._gain4 = _td4(self.gains)
 
     def optics_params(self) -> tuple[float, ...]:
@@ -299,6 +300,19 @@ class ReflectanceArray:
         same everywhere and at all times."""
         return self.cfg.mode == "on" and self._steady
 
+    def steady_on_optics(self, space: pymunk.Space) -> _kernels.Optics:
+        """The compiled optics, their reading's constants set (``Optics.set_reading``:
+        gains, the steady ambient light worked out once as ``read`` does, the timer)."""
+        if not self._reading_set:
+            ambient = self._ambient_td_us(Pose(0.0, 0.0, 0.0), 0.0, space)
+            cfg = self.cfg
+            self._optics.set_reading(
+                *self._gain4, *ambient, cfg.timeout_us, cfg.read_noise_us, cfg.resolution_us,
+                cfg.charge_time_us,
+            )  # fmt: skip
+            self._reading_set = True
+        return self._optics
+
     def read_steady_on(
         self, space: pymunk.Space, pose: Pose, rng: np.random.Generator
     ) -> tuple[tuple[int, int, int, int], float]:
@@ -306,13 +320,7 @@ class ReflectanceArray:
         same draws in the same order (the glint's four and the timer's four standard normal
         numbers, then the timer's four phases) and the same numbers, td quantised to whole
         us as ``Simulator._sense`` does; and the read's duration, us."""
-        if self._steady_ambient_td_us is None:  # worked out once, as read does
-            ambient = self._ambient_td_us(pose, 0.0, space)
-            cfg = self.cfg
-            self._optics.set_reading(
-                *self._gain4, *ambient, cfg.timeout_us, cfg.read_noise_us, cfg.resolution_us,
-                cfg.charge_time_us,
-            )  # fmt: skip
+        self.steady_on_optics(space)
         z = rng.standard_normal(8)
         u = rng.random(4)  # rng.uniform(0, resolution) is resolution times these
         boxes = rays.boxes_of(space).compiled

@@ -20,9 +20,9 @@ from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import Cell, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import NO_LIMIT, MotorCommand, SensorFrame
-from mazebot_lab.sim import _kernels
-from mazebot_lab.sim.body import Collision, RobotBody
-from mazebot_lab.sim.camera import CameraReading, observe
+from mazebot_lab.sim import _kernels, rays
+from mazebot_lab.sim.body import BODY_POSITION_FN, Collision, RobotBody
+from mazebot_lab.sim.camera import CameraReading, observe, observe_drawn
 from mazebot_lab.sim.encoders import (
     EncoderState,
     disc_pins,
@@ -101,6 +101,7 @@ class Simulator:
         )
         self._body: RobotBody | None = None
         self._period: _kernels.Period | None = None  # made with the body, at reset
+        self._compiled_step = False  # step_control in one call (_step_compiled)
         self._step_index = 0  # physics steps since reset
         self._motor = MotorState()
         self._travel_m = (0.0, 0.0)  # each wheel's signed rim travel, disc phase included
@@ -155,6 +156,14 @@ class Simulator:
                 self._max_pulses_per_period,
             )
         )
+        # the usual reading (emitters on, steady light): the whole step in one call
+        self._compiled_step = self.reflectance.steady_on
+        if self._compiled_step:
+            optics = self.reflectance.steady_on_optics(space)
+            boxes = rays.boxes_of(space).compiled
+            self._period.set_sensing(
+                BODY_POSITION_FN, optics, boxes, *self.magnetometer.sensing_args()
+            )
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
         self._camera_frames = 1  # frames taken since reset, the first at t = 0
         return self._sense()
@@ -168,12 +177,56 @@ class Simulator:
         the physics steps, so the cut is at most one step late).
         """
         check_command(cmd)
+        if self._compiled_step:
+            return self._step_compiled(cmd)
+        return self._step_python(cmd)
+
+    def _step_python(self, cmd: MotorCommand) -> SensorFrame:
+        """``step_control`` through ``_run_period`` and ``_sense`` (every mode and
+        lighting; with their references, the reference of ``_step_compiled``)."""
         self._run_period(cmd)
         frames_due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
         if frames_due > self._camera_frames:
             self._camera = observe(self.body.pose(), self.t_s, self.cfg.sensors.camera, self.rng)
             self._camera_frames = frames_due
         return self._sense()
+
+    def _step_compiled(self, cmd: MotorCommand) -> SensorFrame:
+        """``step_control`` in one C call (``_kernels.Period.step``: the period, then the
+        reflective sensors and the magnetometer at its end), the random numbers drawn
+        first in the order the Python step draws them: the camera's (when a frame falls
+        due; the physics draws none), the reflectance's, the magnetometer's."""
+        if self._period is None:
+            raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
+        rng = self.rng
+        t_s = (self._step_index + self.substeps) * self.dt_s  # when the period ends
+        frames_due = math.floor(t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
+        camera_z = rng.standard_normal(3).tolist() if frames_due > self._camera_frames else None
+        z = rng.standard_normal(8)
+        u = rng.random(4)  # the timer's phases: rng.uniform(0, resolution) is these times it
+        z_mag = rng.standard_normal(3)
+        c, motor, (left, right) = cmd, self._motor, self._encoders
+        (
+            left_mps, right_mps, left_m, right_m, pin_l, count_l, pin_r, count_r,
+            self._step_index, x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT,
+            reflectance_us,
+        ) = self._period.step(
+            c.duty_left, c.duty_right, c.dir_left, c.dir_right,
+            c.stop_left_at, c.stop_right_at, c.stop_sum_at,
+            motor.left_mps, motor.right_mps, *self._travel_m,
+            left.pin, left.count, right.pin, right.count,
+            self._step_index, self._polls_resume_s, z, u, z_mag,
+        )  # fmt: skip
+        self._motor = MotorState(left_mps, right_mps)
+        self._travel_m = (left_m, right_m)
+        self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
+        if camera_z is not None:
+            pose = Pose(x_m, y_m, theta_rad)
+            self._camera = observe_drawn(pose, t_s, self.cfg.sensors.camera, camera_z)
+            self._camera_frames = frames_due
+        read_us = reflectance_us + self.cfg.sensors.magnetometer.read_time_us
+        self._polls_resume_s = t_s + read_us * 1e-6
+        return SensorFrame(t_s, (td0, td1, td2, td3), (x_uT, y_uT, z_uT), count_l, count_r)
 
     def _run_period(self, cmd: MotorCommand) -> None:
         """The period's motors, physics steps and encoder polls, in C (``_kernels.Period``;
