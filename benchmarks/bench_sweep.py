@@ -12,8 +12,10 @@ Then the fixed cost a job pays besides its run, measured in this process: compos
 config (Hydra's compose and the typed schema; and what a sweep's job pays, a copy of the
 sweep's composition with its values applied), the set-up before the robot moves (maze,
 task, plan: a dry run), opening and closing the log with its maze and metadata, and drawing
-``trajectory.png``; and what a sweep command costs besides its jobs (a one-job sweep's wall
-time less its job's). Prints a table and writes benchmarks/results/sweep.json.
+``trajectory.png`` (a process's first picture of the maze, on a new figure, and a later one,
+on the figure kept with the maze drawn); and what a sweep command costs besides its jobs
+(a one-job sweep's wall time less its job's). Prints a table and writes
+benchmarks/results/sweep.json.
 Usage: python benchmarks/bench_sweep.py [--runs 40] [--repeats 1]
 """
 
@@ -42,6 +44,7 @@ from mazebot_lab.config.store import register
 from mazebot_lab.logs.recorder import Recorder
 from mazebot_lab.logs.topics import META_CONFIG, META_SEED
 from mazebot_lab.maze.load import load_maze
+from mazebot_lab.report.trajectory import _KEPT as kept_figures
 from mazebot_lab.report.trajectory import plot_trajectory
 from mazebot_lab.runner import run
 from mazebot_lab.sweep.compose_cache import SweepConfigs
@@ -110,18 +113,25 @@ def fixed_costs(tmp: Path) -> dict[str, float]:
             recorder.write_robot_model((0.11, 0.094, 0.083))
 
     trajectory = [_pose(p) for p in np.linspace(0.0, 1.0, summary.frames)]
-    picture_ms = best_ms(
-        lambda: plot_trajectory(
+
+    def picture() -> None:
+        plot_trajectory(
             tmp / "trajectory.png", maze, [[(0, 0), (0, 1)]], trajectory, trajectory[:5],
             title="lab3", start=(0, 0), target=(3, 3), ended="ended: reached_target",
-        )
-    )  # fmt: skip
+        )  # fmt: skip
+
+    def first_picture() -> None:  # a process's first picture of the maze: a new figure
+        kept_figures.clear()
+        picture()
+
+    picture_ms = best_ms(picture)  # a later one: the figure with the maze kept
     return {
         "compose_ms": compose_ms,
         "sweep_compose_ms": sweep_compose_ms,
         "setup_dry_run_ms": setup_ms,
         "log_open_close_ms": best_ms(log),
         "trajectory_png_ms": picture_ms,
+        "trajectory_png_first_ms": best_ms(first_picture),
         "lab3_run_wall_ms": round(1000.0 * summary.wall_time_s, 1),
     }
 

@@ -135,6 +135,12 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         lambda v: True,
     )
     add(
+        "trajectory.png, a process's first of a maze / later ones (ms)",
+        "(reported)",
+        lambda: "{trajectory_png_first_ms} / {trajectory_png_ms}".format(**sweep["fixed_cost_ms"]),
+        lambda v: True,
+    )
+    add(
         "longest run's peak memory (MB)",
         "< 400",
         lambda: scale["long_runs"][-1]["peak_MB"],

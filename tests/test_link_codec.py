@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -397,3 +398,41 @@ def test_cobs_decode_undoes_the_encoder(data: bytes) -> None:
     assert cobs_decode(encoded) == data
     if encoded[0] > 1:  # a first block cut short: bytes were lost
         assert cobs_decode(encoded[: encoded[0] - 1]) is None
+
+
+_FIELD = (
+    st.integers(-(2**33), 2**33)
+    | st.sampled_from([0, 1, 255, 256, -1, 65535, 65536])
+    | st.booleans()
+)
+
+
+@given(st.lists(st.tuples(st.integers(0, 20), _FIELD), max_size=3))
+def test_telemetrys_compiled_check_passes_only_what_its_own_checks_pass(
+    changes: list[tuple[int, int]],
+) -> None:
+    """Telemetry's range checks at once in C (``_kernels.ints_within``) accept exactly the
+    fields its checks one by one accept; what they refuse, it refuses naming the field.
+    (Fields all 0, in range, with up to three of them set to any value.)"""
+    fields = [0] * 21
+    for i, value in changes:
+        fields[i] = value
+    tick, *rest = fields
+    td, mag, tail = tuple(rest[:4]), tuple(rest[4:7]), rest[7:]
+    try:
+        Telemetry(tick, td, mag, *tail)  # type: ignore[arg-type]
+    except ValueError as e:
+        accepted, error = False, str(e)
+    else:
+        accepted, error = True, ""
+    probe = object.__new__(Telemetry)
+    for name, value in zip(
+        [f.name for f in dataclasses.fields(Telemetry)], [tick, td, mag, *tail], strict=True
+    ):
+        object.__setattr__(probe, name, value)
+    try:
+        probe._check()
+    except ValueError as e:
+        assert not accepted and error == str(e)
+    else:
+        assert accepted

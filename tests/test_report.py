@@ -257,3 +257,36 @@ def test_sweep_values_read_as_typed_not_as_hydra_escapes_them(tmp_path: Path) ->
     assert load_results(sweep)["planner.entry"].tolist() == ["students/ana.py:plan"]
     assert unescape_override(r"a\(1\, 2\)\=b") == "a(1, 2)=b"
     assert unescape_override(r"C:\dir") == r"C:\dir"  # not an escape Hydra writes
+
+
+def _picture(path: Path, maze_name: str, shift_m: float, ended: str) -> bytes:
+    from mazebot_lab.geometry import Pose
+    from mazebot_lab.maze.load import load_maze
+    from mazebot_lab.report.trajectory import plot_trajectory
+
+    cfg = compose_run([f"maze={maze_name}"])
+    maze = load_maze(cfg.maze, Path("."), cfg.camera)
+    trajectory = [Pose(0.09 + shift_m * i, 0.09 + 0.002 * i, 0.1 * i) for i in range(60)]
+    plot_trajectory(
+        path, maze, [[(0, 0), (0, 1), (1, 1)], [(1, 1), (1, 2)]], trajectory, trajectory[::20],
+        [(0.1, 0.2)], title=maze_name, start=(0, 0), target=(1, 2), ended=ended,
+    )  # fmt: skip
+    return path.read_bytes()
+
+
+def test_a_picture_on_a_kept_figure_is_the_picture_on_a_new_one(tmp_path: Path) -> None:
+    """trajectory.png is drawn on a figure kept per maze: whatever was drawn on it before,
+    the file is byte for byte the one a new figure gives."""
+    from mazebot_lab.report import trajectory
+
+    trajectory._KEPT.clear()
+    first = _picture(tmp_path / "a.png", "lab3", 0.004, "ended: reached_target")
+    assert len(trajectory._KEPT) == 1
+    other = _picture(tmp_path / "b.png", "lab3", 0.006, "ended: collision (hit a post)")
+    _picture(tmp_path / "c.png", "lab1", 0.004, "ended: lost")
+    again = _picture(tmp_path / "d.png", "lab3", 0.004, "ended: reached_target")
+    assert len(trajectory._KEPT) == 2
+    assert again == first
+    assert other != first
+    trajectory._KEPT.clear()
+    assert _picture(tmp_path / "e.png", "lab3", 0.006, "ended: collision (hit a post)") == other

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, Literal, TypeVar
 
 from mazebot_lab.robot.actions import ACTION_CODES
+from mazebot_lab.sim import _kernels
 
 PLAN_ID_MAX = 65535  # a uint16 on the firmware
 ACTION_INDEX_MAX = 65535
@@ -290,6 +291,20 @@ class Telemetry:
     skipped: int
 
     def __post_init__(self) -> None:
+        td, mag = self.td_us, self.mag_uT
+        if len(td) == 4 and len(mag) == 3:
+            values = (
+                self.tick, *td, *mag, self.enc_left, self.enc_right, self.operation,
+                self.action_index, self.action_code, self.decision, self.duty_left,
+                self.duty_right, self.dir_left, self.dir_right, self.enc_left_since_reset,
+                self.enc_right_since_reset, self.skipped,
+            )  # fmt: skip
+            if _kernels.ints_within(values, _TELEMETRY_LOW, _TELEMETRY_HIGH):
+                return  # every field a plain int in its range: _check would pass
+        self._check()
+
+    def _check(self) -> None:
+        """Each field's type and range, naming the first bad one."""
         _check_uint("tick", self.tick, 16)
         if len(self.td_us) != 4 or len(self.mag_uT) != 3:
             raise ValueError("telemetry needs 4 td values and 3 flux values")
@@ -311,6 +326,17 @@ class Telemetry:
         _check_int("enc_right_since_reset", self.enc_right_since_reset, 16)
         _check_uint("skipped", self.skipped, 8)
 
+
+# Telemetry's fields' ranges, in __post_init__'s order (its checks, at once, in C)
+_TELEMETRY_BITS = (
+    (False, 16), *[(False, 16)] * 4, *[(True, 16)] * 3, (True, 32), (True, 32), (False, 8),
+    (True, 16), (True, 8), (False, 8), (False, 8), (False, 8), (False, 1), (False, 1),
+    (True, 16), (True, 16), (False, 8),
+)  # fmt: skip
+_TELEMETRY_LOW = tuple(-(1 << (b - 1)) if signed else 0 for signed, b in _TELEMETRY_BITS)
+_TELEMETRY_HIGH = tuple(
+    (1 << (b - 1)) - 1 if signed else (1 << b) - 1 for signed, b in _TELEMETRY_BITS
+)
 
 MAX_EVENT_ARGS = 5
 

@@ -1,5 +1,6 @@
 /* The simulator's inner loops in C: one call per sensor reading or per control period
- * (and the log's per-tick JSON messages, json_object).
+ * (and the two other costs of every tick: the log's JSON messages, json_object, and the
+ * link's telemetry checks, ints_within).
  *
  * Each function does exactly what its numpy (or plain Python) counterpart does, in the
  * same order of operations, so a reading differs from the reference by rounding only
@@ -20,6 +21,7 @@
  *   Optics.read_on    Simulator._sense_reference in "on" mode under steady light: current,
  *                     gains, ambient, timer, whole us
  *   json_object       logs/recorder.py's _JSON.encode of one flat message
+ *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *
  * No randomness here: the caller draws every random number, in its fixed order.
  */
@@ -1502,9 +1504,39 @@ static PyObject *json_object(PyObject *module, PyObject *const *args, Py_ssize_t
     return out;
 }
 
+
+/* ---------------------------------------------------------------- the link's range checks */
+
+/* ints_within(values, lows, highs) -> bool: every value a plain int (not a bool, nor a
+ * subclass) within its [low, high]; False says only that the caller's own checks must
+ * look closer (link/messages.py Telemetry). */
+static PyObject *ints_within(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 3 || !PyTuple_Check(args[0]) || !PyTuple_Check(args[1]) ||
+        !PyTuple_Check(args[2]) || PyTuple_GET_SIZE(args[1]) != PyTuple_GET_SIZE(args[0]) ||
+        PyTuple_GET_SIZE(args[2]) != PyTuple_GET_SIZE(args[0])) {
+        PyErr_SetString(PyExc_TypeError, "ints_within(values, lows, highs): tuples of one length");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(args[0]); i++) {
+        PyObject *v = PyTuple_GET_ITEM(args[0], i);
+        if (!PyLong_CheckExact(v)) Py_RETURN_FALSE;
+        int overflow = 0;
+        long long x = PyLong_AsLongLongAndOverflow(v, &overflow);
+        if (overflow) Py_RETURN_FALSE;
+        long long low = PyLong_AsLongLong(PyTuple_GET_ITEM(args[1], i));
+        long long high = PyLong_AsLongLong(PyTuple_GET_ITEM(args[2], i));
+        if (PyErr_Occurred()) return NULL;
+        if (x < low || x > high) Py_RETURN_FALSE;
+    }
+    Py_RETURN_TRUE;
+}
+
 /* ---------------------------------------------------------------- the module */
 
 static PyMethodDef module_methods[] = {
+    {"ints_within", (PyCFunction)(void (*)(void))ints_within, METH_FASTCALL,
+     "ints_within(values, lows, highs) -> bool: every value a plain int in its range"},
     {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,
      "json_object(keys, values, escape, fallback) -> bytes: one JSON object"},
     {"digitise", (PyCFunction)(void (*)(void))digitise, METH_FASTCALL,

@@ -102,6 +102,7 @@ class Simulator:
         self._body: RobotBody | None = None
         self._period: _kernels.Period | None = None  # made with the body, at reset
         self._compiled_step = False  # step_control in one call (_step_compiled)
+        self._pose: Pose | None = None  # the pose the last compiled step ended in
         self._step_index = 0  # physics steps since reset
         self._motor = MotorState()
         self._travel_m = (0.0, 0.0)  # each wheel's signed rim travel, disc phase included
@@ -131,6 +132,7 @@ class Simulator:
         self._body = RobotBody(space, self.cfg.robot)
         x_m, y_m = cell_centre_m(start)
         self._body.place(Pose(x_m, y_m, heading.theta_rad))
+        self._pose = None
         self._step_index = 0
         self._motor = MotorState()
         # The discs stop wherever they stopped last time.
@@ -184,6 +186,7 @@ class Simulator:
     def _step_python(self, cmd: MotorCommand) -> SensorFrame:
         """``step_control`` through ``_run_period`` and ``_sense`` (every mode and
         lighting; with their references, the reference of ``_step_compiled``)."""
+        self._pose = None
         self._run_period(cmd)
         frames_due = math.floor(self.t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
         if frames_due > self._camera_frames:
@@ -220,8 +223,8 @@ class Simulator:
         self._motor = MotorState(left_mps, right_mps)
         self._travel_m = (left_m, right_m)
         self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
+        pose = self._pose = Pose(x_m, y_m, theta_rad)
         if camera_z is not None:
-            pose = Pose(x_m, y_m, theta_rad)
             self._camera = observe_drawn(pose, t_s, self.cfg.sensors.camera, camera_z)
             self._camera_frames = frames_due
         read_us = reflectance_us + self.cfg.sensors.magnetometer.read_time_us
@@ -382,7 +385,8 @@ class Simulator:
 
     def truth(self) -> Pose:
         """The robot's true pose (body centre, maze frame)."""
-        return self.body.pose()
+        pose = self._pose  # the compiled step's, read where the period ended
+        return pose if pose is not None else self.body.pose()
 
     def camera(self) -> CameraReading | None:
         """The camera's newest frame if one was taken since the last call, else None."""
