@@ -3,9 +3,10 @@ least 200 runs a minute, and at least 1.8x Hydra's basic launcher).
 
 Runs ``python -m mazebot_lab -m maze=lab3 'seed=range(N)' hydra/launcher=L`` into a
 temporary sweep directory for the basic launcher (one job after another, in the command's
-own process) and the joblib launcher (a worker per core), with recording on (as a user's
-sweep records), and times each from the command's start to its end: Hydra's start-up, the
-workers, every run and the results table included. The two alternate, the best of each
+own process), the joblib launcher (a worker per core) and the project's pool launcher (a
+worker per core, forked from the sweep's process), with recording on (as a user's sweep
+records), and times each from the command's start to its end: Hydra's start-up, the
+workers, every run and the results table included. They alternate, the best of each
 counts.
 
 Then the fixed cost a job pays besides its run, measured in this process: composing its
@@ -51,7 +52,7 @@ from mazebot_lab.sweep.compose_cache import SweepConfigs
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "sweep.json"
-LAUNCHERS = ("basic", "joblib")
+LAUNCHERS = ("basic", "joblib", "pool")
 
 
 def sweep(runs: int, launcher: str, sweep_dir: Path) -> float:
@@ -181,6 +182,7 @@ def main() -> None:
         "wall_s": {k: round(v, 2) for k, v in best.items()},
         "runs_per_minute": per_minute,
         "joblib_over_basic": round(best["basic"] / best["joblib"], 2),
+        "pool_over_basic": round(best["basic"] / best["pool"], 2),
         "run_wall_s_mean": round(run_wall_s, 3),
         "outcomes": outcomes,
         "fixed_cost_ms": costs,
@@ -192,7 +194,8 @@ def main() -> None:
             f"  {launcher:>7}: {best[launcher]:6.1f} s, {per_minute[launcher]:6.1f} runs a minute"
         )
     print(
-        f"  joblib / basic {results['joblib_over_basic']}x; a run alone "
+        f"  joblib / basic {results['joblib_over_basic']}x, pool / basic "
+        f"{results['pool_over_basic']}x; a run alone "
         f"{results['run_wall_s_mean']} s (its wall_time_s); outcomes {outcomes}"
     )
     print("  fixed cost a job pays (ms): " + ", ".join(f"{k} {v}" for k, v in costs.items()))

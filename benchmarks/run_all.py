@@ -116,16 +116,22 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         lambda v: v <= 15,
     )
     add(
-        f"{sweep.get('runs', 40)}-run lab3 sweep, joblib (runs/min)",
+        f"{sweep.get('runs', 40)}-run lab3 sweep, pool launcher (runs/min)",
         ">= 200",
-        lambda: sweep["runs_per_minute"]["joblib"],
+        lambda: sweep["runs_per_minute"]["pool"],
         lambda v: v >= 200,
     )
-    add("joblib / basic launcher", ">= 1.8", lambda: sweep["joblib_over_basic"], lambda v: v >= 1.8)
+    add("pool / basic launcher", ">= 1.8", lambda: sweep["pool_over_basic"], lambda v: v >= 1.8)
     add(
-        "a sweep command besides its jobs, basic / joblib (s)",
+        f"{sweep.get('runs', 40)}-run lab3 sweep, joblib (runs/min); joblib / basic",
         "(reported)",
-        lambda: "{basic} / {joblib}".format(**sweep["sweep_startup_s"]),
+        lambda: "{}; {}".format(sweep["runs_per_minute"]["joblib"], sweep["joblib_over_basic"]),
+        lambda v: True,
+    )
+    add(
+        "a sweep command besides its jobs, basic / joblib / pool (s)",
+        "(reported)",
+        lambda: "{basic} / {joblib} / {pool}".format(**sweep["sweep_startup_s"]),
         lambda v: True,
     )
     add(

@@ -190,3 +190,50 @@ def test_no_two_jobs_share_a_directory(tmp_path: Path) -> None:
             "0_dry_run=True,maze=lab1,seed=1",
             "1_dry_run=True,maze=lab1,seed=1",
         ]
+
+
+def test_the_pool_launcher_has_a_worker_per_core_by_default() -> None:
+    launcher = composed("hydra/launcher=pool").hydra.launcher
+    assert launcher._target_ == "hydra_plugins.mazebot_lab_launchers.pool.PoolLauncher"
+    assert launcher.n_jobs == -1
+
+
+@pytest.mark.slow
+def test_the_pool_launcher_runs_a_sweep_as_the_basic_launcher_does(tmp_path: Path) -> None:
+    """The same jobs on forked workers and one after another: the same numbered job
+    directories with their .hydra files, and the same table but for the wall times."""
+    jobs = ("maze=lab1", "seed=0,1,2", "backend.max_sim_time_s=4")
+    tables = {}
+    for launcher in ("pool", "basic"):
+        out = finished(sweep(ROOT, *jobs, f"hydra/launcher={launcher}",
+                             f"hydra.sweep.dir={tmp_path / launcher}"))  # fmt: skip
+        assert "sweep: 3 jobs" in out
+        tables[launcher] = pd.read_csv(tmp_path / launcher / "results.csv").drop(
+            columns=["wall_time_s"]
+        )
+        for job in ("0_backend.max_sim_time_s=4,maze=lab1,seed=0", "2_backend.max_sim_time_s=4,"
+                    "maze=lab1,seed=2"):  # fmt: skip
+            hydra = tmp_path / launcher / job / ".hydra"
+            assert {p.name for p in hydra.iterdir()} == {
+                "config.yaml", "hydra.yaml", "overrides.yaml"
+            }  # fmt: skip
+    pd.testing.assert_frame_equal(tables["pool"], tables["basic"])
+
+
+@pytest.mark.slow
+def test_a_job_that_does_not_compose_is_recorded_on_the_pool_launcher(tmp_path: Path) -> None:
+    proc = sweep(ROOT, "maze=lab1", "seed=0,abc,2", "dry_run=true", "hydra/launcher=pool",
+                 f"hydra.sweep.dir={tmp_path}")  # fmt: skip
+    _, err = proc.communicate(timeout=180)
+    assert proc.returncode == 1 and "1 of 3 sweep jobs could not run" in err  # as on joblib
+    table = pd.read_csv(tmp_path / "results.csv").sort_values("job")
+    assert table["outcome"].tolist() == ["planned", "error", "planned"]
+    assert "abc" in table["error"].iloc[1]
+
+
+def test_a_pool_of_no_workers_is_refused_naming_the_value(tmp_path: Path) -> None:
+    proc = sweep(ROOT, "maze=lab1", "seed=0,1", "dry_run=true", "hydra/launcher=pool",
+                 "hydra.launcher.n_jobs=0", f"hydra.sweep.dir={tmp_path}")  # fmt: skip
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 2
+    assert "hydra.launcher.n_jobs=0" in err and "Traceback" not in err

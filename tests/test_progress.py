@@ -66,7 +66,7 @@ def test_progress_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("launcher", ["basic", "joblib"])
+@pytest.mark.parametrize("launcher", ["basic", "joblib", "pool"])
 def test_a_sweep_prints_its_progress_as_jobs_end(tmp_path: Path, launcher: str) -> None:
     env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
     proc = subprocess.run(
@@ -167,7 +167,7 @@ def in_a_terminal(args: list[str]) -> tuple[int, str]:
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "launcher,logging_off",
-    [("basic", False), ("joblib", False), ("basic", True)],
+    [("basic", False), ("joblib", False), ("pool", False), ("basic", True)],
 )
 def test_a_sweep_on_a_terminal_shows_a_bar_of_its_jobs(
     tmp_path: Path, launcher: str, logging_off: bool

@@ -40,11 +40,14 @@ def register() -> None:
 
     from hydra_plugins.mazebot_lab_launchers import MazebotBasicSweeper
     from hydra_plugins.mazebot_lab_launchers.design import MazebotDesignSweeper
+    from hydra_plugins.mazebot_lab_launchers.pool import PoolLauncher  # stores its config
 
     plugins = Plugins.instance()
     if f"{_PLUGINS}.MazebotBasicSweeper" not in plugins.class_name_to_class:
         plugins.register(MazebotBasicSweeper)
     if f"{_PLUGINS}.design.MazebotDesignSweeper" not in plugins.class_name_to_class:
         plugins.register(MazebotDesignSweeper)
+    if f"{_PLUGINS}.pool.PoolLauncher" not in plugins.class_name_to_class:
+        plugins.register(PoolLauncher)
     for group, schema in GROUPS.items():
         cs.store(group=f"schema/{group}", name="base", node=schema)

@@ -93,6 +93,14 @@ class SweepBar:
                 print(progress.line(), file=sys.stdout, flush=True)  # above the bar
         self._bar.refresh()  # each count: drawn again after a worker's lines
 
+    def forget(self) -> None:
+        """In a process forked from the one that shows the bar: write to the streams the
+        bar found, and leave the bar, its thread and its lock to that process."""
+        sys.stdout, sys.stderr = self._stdout, self._stderr
+        for handler, stream in self._streams:
+            handler.setStream(stream)
+        self._thread = None
+
     def close(self) -> None:
         if self._thread is None:
             self._bar.close()

@@ -97,6 +97,14 @@ _BARS: dict[str, SweepBar] = {}
 _WORKER_STREAMS = WorkerStreams()
 
 
+def leave_bars_to_parent() -> None:
+    """In a worker forked from the sweep's process (``hydra/launcher=pool``): the bars shown
+    there stay its own, and this process's jobs write their lines as a joblib worker's do."""
+    for bar in _BARS.values():
+        bar.forget()
+    _BARS.clear()
+
+
 class SweepProgress(Callback):
     """Prints ``[done/total] n reached (rate %)`` each time a sweep job ends, and on a
     terminal shows a bar of the jobs finished (mazebot_lab.sweep.bar).
