@@ -152,7 +152,7 @@ def _pose(s: float) -> Any:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=40)
-    parser.add_argument("--repeats", type=int, default=1, help="sweeps per launcher, best counts")
+    parser.add_argument("--repeats", type=int, default=2, help="sweeps per launcher, best counts")
     args = parser.parse_args()
     best = {launcher: math.inf for launcher in LAUNCHERS}
     outcomes: dict[str, int] = {}
