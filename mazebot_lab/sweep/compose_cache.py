@@ -16,6 +16,7 @@ composed by Hydra itself. tests/test_sweep.py checks that both give the same con
 
 from __future__ import annotations
 
+import copy
 import pickle
 from typing import Any
 
@@ -31,7 +32,9 @@ from omegaconf import DictConfig, OmegaConf
 # (Here, not in hydra_plugins: Hydra's plugin scan runs those modules again for each job.)
 # Each is kept pickled: a job's copy is the composition unpickled, a fifth of the time of
 # OmegaConf's deep copy (a pickled config is a whole one: Hydra's joblib launcher sends them).
-_BASES: dict[tuple[Any, ...], bytes] = {}
+# A composition that will not pickle (a typed node whose class Hydra's plugin scan has
+# defined again since) is kept as it is and deep-copied.
+_BASES: dict[tuple[Any, ...], bytes | DictConfig] = {}
 
 
 def cached_context(hydra_context: HydraContext) -> HydraContext:
@@ -85,8 +88,12 @@ class SweepConfigs:
         base = _BASES.get(key)
         if base is None:
             composed = self.inner.load_sweep_config(master_config, choices)
-            base = _BASES[key] = pickle.dumps(composed, protocol=pickle.HIGHEST_PROTOCOL)
-        cfg = pickle.loads(base)
+            try:
+                base = pickle.dumps(composed, protocol=pickle.HIGHEST_PROTOCOL)
+            except (pickle.PicklingError, TypeError, AttributeError):
+                base = composed
+            _BASES[key] = base
+        cfg = pickle.loads(base) if isinstance(base, bytes) else copy.deepcopy(base)
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
         app = parsed  # every override is an assignment of a key that is not Hydra's
         cfg.hydra.overrides.task = [o.input_line for o in app]
