@@ -40,8 +40,8 @@ RESULTS = ROOT / "benchmarks" / "results" / "run.json"
 MAZES_DIR = Path(os.environ.get("MAZEBOT_MAZES_DIR", ROOT.parent / "shared" / "mazes"))
 # The parts of a run the profile names, by the function that does them (file:function).
 PARTS = {
-    "sensors (reflectance, magnetometer)": "simulator.py:_sense",
-    "physics, motors, encoders": "simulator.py:_advance",
+    # one C call under the usual reading (emitters on, steady light): Period.step
+    "simulator (physics, motors, encoders, sensors)": "simulator.py:step_control",
     "onboard controller": "controller.py:step",
     "recording (JSON, protobuf, MCAP)": "recorder.py:write*",
     "trajectory.png": "trajectory.py:plot_trajectory",
