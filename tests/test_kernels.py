@@ -253,6 +253,19 @@ def test_encoder_polling_is_the_numpy_polling(poll_rate_hz: int) -> None:
     assert counted > 100  # pulses were counted, not only the quiet periods' shortcut
 
 
+def _random_command(rng: np.random.Generator, sim: Simulator, limited: bool) -> MotorCommand:
+    """Random duties and directions; if ``limited``, one pulse limit near the counts (reached
+    within the period, or just after)."""
+    duty = rng.integers(0, 256, 2)
+    rd = rng.integers(0, 2, 2)
+    left, right = sim._encoders[0].count, sim._encoders[1].count
+    limits = [-1, -1, -1]
+    if limited:
+        which = int(rng.integers(0, 3))
+        limits[which] = (left, right, left + right)[which] + int(rng.integers(0, 6))
+    return MotorCommand(int(duty[0]), int(duty[1]), int(rd[0]), int(rd[1]), *limits)
+
+
 def _period_state(sim: Simulator) -> tuple[object, ...]:
     return (sim._motor, sim._travel_m, sim._encoders, sim._step_index, sim.truth(), sim.body.t_s)
 
@@ -270,15 +283,7 @@ def test_a_compiled_period_is_the_python_period(overrides: tuple[str, ...]) -> N
     rng = np.random.default_rng(11)
     limited = 0
     for i in range(400):
-        duty = rng.integers(0, 256, 2)
-        rd = rng.integers(0, 2, 2)
-        left, right = compiled._encoders[0].count, compiled._encoders[1].count
-        limits = [-1, -1, -1]
-        if i % 3:  # a limit near the counts (reached within the period, or just after)
-            which = int(rng.integers(0, 3))
-            near = (left, right, left + right)[which]
-            limits[which] = near + int(rng.integers(0, 6))
-        cmd = MotorCommand(int(duty[0]), int(duty[1]), int(rd[0]), int(rd[1]), *limits)
+        cmd = _random_command(rng, compiled, limited=i % 3 > 0)
         limited += cmd.has_limits and compiled._limit_in_reach(cmd)
         compiled._run_period(cmd)
         reference._run_period_reference(cmd)
@@ -368,14 +373,7 @@ def test_a_compiled_step_is_the_python_step(overrides: tuple[str, ...]) -> None:
     rng = np.random.default_rng(5)
     cameras = 0
     for i in range(400):
-        duty = rng.integers(0, 256, 2)
-        rd = rng.integers(0, 2, 2)
-        left, right = compiled._encoders[0].count, compiled._encoders[1].count
-        limits = [-1, -1, -1]
-        if i % 3:
-            which = int(rng.integers(0, 3))
-            limits[which] = (left, right, left + right)[which] + int(rng.integers(0, 6))
-        cmd = MotorCommand(int(duty[0]), int(duty[1]), int(rd[0]), int(rd[1]), *limits)
+        cmd = _random_command(rng, compiled, limited=i % 3 > 0)
         assert compiled.step_control(cmd) == reference.step_control(cmd), (i, cmd)
         assert _period_state(compiled) == _period_state(reference), i
         assert compiled._polls_resume_s == reference._polls_resume_s
