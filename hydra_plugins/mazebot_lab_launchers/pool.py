@@ -101,8 +101,9 @@ class PoolLauncher(Launcher):
                     pool.submit(_execute, initial_job_idx + k, list(overrides))
                     for k, overrides in enumerate(job_overrides)
                 ]
-                # every job ends before the first failure is raised (as joblib's do not: a
-                # job that did not run is launched again by the recording launcher)
+                # every job runs to its end before a failure is raised here (joblib stops
+                # at the first; either way the recording launcher launches again the jobs
+                # that did not run)
                 returns = [future.exception() or future.result() for future in futures]
         finally:
             _LAUNCH.clear()
