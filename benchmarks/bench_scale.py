@@ -4,7 +4,7 @@
   minutes (the robot starts halfway along the route from the start to the goal, and the user
   moves the target between those two every 5 s, so it drives back and forth along the route
   and never arrives; the run ends at ``backend.max_sim_time_s``). Each runs in a fresh
-  process: its peak memory (ru_maxrss) under 400 MB, its wall time linear in simulated time
+  process, twice (the rounds interleaved, the quicker kept): its peak memory (ru_maxrss) under 400 MB, its wall time linear in simulated time
   (the wall time each added simulated second costs, from one length to the next, stays the
   same).
 - ``load_log`` of the longest run's log (about a million messages at an hour): under 10 s
@@ -14,7 +14,7 @@
   memory that does not grow with the job count, each in a fresh process.
 
 Prints a table and writes benchmarks/results/scale.json.
-Usage: python benchmarks/bench_scale.py [--minutes 1 10 60] [--jobs 1000 3000 10000]
+Usage: python benchmarks/bench_scale.py [--minutes 1 10 60] [--jobs 1000 3000 10000] [--repeats 2]
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ import itertools
 import json
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -190,14 +191,22 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--minutes", type=float, nargs="+", default=[1, 10, 60])
     parser.add_argument("--jobs", type=int, nargs="+", default=[1000, 3000, 10000])
+    parser.add_argument("--repeats", type=int, default=2, help="runs of each length, best kept")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        runs = []
-        for minutes in sorted(args.minutes):
-            run_dir = tmp / f"run{minutes:g}"
-            runs.append(child(["--child-run", str(minutes), str(run_dir)]))
-            r = runs[-1]
+        # each length run `repeats` times, the rounds interleaved, the quickest kept: other
+        # work on the machine only ever slows a run down
+        best: dict[float, dict[str, Any]] = {}
+        for _ in range(args.repeats):
+            for minutes in sorted(args.minutes):
+                run_dir = tmp / f"run{minutes:g}"
+                shutil.rmtree(run_dir, ignore_errors=True)
+                r = child(["--child-run", str(minutes), str(run_dir)])
+                if minutes not in best or r["wall_time_s"] < best[minutes]["wall_time_s"]:
+                    best[minutes] = r
+        runs = [best[minutes] for minutes in sorted(args.minutes)]
+        for minutes, r in zip(sorted(args.minutes), runs, strict=True):
             print(
                 f"{minutes:5g} min run: {r['outcome']}, {r['wall_time_s']} s wall "
                 f"({1000 * r['wall_time_s'] / r['sim_time_s']:.1f} ms per sim s), "
