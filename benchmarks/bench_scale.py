@@ -4,9 +4,9 @@
   minutes (the robot starts halfway along the route from the start to the goal, and the user
   moves the target between those two every 5 s, so it drives back and forth along the route
   and never arrives; the run ends at ``backend.max_sim_time_s``). Each runs in a fresh
-  process, twice (the rounds interleaved, the quicker kept): its peak memory (ru_maxrss) under 400 MB, its wall time linear in simulated time
-  (the wall time each added simulated second costs, from one length to the next, stays the
-  same).
+  process, twice (the rounds interleaved, the quicker kept): its peak memory (ru_maxrss)
+  under 400 MB, its wall time linear in simulated time (the wall time each added simulated
+  second costs, from one length to the next, stays the same).
 - ``load_log`` of the longest run's log (about a million messages at an hour): under 10 s
   and under 1 GB, in a fresh process.
 - ``aggregate`` of generated sweep directories of 1,000, 3,000 and 10,000 jobs (each an
