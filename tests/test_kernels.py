@@ -312,64 +312,32 @@ def test_bad_period_input_is_a_clear_error() -> None:
 
 @pytest.mark.parametrize(
     "overrides",
-    [
-        (),
-        ("lighting=dark",),
-        ("sensors.reflectance.n_rays=1",),
-        ("sensors.reflectance.read_noise_us=6",),
-    ],
-)
-def test_a_compiled_reading_is_the_python_reading(overrides: tuple[str, ...]) -> None:
-    """Emitters on under steady light, ``_sense`` reads through ``Optics.read_on``: side by
-    side with ``_sense_reference`` from the same seed, every frame (td, magnetometer,
-    encoders) and the encoders' next polls are the same, over a drive that meets walls
-    and posts."""
-    compiled, reference = simulator("lab3", *overrides), simulator("lab3", *overrides)
-    assert compiled.reflectance.steady_on
-    rng = np.random.default_rng(3)
-    for i in range(300):
-        duty = rng.integers(60, 200, 2)
-        cmd = MotorCommand(int(duty[0]), int(duty[1]), int(i // 40 % 2), 1)
-        compiled._run_period(cmd)
-        reference._run_period(cmd)
-        assert compiled._sense() == reference._sense_reference(), i
-        assert compiled._polls_resume_s == reference._polls_resume_s
-    assert compiled.collisions == reference.collisions
-
-
-@pytest.mark.parametrize(
-    "overrides",
     [("sensors.reflectance.mode=on_and_off",), ("lighting=sunlight",), ("lighting=office",)],
 )
 def test_other_readings_take_the_python_path(overrides: tuple[str, ...]) -> None:
     assert not simulator("lab3", *overrides).reflectance.steady_on
 
 
-def test_read_on_needs_its_constants_first() -> None:
-    sim = simulator("lab3")
-    optics = _kernels.Optics(sim.reflectance.optics_params())
-    boxes = rays.boxes_of(sim.body.space).compiled
-    with pytest.raises(ValueError, match="set_reading must come first"):
-        optics.read_on(boxes, 0.1, 0.1, 0.0, np.zeros(8), np.zeros(4))
-    optics.set_reading(*[1.0] * 4, *[1e5] * 4, 2000.0, 1.0, 4.0, 10.0)
-    with pytest.raises(ValueError, match="z must be 8 float64 values"):
-        optics.read_on(boxes, 0.1, 0.1, 0.0, np.zeros(4), np.zeros(4))
-
-
 @pytest.mark.parametrize(
     "overrides",
-    [(), ("lighting=dark",), ("sensors.encoders.slip=0.1",), ("sensors.camera.rate_hz=20",)],
+    [
+        (),
+        ("lighting=dark",),
+        ("sensors.encoders.slip=0.1",),
+        ("sensors.camera.rate_hz=20",),
+        ("sensors.reflectance.n_rays=1",),
+        ("sensors.reflectance.read_noise_us=6",),
+    ],
 )
 def test_a_compiled_step_is_the_python_step(overrides: tuple[str, ...]) -> None:
     """``step_control`` in one call (``_kernels.Period.step``) against the Python step
-    through the references (``_run_period_reference``, the camera, ``_sense_reference``),
+    through the references (``_run_period_reference``, the camera, ``_sense``),
     from one seed: the same frames, camera frames, state and collisions after every
     period, through random commands with and without pulse limits, into walls."""
     compiled, reference = simulator("lab3", *overrides), simulator("lab3", *overrides)
     assert compiled._compiled_step
     reference._compiled_step = False
     reference._run_period = reference._run_period_reference  # type: ignore[method-assign]
-    reference._sense = reference._sense_reference  # type: ignore[method-assign]
     rng = np.random.default_rng(5)
     cameras = 0
     for i in range(400):
@@ -403,3 +371,6 @@ def test_bad_step_input_is_a_clear_error() -> None:
         period.set_sensing(1, optics, boxes, *sensing)
     with pytest.raises(TypeError, match="optics must be an Optics"):
         period.set_sensing(1, boxes, boxes, *sensing)
+    period.set_sensing(1, sim.reflectance.steady_on_optics(sim.body.space), boxes, *sensing)
+    with pytest.raises(ValueError, match="z must be 8 float64 values"):
+        period.step(*args, np.zeros(4), *draws[1:])

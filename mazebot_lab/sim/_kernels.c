@@ -18,8 +18,8 @@
  *   poll_encoder      Simulator's encoder polling over one control period, one wheel
  *   Period.run        Simulator._run_period_reference: a whole control period's motors,
  *                     physics steps and encoder polls, pulse limits one step at a time
- *   Optics.read_on    Simulator._sense_reference in "on" mode under steady light: current,
- *                     gains, ambient, timer, whole us
+ *   Period.step       Simulator._step_python under the usual reading (emitters on, steady
+ *                     light): the period, then the reflective sensors and the magnetometer
  *   json_object       logs/recorder.py's _JSON.encode of one flat message
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *
@@ -297,7 +297,7 @@ bad:
 typedef struct {
     PyObject_HEAD
     Optics o;
-    /* Optics.read_on's constants (set_reading): each sensor's gain and steady ambient td,
+    /* read_on's constants (set_reading): each sensor's gain and steady ambient td,
      * the timer's timeout, read noise and resolution, and the charge time, us */
     int has_reading;
     double gain[4], ambient_td[4], timeout, read_noise, resolution, charge;
@@ -466,7 +466,10 @@ static PyObject *Optics_set_reading(OpticsObject *self, PyObject *const *args, P
     Py_RETURN_NONE;
 }
 
-/* Optics.read_on's reading: each sensor's td in whole us into out; the read's duration */
+/* ReflectanceArray.read in "on" mode under steady light, its td quantised to whole us as
+ * Simulator._sense does: each sensor's td into out; the read's duration. z: 8 standard
+ * normal draws (the glint's four, then the timer's noise), u: 4 uniform draws in [0, 1)
+ * (the timer's phases, in ticks). */
 static double read_on(const OpticsObject *self, BoxesObject *boxes, double px, double py,
                       double theta, const double z[8], const double u[4], long out[4]) {
     double current[4], td[4];
@@ -482,40 +485,10 @@ static double read_on(const OpticsObject *self, BoxesObject *boxes, double px, d
     return self->charge + dmin(slowest, self->timeout);
 }
 
-/* Optics.read_on(boxes, x_m, y_m, theta_rad, z, u) -> (td0, td1, td2, td3, read_time_us):
- * ReflectanceArray.read in "on" mode under steady light, its td quantised as
- * Simulator._sense does. z: 8 standard normal draws (the glint's four, then the timer's
- * noise), u: 4 uniform draws in [0, 1) (the timer's phases, in ticks), float64 buffers. */
-static PyObject *Optics_read_on(OpticsObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 6) {
-        PyErr_SetString(PyExc_TypeError, "read_on(boxes, x_m, y_m, theta_rad, z, u)");
-        return NULL;
-    }
-    if (!self->has_reading) {
-        PyErr_SetString(PyExc_ValueError, "read_on: set_reading must come first");
-        return NULL;
-    }
-    if (!PyObject_TypeCheck(args[0], &BoxesType)) {
-        PyErr_SetString(PyExc_TypeError, "read_on: boxes must be a Boxes");
-        return NULL;
-    }
-    int failed = 0;
-    double px = arg(args, 1, &failed), py = arg(args, 2, &failed), theta = arg(args, 3, &failed);
-    if (failed) return NULL;
-    double z[8], u[4];
-    if (read_buffer(args[4], "z", 'd', 8, z) < 0 || read_buffer(args[5], "u", 'd', 4, u) < 0)
-        return NULL;
-    long out[4];
-    double read_time = read_on(self, (BoxesObject *)args[0], px, py, theta, z, u, out);
-    return Py_BuildValue("(lllld)", out[0], out[1], out[2], out[3], read_time);
-}
-
 static PyMethodDef Optics_methods[] = {
     {"set_reading", (PyCFunction)(void (*)(void))Optics_set_reading, METH_FASTCALL,
      "set_reading(4 gains, 4 ambient_td_us, timeout_us, read_noise_us, resolution_us, "
      "charge_time_us)"},
-    {"read_on", (PyCFunction)(void (*)(void))Optics_read_on, METH_FASTCALL,
-     "read_on(boxes, x_m, y_m, theta_rad, z, u) -> (td0, td1, td2, td3, read_time_us)"},
     {"current", (PyCFunction)(void (*)(void))Optics_current, METH_FASTCALL,
      "current(boxes, x_m, y_m, theta_rad, z0, z1, z2, z3) -> the 4 sensors' reflected "
      "currents (1/us, nominal gain)"},
@@ -1325,9 +1298,9 @@ static int period_advance(PeriodObject *self, PeriodState *st, const long duty[2
                           const long rd[2], const long long stops[3], double resume);
 
 /* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
- * td2, td3, x_uT, y_uT, z_uT, read_time_us): run, then the reflective sensors (Optics.read_on,
+ * td2, td3, x_uT, y_uT, z_uT, read_time_us): run, then the reflective sensors (read_on,
  * z its 8 and u its 4 draws) and the magnetometer (z_mag its 3 draws) at the pose the
- * period ends in, as Simulator._sense_reference reads them; theta in [-pi, pi]. */
+ * period ends in, as Simulator._sense reads them; theta in [-pi, pi]. */
 static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (nargs != 20) {
         PyErr_SetString(PyExc_TypeError, "step takes 20 arguments (see _kernels.c)");

@@ -48,9 +48,6 @@ class Optics:
         resolution_us: float,
         charge_time_us: float,
     ) -> None: ...
-    def read_on(
-        self, boxes: Boxes, x_m: float, y_m: float, theta_rad: float, z: _Floats, u: _Floats
-    ) -> tuple[int, int, int, int, float]: ...
     def current(
         self,
         boxes: Boxes,

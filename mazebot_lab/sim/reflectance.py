@@ -296,8 +296,9 @@ class ReflectanceArray:
 
     @property
     def steady_on(self) -> bool:
-        """Whether ``read_steady_on`` can read: the emitters-on mode under light that is the
-        same everywhere and at all times."""
+        """Whether the compiled step can read (``_kernels.Period.step``, with
+        ``steady_on_optics``): the emitters-on mode under light that is the same everywhere
+        and at all times."""
         return self.cfg.mode == "on" and self._steady
 
     def steady_on_optics(self, space: pymunk.Space) -> _kernels.Optics:
@@ -312,22 +313,6 @@ class ReflectanceArray:
             )  # fmt: skip
             self._reading_set = True
         return self._optics
-
-    def read_steady_on(
-        self, space: pymunk.Space, pose: Pose, rng: np.random.Generator
-    ) -> tuple[tuple[int, int, int, int], float]:
-        """``read`` when ``steady_on``, in one C call (``_kernels.Optics.read_on``): the
-        same draws in the same order (the glint's four and the timer's four standard normal
-        numbers, then the timer's four phases) and the same numbers, td quantised to whole
-        us as ``Simulator._sense`` does; and the read's duration, us."""
-        self.steady_on_optics(space)
-        z = rng.standard_normal(8)
-        u = rng.random(4)  # rng.uniform(0, resolution) is resolution times these
-        boxes = rays.boxes_of(space).compiled
-        a, b, c, d, read_time_us = self._optics.read_on(
-            boxes, pose.x_m, pose.y_m, pose.theta_rad, z, u
-        )
-        return (a, b, c, d), read_time_us
 
     def read(
         self, space: pymunk.Space, pose: Pose, t_s: float, rng: np.random.Generator

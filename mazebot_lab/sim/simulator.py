@@ -12,6 +12,8 @@ order, so one seed gives bit-identical frames.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -208,21 +210,9 @@ class Simulator:
         z = rng.standard_normal(8)
         u = rng.random(4)  # the timer's phases: rng.uniform(0, resolution) is these times it
         z_mag = rng.standard_normal(3)
-        c, motor, (left, right) = cmd, self._motor, self._encoders
-        (
-            left_mps, right_mps, left_m, right_m, pin_l, count_l, pin_r, count_r,
-            self._step_index, x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT,
-            reflectance_us,
-        ) = self._period.step(
-            c.duty_left, c.duty_right, c.dir_left, c.dir_right,
-            c.stop_left_at, c.stop_right_at, c.stop_sum_at,
-            motor.left_mps, motor.right_mps, *self._travel_m,
-            left.pin, left.count, right.pin, right.count,
-            self._step_index, self._polls_resume_s, z, u, z_mag,
-        )  # fmt: skip
-        self._motor = MotorState(left_mps, right_mps)
-        self._travel_m = (left_m, right_m)
-        self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
+        out = self._period.step(*self._period_args(cmd), z, u, z_mag)
+        count_l, count_r = self._take_period_state(out[:9])
+        x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[9:]
         pose = self._pose = Pose(x_m, y_m, theta_rad)
         if camera_z is not None:
             self._camera = observe_drawn(pose, t_s, self.cfg.sensors.camera, camera_z)
@@ -236,20 +226,28 @@ class Simulator:
         ``_run_period_reference`` is the same through ``_advance``)."""
         if self._period is None:
             raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
+        self._take_period_state(self._period.run(*self._period_args(cmd)))
+
+    def _period_args(self, cmd: MotorCommand) -> tuple[Any, ...]:
+        """``Period.run``'s arguments: the command, then the state the period starts from."""
         c, motor, (left, right) = cmd, self._motor, self._encoders
-        (
-            left_mps, right_mps, left_m, right_m, pin_l, count_l, pin_r, count_r,
-            self._step_index,
-        ) = self._period.run(
+        return (
             c.duty_left, c.duty_right, c.dir_left, c.dir_right,
             c.stop_left_at, c.stop_right_at, c.stop_sum_at,
             motor.left_mps, motor.right_mps, *self._travel_m,
             left.pin, left.count, right.pin, right.count,
             self._step_index, self._polls_resume_s,
         )  # fmt: skip
+
+    def _take_period_state(self, state: Sequence[Any]) -> tuple[int, int]:
+        """The state ``Period.run`` (or the start of ``Period.step``'s answer) ends the
+        period in; the encoder totals."""
+        left_mps, right_mps, left_m, right_m, pin_l, count_l, pin_r, count_r, steps = state
+        self._step_index = steps
         self._motor = MotorState(left_mps, right_mps)
         self._travel_m = (left_m, right_m)
         self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
+        return count_l, count_r
 
     def _run_period_reference(self, cmd: MotorCommand) -> None:
         """``_run_period`` in Python, through ``_advance`` (the reference it is tested
@@ -352,20 +350,8 @@ class Simulator:
         self._encoders = (states[0], states[1])
 
     def _sense(self) -> SensorFrame:
-        pose = self.body.pose()
-        t_s = self.t_s
-        if self.reflectance.steady_on:  # the usual case, compiled
-            td_us, reflectance_us = self.reflectance.read_steady_on(self.body.space, pose, self.rng)
-            x_uT, y_uT, z_uT = self.magnetometer.read(pose, self.rng)
-            read_us = reflectance_us + self.cfg.sensors.magnetometer.read_time_us
-            self._polls_resume_s = t_s + read_us * 1e-6
-            left, right = self._encoders
-            return SensorFrame(t_s, td_us, (x_uT, y_uT, z_uT), left.count, right.count)
-        return self._sense_reference()
-
-    def _sense_reference(self) -> SensorFrame:
-        """``_sense`` through ``ReflectanceArray.read`` (every mode and lighting; the
-        reference the compiled reading is tested against)."""
+        """The frame read at the body's pose, through ``ReflectanceArray.read`` (every mode
+        and lighting; the reference the compiled step's reading is tested against)."""
         pose = self.body.pose()
         t_s = self.t_s
         reflectance = self.reflectance.read(self.body.space, pose, t_s, self.rng)
