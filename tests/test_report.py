@@ -259,7 +259,14 @@ def test_sweep_values_read_as_typed_not_as_hydra_escapes_them(tmp_path: Path) ->
     assert unescape_override(r"C:\dir") == r"C:\dir"  # not an escape Hydra writes
 
 
-def _picture(path: Path, maze_name: str, shift_m: float, ended: str) -> bytes:
+def _picture(
+    path: Path,
+    maze_name: str,
+    shift_m: float,
+    ended: str,
+    target: tuple[int, int] = (1, 2),
+    collisions: bool = True,
+) -> bytes:
     from mazebot_lab.geometry import Pose
     from mazebot_lab.maze.load import load_maze
     from mazebot_lab.report.trajectory import plot_trajectory
@@ -269,7 +276,8 @@ def _picture(path: Path, maze_name: str, shift_m: float, ended: str) -> bytes:
     trajectory = [Pose(0.09 + shift_m * i, 0.09 + 0.002 * i, 0.1 * i) for i in range(60)]
     plot_trajectory(
         path, maze, [[(0, 0), (0, 1), (1, 1)], [(1, 1), (1, 2)]], trajectory, trajectory[::20],
-        [(0.1, 0.2)], title=maze_name, start=(0, 0), target=(1, 2), ended=ended,
+        [(0.1, 0.2)] if collisions else [], title=maze_name, start=(0, 0), target=target,
+        ended=ended,
     )  # fmt: skip
     return path.read_bytes()
 
@@ -290,3 +298,38 @@ def test_a_picture_on_a_kept_figure_is_the_picture_on_a_new_one(tmp_path: Path) 
     assert other != first
     trajectory._KEPT.clear()
     assert _picture(tmp_path / "e.png", "lab3", 0.006, "ended: collision (hit a post)") == other
+
+
+def test_a_picture_drawn_over_the_maze_s_pixels_is_the_whole_figure_drawn(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Each picture is drawn over the kept pixels of its maze, with the legend's pixels
+    copied when its labels were drawn before: the file is byte for byte the one savefig
+    writes drawing the whole figure."""
+    from mazebot_lab.report import trajectory
+
+    pairs: list[tuple[Path, Path]] = []
+    drawn_over = trajectory._save
+
+    def save_both(kept: trajectory._KeptFigure, path: Path) -> None:
+        drawn_over(kept, path)
+        whole = path.with_suffix(".whole.png")
+        kept.fig.savefig(whole, dpi=trajectory.DPI, pil_kwargs=dict(trajectory.PNG_OPTIONS))
+        pairs.append((path, whole))
+
+    monkeypatch.setattr(trajectory, "_save", save_both)
+    trajectory._KEPT.clear()
+    cases = [
+        ("lab3", 0.004, "ended: reached_target", (1, 2), True),
+        ("lab3", 0.006, "ended: collision (hit a post)", (1, 2), True),  # the same legend
+        ("lab3", 0.005, "ended: timeout", (2, 2), False),  # another legend
+        ("lab1", 0.004, "ended: lost", (1, 2), True),
+        ("lab3", 0.003, "ended: front_stop", (2, 2), False),  # the second legend again
+    ]
+    for i, (maze_name, shift_m, ended, target, collisions) in enumerate(cases):
+        _picture(tmp_path / f"{i}.png", maze_name, shift_m, ended, target, collisions)
+    trajectory._KEPT.clear()
+    assert len(pairs) == len(cases)
+    for drawn, whole in pairs:
+        assert drawn.read_bytes() == whole.read_bytes(), drawn.name
+    assert len({drawn.read_bytes() for drawn, _ in pairs}) == len(cases)

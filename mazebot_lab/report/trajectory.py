@@ -4,6 +4,8 @@ trajectory, borders, collisions, and where and why the run ended."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, field
+from operator import attrgetter
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -12,8 +14,11 @@ from mazebot_lab.maze.draw import draw_maze, draw_path
 from mazebot_lab.maze.model import Maze
 
 if TYPE_CHECKING:
+    from matplotlib.artist import Artist
     from matplotlib.axes import Axes
+    from matplotlib.backends.backend_agg import RendererAgg
     from matplotlib.figure import Figure
+    from matplotlib.legend import Legend
 
 
 def plot_trajectory(
@@ -31,13 +36,14 @@ def plot_trajectory(
 ) -> None:
     """``ended``: why the run ended (its outcome and reason), marked at the last pose.
 
-    The figure with the maze drawn is made once per maze in a process and kept (a sweep's
-    jobs draw the same maze): each picture adds its own lines, markers, title and legend,
-    saves, and takes them off again. tests/test_report.py holds a picture drawn on a kept
-    figure to the one drawn on a new figure, byte for byte.
+    The figure with the maze drawn is made once per maze in a process and kept, with its
+    pixels (a sweep's jobs draw the same maze): each picture adds its own lines, markers,
+    title and legend, draws only them over the maze's pixels, saves, and takes them off
+    again. tests/test_report.py holds each picture to the one ``savefig`` draws whole,
+    and a picture drawn on a kept figure to the one drawn on a new figure, byte for byte.
     """
-    fig, ax = _maze_figure(maze)
-    added_before = set(ax.get_children())
+    kept = _maze_figure(maze)
+    fig, ax = kept.fig, kept.ax
     try:
         for i, cells in enumerate(plans):
             first = i == 0
@@ -92,34 +98,106 @@ def plot_trajectory(
                        label="ended here")  # fmt: skip
         ax.set_title(f"{title}\n{ended}" if ended else title, fontsize=10)
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
-        # zlib level 1: a file about half as large again, 20 ms less encoding (16x16)
-        fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
+        _save(kept, path)
     except BaseException:
         _forget(fig)  # a figure left half drawn is not kept
         raise
     else:
-        for artist in set(ax.get_children()) - added_before:
+        for artist in set(ax.get_children()) - kept.static:
             artist.remove()
         ax.set_title("")
 
 
+DPI = 110
+# zlib level 1: a file about half as large again, 20 ms less encoding (16x16)
+PNG_OPTIONS = {"compress_level": 1}
+
+
+@dataclass
+class _KeptFigure:
+    """A figure with a maze drawn, and its pixels as drawn with nothing else on it."""
+
+    fig: Figure
+    ax: Axes
+    static: set[Artist]  # the maze, the axes and their labels
+    background: object  # the canvas's pixels of the static artists alone
+    # the legend's pixels, by its labels (they say which artists it shows, and each
+    # label's style is fixed above)
+    legends: dict[tuple[str, ...], object] = field(default_factory=dict)
+
+
+def _save(kept: _KeptFigure, path: Path) -> None:
+    """The PNG ``savefig`` writes, drawing only what was added to the kept figure.
+
+    The static artists' pixels are put back, then the added ones and the title are drawn
+    over them in the order ``Axes.draw`` draws them (by zorder, in the order they were
+    added). That is the order a whole draw gives: every static artist the added ones come
+    before in a whole draw (the axis and its spines, zorder 2.5, after the lines, zorder
+    2) lies outside the axes, where the added artists, clipped to the axes, do not reach.
+    """
+    from matplotlib.image import imsave
+
+    fig, ax = kept.fig, kept.ax
+    canvas = fig.canvas
+    canvas.restore_region(kept.background)  # type: ignore[attr-defined]
+    renderer = canvas.get_renderer()  # type: ignore[attr-defined]
+    ax._update_title_position(renderer)  # type: ignore[attr-defined]  # as Axes.draw does
+    added = [a for a in ax.get_children() if a not in kept.static or a is ax.title]
+    legend = ax.get_legend()
+    for artist in sorted(added, key=attrgetter("zorder")):
+        if artist is legend:
+            _draw_legend(kept, legend, renderer)
+        else:
+            artist.draw(renderer)
+    imsave(
+        path,
+        canvas.buffer_rgba(),  # type: ignore[attr-defined]
+        format="png",
+        origin="upper",
+        dpi=fig.dpi,
+        pil_kwargs=dict(PNG_OPTIONS),
+    )
+
+
+KEEP_LEGENDS = 32
+LEGEND_BLEED_PX = 3  # the frame's line and its antialiasing, beyond the legend's extent
+
+
+def _draw_legend(kept: _KeptFigure, legend: Legend, renderer: RendererAgg) -> None:
+    """The legend, beside the axes on the figure's plain background: its pixels the same
+    wherever it is drawn, so they are drawn once for each set of labels and then copied.
+    Nothing else is drawn there (the added artists are clipped to the axes, the title is
+    above them)."""
+    key = tuple(text.get_text() for text in legend.get_texts())
+    region = kept.legends.get(key)
+    if region is not None:
+        renderer.restore_region(region)  # type: ignore[no-untyped-call]
+        return
+    legend.draw(renderer)
+    extent = legend.get_window_extent(renderer).padded(LEGEND_BLEED_PX)
+    kept.legends[key] = renderer.copy_from_bbox(extent)
+    while len(kept.legends) > KEEP_LEGENDS:
+        kept.legends.pop(next(iter(kept.legends)))
+
+
 # Figures with a maze drawn, newest last, by the maze's name and walls.
-_KEPT: dict[tuple[object, ...], tuple[Figure, Axes]] = {}
+_KEPT: dict[tuple[object, ...], _KeptFigure] = {}
 KEEP_FIGURES = 4
 
 
-def _maze_figure(maze: Maze) -> tuple[Figure, Axes]:
+def _maze_figure(maze: Maze) -> _KeptFigure:
     key = (maze.name, maze.width, maze.height, maze.h_walls.tobytes(), maze.v_walls.tobytes())
     kept = _KEPT.pop(key, None)
     if kept is None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
 
         size = max(4.0, min(10.0, 0.6 * max(maze.width, maze.height)))
         width = size + 2.5  # room for the legend beside the maze
-        fig, ax = plt.subplots(figsize=(width, size))
+        # not pyplot's: only this cache holds it
+        fig = Figure(figsize=(width, size), dpi=DPI)
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
         # Fixed margins (inches: tick labels and axis label left and below, two title lines
         # above): a tight layout would draw the whole figure once more just to measure it.
         fig.subplots_adjust(
@@ -128,9 +206,9 @@ def _maze_figure(maze: Maze) -> tuple[Figure, Axes]:
         draw_maze(ax, maze)
         ax.set_xlabel("x (m, east)")
         ax.set_ylabel("y (m, north)")
-        kept = (fig, ax)
-        # pyplot lets go of it: only this cache holds it
-        plt.close(fig)
+        fig.canvas.draw()
+        background = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
+        kept = _KeptFigure(fig, ax, set(ax.get_children()), background)
     _KEPT[key] = kept
     while len(_KEPT) > KEEP_FIGURES:
         _KEPT.pop(next(iter(_KEPT)))
@@ -138,6 +216,6 @@ def _maze_figure(maze: Maze) -> tuple[Figure, Axes]:
 
 
 def _forget(fig: Figure) -> None:
-    for key, (kept, _) in list(_KEPT.items()):
-        if kept is fig:
+    for key, kept in list(_KEPT.items()):
+        if kept.fig is fig:
             del _KEPT[key]
