@@ -597,6 +597,14 @@ def test_the_per_tick_messages_are_the_json_encoders_bytes(
             rec.write_control_state(t_ns, "forward", 2, -1, decision, cmd)
             rec.write_pose(t_ns, Pose(pose[0], pose[1], pose[2]), (3, 4))
         got = _messages(path)
+        # write_tick: the same messages (/tf too), in one call
+        with Recorder(path, META) as rec:
+            rec.write_tick(
+                t_ns, frame, (1, 2), "forward", 2, -1, decision, cmd,
+                Pose(pose[0], pose[1], pose[2]), (3, 4),
+            )  # fmt: skip
+        assert _messages(path) == got
+        assert len(got[TF]) == 1
 
     def dumps(payload: dict[str, Any]) -> bytes:
         return json.dumps(payload, separators=(",", ":"), default=lambda v: v.tolist()).encode()
@@ -627,6 +635,41 @@ def test_the_per_tick_messages_are_the_json_encoders_bytes(
     ]
 
 
+@settings(max_examples=300, deadline=None)
+@given(
+    log_time_ns=st.integers(0, (2**32 - 1) * 10**9 + 999_999_999),
+    pose=st.lists(
+        st.sampled_from([0.0, -0.0, 1e-300, math.pi, math.inf]) | st.floats(),
+        min_size=3,
+        max_size=3,
+    ),
+)
+def test_the_compiled_transform_is_foxglove_s_bytes(log_time_ns: int, pose: list[float]) -> None:
+    """``/tf``'s protobuf, written in C (``_kernels.frame_transform``), is what foxglove-sdk
+    encodes for the same transform; zeros are left out as it leaves them out."""
+    from mazebot_lab.logs import scene
+    from mazebot_lab.sim import _kernels
+
+    try:
+        want = scene.frame_transform(log_time_ns, Pose(*pose)).encode()
+    except ValueError:  # an infinite angle
+        with pytest.raises(ValueError, match="math domain error"):
+            _kernels.frame_transform(log_time_ns, "maze", "robot", *pose)
+        return
+    assert _kernels.frame_transform(log_time_ns, "maze", "robot", *pose) == want
+
+
+def test_a_transform_after_2106_is_refused_as_foxglove_refuses_it() -> None:
+    from mazebot_lab.logs import scene
+    from mazebot_lab.sim import _kernels
+
+    late_ns = 2**32 * 10**9
+    with pytest.raises(OverflowError):
+        scene.frame_transform(late_ns, Pose(0.0, 0.0, 0.0)).encode()
+    with pytest.raises(OverflowError, match=f"{late_ns} ns"):
+        _kernels.frame_transform(late_ns, "maze", "robot", 0.0, 0.0, 0.0)
+
+
 _JSON_VALUES = st.recursive(
     st.none()
     | st.booleans()
@@ -639,6 +682,7 @@ _JSON_VALUES = st.recursive(
         st.lists(inner, max_size=3)
         | st.tuples(inner, inner)
         | st.dictionaries(st.text(max_size=4), inner, max_size=3)
+        | st.dictionaries(st.integers(-5, 5) | st.booleans() | st.none(), inner, max_size=2)
     ),
     max_leaves=10,
 )

@@ -187,16 +187,18 @@ def drive_sim(
         result.frames += 1
         result.trajectory.append(truth)
         if recorder is not None:
-            recorder.write_frame(t_ns, frame, (out.enc_left_since_reset, out.enc_right_since_reset))
-            recorder.write_control_state(
+            recorder.write_tick(
                 t_ns,
+                frame,
+                (out.enc_left_since_reset, out.enc_right_since_reset),
                 out.operation,
                 out.action_index,
                 -1 if out.action_code is None else out.action_code,
                 out.decision,
                 out.command,
+                truth,
+                true_cell,
             )
-            recorder.write_pose(t_ns, truth, true_cell)
         for event in out.events:
             if event.type == "border_detected":
                 result.borders.append(truth)

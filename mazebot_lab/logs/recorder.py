@@ -47,12 +47,14 @@ from mazebot_lab.logs.topics import (
     LINK,
     MAGNETOMETER,
     MAZE,
+    MAZE_FRAME,
     META_GIT_COMMIT,
     META_LOG_EPOCH_NS,
     META_VERSION,
     METADATA_NAME,
     PROTOBUF,
     REFLECTANCE,
+    ROBOT_FRAME,
     SCENE_MAZE,
     SCENE_ROBOT,
     SCENE_TRAIL,
@@ -154,7 +156,38 @@ _CONTROL_STATE_KEYS = _keys(
 )  # fmt: skip
 _POSE_KEYS = _keys("t_s", "x_m", "y_m", "theta_rad", "cell")
 _LINK_KEYS = _keys("t_s", "direction", "kind", "payload")
+# write_tick's topics, in order, and their messages' keys (None: /tf, encoded already)
+_TICK_TOPICS = (REFLECTANCE, MAGNETOMETER, ENCODERS, CONTROL_STATE, TRUTH_POSE, TF)
+_TICK_KEYS = (
+    _REFLECTANCE_KEYS, _MAGNETOMETER_KEYS, _ENCODERS_KEYS, _CONTROL_STATE_KEYS, _POSE_KEYS, None
+)  # fmt: skip
+_TICK_OFF_KEYS = (_REFLECTANCE_OFF_KEYS, *_TICK_KEYS[1:])
 _EVENT_KEYS = _keys("t_s", "type", "detail")
+
+
+def _frame_values(
+    t_s: float, frame: SensorFrame, enc_since_reset: tuple[int, int]
+) -> tuple[tuple[Any, ...], tuple[Any, ...], tuple[Any, ...]]:
+    """The values of a frame's reflectance, magnetometer and encoders messages."""
+    td = frame.td_us
+    reflectance = (t_s, *td) if frame.td_off_us is None else (t_s, *td, *frame.td_off_us)
+    encoders = (t_s, enc_since_reset[0], enc_since_reset[1], frame.enc_left, frame.enc_right)
+    return reflectance, (t_s, *frame.mag_uT), encoders
+
+
+def _control_values(
+    t_s: float,
+    operation: str,
+    action_index: int,
+    action_code: int,
+    decision: str | None,
+    c: MotorCommand,
+) -> tuple[Any, ...]:
+    """The values of a ``/control/state`` message."""
+    return (
+        t_s, operation, action_index, action_code, decision, c.duty_left, c.duty_right,
+        c.dir_left, c.dir_right, c.stop_left_at, c.stop_right_at, c.stop_sum_at,
+    )  # fmt: skip
 
 
 def _json(values: tuple[Any, ...], keys: tuple[str, ...]) -> bytes:
@@ -223,6 +256,7 @@ class Recorder:
         self._trail = Trail()
         self._trail_due_ns = 0
         self._trail_pending_ns: int | None = None  # a pose not yet drawn in the trail
+        self._tick_logs: tuple[Any, ...] | None = None  # write_tick's channels
 
     # ------------------------------------------------------------------ lifetime
 
@@ -302,22 +336,28 @@ class Recorder:
         log_time_ns = self.epoch_ns + t_ns
         self._busy = True
         try:
-            log = self._logs.get(topic)
-            if log is None:
-                log = self._register(topic).base.log
-                self._logs[topic] = log
-            log(data, log_time_ns)
+            self._log(topic)(data, log_time_ns)
             self.message_count += 1
             if self._sink is not None:
                 self._sink.publish(topic, log_time_ns, data)
-            now_s = time.monotonic()  # about 50 ns: cheap next to encoding the message
-            if now_s >= self._next_flush_s:
-                self._writer.flush()
-                self._next_flush_s = now_s + self.flush_interval_s
+            self._flush_when_due()
         finally:
             self._busy = False
         if self._pending_signal is not None:
             self._close_for_signal(self._pending_signal)
+
+    def _log(self, topic: str) -> Any:
+        """The topic's channel's core ``log(data, log_time_ns)``, the channel made when new."""
+        log = self._logs.get(topic)
+        if log is None:
+            log = self._logs[topic] = self._register(topic).base.log
+        return log
+
+    def _flush_when_due(self) -> None:
+        now_s = time.monotonic()  # about 50 ns: cheap next to encoding the message
+        if now_s >= self._next_flush_s:
+            self._writer.flush()
+            self._next_flush_s = now_s + self.flush_interval_s
 
     def _register(self, topic: str) -> foxglove.Channel:
         spec = TOPICS.get(topic)
@@ -341,16 +381,10 @@ class Recorder:
     def write_frame(self, t_ns: int, frame: SensorFrame, enc_since_reset: tuple[int, int]) -> None:
         """One sensor frame: reflectance (with the emitters-off values if read),
         magnetometer and encoders (pulses since the controller's last reset, and totals)."""
-        t = t_ns / 1e9
-        a, b, c, d = frame.td_us
-        if frame.td_off_us is None:
-            reflectance = _json((t, a, b, c, d), _REFLECTANCE_KEYS)
-        else:
-            reflectance = _json((t, a, b, c, d, *frame.td_off_us), _REFLECTANCE_OFF_KEYS)
-        self._write_bytes(REFLECTANCE, t_ns, reflectance)
-        x_uT, y_uT, z_uT = frame.mag_uT
-        self._write_bytes(MAGNETOMETER, t_ns, _json((t, x_uT, y_uT, z_uT), _MAGNETOMETER_KEYS))
-        encoders = (t, enc_since_reset[0], enc_since_reset[1], frame.enc_left, frame.enc_right)
+        reflectance, magnetometer, encoders = _frame_values(t_ns / 1e9, frame, enc_since_reset)
+        keys = _REFLECTANCE_KEYS if frame.td_off_us is None else _REFLECTANCE_OFF_KEYS
+        self._write_bytes(REFLECTANCE, t_ns, _json(reflectance, keys))
+        self._write_bytes(MAGNETOMETER, t_ns, _json(magnetometer, _MAGNETOMETER_KEYS))
         self._write_bytes(ENCODERS, t_ns, _json(encoders, _ENCODERS_KEYS))
 
     def write_control_state(
@@ -362,12 +396,7 @@ class Recorder:
         decision: str | None,
         command: MotorCommand,
     ) -> None:
-        c = command
-        state = (
-            t_ns / 1e9, operation, action_index, action_code, decision, c.duty_left,
-            c.duty_right, c.dir_left, c.dir_right, c.stop_left_at, c.stop_right_at,
-            c.stop_sum_at,
-        )  # fmt: skip
+        state = _control_values(t_ns / 1e9, operation, action_index, action_code, decision, command)
         self._write_bytes(CONTROL_STATE, t_ns, _json(state, _CONTROL_STATE_KEYS))
 
     def write_pose(
@@ -391,10 +420,64 @@ class Recorder:
         if transform:
             self.write_foxglove(TF, t_ns, scene.frame_transform(stamp_ns, pose))
         if topic == TRUTH_POSE:
-            self._trail.add(pose.x_m, pose.y_m)
-            self._trail_pending_ns = t_ns
-            if t_ns >= self._trail_due_ns:
-                self._write_trail(t_ns)
+            self._draw_trail(t_ns, pose)
+
+    def write_tick(
+        self,
+        t_ns: int,
+        frame: SensorFrame,
+        enc_since_reset: tuple[int, int],
+        operation: str,
+        action_index: int,
+        action_code: int,
+        decision: str | None,
+        command: MotorCommand,
+        pose: Pose,
+        cell: Cell,
+    ) -> None:
+        """A tick's messages in one call: ``write_frame``, ``write_control_state`` and
+        ``write_pose`` of the true pose (with ``/tf``), the same messages in the same order,
+        encoded and handed to their channels in C (``_kernels.log_json``, and
+        ``_kernels.frame_transform`` for ``/tf``)."""
+        if self._sink is not None or self._closed or t_ns < 0:  # each message on its own
+            self.write_frame(t_ns, frame, enc_since_reset)
+            self.write_control_state(t_ns, operation, action_index, action_code, decision, command)
+            self.write_pose(t_ns, pose, cell)
+            return
+        logs = self._tick_logs
+        if logs is None:
+            logs = self._tick_logs = tuple(self._log(topic) for topic in _TICK_TOPICS)
+        t = t_ns / 1e9
+        log_time_ns = self.epoch_ns + t_ns
+        x_m, y_m, theta_rad = pose.x_m, pose.y_m, pose.theta_rad
+        transform = _kernels.frame_transform(
+            log_time_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad
+        )
+        values = (
+            *_frame_values(t, frame, enc_since_reset),
+            _control_values(t, operation, action_index, action_code, decision, command),
+            (t, x_m, y_m, theta_rad, cell),
+            transform,
+        )
+        keys = _TICK_KEYS if frame.td_off_us is None else _TICK_OFF_KEYS
+        self._busy = True
+        try:
+            _kernels.log_json(logs, keys, values, log_time_ns, _ENCODE_STR, _JSON.encode)
+            self.message_count += len(logs)
+            self._flush_when_due()
+        except TypeError as e:
+            raise TypeError(f"a message of the tick at {t} s cannot be JSON-encoded: {e}") from None
+        finally:
+            self._busy = False
+        self._draw_trail(t_ns, pose)
+        if self._pending_signal is not None:
+            self._close_for_signal(self._pending_signal)
+
+    def _draw_trail(self, t_ns: int, pose: Pose) -> None:
+        self._trail.add(pose.x_m, pose.y_m)
+        self._trail_pending_ns = t_ns
+        if t_ns >= self._trail_due_ns:
+            self._write_trail(t_ns)
 
     def _write_trail(self, t_ns: int) -> None:
         points = self._trail.points

@@ -20,7 +20,9 @@
  *                     physics steps and encoder polls, pulse limits one step at a time
  *   Period.step       Simulator._step_python under the usual reading (emitters on, steady
  *                     light): the period, then the reflective sensors and the magnetometer
- *   json_object       logs/recorder.py's _JSON.encode of one flat message
+ *   json_object       logs/recorder.py's _JSON.encode of one message
+ *   log_json          a tick's messages, each encoded so and handed to its channel
+ *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *
  * No randomness here: the caller draws every random number, in its fixed order.
@@ -1423,10 +1425,40 @@ static int json_value(Text *t, PyObject *v, PyObject *escape, PyObject *fallback
         double d = PyFloat_AS_DOUBLE(v);
         if (d != d) return text_add(t, "NaN", 3);
         if (isinf(d)) return d > 0 ? text_add(t, "Infinity", 8) : text_add(t, "-Infinity", 9);
-        return text_add_str(t, PyFloat_Type.tp_repr(v));
+        /* float.__repr__'s own conversion, without its str */
+        char *r = PyOS_double_to_string(d, 'r', 0, Py_DTSF_ADD_DOT_0, NULL);
+        if (!r) return -1;
+        int ok = text_add(t, r, (Py_ssize_t)strlen(r));
+        PyMem_Free(r);
+        return ok;
+    }
+    if (PyLong_CheckExact(v)) {
+        int overflow = 0;
+        long long x = PyLong_AsLongLongAndOverflow(v, &overflow);
+        if (!overflow) {
+            char digits[24];
+            return text_add(t, digits, snprintf(digits, sizeof digits, "%lld", x));
+        }
     }
     if (PyLong_Check(v)) return text_add_str(t, PyLong_Type.tp_repr(v));
     if (PyUnicode_Check(v)) return text_add_str(t, PyObject_CallOneArg(escape, v));
+    if (PyDict_CheckExact(v) && depth < 8) {
+        /* the encoder's {"key":value,...} in the dict's order, when every key is a str
+         * (it writes other keys its own way: the fallback does) */
+        PyObject *key, *item;
+        Py_ssize_t pos = 0;
+        while (PyDict_Next(v, &pos, &key, &item))
+            if (!PyUnicode_Check(key)) return text_add_str(t, PyObject_CallOneArg(fallback, v));
+        int r = text_add(t, "{", 1);
+        pos = 0;
+        for (Py_ssize_t i = 0; r == 0 && PyDict_Next(v, &pos, &key, &item); i++) {
+            if (i) r = text_add(t, ",", 1);
+            if (r == 0) r = text_add_str(t, PyObject_CallOneArg(escape, key));
+            if (r == 0) r = text_add(t, ":", 1);
+            if (r == 0) r = json_value(t, item, escape, fallback, depth + 1);
+        }
+        return r == 0 ? text_add(t, "}", 1) : -1;
+    }
     if ((PyList_Check(v) || PyTuple_Check(v)) && depth < 8) {
         PyObject *fast = PySequence_Fast(v, "a list");
         if (!fast) return -1;
@@ -1443,21 +1475,17 @@ static int json_value(Text *t, PyObject *v, PyObject *escape, PyObject *fallback
     return text_add_str(t, PyObject_CallOneArg(fallback, v));
 }
 
-/* json_object(keys, values, escape, fallback) -> bytes: {"k0":v0,...}, keys the pieces
- * before each value ('{"k0":', ',"k1":', ...), as logs/recorder.py's _JSON writes the dict
- * (escape: json.encoder.encode_basestring_ascii; fallback: _JSON.encode). */
-static PyObject *json_object(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
-    (void)module;
-    if (nargs != 4 || !PyTuple_Check(args[0]) || !PyTuple_Check(args[1]) ||
-        PyTuple_GET_SIZE(args[0]) != PyTuple_GET_SIZE(args[1])) {
-        PyErr_SetString(PyExc_TypeError,
-                        "json_object(keys, values, escape, fallback): keys and values tuples "
-                        "of one length");
+/* The message {"k0":v0,...} as bytes, keys the pieces before each value ('{"k0":',
+ * ',"k1":', ...), as logs/recorder.py's _JSON writes the dict. */
+static PyObject *json_bytes(PyObject *keys, PyObject *values, PyObject *escape,
+                            PyObject *fallback) {
+    if (!PyTuple_Check(keys) || !PyTuple_Check(values) ||
+        PyTuple_GET_SIZE(keys) != PyTuple_GET_SIZE(values)) {
+        PyErr_SetString(PyExc_TypeError, "a message's keys and values: tuples of one length");
         return NULL;
     }
     Text t = {NULL, 0, (Py_ssize_t)sizeof t.local, {0}};
     t.data = t.local;
-    PyObject *keys = args[0], *values = args[1];
     int r = 0;
     for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(keys) && r == 0; i++) {
         PyObject *key = PyTuple_GET_ITEM(keys, i);
@@ -1469,12 +1497,147 @@ static PyObject *json_object(PyObject *module, PyObject *const *args, Py_ssize_t
             break;
         }
         r = text_add(&t, s, n);
-        if (r == 0) r = json_value(&t, PyTuple_GET_ITEM(values, i), args[2], args[3], 0);
+        if (r == 0) r = json_value(&t, PyTuple_GET_ITEM(values, i), escape, fallback, 0);
     }
     if (r == 0) r = text_add(&t, "}", 1);
     PyObject *out = r == 0 ? PyBytes_FromStringAndSize(t.data, t.len) : NULL;
     if (t.data != t.local) PyMem_Free(t.data);
     return out;
+}
+
+/* json_object(keys, values, escape, fallback) -> bytes: one message (escape:
+ * json.encoder.encode_basestring_ascii; fallback: _JSON.encode). */
+static PyObject *json_object(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "json_object(keys, values, escape, fallback)");
+        return NULL;
+    }
+    return json_bytes(args[0], args[1], args[2], args[3]);
+}
+
+/* log_json(logs, keys, values, log_time_ns, escape, fallback) -> None: logs[i](message,
+ * log_time_ns) for each message, in order: json_object(keys[i], values[i], ...), or
+ * values[i] itself where keys[i] is None (bytes already encoded). A message that fails
+ * stops the rest; those before it are logged. */
+static PyObject *log_json(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 6 || !PyTuple_Check(args[0]) || !PyTuple_Check(args[1]) ||
+        !PyTuple_Check(args[2]) || PyTuple_GET_SIZE(args[1]) != PyTuple_GET_SIZE(args[0]) ||
+        PyTuple_GET_SIZE(args[2]) != PyTuple_GET_SIZE(args[0])) {
+        PyErr_SetString(PyExc_TypeError,
+                        "log_json(logs, keys, values, log_time_ns, escape, fallback): logs, "
+                        "keys and values tuples of one length");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(args[0]); i++) {
+        PyObject *keys = PyTuple_GET_ITEM(args[1], i), *data;
+        if (keys == Py_None) {
+            data = PyTuple_GET_ITEM(args[2], i);
+            Py_INCREF(data);
+        } else {
+            data = json_bytes(keys, PyTuple_GET_ITEM(args[2], i), args[4], args[5]);
+            if (!data) return NULL;
+        }
+        PyObject *call[2] = {data, args[3]};
+        PyObject *r = PyObject_Vectorcall(PyTuple_GET_ITEM(args[0], i), call, 2, NULL);
+        Py_DECREF(data);
+        if (!r) return NULL;
+        Py_DECREF(r);
+    }
+    Py_RETURN_NONE;
+}
+
+/* ---------------------------------------------------------------- Foxglove's transform */
+
+/* Protobuf as prost (foxglove-sdk) writes it: fields in number order, a scalar left out
+ * when it is zero (or the empty string), a sub-message always written. */
+typedef struct {
+    uint8_t *p;
+} Pb;
+
+static void pb_varint(Pb *b, uint64_t v) {
+    while (v >= 0x80) {
+        *b->p++ = (uint8_t)(v | 0x80);
+        v >>= 7;
+    }
+    *b->p++ = (uint8_t)v;
+}
+
+static void pb_double(Pb *b, int field, double d) {
+    if (d == 0.0) return; /* and -0.0 */
+    *b->p++ = (uint8_t)(field << 3 | 1);
+    memcpy(b->p, &d, 8); /* little-endian (x86-64, AArch64) */
+    b->p += 8;
+}
+
+static void pb_bytes(Pb *b, int field, const char *s, Py_ssize_t n) {
+    if (n == 0) return;
+    *b->p++ = (uint8_t)(field << 3 | 2);
+    pb_varint(b, (uint64_t)n);
+    memcpy(b->p, s, (size_t)n);
+    b->p += n;
+}
+
+/* a sub-message of fewer than 128 bytes: its tag, its length, then what fill wrote */
+static uint8_t *pb_open(Pb *b, int field) {
+    *b->p++ = (uint8_t)(field << 3 | 2);
+    return b->p++;
+}
+
+static void pb_close(Pb *b, uint8_t *length) { *length = (uint8_t)(b->p - length - 1); }
+
+/* frame_transform(log_time_ns, parent, child, x, y, theta) -> bytes: logs/scene.py's
+ * frame_transform(...).encode(): foxglove.FrameTransform at that time, translation (x, y,
+ * 0), rotation by theta about +z. */
+static PyObject *frame_transform(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    Py_ssize_t n_parent = 0, n_child = 0;
+    const char *parent = nargs == 6 ? PyUnicode_AsUTF8AndSize(args[1], &n_parent) : NULL;
+    const char *child = parent ? PyUnicode_AsUTF8AndSize(args[2], &n_child) : NULL;
+    if (!child || n_parent > 64 || n_child > 64) {
+        if (!PyErr_Occurred())
+            PyErr_SetString(PyExc_TypeError,
+                            "frame_transform(log_time_ns, parent, child, x, y, theta): frame "
+                            "names up to 64 bytes");
+        return NULL;
+    }
+    long long ns = PyLong_AsLongLong(args[0]);
+    double x = PyFloat_AsDouble(args[3]), y = PyFloat_AsDouble(args[4]);
+    double theta = PyFloat_AsDouble(args[5]);
+    if (PyErr_Occurred()) return NULL;
+    if (isinf(theta)) { /* math.sin's refusal */
+        PyErr_SetString(PyExc_ValueError, "math domain error");
+        return NULL;
+    }
+    if (ns < 0 || ns / 1000000000 > UINT32_MAX) { /* foxglove.Timestamp's sec: a u32 */
+        PyErr_Format(PyExc_OverflowError, "frame_transform: log time %lld ns is not in 1970 "
+                     "to 2106", ns);
+        return NULL;
+    }
+    uint8_t out[256];
+    Pb b = {out};
+    uint8_t *length = pb_open(&b, 1); /* google.protobuf.Timestamp */
+    if (ns / 1000000000) {
+        *b.p++ = 1 << 3;
+        pb_varint(&b, (uint64_t)(ns / 1000000000));
+    }
+    if (ns % 1000000000) {
+        *b.p++ = 2 << 3;
+        pb_varint(&b, (uint64_t)(ns % 1000000000));
+    }
+    pb_close(&b, length);
+    pb_bytes(&b, 2, parent, n_parent);
+    pb_bytes(&b, 3, child, n_child);
+    length = pb_open(&b, 4); /* foxglove.Vector3 */
+    pb_double(&b, 1, x);
+    pb_double(&b, 2, y);
+    pb_close(&b, length);
+    length = pb_open(&b, 5); /* foxglove.Quaternion */
+    pb_double(&b, 3, sin(theta / 2));
+    pb_double(&b, 4, cos(theta / 2));
+    pb_close(&b, length);
+    return PyBytes_FromStringAndSize((const char *)out, b.p - out);
 }
 
 
@@ -1512,6 +1675,12 @@ static PyMethodDef module_methods[] = {
      "ints_within(values, lows, highs) -> bool: every value a plain int in its range"},
     {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,
      "json_object(keys, values, escape, fallback) -> bytes: one JSON object"},
+    {"log_json", (PyCFunction)(void (*)(void))log_json, METH_FASTCALL,
+     "log_json(logs, keys, values, log_time_ns, escape, fallback) -> None: each message "
+     "logged"},
+    {"frame_transform", (PyCFunction)(void (*)(void))frame_transform, METH_FASTCALL,
+     "frame_transform(log_time_ns, parent, child, x, y, theta) -> bytes: a "
+     "foxglove.FrameTransform"},
     {"digitise", (PyCFunction)(void (*)(void))digitise, METH_FASTCALL,
      "digitise(4 td_us, 4 z, 4 phase_us, timeout_us, read_noise_us, resolution_us) -> 4 td_us"},
     {"dipole_field_uT", (PyCFunction)(void (*)(void))dipole_field_uT, METH_FASTCALL,

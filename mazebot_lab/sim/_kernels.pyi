@@ -169,4 +169,15 @@ def json_object(
     escape: Callable[[str], str],
     fallback: Callable[[Any], str],
 ) -> bytes: ...
+def log_json(
+    logs: tuple[Callable[[bytes, int], Any], ...],
+    keys: tuple[tuple[str, ...] | None, ...],
+    values: tuple[Any, ...],
+    log_time_ns: int,
+    escape: Callable[[str], str],
+    fallback: Callable[[Any], str],
+) -> None: ...
+def frame_transform(
+    log_time_ns: int, parent: str, child: str, x: float, y: float, theta: float
+) -> bytes: ...
 def ints_within(values: tuple[int, ...], lows: tuple[int, ...], highs: tuple[int, ...]) -> bool: ...
