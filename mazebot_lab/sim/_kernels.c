@@ -20,12 +20,16 @@
  *                     physics steps and encoder polls, pulse limits one step at a time
  *   Period.step       Simulator._step_python under the usual reading (emitters on, steady
  *                     light): the period, then the reflective sensors and the magnetometer
+ *   Period.step_drawn the same, its random numbers drawn here from the run's numpy bit
+ *                     generator, in the order the Python step draws them
  *   json_object       logs/recorder.py's _JSON.encode of one message
  *   log_json          a tick's messages, each encoded so and handed to its channel
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *
- * No randomness here: the caller draws every random number, in its fixed order.
+ * No randomness of its own: the caller draws every random number, in its fixed order, or
+ * (step_drawn) the same numbers are drawn here from the caller's numpy bit generator with
+ * numpy's own functions.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -33,6 +37,10 @@
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
+
+/* numpy's distributions over its bit generators (libnpyrandom, shipped with numpy for
+ * extensions): Generator.standard_normal and Generator.random, number for number */
+#include <numpy/random/distributions.h>
 
 #define NO_MATERIAL 0
 #define POST_MATERIAL 2 /* sim/world.py POST */
@@ -1006,6 +1014,9 @@ typedef struct {
     long long *dipole_cx, *dipole_cy;
     double mag[18], mount_x, mount_y, cell_m;
     long long reach_cells;
+    /* the run's random numbers (set_random): its numpy bit generator */
+    PyObject *bit_generator;
+    bitgen_t *bitgen;
 } PeriodObject;
 
 static void period_free_sensing(PeriodObject *self) {
@@ -1025,6 +1036,7 @@ static void period_free_sensing(PeriodObject *self) {
 
 static void Period_dealloc(PeriodObject *self) {
     period_free_sensing(self);
+    Py_XDECREF(self->bit_generator);
     if (self->has_clock) PyBuffer_Release(&self->clock);
     Py_XDECREF(self->clock_owner);
     Py_TYPE(self)->tp_free((PyObject *)self);
@@ -1299,27 +1311,16 @@ static int period_state_args(PeriodObject *self, PyObject *const *args, long dut
 static int period_advance(PeriodObject *self, PeriodState *st, const long duty[2],
                           const long rd[2], const long long stops[3], double resume);
 
-/* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
- * td2, td3, x_uT, y_uT, z_uT, read_time_us): run, then the reflective sensors (read_on,
- * z its 8 and u its 4 draws) and the magnetometer (z_mag its 3 draws) at the pose the
- * period ends in, as Simulator._sense reads them; theta in [-pi, pi]. */
-static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 20) {
-        PyErr_SetString(PyExc_TypeError, "step takes 20 arguments (see _kernels.c)");
-        return NULL;
-    }
-    if (!self->has_sensing) {
-        PyErr_SetString(PyExc_ValueError, "step: set_sensing must come first");
-        return NULL;
-    }
+/* The end of step and step_drawn: run, then the reflective sensors (read_on, z its 8 and
+ * u its 4 draws) and the magnetometer (z_mag its 3 draws) at the pose the period ends in;
+ * the 20 results. */
+static PyObject *period_step(PeriodObject *self, PyObject *const *args, const double z[8],
+                             const double u[4], const double zm[3]) {
     long duty[2], rd[2];
     long long stops[3];
     PeriodState st;
-    double resume, z[8], u[4], zm[3];
+    double resume;
     if (period_state_args(self, args, duty, rd, stops, &st, &resume) < 0) return NULL;
-    if (read_buffer(args[17], "z", 'd', 8, z) < 0 || read_buffer(args[18], "u", 'd', 4, u) < 0 ||
-        read_buffer(args[19], "z_mag", 'd', 3, zm) < 0)
-        return NULL;
     if (period_advance(self, &st, duty, rd, stops, resume) < 0) return NULL;
     /* RobotBody.pose */
     cpVect at = self->get_position(self->body);
@@ -1348,6 +1349,75 @@ static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize
                          field[0], field[1], field[2], read_time);
 }
 
+/* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
+ * td2, td3, x_uT, y_uT, z_uT, read_time_us): run, then the reflective sensors and the
+ * magnetometer, as Simulator._sense reads them, with these draws; theta in [-pi, pi]. */
+static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 20) {
+        PyErr_SetString(PyExc_TypeError, "step takes 20 arguments (see _kernels.c)");
+        return NULL;
+    }
+    if (!self->has_sensing) {
+        PyErr_SetString(PyExc_ValueError, "step: set_sensing must come first");
+        return NULL;
+    }
+    double z[8], u[4], zm[3];
+    if (read_buffer(args[17], "z", 'd', 8, z) < 0 || read_buffer(args[18], "u", 'd', 4, u) < 0 ||
+        read_buffer(args[19], "z_mag", 'd', 3, zm) < 0)
+        return NULL;
+    return period_step(self, args, z, u, zm);
+}
+
+/* set_random(bit_generator): the numpy bit generator step_drawn draws from (the run's
+ * Generator's: its state advances as the Generator's own draws advance it). */
+static PyObject *Period_set_random(PeriodObject *self, PyObject *bit_generator) {
+    PyObject *capsule = PyObject_GetAttrString(bit_generator, "capsule");
+    if (!capsule) return NULL;
+    bitgen_t *bitgen = PyCapsule_GetPointer(capsule, "BitGenerator");
+    Py_DECREF(capsule);
+    if (!bitgen) return NULL;
+    Py_INCREF(bit_generator);
+    Py_XSETREF(self->bit_generator, bit_generator);
+    self->bitgen = bitgen;
+    Py_RETURN_NONE;
+}
+
+/* step_drawn(run's 17 arguments, camera_due) -> (step's 20 results, camera_z): step with
+ * its draws made here, in Simulator._step_compiled's order from the bit generator: when
+ * camera_due, the camera's 3 normals first (camera_z, else None); then the reflectance's 8
+ * normals and 4 uniforms, the magnetometer's 3 normals (rng.standard_normal(3).tolist(),
+ * rng.standard_normal(8), rng.random(4), rng.standard_normal(3)). The Generator's lock is
+ * not taken: a run's generator is its own thread's. */
+static PyObject *Period_step_drawn(PeriodObject *self, PyObject *const *args,
+                                   Py_ssize_t nargs) {
+    if (nargs != 18) {
+        PyErr_SetString(PyExc_TypeError, "step_drawn takes 18 arguments (see _kernels.c)");
+        return NULL;
+    }
+    if (!self->has_sensing || !self->bitgen) {
+        PyErr_SetString(PyExc_ValueError, "step_drawn: set_sensing and set_random come first");
+        return NULL;
+    }
+    int camera_due = PyObject_IsTrue(args[17]);
+    if (camera_due < 0) return NULL;
+    double cz[3], z[8], u[4], zm[3];
+    if (camera_due) random_standard_normal_fill(self->bitgen, 3, cz);
+    random_standard_normal_fill(self->bitgen, 8, z);
+    random_standard_uniform_fill(self->bitgen, 4, u);
+    random_standard_normal_fill(self->bitgen, 3, zm);
+    PyObject *out = period_step(self, args, z, u, zm);
+    if (!out) return NULL;
+    PyObject *camera = camera_due ? Py_BuildValue("(ddd)", cz[0], cz[1], cz[2]) : Py_NewRef(Py_None);
+    if (!camera) {
+        Py_DECREF(out);
+        return NULL;
+    }
+    PyObject *both = PyTuple_Pack(2, out, camera);
+    Py_DECREF(out);
+    Py_DECREF(camera);
+    return both;
+}
+
 static PyMethodDef Period_methods[] = {
     {"set_sensing", (PyCFunction)(void (*)(void))Period_set_sensing, METH_FASTCALL,
      "set_sensing(position_fn, optics, boxes, positions, moments, cells_x, cells_y, "
@@ -1355,6 +1425,10 @@ static PyMethodDef Period_methods[] = {
     {"step", (PyCFunction)(void (*)(void))Period_step, METH_FASTCALL,
      "step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, 4 td, "
      "3 uT, read_time_us)"},
+    {"set_random", (PyCFunction)Period_set_random, METH_O,
+     "set_random(bit_generator): the numpy bit generator step_drawn draws from"},
+    {"step_drawn", (PyCFunction)(void (*)(void))Period_step_drawn, METH_FASTCALL,
+     "step_drawn(run's 17 arguments, camera_due) -> (step's 20 results, camera_z or None)"},
     {"run", (PyCFunction)(void (*)(void))Period_run, METH_FASTCALL,
      "run(duty_left, duty_right, dir_left, dir_right, stop_left_at, stop_right_at, "
      "stop_sum_at, v_left, v_right, travel_left, travel_right, pin_left, count_left, "

@@ -168,6 +168,7 @@ class Simulator:
             self._period.set_sensing(
                 BODY_POSITION_FN, optics, boxes, *self.magnetometer.sensing_args()
             )
+            self._period.set_random(self.rng.bit_generator)
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
         self._camera_frames = 1  # frames taken since reset, the first at t = 0
         return self._sense()
@@ -197,20 +198,17 @@ class Simulator:
         return self._sense()
 
     def _step_compiled(self, cmd: MotorCommand) -> SensorFrame:
-        """``step_control`` in one C call (``_kernels.Period.step``: the period, then the
-        reflective sensors and the magnetometer at its end), the random numbers drawn
-        first in the order the Python step draws them: the camera's (when a frame falls
-        due; the physics draws none), the reflectance's, the magnetometer's."""
+        """``step_control`` in one C call (``_kernels.Period.step_drawn``: the period, then
+        the reflective sensors and the magnetometer at its end), its random numbers drawn
+        there from the run's bit generator in the order the Python step draws them: the
+        camera's (when a frame falls due; the physics draws none), the reflectance's, the
+        magnetometer's."""
         if self._period is None:
             raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
-        rng = self.rng
         t_s = (self._step_index + self.substeps) * self.dt_s  # when the period ends
         frames_due = math.floor(t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
-        camera_z = rng.standard_normal(3).tolist() if frames_due > self._camera_frames else None
-        z = rng.standard_normal(8)
-        u = rng.random(4)  # the timer's phases: rng.uniform(0, resolution) is these times it
-        z_mag = rng.standard_normal(3)
-        out = self._period.step(*self._period_args(cmd), z, u, z_mag)
+        camera_due = frames_due > self._camera_frames
+        out, camera_z = self._period.step_drawn(*self._period_args(cmd), camera_due)
         count_l, count_r = self._take_period_state(out[:9])
         x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[9:]
         pose = self._pose = Pose(x_m, y_m, theta_rad)
