@@ -25,6 +25,7 @@ from mazebot_lab.sim import _kernels, rays
 from mazebot_lab.sim.body import RobotBody
 from mazebot_lab.sim.encoders import EncoderState
 from mazebot_lab.sim.magnetometer import dipole_field_uT
+from mazebot_lab.sim.motors import check_command
 from mazebot_lab.sim.simulator import Simulator
 from mazebot_lab.sim.world import build_space
 
@@ -374,3 +375,33 @@ def test_bad_step_input_is_a_clear_error() -> None:
     period.set_sensing(1, sim.reflectance.steady_on_optics(sim.body.space), boxes, *sensing)
     with pytest.raises(ValueError, match="z must be 8 float64 values"):
         period.step(*args, np.zeros(4), *draws[1:])
+
+
+@pytest.mark.parametrize(
+    "cmd",
+    [
+        MotorCommand(256, 0, 1, 1),
+        MotorCommand(0, -1, 1, 1),
+        MotorCommand(0, 0, 2, 1),
+        MotorCommand(0, 0, 1, -3),
+        MotorCommand(90, 90, 1, 1, stop_left_at=-2),
+        MotorCommand(90, 90, 1, 1, stop_sum_at=-7),
+        MotorCommand(2**70, 0, 1, 1),
+        MotorCommand(0, 0, -(2**70), 1),
+        MotorCommand(90, 90, 1, 1, stop_right_at=-(2**70)),
+    ],
+)
+def test_the_compiled_step_refuses_a_command_as_check_command_does(cmd: MotorCommand) -> None:
+    """The compiled step checks the command in C: the same error, word for word, as
+    ``check_command`` (the Python step's), and nothing drawn from the run's generator."""
+    sim = simulator("lab3")
+    assert sim._compiled_step
+    with pytest.raises(ValueError) as expected:
+        check_command(cmd)
+    before = sim.rng.bit_generator.state
+    with pytest.raises(ValueError) as got:
+        sim.step_control(cmd)
+    assert str(got.value) == str(expected.value)
+    assert sim.rng.bit_generator.state == before
+    with pytest.raises(TypeError, match="step_drawn takes 18 arguments"):
+        sim._period.step_drawn(1, 2)  # type: ignore[union-attr]

@@ -1368,6 +1368,37 @@ static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize
     return period_step(self, args, z, u, zm);
 }
 
+/* sim/motors.py check_command on a command's arguments given as plain ints (anything else
+ * is left to the conversions, which refuse it): a duty 0..DUTY_MAX, a direction 0 or 1, a
+ * pulse limit a count or NO_LIMIT; ValueError naming the bad value, as it words it. */
+#define DUTY_MAX 255 /* sim/motors.py */
+#define NO_LIMIT -1  /* robot/frames.py */
+static int period_check_command(PyObject *const *args) {
+    static const char *names[7] = {"duty_left",    "duty_right",    "dir_left",   "dir_right",
+                                   "stop_left_at", "stop_right_at", "stop_sum_at"};
+    for (int i = 0; i < 7; i++) {
+        if (!PyLong_CheckExact(args[i])) continue;
+        int overflow = 0; /* past long long: +1 or -1, its sign */
+        long long v = PyLong_AsLongLongAndOverflow(args[i], &overflow);
+        if (v == -1 && PyErr_Occurred()) return -1;
+        if (i < 2 && (overflow || v < 0 || v > DUTY_MAX)) {
+            PyErr_Format(PyExc_ValueError, "%s %S is outside 0..%d", names[i], args[i],
+                         DUTY_MAX);
+            return -1;
+        }
+        if ((i == 2 || i == 3) && (overflow || (v != 0 && v != 1))) {
+            PyErr_Format(PyExc_ValueError, "%s %S is not 0 or 1", names[i], args[i]);
+            return -1;
+        }
+        if (i >= 4 && (overflow < 0 || (!overflow && v < NO_LIMIT))) {
+            PyErr_Format(PyExc_ValueError, "%s %S is neither a pulse count nor %d (none)",
+                         names[i], args[i], NO_LIMIT);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* set_random(bit_generator): the numpy bit generator step_drawn draws from (the run's
  * Generator's: its state advances as the Generator's own draws advance it). */
 static PyObject *Period_set_random(PeriodObject *self, PyObject *bit_generator) {
@@ -1382,7 +1413,8 @@ static PyObject *Period_set_random(PeriodObject *self, PyObject *bit_generator) 
     Py_RETURN_NONE;
 }
 
-/* step_drawn(run's 17 arguments, camera_due) -> (step's 20 results, camera_z): step with
+/* step_drawn(run's 17 arguments, camera_due) -> (step's 20 results, camera_z): the command
+ * checked as check_command checks it (nothing drawn if it is refused), then step with
  * its draws made here, in Simulator._step_compiled's order from the bit generator: when
  * camera_due, the camera's 3 normals first (camera_z, else None); then the reflectance's 8
  * normals and 4 uniforms, the magnetometer's 3 normals (rng.standard_normal(3).tolist(),
@@ -1399,7 +1431,7 @@ static PyObject *Period_step_drawn(PeriodObject *self, PyObject *const *args,
         return NULL;
     }
     int camera_due = PyObject_IsTrue(args[17]);
-    if (camera_due < 0) return NULL;
+    if (camera_due < 0 || period_check_command(args) < 0) return NULL;
     double cz[3], z[8], u[4], zm[3];
     if (camera_due) random_standard_normal_fill(self->bitgen, 3, cz);
     random_standard_normal_fill(self->bitgen, 8, z);

@@ -181,9 +181,9 @@ class Simulator:
         the step in which its count reached the limit (the loop polls far faster than
         the physics steps, so the cut is at most one step late).
         """
-        check_command(cmd)
-        if self._compiled_step:
+        if self._compiled_step:  # which checks the command as check_command does
             return self._step_compiled(cmd)
+        check_command(cmd)
         return self._step_python(cmd)
 
     def _step_python(self, cmd: MotorCommand) -> SensorFrame:
@@ -198,8 +198,9 @@ class Simulator:
         return self._sense()
 
     def _step_compiled(self, cmd: MotorCommand) -> SensorFrame:
-        """``step_control`` in one C call (``_kernels.Period.step_drawn``: the period, then
-        the reflective sensors and the magnetometer at its end), its random numbers drawn
+        """``step_control`` in one C call (``_kernels.Period.step_drawn``: the command checked
+        as ``check_command`` checks it, the period, then the reflective sensors and the
+        magnetometer at its end), its random numbers drawn
         there from the run's bit generator in the order the Python step draws them: the
         camera's (when a frame falls due; the physics draws none), the reflectance's, the
         magnetometer's."""
