@@ -9,24 +9,27 @@ or more, add in another order than numpy does, so they agree to the last digit.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 from composed import compose_run
+from hypothesis import given
+from hypothesis import strategies as st
 
 from mazebot_lab.errors import ConfigError
 from mazebot_lab.geometry import CELL_M, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
-from mazebot_lab.robot.frames import MotorCommand
+from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 from mazebot_lab.sim import _kernels, rays
 from mazebot_lab.sim.body import RobotBody
 from mazebot_lab.sim.encoders import EncoderState
 from mazebot_lab.sim.magnetometer import dipole_field_uT
 from mazebot_lab.sim.motors import check_command
-from mazebot_lab.sim.simulator import Simulator
+from mazebot_lab.sim.simulator import FRAME_FIELDS, Simulator
 from mazebot_lab.sim.world import build_space
 
 LABS = ("lab1", "lab3", "lab5")
@@ -405,3 +408,34 @@ def test_the_compiled_step_refuses_a_command_as_check_command_does(cmd: MotorCom
     assert sim.rng.bit_generator.state == before
     with pytest.raises(TypeError, match="step_drawn takes 18 arguments"):
         sim._period.step_drawn(1, 2)  # type: ignore[union-attr]
+
+
+@given(
+    t_s=st.floats(allow_nan=False),
+    td=st.tuples(*[st.integers(0, 3000)] * 4),
+    mag=st.tuples(*[st.floats(allow_nan=False)] * 3),
+    counts=st.tuples(st.integers(0, 2**40), st.integers(0, 2**40)),
+    off=st.none() | st.tuples(*[st.integers(0, 3000)] * 4),
+)
+def test_new_frozen_makes_the_frame_the_dataclass_makes(
+    t_s: float,
+    td: tuple[int, int, int, int],
+    mag: tuple[float, float, float],
+    counts: tuple[int, int],
+    off: tuple[int, int, int, int] | None,
+) -> None:
+    """The compiled step's frames (``_kernels.new_frozen``) are ``SensorFrame``'s own: equal,
+    field for field, with the same hash and repr, and as frozen."""
+    made = _kernels.new_frozen(SensorFrame, FRAME_FIELDS, t_s, td, mag, *counts, off)
+    frame = SensorFrame(t_s, td, mag, *counts, off)
+    assert type(made) is SensorFrame
+    assert made == frame and hash(made) == hash(frame) and repr(made) == repr(frame)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        made.t_s = 0.0  # type: ignore[misc]
+
+
+def test_new_frozen_refuses_a_field_count_that_is_not_the_values() -> None:
+    with pytest.raises(TypeError, match="as many field names as values"):
+        _kernels.new_frozen(SensorFrame, FRAME_FIELDS, 0.0)
+    with pytest.raises(AttributeError):
+        _kernels.new_frozen(SensorFrame, ("t_s", "speed"), 0.0, 1.0)

@@ -26,6 +26,8 @@
  *   log_json          a tick's messages, each encoded so and handed to its channel
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
+ *   new_frozen        a frozen dataclass's __init__ given every field (robot/frames.py's
+ *                     SensorFrame, made once a control period)
  *
  * No randomness of its own: the caller draws every random number, in its fixed order, or
  * (step_drawn) the same numbers are drawn here from the caller's numpy bit generator with
@@ -1774,9 +1776,41 @@ static PyObject *ints_within(PyObject *module, PyObject *const *args, Py_ssize_t
     Py_RETURN_TRUE;
 }
 
+/* new_frozen(cls, names, *values) -> an instance of cls with each field of names set to its
+ * value, as a frozen dataclass's own __init__ sets them (object.__setattr__, one field at a
+ * time, in order): for a dataclass with no __post_init__, given every field, the object
+ * cls(*values) makes. cls must be a type whose instances object.__setattr__ can set. */
+static PyObject *new_frozen(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs < 2 || !PyType_Check(args[0]) || !PyTuple_CheckExact(args[1]) ||
+        PyTuple_GET_SIZE(args[1]) != nargs - 2) {
+        PyErr_SetString(PyExc_TypeError,
+                        "new_frozen(cls, names, *values): cls a type, names a tuple of as "
+                        "many field names as values");
+        return NULL;
+    }
+    PyTypeObject *cls = (PyTypeObject *)args[0];
+    if (cls->tp_alloc == NULL || cls->tp_new == NULL) {
+        PyErr_Format(PyExc_TypeError, "new_frozen: %s cannot be made", cls->tp_name);
+        return NULL;
+    }
+    PyObject *obj = cls->tp_alloc(cls, 0);
+    if (!obj) return NULL;
+    for (Py_ssize_t i = 0; i < nargs - 2; i++) {
+        if (PyObject_GenericSetAttr(obj, PyTuple_GET_ITEM(args[1], i), args[i + 2]) < 0) {
+            Py_DECREF(obj);
+            return NULL;
+        }
+    }
+    return obj;
+}
+
 /* ---------------------------------------------------------------- the module */
 
 static PyMethodDef module_methods[] = {
+    {"new_frozen", (PyCFunction)(void (*)(void))new_frozen, METH_FASTCALL,
+     "new_frozen(cls, names, *values) -> cls's instance, each field set as a frozen "
+     "dataclass's __init__ sets it"},
     {"ints_within", (PyCFunction)(void (*)(void))ints_within, METH_FASTCALL,
      "ints_within(values, lows, highs) -> bool: every value a plain int in its range"},
     {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,

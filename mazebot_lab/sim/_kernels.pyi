@@ -1,11 +1,12 @@
 """The simulator's inner loops in C (_kernels.c)."""
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
+_T = TypeVar("_T")
 _Floats = npt.NDArray[np.float64]
 _Ints = npt.NDArray[np.int64]
 _Four = tuple[float, float, float, float]
@@ -184,4 +185,5 @@ def log_json(
 def frame_transform(
     log_time_ns: int, parent: str, child: str, x: float, y: float, theta: float
 ) -> bytes: ...
+def new_frozen(cls: type[_T], names: tuple[str, ...], *values: Any) -> _T: ...
 def ints_within(values: tuple[int, ...], lows: tuple[int, ...], highs: tuple[int, ...]) -> bool: ...

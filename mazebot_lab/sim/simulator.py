@@ -11,6 +11,7 @@ order, so one seed gives bit-identical frames.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -38,6 +39,11 @@ from mazebot_lab.sim.reflectance import ReflectanceArray
 from mazebot_lab.sim.world import build_space
 
 MAX_SUBSTEPS = 1024  # physics steps in one control period (_kernels.c MAX_SUBSTEPS)
+# A period's motor and encoder state as _kernels.Period takes and answers it: both rim
+# speeds (m/s), both wheels' travel (m), the left encoder's pin and count, the right's.
+PeriodState = tuple[float, float, float, float, int, int, int, int]
+# SensorFrame's fields, in order (the compiled step makes its frames with _kernels.new_frozen).
+FRAME_FIELDS = tuple(field.name for field in dataclasses.fields(SensorFrame))
 
 
 def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
@@ -106,16 +112,44 @@ class Simulator:
         self._compiled_step = False  # step_control in one call (_step_compiled)
         self._pose: Pose | None = None  # the pose the last compiled step ended in
         self._step_index = 0  # physics steps since reset
-        self._motor = MotorState()
-        self._travel_m = (0.0, 0.0)  # each wheel's signed rim travel, disc phase included
+        # The motors' rim speeds, each wheel's signed rim travel (disc phase included) and
+        # the encoders' pins and counts, kept as Period takes them (read and set as _motor,
+        # _travel_m and _encoders).
+        self._state: PeriodState = (0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0)
         self._polls_resume_s = 0.0  # when the main loop came back from the last sensor read
-        self._encoders = (EncoderState(0), EncoderState(0))
         self._camera: CameraReading | None = None
         self._camera_frames = 0
 
     @property
     def t_s(self) -> float:
         return self._step_index * self.dt_s
+
+    @property
+    def _motor(self) -> MotorState:
+        return MotorState(self._state[0], self._state[1])
+
+    @_motor.setter
+    def _motor(self, motor: MotorState) -> None:
+        self._state = (motor.left_mps, motor.right_mps, *self._state[2:])
+
+    @property
+    def _travel_m(self) -> tuple[float, float]:
+        return (self._state[2], self._state[3])
+
+    @_travel_m.setter
+    def _travel_m(self, travel_m: tuple[float, float]) -> None:
+        s = self._state
+        self._state = (s[0], s[1], travel_m[0], travel_m[1], s[4], s[5], s[6], s[7])
+
+    @property
+    def _encoders(self) -> tuple[EncoderState, EncoderState]:
+        s = self._state
+        return (EncoderState(s[4], s[5]), EncoderState(s[6], s[7]))
+
+    @_encoders.setter
+    def _encoders(self, encoders: tuple[EncoderState, EncoderState]) -> None:
+        (left, right), s = encoders, self._state
+        self._state = (s[0], s[1], s[2], s[3], left.pin, left.count, right.pin, right.count)
 
     @property
     def body(self) -> RobotBody:
@@ -209,8 +243,14 @@ class Simulator:
         t_s = (self._step_index + self.substeps) * self.dt_s  # when the period ends
         frames_due = math.floor(t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
         camera_due = frames_due > self._camera_frames
-        out, camera_z = self._period.step_drawn(*self._period_args(cmd), camera_due)
-        count_l, count_r = self._take_period_state(out[:9])
+        c = cmd
+        out, camera_z = self._period.step_drawn(
+            c.duty_left, c.duty_right, c.dir_left, c.dir_right,
+            c.stop_left_at, c.stop_right_at, c.stop_sum_at,
+            *self._state, self._step_index, self._polls_resume_s, camera_due,
+        )  # fmt: skip
+        self._state = out[:8]
+        self._step_index = out[8]
         x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[9:]
         pose = self._pose = Pose(x_m, y_m, theta_rad)
         if camera_z is not None:
@@ -218,7 +258,10 @@ class Simulator:
             self._camera_frames = frames_due
         read_us = reflectance_us + self.cfg.sensors.magnetometer.read_time_us
         self._polls_resume_s = t_s + read_us * 1e-6
-        return SensorFrame(t_s, (td0, td1, td2, td3), (x_uT, y_uT, z_uT), count_l, count_r)
+        return _kernels.new_frozen(
+            SensorFrame, FRAME_FIELDS, t_s, (td0, td1, td2, td3), (x_uT, y_uT, z_uT),
+            out[5], out[7], None,
+        )  # fmt: skip
 
     def _run_period(self, cmd: MotorCommand) -> None:
         """The period's motors, physics steps and encoder polls, in C (``_kernels.Period``;
@@ -229,24 +272,19 @@ class Simulator:
 
     def _period_args(self, cmd: MotorCommand) -> tuple[Any, ...]:
         """``Period.run``'s arguments: the command, then the state the period starts from."""
-        c, motor, (left, right) = cmd, self._motor, self._encoders
+        c = cmd
         return (
             c.duty_left, c.duty_right, c.dir_left, c.dir_right,
             c.stop_left_at, c.stop_right_at, c.stop_sum_at,
-            motor.left_mps, motor.right_mps, *self._travel_m,
-            left.pin, left.count, right.pin, right.count,
-            self._step_index, self._polls_resume_s,
+            *self._state, self._step_index, self._polls_resume_s,
         )  # fmt: skip
 
     def _take_period_state(self, state: Sequence[Any]) -> tuple[int, int]:
         """The state ``Period.run`` (or the start of ``Period.step``'s answer) ends the
         period in; the encoder totals."""
-        left_mps, right_mps, left_m, right_m, pin_l, count_l, pin_r, count_r, steps = state
-        self._step_index = steps
-        self._motor = MotorState(left_mps, right_mps)
-        self._travel_m = (left_m, right_m)
-        self._encoders = (EncoderState(pin_l, count_l), EncoderState(pin_r, count_r))
-        return count_l, count_r
+        self._state = tuple(state[:8])
+        self._step_index = state[8]
+        return state[5], state[7]
 
     def _run_period_reference(self, cmd: MotorCommand) -> None:
         """``_run_period`` in Python, through ``_advance`` (the reference it is tested
