@@ -19,6 +19,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from mazebot_lab.cli_flags import check_flags
+from mazebot_lab.config import mode_compose
 from mazebot_lab.config.build import build_run_config, config_errors, one_line
 from mazebot_lab.config.store import register
 from mazebot_lab.errors import BadInputError, RunInterrupted
@@ -62,6 +63,7 @@ def main() -> None:
     # Hydra re-raises instead of printing its own multi-line report; we report below.
     os.environ["HYDRA_FULL_ERROR"] = "1"
     register()
+    mode_compose.install()  # the primary config composed once, not twice, before the task
     try:
         check_flags(sys.argv[1:])
         _task()
