@@ -88,3 +88,36 @@ def test_a_bad_value_fails_as_hydras_does(loaders: tuple[Any, SweepConfigs, Dict
         cached.load_sweep_config(master, ["seed=abc"])
     assert str(ours.value) == str(hydras.value)
     assert str(ours.value.__cause__) == str(hydras.value.__cause__)
+
+
+def test_warm_composes_each_base_once_before_the_jobs_and_nothing_after(
+    loaders: tuple[Any, SweepConfigs, DictConfig], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A forking launcher's ``warm``: every base the jobs need composed in the sweep's process
+    (a bad job left to its own composition), so the jobs compose nothing, and are Hydra's."""
+    loader, _, master = loaders
+    compose_cache._BASES.clear()
+    cached = SweepConfigs(loader)
+    jobs = [*JOBS, ["robot.mass_kg=oops", "seed=1"], ["maze=nosuch", "seed=1"]]
+    composed: list[list[str]] = []
+    inner = loader.load_sweep_config
+
+    def counted(master_config: DictConfig, overrides: list[str]) -> DictConfig:
+        composed.append(list(overrides))
+        return inner(master_config, overrides)
+
+    monkeypatch.setattr(loader, "load_sweep_config", counted)
+    made = cached.warm(master, jobs)
+    # the distinct group choices of the value jobs: none (seed=3's, and the bad value's),
+    # lab1, lab2, file, sunlight, paper, bfs + type_b; and maze=nosuch tried, which fails
+    assert made == 7
+    assert composed[-1] == ["maze=nosuch"] and len(composed) == 8
+    for overrides in JOBS:
+        if cached._plan(master, list(overrides)) is None:
+            continue  # Hydra composes it, warm or not
+        before = len(composed)
+        ours = cached.load_sweep_config(master, list(overrides))
+        assert len(composed) == before
+        assert plain(ours) == plain(inner(master, list(overrides)))
+    with pytest.raises(ConfigCompositionException):
+        cached.load_sweep_config(master, ["maze=nosuch", "seed=1"])

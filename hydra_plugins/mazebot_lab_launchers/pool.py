@@ -93,6 +93,9 @@ class PoolLauncher(Launcher):
         log.info(f"Launching jobs, sweep output dir : {sweep_dir}")
         for idx, overrides in enumerate(job_overrides):
             log.info("\t#{} : {}".format(idx, " ".join(filter_overrides(overrides))))
+        loader = self.hydra_context.config_loader
+        if hasattr(loader, "warm"):  # the sweep's compositions, made once for every worker
+            loader.warm(self.config, job_overrides)
         _LAUNCH[:] = [self]
         try:
             context = multiprocessing.get_context("fork")

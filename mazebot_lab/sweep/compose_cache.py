@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import copy
 import pickle
+from collections.abc import Sequence
 from typing import Any
 
 from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
@@ -66,33 +67,11 @@ class SweepConfigs:
     def load_sweep_config(
         self, master_config: DictConfig, sweep_overrides: list[str]
     ) -> DictConfig:
-        parsed = self._parser.parse_overrides(list(sweep_overrides))
-        values: list[Override] = []
-        choices: list[str] = []
-        for override in parsed:
-            if not self._assignment(override):  # +key, ~key, a hydra key: Hydra composes it
-                return self.inner.load_sweep_config(master_config, list(sweep_overrides))
-            if self._is_group(override):
-                choices.append(str(override.input_line))
-            else:
-                values.append(override)
-        if not values:
+        plan = self._plan(master_config, sweep_overrides)
+        if plan is None:  # +key, ~key, a hydra key, group choices alone: Hydra composes it
             return self.inner.load_sweep_config(master_config, list(sweep_overrides))
-        key = (
-            id(type(self.inner)),
-            tuple(str(p) for p in self.inner.get_search_path().get_path()),
-            master_config.hydra.job.config_name,
-            tuple(OmegaConf.to_container(master_config.hydra.overrides.hydra)),  # type: ignore[arg-type]
-            tuple(choices),
-        )
-        base = _BASES.get(key)
-        if base is None:
-            composed = self.inner.load_sweep_config(master_config, choices)
-            try:
-                base = pickle.dumps(composed, protocol=pickle.HIGHEST_PROTOCOL)
-            except (pickle.PicklingError, TypeError, AttributeError):
-                base = composed
-            _BASES[key] = base
+        parsed, values, key = plan
+        base = self._base(master_config, key)
         cfg = pickle.loads(base) if isinstance(base, bytes) else copy.deepcopy(base)
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
         app = parsed  # every override is an assignment of a key that is not Hydra's
@@ -106,6 +85,60 @@ class SweepConfigs:
         )
         OmegaConf.copy_cache(from_config=master_config, to_config=cfg)
         return cfg
+
+    def warm(self, master_config: DictConfig, job_overrides: Sequence[Sequence[str]]) -> int:
+        """Compose now, in this process, each base these jobs will be copied from (a launcher
+        that forks its workers calls it first, so they share the compositions instead of
+        each making its own); how many it composed. A job whose config does not compose is
+        left to its own composition, which reports it."""
+        made = 0
+        for overrides in job_overrides:
+            try:
+                plan = self._plan(master_config, list(overrides))
+                if plan is not None and plan[2] not in _BASES:
+                    self._base(master_config, plan[2])
+                    made += 1
+            except Exception:
+                continue
+        return made
+
+    def _plan(
+        self, master_config: DictConfig, sweep_overrides: list[str]
+    ) -> tuple[list[Override], list[Override], tuple[Any, ...]] | None:
+        """A job's overrides, its value assignments and the key of the base it is copied
+        from; None when Hydra composes the job itself."""
+        parsed = self._parser.parse_overrides(list(sweep_overrides))
+        values: list[Override] = []
+        choices: list[str] = []
+        for override in parsed:
+            if not self._assignment(override):
+                return None
+            if self._is_group(override):
+                choices.append(str(override.input_line))
+            else:
+                values.append(override)
+        if not values:
+            return None
+        key = (
+            id(type(self.inner)),
+            tuple(str(p) for p in self.inner.get_search_path().get_path()),
+            master_config.hydra.job.config_name,
+            tuple(OmegaConf.to_container(master_config.hydra.overrides.hydra)),  # type: ignore[arg-type]
+            tuple(choices),
+        )
+        return parsed, values, key
+
+    def _base(self, master_config: DictConfig, key: tuple[Any, ...]) -> bytes | DictConfig:
+        """The composition of the group choices in ``key`` (its last part), made once."""
+        base = _BASES.get(key)
+        if base is None:
+            composed = self.inner.load_sweep_config(master_config, list(key[-1]))
+            try:
+                base = pickle.dumps(composed, protocol=pickle.HIGHEST_PROTOCOL)
+            except (pickle.PicklingError, TypeError, AttributeError):
+                base = composed
+            _BASES[key] = base
+        return base
 
     @staticmethod
     def _assignment(override: Override) -> bool:
