@@ -168,14 +168,23 @@ def main() -> None:
                 run_wall_s = float(table["wall_time_s"].mean())
         # what a sweep command costs besides its jobs: a one-job sweep's wall time less its
         # job's (start-up, the master config, the workers, the results table at the end)
-        startup_s = {}
-        for launcher in LAUNCHERS:
-            one_dir = tmp / f"one_{launcher}"
-            wall_s = sweep(1, launcher, one_dir)
-            job_s = float(pd.read_csv(one_dir / "results.csv")["wall_time_s"].iloc[0])
-            startup_s[launcher] = round(wall_s - job_s, 2)
+        # (alternating, the least of the repeats: like the sweeps', noise only adds)
+        startup_s = {launcher: math.inf for launcher in LAUNCHERS}
+        for i in range(args.repeats):
+            for launcher in LAUNCHERS:
+                one_dir = tmp / f"one_{launcher}{i}"
+                wall_s = sweep(1, launcher, one_dir)
+                job_s = float(pd.read_csv(one_dir / "results.csv")["wall_time_s"].iloc[0])
+                startup_s[launcher] = min(startup_s[launcher], round(wall_s - job_s, 2))
         costs = fixed_costs(tmp)
     per_minute = {k: round(60.0 * args.runs / v, 1) for k, v in best.items()}
+    # The jobs' part of each sweep (its time less its command's fixed cost), and what the pool
+    # would reach over the basic launcher were its jobs shared perfectly between the cores:
+    # the fixed cost bounds the whole sweep's ratio however fast the jobs get.
+    cores = os.cpu_count() or 1
+    jobs_basic_s = best["basic"] - startup_s["basic"]
+    jobs_pool_s = best["pool"] - startup_s["pool"]
+    bound = best["basic"] / (startup_s["pool"] + jobs_basic_s / cores)
     results = {
         "runs": args.runs,
         "cores": os.cpu_count(),
@@ -183,6 +192,8 @@ def main() -> None:
         "runs_per_minute": per_minute,
         "joblib_over_basic": round(best["basic"] / best["joblib"], 2),
         "pool_over_basic": round(best["basic"] / best["pool"], 2),
+        "jobs_pool_over_basic": round(jobs_basic_s / jobs_pool_s, 2),
+        "pool_over_basic_perfectly_shared": round(bound, 2),
         "run_wall_s_mean": round(run_wall_s, 3),
         "outcomes": outcomes,
         "fixed_cost_ms": costs,
@@ -197,6 +208,11 @@ def main() -> None:
         f"  joblib / basic {results['joblib_over_basic']}x, pool / basic "
         f"{results['pool_over_basic']}x; a run alone "
         f"{results['run_wall_s_mean']} s (its wall_time_s); outcomes {outcomes}"
+    )
+    print(
+        f"  the jobs alone (each sweep less its command's fixed cost): pool / basic "
+        f"{results['jobs_pool_over_basic']}x; the whole sweep's pool / basic with its jobs "
+        f"shared perfectly between {cores} cores: {results['pool_over_basic_perfectly_shared']}x"
     )
     print("  fixed cost a job pays (ms): " + ", ".join(f"{k} {v}" for k, v in costs.items()))
     print(

@@ -57,17 +57,21 @@ def read(name: str) -> dict[str, Any]:
 
 
 def targets() -> list[tuple[str, str, Any, bool | None]]:
-    """(what, target, measured, met) from the benchmarks' JSON files; None: not measured."""
+    """(what, target, measured, met) from the benchmarks' JSON files; met None: reported
+    only, or not measured."""
     rows: list[tuple[str, str, Any, bool | None]] = []
 
-    def add(what: str, target: str, get: Callable[[], Any], ok: Callable[[Any], bool]) -> None:
+    def add(
+        what: str, target: str, get: Callable[[], Any], ok: Callable[[Any], bool] | None
+    ) -> None:
+        """A row; ``ok`` None for a figure that is reported, not held to a target."""
         try:
             value = get()
         except (KeyError, IndexError, TypeError, ZeroDivisionError):
             rows.append((what, target, "not measured", None))
             return
         shown = round(value, 2) if isinstance(value, float) else value
-        rows.append((what, target, shown, bool(ok(value))))
+        rows.append((what, target, shown, None if ok is None else bool(ok(value))))
 
     physics, run, sweep, scale = read("physics"), read("run"), read("sweep"), read("scale")
     add(
@@ -80,13 +84,13 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
         "simulator step / the floor stepped from Python",
         "(reported)",
         lambda: physics["runs"][0]["ratio_simulator_to_floor_python"],
-        lambda v: True,
+        None,
     )
     add(
         "reflectance read / floor's control period",
         "(reported)",
         lambda: physics["sensors"]["reflectance_read_over_floor_period"],
-        lambda v: True,
+        None,
     )
     runs = {r["maze"]: r for r in run.get("runs", [])}
     lab3 = runs.get("lab3", {})
@@ -123,28 +127,36 @@ def targets() -> list[tuple[str, str, Any, bool | None]]:
     )
     add("pool / basic launcher", ">= 1.8", lambda: sweep["pool_over_basic"], lambda v: v >= 1.8)
     add(
+        "pool / basic: the jobs alone; the sweep, jobs shared perfectly",
+        "(reported)",
+        lambda: "{}; {}".format(
+            sweep["jobs_pool_over_basic"], sweep["pool_over_basic_perfectly_shared"]
+        ),
+        None,
+    )
+    add(
         f"{sweep.get('runs', 40)}-run lab3 sweep, joblib (runs/min); joblib / basic",
         "(reported)",
         lambda: "{}; {}".format(sweep["runs_per_minute"]["joblib"], sweep["joblib_over_basic"]),
-        lambda v: True,
+        None,
     )
     add(
         "a sweep command besides its jobs, basic / joblib / pool (s)",
         "(reported)",
         lambda: "{basic} / {joblib} / {pool}".format(**sweep["sweep_startup_s"]),
-        lambda v: True,
+        None,
     )
     add(
         "a job's composition, Hydra's / a sweep job's (ms)",
         "(reported)",
         lambda: "{compose_ms} / {sweep_compose_ms}".format(**sweep["fixed_cost_ms"]),
-        lambda v: True,
+        None,
     )
     add(
         "trajectory.png, a process's first of a maze / later ones (ms)",
         "(reported)",
         lambda: "{trajectory_png_first_ms} / {trajectory_png_ms}".format(**sweep["fixed_cost_ms"]),
-        lambda v: True,
+        None,
     )
     add(
         "longest run's peak memory (MB)",
