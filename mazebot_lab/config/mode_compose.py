@@ -50,36 +50,33 @@ def install() -> bool:
     def get_mode(self: Hydra, config_name: str | None, overrides: list[str]) -> Any:
         loader = self.config_loader
         _held.clear()
-        try:
-            parsed = OverridesParser.create().parse_overrides(overrides=overrides)
-        except Exception:
-            return None  # as Hydra's: the run's or the sweep's composition says what is wrong
-        cfg = None
-        if not any(o.is_sweep_override() for o in parsed):
+
+        def compose(run_mode: RunMode) -> DictConfig | None:
+            """The composition, held for the next one; None if it fails (as Hydra's get_mode:
+            the run's or the sweep's own composition then says what is wrong)."""
             try:
                 cfg = load(
                     loader,  # type: ignore[arg-type]
                     config_name=config_name,
                     overrides=overrides,
-                    run_mode=RunMode.RUN,
-                    validate_sweep_overrides=False,
-                )
-                _held.append((loader, config_name, tuple(overrides), cfg, True))
-            except Exception:
-                cfg = None  # a missing default, say: composed below as Hydra does
-        if cfg is None:
-            try:
-                cfg = load(
-                    loader,  # type: ignore[arg-type]
-                    config_name=config_name,
-                    overrides=overrides,
-                    run_mode=RunMode.MULTIRUN,
+                    run_mode=run_mode,
                     validate_sweep_overrides=False,
                 )
             except Exception:
                 return None
-            _held.append((loader, config_name, tuple(overrides), cfg, False))
-        return cfg.hydra.mode
+            _held.append((loader, config_name, tuple(overrides), cfg, run_mode == RunMode.RUN))
+            return cfg
+
+        try:
+            parsed = OverridesParser.create().parse_overrides(overrides=overrides)
+        except Exception:
+            return None
+        cfg = None
+        if not any(o.is_sweep_override() for o in parsed):
+            cfg = compose(RunMode.RUN)  # None for a missing default, say: composed as Hydra does
+        if cfg is None:
+            cfg = compose(RunMode.MULTIRUN)
+        return None if cfg is None else cfg.hydra.mode
 
     def load_configuration(
         self: ConfigLoaderImpl,
