@@ -95,11 +95,33 @@ def yaml_text(container: Any) -> str:
     return text
 
 
+# Each top-level key's YAML by its value (its repr: exact for the plain data _plain makes),
+# the last few values a key had: a process's later runs (a sweep's jobs, on any launcher)
+# mostly differ in a value or two, and the rest of their config is written once.
+_KEY_TEXTS: dict[str, dict[str, str]] = {}
+_KEY_TEXTS_KEPT = 8  # values kept per key
+
+
 def to_yaml(cfg: RunConfig) -> str:
     """The whole config as YAML (for the log's metadata): ``OmegaConf.to_yaml`` of the
     structured config, written directly (a run pays a few ms for it, not a few tenths of a
-    second of building OmegaConf nodes)."""
-    return yaml_text(_plain(cfg))
+    second of building OmegaConf nodes), each top-level key's text written once per value
+    in a process (a block mapping's text is its keys' texts one after another)."""
+    plain = _plain(cfg)
+    if not isinstance(plain, dict) or not plain:
+        return yaml_text(plain)
+    parts = []
+    for key, value in plain.items():
+        texts = _KEY_TEXTS.setdefault(key, {})
+        seen = repr(value)
+        text = texts.get(seen)
+        if text is None:
+            text = yaml_text({key: value})
+            if len(texts) >= _KEY_TEXTS_KEPT:
+                del texts[next(iter(texts))]  # the oldest
+            texts[seen] = text
+        parts.append(text)
+    return "".join(parts)
 
 
 # Decides how PyYAML's own emitter would quote a string (it reads only its argument).
