@@ -2,12 +2,16 @@
 
 Both drive the robot in lab3's walls with one scripted command sequence (drive, turn,
 stop, reverse), measured side by side in one process:
-- floor: the same pymunk steps, the control body following the wheels each step at each
-  command's steady speed, and nothing else (no motor model, encoders, sensors or
-  recording), as ``RobotBody.drive`` steps them (in C, through pymunk's Chipmunk); also
-  the same loop in Python through pymunk's API (``drive_reference``: the floor as it was
-  measured before the loop was compiled), and ``space.step`` alone, the control body set
-  once a period;
+- floor: the same pymunk steps and nothing else (no motor model, encoders, sensors or
+  recording), as ``RobotBody.drive`` steps them (in C, through pymunk's Chipmunk), the
+  control body following the wheels each step at the rim speeds the simulator's motor
+  model gives them (computed before the clock starts): the simulator's own path, its
+  collisions included (the two end in the same pose, checked). Beside it, for the record:
+  the same steps in Python through pymunk's API (``drive_reference``: the floor as it was
+  measured before the loop was compiled); the floor as it was measured until 2026-12-23,
+  each command's steady speed from its first step (another path than the simulator's,
+  with other collisions and its speeds worked out in the timed loop); and ``space.step``
+  alone, the control body set once a period;
 - simulator: ``Simulator.step_control``, with the reflective sensors and the
   magnetometer read once a control period and the camera at its rate.
 Target: the simulator at most 2x the floor and at least 300x real time.
@@ -24,6 +28,7 @@ import json
 import math
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from hydra import compose, initialize_config_module
@@ -36,7 +41,7 @@ from mazebot_lab.maze.load import load_maze
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import STOP, MotorCommand
 from mazebot_lab.sim.body import RobotBody
-from mazebot_lab.sim.motors import target_speed_mps
+from mazebot_lab.sim.motors import MotorState, motor_steps, target_speed_mps
 from mazebot_lab.sim.simulator import Simulator
 from mazebot_lab.sim.world import build_space
 
@@ -65,13 +70,37 @@ def start_of(maze: Maze) -> tuple[int, int]:
     return maze.start or (0, 0)
 
 
-def floor(maze: Maze, cfg: RunConfig, periods: int, drive: str | None) -> float:
-    """Wall seconds for the bare pymunk steps of ``periods`` control periods.
+Speeds = list[tuple[list[float], list[float]]]
+
+
+def wheel_speeds(cfg: RunConfig, periods: int) -> Speeds:
+    """The rim speeds the simulator's motor model gives each physics step of the script, a
+    list a period, as ``Simulator._advance`` hands them to ``RobotBody.drive`` (with the
+    encoders' slip taken off): driven with these, the bare body follows the simulator's
+    own path, collisions included."""
+    substeps = round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
+    dt_s = 1.0 / cfg.backend.physics_rate_hz
+    share = 1.0 - cfg.sensors.encoders.slip
+    state, speeds = MotorState(), []
+    for i in range(periods):
+        left, right = motor_steps(state, command(i), dt_s, substeps, cfg.robot.motors)
+        state = MotorState(left[-1], right[-1])
+        speeds.append(([v * share for v in left], [v * share for v in right]))
+    return speeds
+
+
+def floor(
+    maze: Maze, cfg: RunConfig, periods: int, drive: str | None, speeds: Speeds | None = None
+) -> tuple[float, Pose]:
+    """Wall seconds for the bare pymunk steps of ``periods`` control periods, and the pose
+    they end in.
 
     With ``drive`` ("drive": ``RobotBody.drive``, compiled; "drive_reference": the same in
     Python), the control body follows the wheels every step (the least the robot needs to
-    move right) at each command's steady speed; with None, the control body is set once a
-    period and only ``space.step`` runs.
+    move right): at ``speeds`` (``wheel_speeds``: the simulator's own path), or else at each
+    command's steady speed (the floor as it was first measured: another path than the
+    simulator's, with other collisions); with None, the control body is set once a period
+    at the steady speeds and only ``space.step`` runs.
     """
     robot = RobotBody(build_space(maze), cfg.robot)
     robot.place(Pose(*cell_centre_m(start_of(maze)), Heading.N.theta_rad))
@@ -80,6 +109,11 @@ def floor(maze: Maze, cfg: RunConfig, periods: int, drive: str | None) -> float:
     dt_s = 1.0 / cfg.backend.physics_rate_hz
     motors = cfg.robot.motors
     begin = time.perf_counter()
+    if drive is not None and speeds is not None:
+        step = getattr(robot, drive)
+        for left, right in speeds[:periods]:
+            step(left, right, dt_s)
+        return time.perf_counter() - begin, robot.pose()
     for i in range(periods):
         cmd = command(i)
         v_left = target_speed_mps(cmd.duty_left, cmd.dir_left, motors.left_gain, motors)
@@ -92,18 +126,19 @@ def floor(maze: Maze, cfg: RunConfig, periods: int, drive: str | None) -> float:
         control.angular_velocity = (v_right - v_left) / cfg.robot.wheel_track_m
         for _ in range(substeps):
             space.step(dt_s)
-    return time.perf_counter() - begin
+    return time.perf_counter() - begin, robot.pose()
 
 
-def simulator(maze: Maze, cfg: RunConfig, periods: int) -> tuple[float, int]:
-    """Wall seconds for ``periods`` control steps of the simulator, and its collisions."""
+def simulator(maze: Maze, cfg: RunConfig, periods: int) -> tuple[float, int, Pose]:
+    """Wall seconds for ``periods`` control steps of the simulator, its collisions and the
+    pose it ends in."""
     sim = Simulator(maze, cfg, np.random.default_rng(0))
     sim.reset(start_of(maze), Heading.N)
     begin = time.perf_counter()
     for i in range(periods):
         sim.step_control(command(i))
         sim.camera()
-    return time.perf_counter() - begin, len(sim.collisions)
+    return time.perf_counter() - begin, len(sim.collisions), sim.truth()
 
 
 def sensor_reads_us(maze: Maze, cfg: RunConfig, reads: int = 400) -> dict[str, float]:
@@ -124,25 +159,33 @@ def sensor_reads_us(maze: Maze, cfg: RunConfig, reads: int = 400) -> dict[str, f
     }
 
 
-def measure(maze: Maze, cfg: RunConfig, seconds: float, repeats: int) -> dict[str, float]:
+def measure(maze: Maze, cfg: RunConfig, seconds: float, repeats: int) -> dict[str, Any]:
     periods = round(seconds * cfg.controller.loop_rate_hz)
     steps = periods * round(cfg.backend.physics_rate_hz / cfg.controller.loop_rate_hz)
+    speeds = wheel_speeds(cfg, periods)
     # Interleaved, best of each: other work on the machine only ever slows a run down.
-    step_only_s = floor_s = python_s = sim_s = math.inf
+    step_only_s = floor_s = steady_s = python_s = sim_s = math.inf
     for _ in range(repeats):
-        step_only_s = min(step_only_s, floor(maze, cfg, periods, drive=None))
-        floor_s = min(floor_s, floor(maze, cfg, periods, drive="drive"))
-        python_s = min(python_s, floor(maze, cfg, periods, drive="drive_reference"))
-        run_s, collisions = simulator(maze, cfg, periods)
+        step_only_s = min(step_only_s, floor(maze, cfg, periods, None)[0])
+        run_s, floor_pose = floor(maze, cfg, periods, "drive", speeds)
+        floor_s = min(floor_s, run_s)
+        steady_s = min(steady_s, floor(maze, cfg, periods, "drive")[0])
+        python_s = min(python_s, floor(maze, cfg, periods, "drive_reference", speeds)[0])
+        run_s, collisions, sim_pose = simulator(maze, cfg, periods)
         sim_s = min(sim_s, run_s)
+    # the floor drove the simulator's path: the same pose at the end, to rounding
+    pairs = zip(floor_pose, sim_pose, strict=True)
+    same_path = all(math.isclose(a, b, abs_tol=1e-9) for a, b in pairs)
     return {
         "physics_rate_hz": cfg.backend.physics_rate_hz,
         "sim_seconds": seconds,
         "physics_steps": steps,
+        "floor_follows_the_simulator_s_path": same_path,
         "space_step_only_steps_per_s": steps / step_only_s,
         "floor_steps_per_s": steps / floor_s,
         "simulator_steps_per_s": steps / sim_s,
         "ratio_simulator_to_floor": sim_s / floor_s,
+        "ratio_simulator_to_floor_steady_speeds": sim_s / steady_s,
         "floor_python_steps_per_s": steps / python_s,
         "ratio_simulator_to_floor_python": sim_s / python_s,
         "floor_python_us_per_control_period": 1e6 * python_s / periods,
@@ -180,7 +223,9 @@ def main() -> None:
             f"ratio to floor {row['ratio_simulator_to_floor']:.2f}; the floor stepped from "
             f"Python {row['floor_python_steps_per_s']:8.0f} steps/s "
             f"({row['floor_python_us_per_control_period']:4.0f} us a period), ratio to it "
-            f"{row['ratio_simulator_to_floor_python']:.2f}"
+            f"{row['ratio_simulator_to_floor_python']:.2f}; to the floor at each command's "
+            f"steady speed (another path) {row['ratio_simulator_to_floor_steady_speeds']:.2f}; "
+            f"the floor on the simulator's path: {row['floor_follows_the_simulator_s_path']}"
         )
     sensors = sensor_reads_us(maze, cfg)
     # A reading's cost beside the floor: what one control period of bare physics costs.
