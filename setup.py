@@ -18,8 +18,9 @@ setup(
             library_dirs=[str(NUMPY_RANDOM_LIB)],
             libraries=["npyrandom"],
             # No fast-math and no fused multiply-add: a seed gives the same numbers on every
-            # machine the compiler targets.
-            extra_compile_args=["-O2", "-ffp-contract=off", "-fno-fast-math"],
+            # machine the compiler targets. -O3 runs the slab test's loop over several boxes
+            # at once, each box's operations as they would run alone (no reassociation).
+            extra_compile_args=["-O3", "-ffp-contract=off", "-fno-fast-math"],
         )
     ]
 )

@@ -66,6 +66,9 @@ typedef struct {
     double x0, y0, x1, y1;
     Py_ssize_t n;
     Py_ssize_t *index; /* the boxes touching it, in the maze's order */
+    /* the same boxes' sides, side by side (lo_x[k] is the box index[k]'s), and room for a
+     * ray's entering and leaving distances to each: slab's two passes */
+    double *lo_x, *lo_y, *hi_x, *hi_y, *t, *tx_in, *ty_in;
 } Block;
 
 typedef struct {
@@ -79,7 +82,23 @@ typedef struct {
 
 static void block_free(Block *b) {
     PyMem_Free(b->index);
+    PyMem_Free(b->lo_x);
     b->index = NULL;
+    b->lo_x = NULL;
+}
+
+/* Room for a block of up to count boxes; 0, or -1 when out of memory. */
+static int block_alloc(Block *b, size_t count) {
+    b->index = PyMem_Calloc(count, sizeof(Py_ssize_t));
+    b->lo_x = PyMem_Calloc(7 * count, sizeof(double));
+    if (!b->index || !b->lo_x) return -1;
+    b->lo_y = b->lo_x + count;
+    b->hi_x = b->lo_x + 2 * count;
+    b->hi_y = b->lo_x + 3 * count;
+    b->t = b->lo_x + 4 * count;
+    b->tx_in = b->lo_x + 5 * count;
+    b->ty_in = b->lo_x + 6 * count;
+    return 0;
 }
 
 static void Boxes_dealloc(BoxesObject *self) {
@@ -138,9 +157,8 @@ static int Boxes_init(BoxesObject *self, PyObject *args, PyObject *kwds) {
     self->near.reach = self->wide.reach = 0;
     self->lo_x = PyMem_Calloc(4 * count, sizeof(double));
     self->material = PyMem_Calloc(count, sizeof(long));
-    self->near.index = PyMem_Calloc(count, sizeof(Py_ssize_t));
-    self->wide.index = PyMem_Calloc(count, sizeof(Py_ssize_t));
-    if (!self->lo_x || !self->material || !self->near.index || !self->wide.index) {
+    if (!self->lo_x || !self->material || block_alloc(&self->near, count) < 0 ||
+        block_alloc(&self->wide, count) < 0) {
         PyErr_NoMemory();
         return -1;
     }
@@ -174,8 +192,14 @@ static Block *block_at(BoxesObject *self, Block *b, double x, double y, int reac
     Py_ssize_t k = 0;
     for (Py_ssize_t i = 0; i < self->n; i++) {
         if (self->hi_x[i] >= b->x0 && self->lo_x[i] <= b->x1 && self->hi_y[i] >= b->y0 &&
-            self->lo_y[i] <= b->y1)
-            b->index[k++] = i;
+            self->lo_y[i] <= b->y1) {
+            b->index[k] = i;
+            b->lo_x[k] = self->lo_x[i];
+            b->lo_y[k] = self->lo_y[i];
+            b->hi_x[k] = self->hi_x[i];
+            b->hi_y[k] = self->hi_y[i];
+            k++;
+        }
     }
     b->n = k;
     return b;
@@ -186,36 +210,51 @@ typedef struct {
     long material;
 } Hit;
 
-/* rays._Nearby.slab for one ray: the first box it meets (inf: none). dx, dy already kept
- * away from 0. */
-static Hit slab(const BoxesObject *boxes, const Block *b, double px, double py, double dx,
-                double dy) {
-    Hit hit = {INFINITY, 0.0, NO_MATERIAL};
-    if (b->n == 0) return hit;
-    double inv_x = 1.0 / dx, inv_y = 1.0 / dy;
-    double best_t = INFINITY, best_tx_in = 0.0, best_ty_in = 0.0;
-    Py_ssize_t best = -1;
-    for (Py_ssize_t k = 0; k < b->n; k++) {
-        Py_ssize_t i = b->index[k];
-        double tx1 = (boxes->lo_x[i] - px) * inv_x;
-        double tx2 = (boxes->hi_x[i] - px) * inv_x;
-        double ty1 = (boxes->lo_y[i] - py) * inv_y;
-        double ty2 = (boxes->hi_y[i] - py) * inv_y;
+/* Each box's entering and leaving distances along a ray from (px, py), 1/dx and 1/dy given:
+ * t the distance it enters at (inf: it misses), tx_in and ty_in where it crosses each
+ * axis's slab. The same operations on every box (a loop the compiler runs on several boxes
+ * at once, each as it would alone). */
+static void slab_distances(Py_ssize_t n, const double *restrict lo_x,
+                           const double *restrict lo_y, const double *restrict hi_x,
+                           const double *restrict hi_y, double px, double py, double inv_x,
+                           double inv_y, double *restrict ts, double *restrict txs,
+                           double *restrict tys) {
+    for (Py_ssize_t k = 0; k < n; k++) {
+        double tx1 = (lo_x[k] - px) * inv_x;
+        double tx2 = (hi_x[k] - px) * inv_x;
+        double ty1 = (lo_y[k] - py) * inv_y;
+        double ty2 = (hi_y[k] - py) * inv_y;
         double tx_in = dmin(tx1, tx2), ty_in = dmin(ty1, ty2);
         double t_out = dmin(dmax(tx1, tx2), dmax(ty1, ty2));
         double t = dmax(dmax(tx_in, ty_in), 0.0);
-        if (t_out < t) t = INFINITY;
-        if (best < 0 || t < best_t) { /* the first of equals, as argmin */
+        ts[k] = t_out < t ? INFINITY : t;
+        txs[k] = tx_in;
+        tys[k] = ty_in;
+    }
+}
+
+/* rays._Nearby.slab for one ray: the first box it meets (inf: none). dx, dy already kept
+ * away from 0. Every box's distances, then the first of the nearest, as argmin. */
+static Hit slab(const BoxesObject *boxes, const Block *b, double px, double py, double dx,
+                double dy) {
+    Hit hit = {INFINITY, 0.0, NO_MATERIAL};
+    Py_ssize_t n = b->n;
+    if (n == 0) return hit;
+    slab_distances(n, b->lo_x, b->lo_y, b->hi_x, b->hi_y, px, py, 1.0 / dx, 1.0 / dy, b->t,
+                   b->tx_in, b->ty_in);
+    const double *ts = b->t;
+    Py_ssize_t best = 0;
+    double best_t = ts[0];
+    for (Py_ssize_t k = 1; k < n; k++) {
+        if (ts[k] < best_t) { /* the first of equals, as argmin */
             best = k;
-            best_t = t;
-            best_tx_in = tx_in;
-            best_ty_in = ty_in;
+            best_t = ts[k];
         }
     }
     hit.distance_m = best_t;
     hit.material = boxes->material[b->index[best]];
     /* The face entered last (the larger entering t) is the one the ray met. */
-    hit.cos_incidence = best_tx_in >= best_ty_in ? fabs(dx) : fabs(dy);
+    hit.cos_incidence = b->tx_in[best] >= b->ty_in[best] ? fabs(dx) : fabs(dy);
     return hit;
 }
 
@@ -1016,6 +1055,10 @@ typedef struct {
     long long *dipole_cx, *dipole_cy;
     double mag[18], mount_x, mount_y, cell_m;
     long long reach_cells;
+    /* the dipoles within reach of the cell the sensor was last in (near_pos, near_mom):
+     * near_n of them, for cell (near_cx, near_cy); near_n -1: none gathered yet */
+    long long near_cx, near_cy;
+    Py_ssize_t near_n;
     /* the run's random numbers (set_random): its numpy bit generator */
     PyObject *bit_generator;
     bitgen_t *bitgen;
@@ -1033,6 +1076,7 @@ static void period_free_sensing(PeriodObject *self) {
     self->dipole_pos = self->dipole_mom = self->near_pos = self->near_mom = NULL;
     self->dipole_cx = self->dipole_cy = NULL;
     self->n_dipoles = 0;
+    self->near_n = -1;
     self->has_sensing = 0;
 }
 
@@ -1329,20 +1373,27 @@ static PyObject *period_step(PeriodObject *self, PyObject *const *args, const do
     double theta = remainder(self->cp.get_angle(self->body), 2 * M_PI);
     long td[4];
     double read_time = read_on(self->optics, self->boxes, at.x, at.y, theta, z, u, td);
-    /* Magnetometer.read: the dipoles within reach of the sensor's cell, in their order */
+    /* Magnetometer.read: the dipoles within reach of the sensor's cell, in their order
+     * (gathered again when the sensor enters another cell) */
     double c = cos(theta), s = sin(theta);
     double sx = at.x + self->mount_x * c - self->mount_y * s;
     double sy = at.y + self->mount_x * s + self->mount_y * c;
     long long cx = (long long)floor(sx / self->cell_m), cy = (long long)floor(sy / self->cell_m);
-    Py_ssize_t m = 0;
-    for (Py_ssize_t j = 0; j < self->n_dipoles; j++) {
-        if (llabs(self->dipole_cx[j] - cx) > self->reach_cells ||
-            llabs(self->dipole_cy[j] - cy) > self->reach_cells)
-            continue;
-        memcpy(self->near_pos + 3 * m, self->dipole_pos + 3 * j, 3 * sizeof(double));
-        memcpy(self->near_mom + 3 * m, self->dipole_mom + 3 * j, 3 * sizeof(double));
-        m++;
+    if (self->near_n < 0 || cx != self->near_cx || cy != self->near_cy) { /* a new cell */
+        Py_ssize_t m = 0;
+        for (Py_ssize_t j = 0; j < self->n_dipoles; j++) {
+            if (llabs(self->dipole_cx[j] - cx) > self->reach_cells ||
+                llabs(self->dipole_cy[j] - cy) > self->reach_cells)
+                continue;
+            memcpy(self->near_pos + 3 * m, self->dipole_pos + 3 * j, 3 * sizeof(double));
+            memcpy(self->near_mom + 3 * m, self->dipole_mom + 3 * j, 3 * sizeof(double));
+            m++;
+        }
+        self->near_cx = cx;
+        self->near_cy = cy;
+        self->near_n = m;
     }
+    Py_ssize_t m = self->near_n;
     double field[3];
     magnetometer_core(self->mag, self->near_pos, self->near_mom, m, sx, sy, c, s, zm, field);
     return Py_BuildValue("(ddddiLiLLdddlllldddd)", st.v[0], st.v[1], st.travel[0],
