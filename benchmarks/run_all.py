@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
 # name: (arguments, quick arguments)
 BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
-    "physics": (["--seconds", "20", "--repeats", "5", "--rates", "200"],
+    "physics": (["--seconds", "100", "--repeats", "5", "--rates", "200"],
                 ["--seconds", "5", "--repeats", "2", "--rates", "200"]),
     "run": (["--repeats", "3"], ["--repeats", "1", "--no-profile"]),
     "sweep": (["--runs", "40"], ["--runs", "6"]),
