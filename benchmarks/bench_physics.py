@@ -141,21 +141,28 @@ def simulator(maze: Maze, cfg: RunConfig, periods: int) -> tuple[float, int, Pos
     return time.perf_counter() - begin, len(sim.collisions), sim.truth()
 
 
-def sensor_reads_us(maze: Maze, cfg: RunConfig, reads: int = 400) -> dict[str, float]:
-    """Microseconds per reading of each sensor model, at the start pose."""
+def sensor_reads_us(
+    maze: Maze, cfg: RunConfig, reads: int = 400, repeats: int = 5
+) -> dict[str, float]:
+    """Microseconds per reading of each sensor model, at the start pose (the least of
+    ``repeats`` runs of ``reads`` readings each)."""
     sim = Simulator(maze, cfg, np.random.default_rng(0))
     sim.reset(start_of(maze), Heading.N)
     pose, space, rng = sim.truth(), sim.body.space, np.random.default_rng(1)
-    begin = time.perf_counter()
-    for _ in range(reads):
-        sim.reflectance.read(space, pose, 0.0, rng)
-    middle = time.perf_counter()
-    for _ in range(reads):
-        sim.magnetometer.read(pose, rng)
-    end = time.perf_counter()
+    reflectance_s = magnetometer_s = math.inf
+    for _ in range(repeats):
+        begin = time.perf_counter()
+        for _ in range(reads):
+            sim.reflectance.read(space, pose, 0.0, rng)
+        middle = time.perf_counter()
+        for _ in range(reads):
+            sim.magnetometer.read(pose, rng)
+        end = time.perf_counter()
+        reflectance_s = min(reflectance_s, middle - begin)
+        magnetometer_s = min(magnetometer_s, end - middle)
     return {
-        "reflectance_read_us": 1e6 * (middle - begin) / reads,
-        "magnetometer_read_us": 1e6 * (end - middle) / reads,
+        "reflectance_read_us": 1e6 * reflectance_s / reads,
+        "magnetometer_read_us": 1e6 * magnetometer_s / reads,
     }
 
 
