@@ -4,22 +4,15 @@ every time after, whatever runs came before in the process."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 import yaml
-from composed import compose_run
+from composed import compose_run, every_group_option
 
 from mazebot_lab.config import build
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
 # every option of every config group a run picks, and runs that differ in a value or two
 CHOICES = [
-    [f"{group.name}={option.stem}"]
-    for group in sorted(CONF.iterdir())
-    if group.is_dir() and group.name not in ("hydra", "experiment", "__pycache__")
-    for option in sorted(group.glob("*.yaml"))
-] + [
+    *every_group_option(),
     ["maze=lab3", "seed=7"],
     ["maze=lab3", "seed=8", "robot.mass_kg=0.45"],
     ["maze=lab3", "seed=8", "robot.mass_kg=0.46"],

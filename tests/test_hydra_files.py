@@ -7,20 +7,16 @@ from pathlib import Path
 
 import hydra.core.utils as hydra_utils
 import pytest
+from composed import every_group_option
 from hydra import compose, initialize_config_module
 from omegaconf import OmegaConf
 
 from mazebot_lab.config.store import register
 from mazebot_lab.sweep import hydra_files
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
-# every option of every config group a run picks (an experiment is a sweep of these)
+# every option of every config group a run picks, and a few runs that mix them
 CHOICES = [
-    [f"{group.name}={option.stem}"]
-    for group in sorted(CONF.iterdir())
-    if group.is_dir() and group.name not in ("hydra", "experiment", "__pycache__")
-    for option in sorted(group.glob("*.yaml"))
-] + [
+    *every_group_option(),
     ["maze=lab3", "lighting=sunlight", "seed=7"],
     ["controller=paper", "robot.mass_kg=0.45", "planner=astar"],
     ["maze=lab3", "sensors.reflectance.mode=on_and_off", "task.target=[2,2]"],
