@@ -243,12 +243,7 @@ class Simulator:
         t_s = (self._step_index + self.substeps) * self.dt_s  # when the period ends
         frames_due = math.floor(t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
         camera_due = frames_due > self._camera_frames
-        c = cmd
-        out, camera_z = self._period.step_drawn(
-            c.duty_left, c.duty_right, c.dir_left, c.dir_right,
-            c.stop_left_at, c.stop_right_at, c.stop_sum_at,
-            *self._state, self._step_index, self._polls_resume_s, camera_due,
-        )  # fmt: skip
+        out, camera_z = self._period.step_drawn(*self._period_args(cmd), camera_due)
         self._state = out[:8]
         self._step_index = out[8]
         x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[9:]
