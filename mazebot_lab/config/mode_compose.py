@@ -30,14 +30,15 @@ from typing import Any
 from hydra._internal.config_loader_impl import ConfigLoaderImpl
 from hydra._internal.hydra import Hydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
 __all__ = ["install"]
 
 # The composition get_mode made, until the next one takes it: (loader, config name,
-# overrides, config, whether a single run may take it).
-_held: list[tuple[Any, str | None, tuple[str, ...], DictConfig, bool]] = []
+# overrides, the overrides parsed, config, whether a single run may take it).
+_held: list[tuple[Any, str | None, tuple[str, ...], list[Override], DictConfig, bool]] = []
 
 
 def install() -> bool:
@@ -46,6 +47,7 @@ def install() -> bool:
     if getattr(Hydra.get_mode, "_composes_once", False):
         return False
     load = ConfigLoaderImpl.load_configuration
+    parser = OverridesParser.create()
 
     def get_mode(self: Hydra, config_name: str | None, overrides: list[str]) -> Any:
         loader = self.config_loader
@@ -64,11 +66,12 @@ def install() -> bool:
                 )
             except Exception:
                 return None
-            _held.append((loader, config_name, tuple(overrides), cfg, run_mode == RunMode.RUN))
+            run_may_take = run_mode == RunMode.RUN
+            _held.append((loader, config_name, tuple(overrides), parsed, cfg, run_may_take))
             return cfg
 
         try:
-            parsed = OverridesParser.create().parse_overrides(overrides=overrides)
+            parsed = parser.parse_overrides(overrides=overrides)
         except Exception:
             return None
         cfg = None
@@ -87,7 +90,7 @@ def install() -> bool:
         validate_sweep_overrides: bool = True,
     ) -> DictConfig:
         if _held:
-            loader, name, held_overrides, cfg, run_may_take = _held.pop()
+            loader, name, held_overrides, held_parsed, cfg, run_may_take = _held.pop()
             n = len(held_overrides)
             extra = tuple(overrides[n:])  # Hydra adds hydra.mode=... when no config sets it
             same = (
@@ -97,13 +100,12 @@ def install() -> bool:
                 and extra in ((), (f"hydra.mode={run_mode.name}",))
             )
             if same and (run_mode == RunMode.MULTIRUN or run_may_take):
+                mode = parser.parse_overrides(overrides=list(extra))
                 if validate_sweep_overrides:
-                    parsed = OverridesParser.create().parse_overrides(overrides=overrides)
                     ConfigLoaderImpl.validate_sweep_overrides_legal(
-                        overrides=parsed, run_mode=run_mode, from_shell=from_shell
+                        overrides=held_parsed + mode, run_mode=run_mode, from_shell=from_shell
                     )
-                if extra:  # applied last, as Hydra applies a value override
-                    mode = OverridesParser.create().parse_overrides(overrides=list(extra))
+                if mode:  # applied last, as Hydra applies a value override
                     ConfigLoaderImpl._apply_overrides_to_config(mode, cfg)
                     cfg.hydra.overrides.hydra.append(extra[0])
                 return cfg
