@@ -124,3 +124,23 @@ def test_aggregate_and_progress_refuse_a_folder_that_is_no_sweep(
     assert not (tmp_path / "results.csv").exists()
     run = python_m(command, str(tmp_path / "run_a"))
     assert run.returncode == 2 and "is a run directory" in run.stderr
+
+
+def test_a_column_null_in_some_jobs_and_missing_in_others_is_a_null_column(
+    tmp_path: Path,
+) -> None:
+    from mazebot_lab.sweep.aggregate import write_results
+
+    (tmp_path / "multirun.yaml").write_text("{}\n")
+    for n, summary in enumerate(['{"outcome": "lost", "reason": null}', '{"outcome": "lost"}']):
+        (tmp_path / str(n) / ".hydra").mkdir(parents=True)
+        (tmp_path / str(n) / ".hydra" / "overrides.yaml").write_text(f"- seed={n}\n")
+        (tmp_path / str(n) / "summary.json").write_text(summary)
+    assert write_results(tmp_path).jobs == 2
+    table = pd.read_parquet(tmp_path / "results.parquet")
+    assert table["reason"].isna().all() and list(table["seed"]) == [0, 1]
+    assert (tmp_path / "results.csv").read_text().splitlines() == [
+        "job,seed,outcome,reason",
+        "0,0,lost,",
+        "1,1,lost,",
+    ]

@@ -152,6 +152,8 @@ def _batch_frame(rows: list[dict[str, Any]], types: dict[str, str]) -> pd.DataFr
             table[column] = values.astype("int64")
         elif t == "bool":
             table[column] = values.astype("boolean")
+        elif t == "null":  # None throughout: pandas makes NaN of it where a row has no such key
+            table[column] = pd.Series([None] * len(table), dtype=object)
     return table
 
 
