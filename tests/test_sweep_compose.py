@@ -108,10 +108,12 @@ def test_warm_composes_each_base_once_before_the_jobs_and_nothing_after(
 
     monkeypatch.setattr(loader, "load_sweep_config", counted)
     made = cached.warm(master, jobs)
-    # the distinct group choices of the value jobs: none (seed=3's, and the bad value's),
-    # lab1, lab2, file, sunlight, paper, bfs + type_b; and maze=nosuch tried, which fails
+    # the distinct group choices of the value jobs: none (seed=3's, and the bad value's: the
+    # sweep's own composition, not composed again), lab1, lab2, file, sunlight, paper,
+    # bfs + type_b; and maze=nosuch tried, which fails
     assert made == 7
-    assert composed[-1] == ["maze=nosuch"] and len(composed) == 8
+    assert composed[-1] == ["maze=nosuch"] and len(composed) == 7
+    assert [] not in composed
     for overrides in JOBS:
         if cached._plan(master, list(overrides)) is None:
             continue  # Hydra composes it, warm or not
@@ -121,3 +123,54 @@ def test_warm_composes_each_base_once_before_the_jobs_and_nothing_after(
         assert plain(ours) == plain(inner(master, list(overrides)))
     with pytest.raises(ConfigCompositionException):
         cached.load_sweep_config(master, ["maze=nosuch", "seed=1"])
+
+
+# Sweep command lines, and whether their jobs' base is the sweep's own composition.
+SWEEPS = [
+    (["maze=lab3", "seed=range(3)", "hydra/launcher=pool", "hydra.sweep.dir=/tmp/s"], True),
+    (["hydra.sweep.dir=/tmp/x", "maze=lab2", "hydra/launcher=basic", "seed=1,2"], True),
+    (["lighting=sunlight", "maze=lab3", "robot.mass_kg=0.4,0.5"], True),
+    (["seed=range(2)", "hydra.job.config.override_dirname.exclude_keys=[seed]"], True),
+    (["maze=lab3,lab5", "seed=1,2"], False),  # a group swept: each maze its own
+    (["maze=lab3", "dry_run=true", "seed=1,2"], False),  # a value the sweep's config holds
+    (["+experiment=paper_results", "seed=1,2"], False),
+]
+
+
+@pytest.mark.parametrize(("command", "own"), SWEEPS, ids=lambda c: str(c))
+def test_a_job_copied_from_the_sweeps_own_composition_is_hydras(
+    loaders: tuple[Any, SweepConfigs, DictConfig],
+    monkeypatch: pytest.MonkeyPatch,
+    command: list[str],
+    own: bool,
+) -> None:
+    """Where the sweep's composition is its jobs' base, no job composes anything, and each
+    is the config Hydra composes for it; elsewhere Hydra composes the base."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    loader = loaders[0]
+    master = loader.load_configuration(
+        "config", overrides=[*command, "hydra.mode=MULTIRUN"], run_mode=RunMode.MULTIRUN
+    )
+    task = [o for o in command if not o.startswith("hydra")]
+    (jobs,) = BasicSweeper.split_arguments(OverridesParser.create().parse_overrides(task), None)
+    compose_cache._BASES.clear()
+    cached = SweepConfigs(loader)
+    composed: list[list[str]] = []
+    inner = loader.load_sweep_config
+
+    def counted(master_config: DictConfig, overrides: list[str]) -> DictConfig:
+        composed.append(list(overrides))
+        return inner(master_config, overrides)
+
+    monkeypatch.setattr(loader, "load_sweep_config", counted)
+    for job in jobs:
+        ours = cached.load_sweep_config(master, list(job))
+        hydras = inner(master, list(job))
+        assert plain(ours) == plain(hydras)
+        assert OmegaConf.is_struct(ours) == OmegaConf.is_struct(hydras)
+        assert OmegaConf.is_readonly(ours.hydra) == OmegaConf.is_readonly(hydras.hydra)
+        ours.seed = 12345  # a job's copy is its own: neither the cache nor the sweep's changes
+    assert master.seed != 12345
+    assert (composed == []) == own

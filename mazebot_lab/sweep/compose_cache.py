@@ -11,7 +11,11 @@ composes the group choices once, then gives each job a copy with its values appl
 way Hydra applies them (``ConfigLoaderImpl._apply_overrides_to_config``) and the job's
 bookkeeping (``hydra.overrides.task``, ``hydra.job.override_dirname``) as Hydra writes it.
 Every other job (``+key``, ``~key``, ``++key``, hydra keys, group choices alone) is
-composed by Hydra itself. tests/test_sweep.py checks that both give the same config.
+composed by Hydra itself. Where the command's own overrides are the group choices of the
+jobs and the swept values (``maze=lab3 'seed=range(40)'``), the base is not composed at
+all: it is the sweep's own composition, which Hydra made from the same files and hydra
+overrides before the sweep began. tests/test_sweep_compose.py checks that every path gives
+the config Hydra composes.
 """
 
 from __future__ import annotations
@@ -87,9 +91,9 @@ class SweepConfigs:
         return cfg
 
     def warm(self, master_config: DictConfig, job_overrides: Sequence[Sequence[str]]) -> int:
-        """Compose now, in this process, each base these jobs will be copied from (a launcher
+        """Make now, in this process, each base these jobs will be copied from (a launcher
         that forks its workers calls it first, so they share the compositions instead of
-        each making its own); how many it composed. A job whose config does not compose is
+        each making its own); how many it made. A job whose config does not compose is
         left to its own composition, which reports it."""
         made = 0
         for overrides in job_overrides:
@@ -129,16 +133,65 @@ class SweepConfigs:
         return parsed, values, key
 
     def _base(self, master_config: DictConfig, key: tuple[Any, ...]) -> bytes | DictConfig:
-        """The composition of the group choices in ``key`` (its last part), made once."""
+        """The composition of the group choices in ``key`` (its last part), made once: the
+        sweep's own composition where it is the same one (``_master_is_base``)."""
         base = _BASES.get(key)
         if base is None:
-            composed = self.inner.load_sweep_config(master_config, list(key[-1]))
+            choices = list(key[-1])
+            if self._master_is_base(master_config, choices):
+                composed = self._as_base(master_config, choices)
+            else:
+                composed = self.inner.load_sweep_config(master_config, choices)
             try:
                 base = pickle.dumps(composed, protocol=pickle.HIGHEST_PROTOCOL)
             except (pickle.PicklingError, TypeError, AttributeError):
                 base = composed
             _BASES[key] = base
         return base
+
+    def _master_is_base(self, master_config: DictConfig, choices: list[str]) -> bool:
+        """Whether the sweep's composition is the base of the jobs with these group choices.
+
+        Hydra composes the sweep's config from the command's overrides leaving the swept
+        ones out, and a base from the sweep's hydra overrides and the group choices. The two
+        are one composition when the command's other overrides are these group choices and
+        nothing else (``maze=lab3 'seed=range(40)'``): the same files with the same hydra
+        overrides applied, in the same order. They differ only in the overrides Hydra
+        records (``hydra.overrides.task``, ``hydra.job.override_dirname``), which
+        ``_as_base`` writes as Hydra does, and where a config-group default is left missing
+        (the sweep's composition leaves it out, a job's fails): then Hydra composes it.
+        """
+        choices_seen = master_config.hydra.runtime.choices
+        if any(OmegaConf.is_missing(choices_seen, group) for group in choices_seen):
+            return False
+        task = self._parser.parse_overrides(list(master_config.hydra.overrides.task))
+        fixed = [o for o in task if not o.is_sweep_override()]
+        job = self._parser.parse_overrides(choices)  # a job's group choices (``_plan``)
+
+        def chosen(overrides: list[Override]) -> list[tuple[str, str]]:
+            return sorted((o.get_key_element(), o.get_value_element_as_str()) for o in overrides)
+
+        # (a fixed value, ``+key`` or ``~key`` of the command is none of the job's choices)
+        return chosen(fixed) == chosen(job)
+
+    def _as_base(self, master_config: DictConfig, choices: list[str]) -> DictConfig:
+        """A copy of the sweep's composition as Hydra composes the base of ``choices``."""
+        try:  # a fifth of OmegaConf's deep copy, as for the jobs' copies
+            cfg: DictConfig = pickle.loads(
+                pickle.dumps(master_config, protocol=pickle.HIGHEST_PROTOCOL)
+            )
+        except (pickle.PicklingError, TypeError, AttributeError):
+            cfg = copy.deepcopy(master_config)
+        job = self._parser.parse_overrides(choices)
+        cfg.hydra.overrides.task = [o.input_line for o in job]
+        dirname = cfg.hydra.job.config.override_dirname
+        cfg.hydra.job.override_dirname = get_overrides_dirname(
+            overrides=job,
+            kv_sep=dirname.kv_sep,
+            item_sep=dirname.item_sep,
+            exclude_keys=dirname.exclude_keys,
+        )
+        return cfg
 
     @staticmethod
     def _assignment(override: Override) -> bool:
