@@ -7,6 +7,7 @@ bad input with one ``error: ...`` line on stderr, 1 for an internal fault.
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import traceback
@@ -60,6 +61,16 @@ def _task(cfg: DictConfig) -> None:
 
 def main() -> None:
     """Entry point of ``python -m mazebot_lab`` and the ``mazebot-lab`` script."""
+    try:
+        _main()
+    finally:
+        # The command is done, its files closed. What the process holds is left to the OS:
+        # frozen, the interpreter's exit does not collect it again (0.2 s at the end of
+        # every command, as long as a lab3 run). Exit handlers and finalizers still run.
+        gc.freeze()
+
+
+def _main() -> None:
     # Hydra re-raises instead of printing its own multi-line report; we report below.
     os.environ["HYDRA_FULL_ERROR"] = "1"
     register()

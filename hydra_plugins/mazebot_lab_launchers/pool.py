@@ -17,6 +17,7 @@ names the joblib launcher instead.
 
 from __future__ import annotations
 
+import gc
 import logging
 import multiprocessing
 import os
@@ -97,6 +98,10 @@ class PoolLauncher(Launcher):
         if hasattr(loader, "warm"):  # the sweep's compositions, made once for every worker
             loader.warm(self.config, job_overrides)
         _LAUNCH[:] = [self]
+        # What the sweep's process holds moves out of the collector's reach before the fork
+        # (Python's gc.freeze, made for this): the workers' collections do not walk it, nor
+        # write to its pages, which then stay shared with the sweep's process.
+        gc.freeze()
         try:
             context = multiprocessing.get_context("fork")
             with ProcessPoolExecutor(workers, mp_context=context, initializer=_in_worker) as pool:
@@ -110,6 +115,7 @@ class PoolLauncher(Launcher):
                 returns = [future.exception() or future.result() for future in futures]
         finally:
             _LAUNCH.clear()
+            gc.unfreeze()
         for value in returns:
             if isinstance(value, BaseException):
                 raise value
