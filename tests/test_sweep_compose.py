@@ -48,6 +48,19 @@ def plain(cfg: DictConfig) -> Any:
     return OmegaConf.to_container(cfg, resolve=False)
 
 
+def count_compositions(loader: Any, monkeypatch: pytest.MonkeyPatch) -> list[list[str]]:
+    """The overrides of every composition Hydra's loader makes from now on, in order."""
+    composed: list[list[str]] = []
+    inner = loader.load_sweep_config
+
+    def counted(master_config: DictConfig, overrides: list[str]) -> DictConfig:
+        composed.append(list(overrides))
+        return inner(master_config, overrides)
+
+    monkeypatch.setattr(loader, "load_sweep_config", counted)
+    return composed
+
+
 @pytest.mark.parametrize("overrides", JOBS, ids=lambda o: ",".join(o))
 def test_a_cached_job_config_is_hydras(
     loaders: tuple[Any, SweepConfigs, DictConfig], overrides: list[str]
@@ -99,14 +112,8 @@ def test_warm_composes_each_base_once_before_the_jobs_and_nothing_after(
     compose_cache._BASES.clear()
     cached = SweepConfigs(loader)
     jobs = [*JOBS, ["robot.mass_kg=oops", "seed=1"], ["maze=nosuch", "seed=1"]]
-    composed: list[list[str]] = []
     inner = loader.load_sweep_config
-
-    def counted(master_config: DictConfig, overrides: list[str]) -> DictConfig:
-        composed.append(list(overrides))
-        return inner(master_config, overrides)
-
-    monkeypatch.setattr(loader, "load_sweep_config", counted)
+    composed = count_compositions(loader, monkeypatch)
     made = cached.warm(master, jobs)
     # the distinct group choices of the value jobs: none (seed=3's, and the bad value's: the
     # sweep's own composition, not composed again), lab1, lab2, file, sunlight, paper,
@@ -157,14 +164,8 @@ def test_a_job_copied_from_the_sweeps_own_composition_is_hydras(
     (jobs,) = BasicSweeper.split_arguments(OverridesParser.create().parse_overrides(task), None)
     compose_cache._BASES.clear()
     cached = SweepConfigs(loader)
-    composed: list[list[str]] = []
     inner = loader.load_sweep_config
-
-    def counted(master_config: DictConfig, overrides: list[str]) -> DictConfig:
-        composed.append(list(overrides))
-        return inner(master_config, overrides)
-
-    monkeypatch.setattr(loader, "load_sweep_config", counted)
+    composed = count_compositions(loader, monkeypatch)
     for job in jobs:
         ours = cached.load_sweep_config(master, list(job))
         hydras = inner(master, list(job))

@@ -51,6 +51,19 @@ def cached_context(hydra_context: HydraContext) -> HydraContext:
     )
 
 
+def _record_overrides(cfg: DictConfig, overrides: list[Override]) -> None:
+    """The task's overrides as Hydra records them in a composition it made of them
+    (``hydra.overrides.task``, ``hydra.job.override_dirname``)."""
+    cfg.hydra.overrides.task = [o.input_line for o in overrides]
+    dirname = cfg.hydra.job.config.override_dirname
+    cfg.hydra.job.override_dirname = get_overrides_dirname(
+        overrides=overrides,
+        kv_sep=dirname.kv_sep,
+        item_sep=dirname.item_sep,
+        exclude_keys=dirname.exclude_keys,
+    )
+
+
 class SweepConfigs:
     """A config loader that composes a sweep's jobs from a cached composition where it can;
     everything but ``load_sweep_config`` is the wrapped loader's."""
@@ -78,15 +91,7 @@ class SweepConfigs:
         base = self._base(master_config, key)
         cfg = pickle.loads(base) if isinstance(base, bytes) else copy.deepcopy(base)
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
-        app = parsed  # every override is an assignment of a key that is not Hydra's
-        cfg.hydra.overrides.task = [o.input_line for o in app]
-        dirname = cfg.hydra.job.config.override_dirname
-        cfg.hydra.job.override_dirname = get_overrides_dirname(
-            overrides=app,
-            kv_sep=dirname.kv_sep,
-            item_sep=dirname.item_sep,
-            exclude_keys=dirname.exclude_keys,
-        )
+        _record_overrides(cfg, parsed)  # each an assignment of a key that is not Hydra's
         OmegaConf.copy_cache(from_config=master_config, to_config=cfg)
         return cfg
 
@@ -182,15 +187,7 @@ class SweepConfigs:
             )
         except (pickle.PicklingError, TypeError, AttributeError):
             cfg = copy.deepcopy(master_config)
-        job = self._parser.parse_overrides(choices)
-        cfg.hydra.overrides.task = [o.input_line for o in job]
-        dirname = cfg.hydra.job.config.override_dirname
-        cfg.hydra.job.override_dirname = get_overrides_dirname(
-            overrides=job,
-            kv_sep=dirname.kv_sep,
-            item_sep=dirname.item_sep,
-            exclude_keys=dirname.exclude_keys,
-        )
+        _record_overrides(cfg, self._parser.parse_overrides(choices))
         return cfg
 
     @staticmethod
