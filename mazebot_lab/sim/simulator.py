@@ -44,6 +44,7 @@ MAX_SUBSTEPS = 1024  # physics steps in one control period (_kernels.c MAX_SUBST
 PeriodState = tuple[float, float, float, float, int, int, int, int]
 # SensorFrame's fields, in order (the compiled step makes its frames with _kernels.new_frozen).
 FRAME_FIELDS = tuple(field.name for field in dataclasses.fields(SensorFrame))
+_new_tuple = tuple.__new__  # what a NamedTuple's __new__ calls with its fields
 
 
 def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
@@ -119,6 +120,9 @@ class Simulator:
         self._polls_resume_s = 0.0  # when the main loop came back from the last sensor read
         self._camera: CameraReading | None = None
         self._camera_frames = 0
+        # the two settings _step_compiled reads every period, read once
+        self._camera_rate_hz = camera_hz
+        self._read_time_us = cfg.sensors.magnetometer.read_time_us
 
     @property
     def t_s(self) -> float:
@@ -241,17 +245,18 @@ class Simulator:
         if self._period is None:
             raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
         t_s = (self._step_index + self.substeps) * self.dt_s  # when the period ends
-        frames_due = math.floor(t_s * self.cfg.sensors.camera.rate_hz + 1e-6) + 1
+        frames_due = math.floor(t_s * self._camera_rate_hz + 1e-6) + 1
         camera_due = frames_due > self._camera_frames
         out, camera_z = self._period.step_drawn(*self._period_args(cmd), camera_due)
         self._state = out[:8]
         self._step_index = out[8]
-        x_m, y_m, theta_rad, td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[9:]
-        pose = self._pose = Pose(x_m, y_m, theta_rad)
+        td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[12:]
+        # Pose(x_m, y_m, theta_rad) as its own __new__ makes it, without that Python call
+        pose = self._pose = _new_tuple(Pose, out[9:12])
         if camera_z is not None:
             self._camera = observe_drawn(pose, t_s, self.cfg.sensors.camera, camera_z)
             self._camera_frames = frames_due
-        read_us = reflectance_us + self.cfg.sensors.magnetometer.read_time_us
+        read_us = reflectance_us + self._read_time_us
         self._polls_resume_s = t_s + read_us * 1e-6
         return _kernels.new_frozen(
             SensorFrame, FRAME_FIELDS, t_s, (td0, td1, td2, td3), (x_uT, y_uT, z_uT),
