@@ -659,6 +659,30 @@ def test_the_compiled_transform_is_foxglove_s_bytes(log_time_ns: int, pose: list
     assert _kernels.frame_transform(log_time_ns, "maze", "robot", *pose) == want
 
 
+@settings(max_examples=300, deadline=None)
+@given(
+    log_time_ns=st.integers(0, (2**32 - 1) * 10**9 + 999_999_999),
+    pose=st.lists(
+        st.sampled_from([0.0, -0.0, 1e-300, math.pi, math.inf]) | st.floats(),
+        min_size=3,
+        max_size=3,
+    ),
+)
+def test_the_compiled_camera_pose_is_foxglove_s_bytes(log_time_ns: int, pose: list[float]) -> None:
+    """The camera's ``PoseInFrame``, written in C (``_kernels.pose_in_frame``), is what
+    foxglove-sdk encodes for the same pose."""
+    from mazebot_lab.logs import scene
+    from mazebot_lab.sim import _kernels
+
+    try:
+        want = scene.pose_in_frame(log_time_ns, Pose(*pose)).encode()
+    except ValueError:  # an infinite angle
+        with pytest.raises(ValueError, match="math domain error"):
+            _kernels.pose_in_frame(log_time_ns, "maze", *pose)
+        return
+    assert _kernels.pose_in_frame(log_time_ns, "maze", *pose) == want
+
+
 def test_a_transform_after_2106_is_refused_as_foxglove_refuses_it() -> None:
     from mazebot_lab.logs import scene
     from mazebot_lab.sim import _kernels
@@ -668,6 +692,10 @@ def test_a_transform_after_2106_is_refused_as_foxglove_refuses_it() -> None:
         scene.frame_transform(late_ns, Pose(0.0, 0.0, 0.0)).encode()
     with pytest.raises(OverflowError, match=f"{late_ns} ns"):
         _kernels.frame_transform(late_ns, "maze", "robot", 0.0, 0.0, 0.0)
+    with pytest.raises(OverflowError):
+        scene.pose_in_frame(late_ns, Pose(0.0, 0.0, 0.0)).encode()
+    with pytest.raises(OverflowError, match=f"{late_ns} ns"):
+        _kernels.pose_in_frame(late_ns, "maze", 0.0, 0.0, 0.0)
 
 
 _JSON_VALUES = st.recursive(

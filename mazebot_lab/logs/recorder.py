@@ -412,13 +412,17 @@ class Recorder:
         that moves the robot in Foxglove. The true poses draw the trail."""
         if topic not in _POSE_TOPICS:
             raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
-        payload = _json((t_ns / 1e9, pose.x_m, pose.y_m, pose.theta_rad, cell), _POSE_KEYS)
+        x_m, y_m, theta_rad = pose
+        payload = _json((t_ns / 1e9, x_m, y_m, theta_rad, cell), _POSE_KEYS)
         self._write_bytes(topic, t_ns, payload)
         stamp_ns = self.epoch_ns + t_ns
+        # foxglove-sdk's bytes for scene.pose_in_frame and scene.frame_transform, in C
         if topic == CAMERA_POSE:
-            self.write_foxglove(CAMERA_POSE_IN_FRAME, t_ns, scene.pose_in_frame(stamp_ns, pose))
+            in_frame = _kernels.pose_in_frame(stamp_ns, MAZE_FRAME, x_m, y_m, theta_rad)
+            self._write_bytes(CAMERA_POSE_IN_FRAME, t_ns, in_frame)
         if transform:
-            self.write_foxglove(TF, t_ns, scene.frame_transform(stamp_ns, pose))
+            tf = _kernels.frame_transform(stamp_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad)
+            self._write_bytes(TF, t_ns, tf)
         if topic == TRUTH_POSE:
             self._draw_trail(t_ns, pose)
 

@@ -25,6 +25,7 @@
  *   json_object       logs/recorder.py's _JSON.encode of one message
  *   log_json          a tick's messages, each encoded so and handed to its channel
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
+ *   pose_in_frame     logs/scene.py's pose_in_frame(...).encode(): the camera's pose
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *   new_frozen        a frozen dataclass's __init__ given every field (robot/frames.py's
  *                     SensorFrame, made once a control period)
@@ -1746,55 +1747,116 @@ static uint8_t *pb_open(Pb *b, int field) {
 
 static void pb_close(Pb *b, uint8_t *length) { *length = (uint8_t)(b->p - length - 1); }
 
+/* The checks foxglove-sdk's classes make of a stamped pose: the time a u32 of seconds
+ * (1970 to 2106), the angle finite (math.sin's refusal); 0, or -1 with the error set. */
+static int pb_stamped_pose_ok(const char *what, long long ns, double theta) {
+    if (PyErr_Occurred()) return -1;
+    if (isinf(theta)) {
+        PyErr_SetString(PyExc_ValueError, "math domain error");
+        return -1;
+    }
+    if (ns < 0 || ns / 1000000000 > UINT32_MAX) { /* foxglove.Timestamp's sec: a u32 */
+        PyErr_Format(PyExc_OverflowError, "%s: log time %lld ns is not in 1970 to 2106", what,
+                     ns);
+        return -1;
+    }
+    return 0;
+}
+
+/* google.protobuf.Timestamp (logs/scene.py's timestamp) */
+static void pb_timestamp(Pb *b, int field, long long ns) {
+    uint8_t *length = pb_open(b, field);
+    if (ns / 1000000000) {
+        *b->p++ = 1 << 3;
+        pb_varint(b, (uint64_t)(ns / 1000000000));
+    }
+    if (ns % 1000000000) {
+        *b->p++ = 2 << 3;
+        pb_varint(b, (uint64_t)(ns % 1000000000));
+    }
+    pb_close(b, length);
+}
+
+/* foxglove.Vector3 (x, y, 0) */
+static void pb_xy(Pb *b, int field, double x, double y) {
+    uint8_t *length = pb_open(b, field);
+    pb_double(b, 1, x);
+    pb_double(b, 2, y);
+    pb_close(b, length);
+}
+
+/* foxglove.Quaternion of a rotation by theta about +z (logs/scene.py's yaw_quaternion) */
+static void pb_yaw(Pb *b, int field, double theta) {
+    uint8_t *length = pb_open(b, field);
+    pb_double(b, 3, sin(theta / 2));
+    pb_double(b, 4, cos(theta / 2));
+    pb_close(b, length);
+}
+
+/* A frame name, up to 64 bytes; NULL with the error set. */
+static const char *pb_frame_name(PyObject *name, Py_ssize_t *n, const char *usage) {
+    const char *s = PyUnicode_AsUTF8AndSize(name, n);
+    if (!s || *n > 64) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, usage);
+        return NULL;
+    }
+    return s;
+}
+
 /* frame_transform(log_time_ns, parent, child, x, y, theta) -> bytes: logs/scene.py's
  * frame_transform(...).encode(): foxglove.FrameTransform at that time, translation (x, y,
  * 0), rotation by theta about +z. */
 static PyObject *frame_transform(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
     (void)module;
+    static const char usage[] =
+        "frame_transform(log_time_ns, parent, child, x, y, theta): frame names up to 64 bytes";
     Py_ssize_t n_parent = 0, n_child = 0;
-    const char *parent = nargs == 6 ? PyUnicode_AsUTF8AndSize(args[1], &n_parent) : NULL;
-    const char *child = parent ? PyUnicode_AsUTF8AndSize(args[2], &n_child) : NULL;
-    if (!child || n_parent > 64 || n_child > 64) {
-        if (!PyErr_Occurred())
-            PyErr_SetString(PyExc_TypeError,
-                            "frame_transform(log_time_ns, parent, child, x, y, theta): frame "
-                            "names up to 64 bytes");
+    if (nargs != 6) {
+        PyErr_SetString(PyExc_TypeError, usage);
         return NULL;
     }
+    const char *parent = pb_frame_name(args[1], &n_parent, usage);
+    const char *child = parent ? pb_frame_name(args[2], &n_child, usage) : NULL;
+    if (!child) return NULL;
     long long ns = PyLong_AsLongLong(args[0]);
     double x = PyFloat_AsDouble(args[3]), y = PyFloat_AsDouble(args[4]);
     double theta = PyFloat_AsDouble(args[5]);
-    if (PyErr_Occurred()) return NULL;
-    if (isinf(theta)) { /* math.sin's refusal */
-        PyErr_SetString(PyExc_ValueError, "math domain error");
-        return NULL;
-    }
-    if (ns < 0 || ns / 1000000000 > UINT32_MAX) { /* foxglove.Timestamp's sec: a u32 */
-        PyErr_Format(PyExc_OverflowError, "frame_transform: log time %lld ns is not in 1970 "
-                     "to 2106", ns);
-        return NULL;
-    }
+    if (pb_stamped_pose_ok("frame_transform", ns, theta) < 0) return NULL;
     uint8_t out[256];
     Pb b = {out};
-    uint8_t *length = pb_open(&b, 1); /* google.protobuf.Timestamp */
-    if (ns / 1000000000) {
-        *b.p++ = 1 << 3;
-        pb_varint(&b, (uint64_t)(ns / 1000000000));
-    }
-    if (ns % 1000000000) {
-        *b.p++ = 2 << 3;
-        pb_varint(&b, (uint64_t)(ns % 1000000000));
-    }
-    pb_close(&b, length);
+    pb_timestamp(&b, 1, ns);
     pb_bytes(&b, 2, parent, n_parent);
     pb_bytes(&b, 3, child, n_child);
-    length = pb_open(&b, 4); /* foxglove.Vector3 */
-    pb_double(&b, 1, x);
-    pb_double(&b, 2, y);
-    pb_close(&b, length);
-    length = pb_open(&b, 5); /* foxglove.Quaternion */
-    pb_double(&b, 3, sin(theta / 2));
-    pb_double(&b, 4, cos(theta / 2));
+    pb_xy(&b, 4, x, y);
+    pb_yaw(&b, 5, theta);
+    return PyBytes_FromStringAndSize((const char *)out, b.p - out);
+}
+
+/* pose_in_frame(log_time_ns, frame, x, y, theta) -> bytes: logs/scene.py's
+ * pose_in_frame(...).encode(): foxglove.PoseInFrame at that time in that frame, at (x, y, 0)
+ * turned by theta about +z. */
+static PyObject *pose_in_frame(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    static const char usage[] =
+        "pose_in_frame(log_time_ns, frame, x, y, theta): a frame name up to 64 bytes";
+    Py_ssize_t n_frame = 0;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, usage);
+        return NULL;
+    }
+    const char *frame = pb_frame_name(args[1], &n_frame, usage);
+    if (!frame) return NULL;
+    long long ns = PyLong_AsLongLong(args[0]);
+    double x = PyFloat_AsDouble(args[2]), y = PyFloat_AsDouble(args[3]);
+    double theta = PyFloat_AsDouble(args[4]);
+    if (pb_stamped_pose_ok("pose_in_frame", ns, theta) < 0) return NULL;
+    uint8_t out[256];
+    Pb b = {out};
+    pb_timestamp(&b, 1, ns);
+    pb_bytes(&b, 2, frame, n_frame);
+    uint8_t *length = pb_open(&b, 3); /* foxglove.Pose */
+    pb_xy(&b, 1, x, y);
+    pb_yaw(&b, 2, theta);
     pb_close(&b, length);
     return PyBytes_FromStringAndSize((const char *)out, b.p - out);
 }
@@ -1866,6 +1928,8 @@ static PyMethodDef module_methods[] = {
      "ints_within(values, lows, highs) -> bool: every value a plain int in its range"},
     {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,
      "json_object(keys, values, escape, fallback) -> bytes: one JSON object"},
+    {"pose_in_frame", (PyCFunction)(void (*)(void))pose_in_frame, METH_FASTCALL,
+     "pose_in_frame(log_time_ns, frame, x, y, theta) -> bytes: a foxglove.PoseInFrame"},
     {"log_json", (PyCFunction)(void (*)(void))log_json, METH_FASTCALL,
      "log_json(logs, keys, values, log_time_ns, escape, fallback) -> None: each message "
      "logged"},
