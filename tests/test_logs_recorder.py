@@ -49,7 +49,7 @@ from mazebot_lab.logs.topics import (
     TOPICS,
     TRUTH_POSE,
 )
-from mazebot_lab.logs.trail import Trail
+from mazebot_lab.logs.trail import TRAIL_Z_M, Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 
@@ -681,6 +681,38 @@ def test_the_compiled_camera_pose_is_foxglove_s_bytes(log_time_ns: int, pose: li
             _kernels.pose_in_frame(log_time_ns, "maze", *pose)
         return
     assert _kernels.pose_in_frame(log_time_ns, "maze", *pose) == want
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    log_time_ns=st.integers(0, (2**32 - 1) * 10**9 + 999_999_999),
+    points=st.lists(
+        st.tuples(
+            st.sampled_from([0.0, -0.0, 1e-300]) | st.floats(),
+            st.sampled_from([0.0, -0.0, 2.5]) | st.floats(),
+        ),
+        max_size=12,
+    )
+    | st.integers(100, 1100).map(lambda n: [(0.01 * i, 0.5 - 0.001 * i) for i in range(n)]),
+    z=st.sampled_from([TRAIL_Z_M, 0.0]),
+)
+def test_the_compiled_trail_is_foxglove_s_bytes(
+    log_time_ns: int, points: list[tuple[float, float]], z: float
+) -> None:
+    """The trail's ``SceneUpdate``, written in C (``_kernels.line_strip_scene``), is what
+    foxglove-sdk encodes for ``scene.trail_scene`` of the same points, short trails and
+    long ones (lengths of two and three bytes) alike."""
+    from foxglove.messages import Point3
+
+    from mazebot_lab.logs import scene
+    from mazebot_lab.sim import _kernels
+
+    want = scene.trail_scene([Point3(x=x, y=y, z=z) for x, y in points], log_time_ns).encode()
+    got = _kernels.line_strip_scene(
+        log_time_ns, "maze", scene.TRAIL_ENTITY, points, z, scene.TRAIL_THICKNESS_M,
+        *scene.TRAIL_RGBA,
+    )  # fmt: skip
+    assert got == want
 
 
 def test_a_transform_after_2106_is_refused_as_foxglove_refuses_it() -> None:

@@ -62,7 +62,7 @@ from mazebot_lab.logs.topics import (
     TOPICS,
     TRUTH_POSE,
 )
-from mazebot_lab.logs.trail import Trail
+from mazebot_lab.logs.trail import TRAIL_Z_M, Trail
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import MotorCommand, SensorFrame
 from mazebot_lab.sim import _kernels
@@ -484,10 +484,13 @@ class Recorder:
             self._write_trail(t_ns)
 
     def _write_trail(self, t_ns: int) -> None:
-        points = self._trail.points
-        if len(points) >= 2:
-            update = scene.trail_scene(points, self.epoch_ns + t_ns)
-            self.write_foxglove(SCENE_TRAIL, t_ns, update)
+        points = self._trail.points_m
+        if len(points) >= 2:  # scene.trail_scene(...).encode()'s bytes, in C
+            update = _kernels.line_strip_scene(
+                self.epoch_ns + t_ns, MAZE_FRAME, scene.TRAIL_ENTITY, points, TRAIL_Z_M,
+                scene.TRAIL_THICKNESS_M, *scene.TRAIL_RGBA,
+            )  # fmt: skip
+            self._write_bytes(SCENE_TRAIL, t_ns, update)
         self._trail_due_ns = t_ns + TRAIL_EVERY_NS
         self._trail_pending_ns = None
 

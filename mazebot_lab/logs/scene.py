@@ -44,6 +44,7 @@ FLOOR_RGBA: Rgba = (0.25, 0.25, 0.27, 1.0)
 ROBOT_RGBA: Rgba = (0.15, 0.45, 0.85, 0.9)
 TRAIL_RGBA: Rgba = (0.85, 0.15, 0.15, 1.0)
 TRAIL_THICKNESS_M = 0.004
+TRAIL_ENTITY = "trail"
 FLOOR_THICKNESS_M = 0.002
 # A partition spans the gap between two posts (the 170 mm board sits in the posts' slots).
 PARTITION_SPAN_M = CELL_M - POST_M
@@ -150,7 +151,7 @@ def trail_scene(points: list[Point3], log_time_ns: int) -> SceneUpdate:
         points=points,
         color=_color(TRAIL_RGBA),
     )
-    return SceneUpdate(entities=[entity(log_time_ns, MAZE_FRAME, "trail", lines=[line])])
+    return SceneUpdate(entities=[entity(log_time_ns, MAZE_FRAME, TRAIL_ENTITY, lines=[line])])
 
 
 def frame_transform(log_time_ns: int, pose: Pose) -> FrameTransform:

@@ -4,8 +4,8 @@ Each trail message carries the whole path so far, so it must stay small however 
 run: points closer than the spacing to the last kept one are skipped, and when more than
 ``max_points`` are kept every other one is dropped and the spacing doubles. A lab run
 (a few metres) keeps every centimetre; an hour's run (about 500 m) ends at about 0.5 m.
-The points are kept as Foxglove's ``Point3``, made once each: a message costs only its
-encoding.
+The points are kept as (x_m, y_m) pairs; the recorder encodes a trail message from them
+in C (``_kernels.line_strip_scene``, foxglove-sdk's bytes for ``scene.trail_scene``).
 """
 
 from __future__ import annotations
@@ -29,8 +29,7 @@ class Trail:
             )
         self.spacing_m = spacing_m
         self.max_points = max_points
-        self._kept: list[Point3] = []
-        self._kept_m: list[tuple[float, float]] = []  # the same points as (x_m, y_m)
+        self._kept_m: list[tuple[float, float]] = []  # (x_m, y_m)
         self._latest: tuple[float, float] | None = None  # where the robot is, if not kept
 
     def add(self, x_m: float, y_m: float) -> None:
@@ -39,20 +38,17 @@ class Trail:
             if math.hypot(x_m - last_x, y_m - last_y) < self.spacing_m:
                 self._latest = (x_m, y_m)
                 return
-        self._kept.append(Point3(x=x_m, y=y_m, z=TRAIL_Z_M))
         self._kept_m.append((x_m, y_m))
         self._latest = None
-        if len(self._kept) > self.max_points:
-            self._kept = self._kept[::2]
+        if len(self._kept_m) > self.max_points:
             self._kept_m = self._kept_m[::2]
             self.spacing_m *= 2
 
     @property
     def points(self) -> list[Point3]:
-        """The kept points from the start, ending where the robot is now."""
-        if self._latest is None:
-            return self._kept
-        return [*self._kept, Point3(x=self._latest[0], y=self._latest[1], z=TRAIL_Z_M)]
+        """The kept points from the start, ending where the robot is now, as Foxglove's
+        points at the trail's height (``scene.trail_scene`` takes them)."""
+        return [Point3(x=x_m, y=y_m, z=TRAIL_Z_M) for x_m, y_m in self.points_m]
 
     @property
     def points_m(self) -> list[tuple[float, float]]:

@@ -26,6 +26,7 @@
  *   log_json          a tick's messages, each encoded so and handed to its channel
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
  *   pose_in_frame     logs/scene.py's pose_in_frame(...).encode(): the camera's pose
+ *   line_strip_scene  logs/scene.py's trail_scene(...).encode(): the trail
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *   new_frozen        a frozen dataclass's __init__ given every field (robot/frames.py's
  *                     SensorFrame, made once a control period)
@@ -1862,6 +1863,116 @@ static PyObject *pose_in_frame(PyObject *module, PyObject *const *args, Py_ssize
 }
 
 
+/* the length of varint v */
+static Py_ssize_t pb_varint_len(uint64_t v) {
+    Py_ssize_t n = 1;
+    while (v >= 0x80) {
+        v >>= 7;
+        n++;
+    }
+    return n;
+}
+
+/* line_strip_scene(log_time_ns, frame, entity_id, points, z, thickness, r, g, b, a) ->
+ * bytes: logs/scene.py's trail_scene(...).encode() for these points ((x, y) pairs, each
+ * at height z): a foxglove.SceneUpdate of one entity (at that time, in that frame, with no
+ * lifetime) holding one line strip of that thickness and colour, its pose the frame's. */
+static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    static const char usage[] =
+        "line_strip_scene(log_time_ns, frame, entity_id, points, z, thickness, r, g, b, a): "
+        "names up to 64 bytes, points a list of (x, y)";
+    Py_ssize_t n_frame = 0, n_id = 0;
+    if (nargs != 10 || !PyList_Check(args[3])) {
+        PyErr_SetString(PyExc_TypeError, usage);
+        return NULL;
+    }
+    const char *frame = pb_frame_name(args[1], &n_frame, usage);
+    const char *entity_id = frame ? pb_frame_name(args[2], &n_id, usage) : NULL;
+    if (!entity_id) return NULL;
+    long long ns = PyLong_AsLongLong(args[0]);
+    double z = PyFloat_AsDouble(args[4]), thickness = PyFloat_AsDouble(args[5]);
+    double rgba[4];
+    for (int i = 0; i < 4; i++) rgba[i] = PyFloat_AsDouble(args[6 + i]);
+    if (pb_stamped_pose_ok("line_strip_scene", ns, 0.0) < 0) return NULL;
+
+    /* the points, each a foxglove.Point3 (field 5 of LinePrimitive): at most 29 bytes */
+    PyObject *points = args[3];
+    Py_ssize_t n = PyList_GET_SIZE(points);
+    uint8_t *point_bytes = PyMem_Malloc((size_t)(n * 29 + 1));
+    if (!point_bytes) return PyErr_NoMemory();
+    Pb b = {point_bytes};
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *xy = PyList_GET_ITEM(points, i);
+        if (!PyTuple_Check(xy) || PyTuple_GET_SIZE(xy) != 2) {
+            PyMem_Free(point_bytes);
+            PyErr_SetString(PyExc_TypeError, usage);
+            return NULL;
+        }
+        double x = PyFloat_AsDouble(PyTuple_GET_ITEM(xy, 0));
+        double y = PyFloat_AsDouble(PyTuple_GET_ITEM(xy, 1));
+        if (PyErr_Occurred()) {
+            PyMem_Free(point_bytes);
+            return NULL;
+        }
+        uint8_t *length = pb_open(&b, 5);
+        pb_double(&b, 1, x);
+        pb_double(&b, 2, y);
+        pb_double(&b, 3, z);
+        pb_close(&b, length);
+    }
+    Py_ssize_t n_points = b.p - point_bytes;
+
+    /* LinePrimitive: its pose (field 2, the frame's own) and thickness before the points,
+     * its colour (field 6) after; the type (a line strip, 0) left out as a zero */
+    uint8_t head[64], tail[64];
+    b.p = head;
+    uint8_t *length = pb_open(&b, 2); /* foxglove.Pose */
+    pb_xy(&b, 1, 0.0, 0.0);
+    pb_yaw(&b, 2, 0.0);
+    pb_close(&b, length);
+    pb_double(&b, 3, thickness);
+    Py_ssize_t n_head = b.p - head;
+    b.p = tail;
+    length = pb_open(&b, 6); /* foxglove.Color */
+    for (int i = 0; i < 4; i++) pb_double(&b, i + 1, rgba[i]);
+    pb_close(&b, length);
+    Py_ssize_t n_tail = b.p - tail;
+    uint64_t n_line = (uint64_t)(n_head + n_points + n_tail);
+
+    /* SceneEntity: timestamp, frame id, id, then the line (field 11) */
+    uint8_t entity[192];
+    b.p = entity;
+    pb_timestamp(&b, 1, ns);
+    pb_bytes(&b, 2, frame, n_frame);
+    pb_bytes(&b, 3, entity_id, n_id);
+    *b.p++ = 11 << 3 | 2;
+    pb_varint(&b, n_line);
+    Py_ssize_t n_entity_head = b.p - entity;
+    uint64_t n_entity = (uint64_t)n_entity_head + n_line;
+
+    /* SceneUpdate: the entity (field 2) */
+    Py_ssize_t total = 1 + pb_varint_len(n_entity) + (Py_ssize_t)n_entity;
+    PyObject *out = PyBytes_FromStringAndSize(NULL, total);
+    if (!out) {
+        PyMem_Free(point_bytes);
+        return NULL;
+    }
+    b.p = (uint8_t *)PyBytes_AS_STRING(out);
+    *b.p++ = 2 << 3 | 2;
+    pb_varint(&b, n_entity);
+    memcpy(b.p, entity, (size_t)n_entity_head);
+    b.p += n_entity_head;
+    memcpy(b.p, head, (size_t)n_head);
+    b.p += n_head;
+    memcpy(b.p, point_bytes, (size_t)n_points);
+    b.p += n_points;
+    memcpy(b.p, tail, (size_t)n_tail);
+    PyMem_Free(point_bytes);
+    return out;
+}
+
+
 /* ---------------------------------------------------------------- the link's range checks */
 
 /* ints_within(values, lows, highs) -> bool: every value a plain int (not a bool, nor a
@@ -1928,6 +2039,9 @@ static PyMethodDef module_methods[] = {
      "ints_within(values, lows, highs) -> bool: every value a plain int in its range"},
     {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,
      "json_object(keys, values, escape, fallback) -> bytes: one JSON object"},
+    {"line_strip_scene", (PyCFunction)(void (*)(void))line_strip_scene, METH_FASTCALL,
+     "line_strip_scene(log_time_ns, frame, entity_id, points, z, thickness, r, g, b, a) -> "
+     "bytes: a foxglove.SceneUpdate of one line strip"},
     {"pose_in_frame", (PyCFunction)(void (*)(void))pose_in_frame, METH_FASTCALL,
      "pose_in_frame(log_time_ns, frame, x, y, theta) -> bytes: a foxglove.PoseInFrame"},
     {"log_json", (PyCFunction)(void (*)(void))log_json, METH_FASTCALL,

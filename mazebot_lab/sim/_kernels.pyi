@@ -186,5 +186,17 @@ def frame_transform(
     log_time_ns: int, parent: str, child: str, x: float, y: float, theta: float
 ) -> bytes: ...
 def pose_in_frame(log_time_ns: int, frame: str, x: float, y: float, theta: float) -> bytes: ...
+def line_strip_scene(
+    log_time_ns: int,
+    frame: str,
+    entity_id: str,
+    points: list[tuple[float, float]],
+    z: float,
+    thickness: float,
+    r: float,
+    g: float,
+    b: float,
+    a: float,
+) -> bytes: ...
 def new_frozen(cls: type[_T], names: tuple[str, ...], *values: Any) -> _T: ...
 def ints_within(values: tuple[int, ...], lows: tuple[int, ...], highs: tuple[int, ...]) -> bool: ...
