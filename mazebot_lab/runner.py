@@ -200,7 +200,13 @@ def drive(
         if cfg.live:
             live = LiveServer(cfg.backend.live_port, cfg.backend.live_speed)
             log.info("live: %s (in Foxglove: Open connection, Foxglove WebSocket)", live.url)
-        recorder = Recorder(run_dir / "run.mcap", metadata, epoch_ns=epoch, sink=live)
+        recorder = Recorder(
+            run_dir / "run.mcap",
+            metadata,
+            epoch_ns=epoch,
+            sink=live,
+            compression=str(cfg.backend.log_compression),
+        )
     try:
         with install_signal_close(recorder):
             if cfg.backend.name == "serial":

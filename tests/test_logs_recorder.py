@@ -758,3 +758,29 @@ def test_compiled_messages_are_the_json_encoders_bytes(message: dict[str, Any]) 
     keys = recorder._keys(*message)
     got = recorder._json(tuple(message.values()), keys) if message else b"{}"
     assert got == recorder._JSON.encode(message).encode()
+
+
+@pytest.mark.parametrize("compression", ["lz4", "zstd", "none"])
+def test_a_log_s_chunks_are_compressed_as_asked_and_read_the_same(
+    tmp_path: Path, compression: str
+) -> None:
+    from mcap.reader import make_reader
+
+    path = tmp_path / "run.mcap"
+    with Recorder(path, META, compression=compression) as rec:
+        for i in range(200):
+            rec.write_pose(i * 50_000_000, Pose(0.1 + i * 0.012, 0.092, 0.0), (0, 0))
+    with path.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    assert {c.compression for c in summary.chunk_indexes} == {
+        "" if compression == "none" else compression
+    }
+    poses = load_log(path, [TRUTH_POSE])[TRUTH_POSE]
+    assert len(poses) == 200 and poses["x_m"].iloc[-1] == pytest.approx(0.1 + 199 * 0.012)
+
+
+def test_an_unknown_log_compression_is_refused_by_name(tmp_path: Path) -> None:
+    with pytest.raises(LogError, match="'gzip' is not one of lz4, zstd, none"):
+        Recorder(tmp_path / "run.mcap", META, compression="gzip")
+    assert not (tmp_path / "run.mcap").exists()

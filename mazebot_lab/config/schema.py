@@ -93,6 +93,14 @@ class BackendName(StrEnum):
     replay = "replay"
 
 
+class LogCompression(StrEnum):
+    """How run.mcap's chunks are compressed (every MCAP reader and Foxglove read all three)."""
+
+    lz4 = "lz4"  # fast: a uk2019f run's recording about 15 us a tick cheaper than zstd's
+    zstd = "zstd"  # about a fifth smaller than lz4's
+    none = "none"  # about three times lz4's size
+
+
 class SimavrUart(StrEnum):
     queue = "queue"  # the UART's bytes in-process (deterministic by construction)
     pty = "pty"  # on a new pseudo-terminal, opened with pyserial as the robot's port
@@ -541,6 +549,7 @@ class BackendConfig:
     uart: SimavrUart = MISSING  # backend=simavr: where the firmware's UART goes
     log: str | None = MISSING
     record: bool = MISSING
+    log_compression: LogCompression = MISSING  # run.mcap's chunks: lz4, zstd or none
     # Log time = this date + sim time (Foxglove shows a date; the same seed, the same log).
     log_epoch: str = MISSING
     live_port: int = MISSING  # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)

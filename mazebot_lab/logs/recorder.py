@@ -9,6 +9,9 @@ SIGINT and SIGTERM close the file properly (``install_signal_close``).
 The file is written by foxglove-sdk's MCAP writer (Rust, with its own context per log, so
 nothing else logs into it): a message costs about a microsecond and a half to write, a
 third of the pure-Python ``mcap`` writer's. Each channel numbers its own messages from 1.
+Chunks are compressed with lz4 unless the config says otherwise (``backend.log_compression``):
+zstd's logs are about a fifth smaller, and compressing them cost a uk2019f run about 15 us a
+control tick more, a fifth of its recording.
 """
 
 from __future__ import annotations
@@ -70,6 +73,8 @@ from mazebot_lab.sim import _kernels
 _POSE_TOPICS = (TRUTH_POSE, CAMERA_POSE)
 _PROTOBUF_TOPICS = frozenset(t.name for t in TOPICS.values() if t.message_encoding == PROTOBUF)
 TRAIL_EVERY_NS = 1_000_000_000  # the trail is drawn anew once a second of sim time
+# backend.log_compression's choices: lz4 writes fast, zstd small
+_COMPRESSION = {"lz4": MCAPCompression.Lz4, "zstd": MCAPCompression.Zstd, "none": None}
 
 
 class FoxgloveMessage(Protocol):
@@ -214,6 +219,7 @@ class Recorder:
         flush_interval_s: float = 1.0,
         epoch_ns: int = 0,
         sink: MessageSink | None = None,
+        compression: str = "lz4",
     ) -> None:
         for key, value in metadata.items():
             if not isinstance(value, str):
@@ -225,8 +231,12 @@ class Recorder:
         self.epoch_ns = epoch_ns
         self._sink = sink
         self._context = foxglove.Context()
+        if compression not in _COMPRESSION:
+            raise LogError(
+                f"log compression {compression!r} is not one of {', '.join(_COMPRESSION)}"
+            )
         options = MCAPWriteOptions(
-            chunk_size=chunk_size, compression=MCAPCompression.Zstd, compression_threads=0
+            chunk_size=chunk_size, compression=_COMPRESSION[compression], compression_threads=0
         )
         try:
             self._writer = foxglove.open_mcap(

@@ -8,6 +8,7 @@ baudrate: 9600           # the HC-05's rate: the link's bytes, simulated or real
 uart: queue              # backend=simavr: queue (in-process) or pty (/dev/pts/N, per run)
 log: null                # backend=replay: the MCAP log to replay
 record: true             # write run.mcap
+log_compression: lz4     # run.mcap's chunks: lz4 (fast), zstd (a fifth smaller) or none
 # Log time = this date + sim time (Foxglove shows a date; the same seed, the same log).
 log_epoch: "2026-01-01T00:00:00Z"
 live_port: 8765          # live=true: Foxglove's WebSocket server on 127.0.0.1 (0: any free)
