@@ -68,6 +68,20 @@ def test_the_logged_config_comes_back_as_it_was() -> None:
     assert run_config_from_yaml(to_yaml(cfg)) == cfg
 
 
+def test_a_config_logged_before_log_compression_existed_comes_back_as_zstd() -> None:
+    """Logs recorded before ``backend.log_compression`` were zstd's: their config still fits,
+    and says so."""
+    import yaml
+
+    cfg = compose_run()
+    data = yaml.safe_load(to_yaml(cfg))
+    del data["backend"]["log_compression"]
+    older = run_config_from_yaml(yaml.safe_dump(data))
+    assert older.backend.log_compression == "zstd"
+    older.backend.log_compression = cfg.backend.log_compression
+    assert older == cfg
+
+
 @pytest.mark.parametrize(
     "overrides",
     [[], ["maze=lab1", "lighting=sunlight", "sensors.reflectance.mode=on_and_off"],

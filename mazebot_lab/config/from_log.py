@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import yaml
 from omegaconf import OmegaConf
@@ -12,6 +13,18 @@ from mazebot_lab.config.build import one_line
 from mazebot_lab.config.ranges import check_ranges
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
+
+# Keys added to the config since logs were first recorded, each with the value a log made
+# before it existed was recorded under (older logs' configs lack them).
+_ADDED_SINCE = {("backend", "log_compression"): "zstd"}
+
+
+def _with_added_keys(data: dict[str, Any]) -> dict[str, Any]:
+    for (section, key), value in _ADDED_SINCE.items():
+        part = data.get(section)
+        if isinstance(part, dict) and key not in part:
+            data[section] = {**part, key: value}
+    return data
 
 
 def run_config_from_yaml(text: str, overrides: Sequence[str] = ()) -> RunConfig:
@@ -25,7 +38,7 @@ def run_config_from_yaml(text: str, overrides: Sequence[str] = ()) -> RunConfig:
         data = yaml.safe_load(text)
         if not isinstance(data, dict):
             raise ConfigError(f"config YAML holds a {type(data).__name__}, not a mapping")
-        logged = OmegaConf.create(data)
+        logged = OmegaConf.create(_with_added_keys(data))
         merged = OmegaConf.merge(OmegaConf.structured(RunConfig), logged)
         if overrides:
             merged = OmegaConf.merge(merged, OmegaConf.from_dotlist(list(overrides)))
