@@ -635,6 +635,23 @@ def test_the_per_tick_messages_are_the_json_encoders_bytes(
     ]
 
 
+def _stamped_pose_bytes(message: str, log_time_ns: int, pose: list[float]) -> tuple[Any, Any]:
+    """foxglove-sdk's encoding of a stamped pose message, and the C kernel's call for it."""
+    from mazebot_lab.logs import scene
+    from mazebot_lab.sim import _kernels
+
+    if message == "frame_transform":
+        return (
+            lambda: scene.frame_transform(log_time_ns, Pose(*pose)).encode(),
+            lambda: _kernels.frame_transform(log_time_ns, "maze", "robot", *pose),
+        )
+    return (
+        lambda: scene.pose_in_frame(log_time_ns, Pose(*pose)).encode(),
+        lambda: _kernels.pose_in_frame(log_time_ns, "maze", *pose),
+    )
+
+
+@pytest.mark.parametrize("message", ["frame_transform", "pose_in_frame"])
 @settings(max_examples=300, deadline=None)
 @given(
     log_time_ns=st.integers(0, (2**32 - 1) * 10**9 + 999_999_999),
@@ -644,43 +661,20 @@ def test_the_per_tick_messages_are_the_json_encoders_bytes(
         max_size=3,
     ),
 )
-def test_the_compiled_transform_is_foxglove_s_bytes(log_time_ns: int, pose: list[float]) -> None:
-    """``/tf``'s protobuf, written in C (``_kernels.frame_transform``), is what foxglove-sdk
-    encodes for the same transform; zeros are left out as it leaves them out."""
-    from mazebot_lab.logs import scene
-    from mazebot_lab.sim import _kernels
-
+def test_the_compiled_poses_are_foxglove_s_bytes(
+    message: str, log_time_ns: int, pose: list[float]
+) -> None:
+    """``/tf``'s protobuf and the camera's ``PoseInFrame``, written in C
+    (``_kernels.frame_transform``, ``_kernels.pose_in_frame``), are what foxglove-sdk encodes
+    for the same pose; zeros are left out as it leaves them out."""
+    sdk, compiled = _stamped_pose_bytes(message, log_time_ns, pose)
     try:
-        want = scene.frame_transform(log_time_ns, Pose(*pose)).encode()
+        want = sdk()
     except ValueError:  # an infinite angle
         with pytest.raises(ValueError, match="math domain error"):
-            _kernels.frame_transform(log_time_ns, "maze", "robot", *pose)
+            compiled()
         return
-    assert _kernels.frame_transform(log_time_ns, "maze", "robot", *pose) == want
-
-
-@settings(max_examples=300, deadline=None)
-@given(
-    log_time_ns=st.integers(0, (2**32 - 1) * 10**9 + 999_999_999),
-    pose=st.lists(
-        st.sampled_from([0.0, -0.0, 1e-300, math.pi, math.inf]) | st.floats(),
-        min_size=3,
-        max_size=3,
-    ),
-)
-def test_the_compiled_camera_pose_is_foxglove_s_bytes(log_time_ns: int, pose: list[float]) -> None:
-    """The camera's ``PoseInFrame``, written in C (``_kernels.pose_in_frame``), is what
-    foxglove-sdk encodes for the same pose."""
-    from mazebot_lab.logs import scene
-    from mazebot_lab.sim import _kernels
-
-    try:
-        want = scene.pose_in_frame(log_time_ns, Pose(*pose)).encode()
-    except ValueError:  # an infinite angle
-        with pytest.raises(ValueError, match="math domain error"):
-            _kernels.pose_in_frame(log_time_ns, "maze", *pose)
-        return
-    assert _kernels.pose_in_frame(log_time_ns, "maze", *pose) == want
+    assert compiled() == want
 
 
 @settings(max_examples=200, deadline=None)

@@ -1804,6 +1804,22 @@ static const char *pb_frame_name(PyObject *name, Py_ssize_t *n, const char *usag
     return s;
 }
 
+/* A stamped message's first arguments: nargs of them, the log time in ns, then two names
+ * (up to 64 bytes each); 0, or -1 with the error set (usage, for a wrong count or name). */
+static int pb_stamp_and_names(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want,
+                              const char *usage, long long *ns, const char **a, Py_ssize_t *na,
+                              const char **b, Py_ssize_t *nb) {
+    if (nargs != want) {
+        PyErr_SetString(PyExc_TypeError, usage);
+        return -1;
+    }
+    *a = pb_frame_name(args[1], na, usage);
+    *b = *a ? pb_frame_name(args[2], nb, usage) : NULL;
+    if (!*b) return -1;
+    *ns = PyLong_AsLongLong(args[0]);
+    return 0;
+}
+
 /* frame_transform(log_time_ns, parent, child, x, y, theta) -> bytes: logs/scene.py's
  * frame_transform(...).encode(): foxglove.FrameTransform at that time, translation (x, y,
  * 0), rotation by theta about +z. */
@@ -1812,14 +1828,10 @@ static PyObject *frame_transform(PyObject *module, PyObject *const *args, Py_ssi
     static const char usage[] =
         "frame_transform(log_time_ns, parent, child, x, y, theta): frame names up to 64 bytes";
     Py_ssize_t n_parent = 0, n_child = 0;
-    if (nargs != 6) {
-        PyErr_SetString(PyExc_TypeError, usage);
+    const char *parent, *child;
+    long long ns;
+    if (pb_stamp_and_names(args, nargs, 6, usage, &ns, &parent, &n_parent, &child, &n_child) < 0)
         return NULL;
-    }
-    const char *parent = pb_frame_name(args[1], &n_parent, usage);
-    const char *child = parent ? pb_frame_name(args[2], &n_child, usage) : NULL;
-    if (!child) return NULL;
-    long long ns = PyLong_AsLongLong(args[0]);
     double x = PyFloat_AsDouble(args[3]), y = PyFloat_AsDouble(args[4]);
     double theta = PyFloat_AsDouble(args[5]);
     if (pb_stamped_pose_ok("frame_transform", ns, theta) < 0) return NULL;
@@ -1883,14 +1895,14 @@ static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ss
         "line_strip_scene(log_time_ns, frame, entity_id, points, z, thickness, r, g, b, a): "
         "names up to 64 bytes, points a list of (x, y)";
     Py_ssize_t n_frame = 0, n_id = 0;
-    if (nargs != 10 || !PyList_Check(args[3])) {
+    const char *frame, *entity_id;
+    long long ns;
+    if (pb_stamp_and_names(args, nargs, 10, usage, &ns, &frame, &n_frame, &entity_id, &n_id) < 0)
+        return NULL;
+    if (!PyList_Check(args[3])) {
         PyErr_SetString(PyExc_TypeError, usage);
         return NULL;
     }
-    const char *frame = pb_frame_name(args[1], &n_frame, usage);
-    const char *entity_id = frame ? pb_frame_name(args[2], &n_id, usage) : NULL;
-    if (!entity_id) return NULL;
-    long long ns = PyLong_AsLongLong(args[0]);
     double z = PyFloat_AsDouble(args[4]), thickness = PyFloat_AsDouble(args[5]);
     double rgba[4];
     for (int i = 0; i < 4; i++) rgba[i] = PyFloat_AsDouble(args[6 + i]);
