@@ -1748,20 +1748,26 @@ static uint8_t *pb_open(Pb *b, int field) {
 
 static void pb_close(Pb *b, uint8_t *length) { *length = (uint8_t)(b->p - length - 1); }
 
-/* The checks foxglove-sdk's classes make of a stamped pose: the time a u32 of seconds
- * (1970 to 2106), the angle finite (math.sin's refusal); 0, or -1 with the error set. */
-static int pb_stamped_pose_ok(const char *what, long long ns, double theta) {
+/* The check foxglove-sdk's classes make of a stamp: the time a u32 of seconds (1970 to
+ * 2106); 0, or -1 with the error set (or an argument's conversion failed before). */
+static int pb_time_ok(const char *what, long long ns) {
     if (PyErr_Occurred()) return -1;
-    if (isinf(theta)) {
-        PyErr_SetString(PyExc_ValueError, "math domain error");
-        return -1;
-    }
     if (ns < 0 || ns / 1000000000 > UINT32_MAX) { /* foxglove.Timestamp's sec: a u32 */
         PyErr_Format(PyExc_OverflowError, "%s: log time %lld ns is not in 1970 to 2106", what,
                      ns);
         return -1;
     }
     return 0;
+}
+
+/* ... and of a stamped pose: the angle finite (math.sin's refusal), then the time. */
+static int pb_stamped_pose_ok(const char *what, long long ns, double theta) {
+    if (PyErr_Occurred()) return -1;
+    if (isinf(theta)) {
+        PyErr_SetString(PyExc_ValueError, "math domain error");
+        return -1;
+    }
+    return pb_time_ok(what, ns);
 }
 
 /* google.protobuf.Timestamp (logs/scene.py's timestamp) */
@@ -1906,7 +1912,7 @@ static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ss
     double z = PyFloat_AsDouble(args[4]), thickness = PyFloat_AsDouble(args[5]);
     double rgba[4];
     for (int i = 0; i < 4; i++) rgba[i] = PyFloat_AsDouble(args[6 + i]);
-    if (pb_stamped_pose_ok("line_strip_scene", ns, 0.0) < 0) return NULL;
+    if (pb_time_ok("line_strip_scene", ns) < 0) return NULL;
 
     /* the points, each a foxglove.Point3 (field 5 of LinePrimitive): at most 29 bytes */
     PyObject *points = args[3];
