@@ -142,7 +142,9 @@ def robot_scene(body_size_m: tuple[float, float, float], log_time_ns: int) -> Sc
 
 
 def trail_scene(points: list[Point3], log_time_ns: int) -> SceneUpdate:
-    """The whole trail so far as one line strip; each message replaces the last."""
+    """The whole trail so far as one line strip; each message replaces the last. (The
+    recorder writes its bytes in C, ``_kernels.line_strip_scene``; this is the reference
+    tests/test_logs_recorder.py holds that to.)"""
     line = LinePrimitive(
         type=LinePrimitiveLineType.LineStrip,
         pose=_pose(0.0, 0.0, 0.0),
@@ -155,7 +157,8 @@ def trail_scene(points: list[Point3], log_time_ns: int) -> SceneUpdate:
 
 
 def frame_transform(log_time_ns: int, pose: Pose) -> FrameTransform:
-    """Where the robot frame is in the maze frame."""
+    """Where the robot frame is in the maze frame. (The recorder writes its bytes in C,
+    ``_kernels.frame_transform``; this is the reference the tests hold that to.)"""
     return FrameTransform(
         timestamp=timestamp(log_time_ns),
         parent_frame_id=MAZE_FRAME,
@@ -166,7 +169,8 @@ def frame_transform(log_time_ns: int, pose: Pose) -> FrameTransform:
 
 
 def pose_in_frame(log_time_ns: int, pose: Pose) -> PoseInFrame:
-    """A pose in the maze frame (an arrow in Foxglove's 3D panel)."""
+    """A pose in the maze frame (an arrow in Foxglove's 3D panel). (The recorder writes its
+    bytes in C, ``_kernels.pose_in_frame``; this is the reference the tests hold that to.)"""
     return PoseInFrame(
         timestamp=timestamp(log_time_ns),
         frame_id=MAZE_FRAME,

@@ -47,7 +47,8 @@ class Trail:
     @property
     def points(self) -> list[Point3]:
         """The kept points from the start, ending where the robot is now, as Foxglove's
-        points at the trail's height (``scene.trail_scene`` takes them)."""
+        points at the trail's height, as ``scene.trail_scene`` takes them (the reference
+        the recorder's compiled trail is tested against)."""
         return [Point3(x=x_m, y=y_m, z=TRAIL_Z_M) for x_m, y_m in self.points_m]
 
     @property
