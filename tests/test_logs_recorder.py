@@ -20,6 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from mcap.records import Channel, Schema
 from mcap_protobuf.decoder import DecoderFactory
+from test_link_codec import messages as link_messages
 
 from mazebot_lab import __version__
 from mazebot_lab.errors import RunInterrupted
@@ -778,3 +779,60 @@ def test_an_unknown_log_compression_is_refused_by_name(tmp_path: Path) -> None:
     with pytest.raises(LogError, match="'gzip' is not one of lz4, zstd, none"):
         Recorder(tmp_path / "run.mcap", META, compression="gzip")
     assert not (tmp_path / "run.mcap").exists()
+
+
+@pytest.mark.parametrize(
+    "value",
+    [
+        0, -1, 9, 10, -10, 2**63 - 1, -(2**63), 2**63, -(2**63) - 1, 10**30,
+        "", " ", "~", "plain text", '"', "\\", "\x7f", "\x1f", "\n", "é", "a\u2028b",
+        0.0, -0.0, 0.1, 1e16, 1e-5, 123456789.125, 5e-324,
+    ],
+)  # fmt: skip
+def test_compiled_numbers_and_strings_at_their_edges_are_the_json_encoders(value: Any) -> None:
+    """The compiled writer's own integer digits, its plain-ASCII strings and the float text
+    it keeps from one value to the next give the encoder's bytes, either side of each edge
+    (the largest and smallest 64-bit integers, the printable ASCII range, -0.0 after 0.0)."""
+    from mazebot_lab.logs import recorder
+
+    keys = recorder._keys("a", "b", "c")
+    for values in ((value, value, 1.5), (1.5, value, value), (0.0, -0.0, value)):
+        want = recorder._JSON.encode(dict(zip("abc", values, strict=True))).encode()
+        assert recorder._json(values, keys) == want
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(["host_to_robot", "robot_to_host"]),
+            link_messages,
+            st.none() | st.integers(0, 255),
+        ),
+        min_size=1,
+        max_size=6,
+    )
+)
+def test_a_link_message_is_logged_as_its_payload_would_be(
+    sent: list[tuple[str, Any, int | None]],
+) -> None:
+    """``write_link_message`` writes the bytes ``write_link`` writes for the message's
+    ``to_payload`` (with ``seq`` as ``{**payload, "seq": seq}`` sets it), message for message."""
+    from mazebot_lab.link.messages import to_payload
+
+    with tempfile.TemporaryDirectory() as tmp:
+        logs = {}
+        for how in ("payload", "message"):
+            path = Path(tmp) / f"{how}.mcap"
+            with Recorder(path, META) as rec:
+                for i, (direction, message, seq) in enumerate(sent):
+                    t_ns = 50_000_000 * i
+                    if how == "message":
+                        rec.write_link_message(t_ns, direction, message, seq)
+                        continue
+                    payload = to_payload(message)
+                    if seq is not None:
+                        payload = {**payload, "seq": seq}
+                    rec.write_link(t_ns, direction, message.kind, payload)
+            logs[how] = _messages(path)[LINK]
+    assert logs["message"] == logs["payload"] and len(logs["message"]) == len(sent)

@@ -30,7 +30,6 @@ from mazebot_lab.link.messages import (
     PlanRequest,
     RobotEvent,
     Stopped,
-    to_payload,
 )
 from mazebot_lab.link.robot_link import FIRMWARE_VERSION, RobotLink
 from mazebot_lab.link.settings import describe, host_timing, robot_link_params, tx_budget
@@ -178,7 +177,7 @@ def drive_sim(
         inbox = robot_link.take()
         if recorder is not None:
             for received in inbox:
-                recorder.write_link(t_ns, "host_to_robot", received.kind, to_payload(received))
+                recorder.write_link_message(t_ns, "host_to_robot", received)
         out = controller.step(frame, inbox)
         held = robot_link.hold(now_ms)  # a host stop or the watchdog stands the motors
         up = robot_link.transmit(out, ControlFrame.of(frame), now_ms, to_host.backlog(t_s))
@@ -209,12 +208,11 @@ def drive_sim(
             if isinstance(sent_message, PlanRequest):
                 result.plan_requests.append(truth)
             if recorder is not None:
-                payload = to_payload(sent_message)
-                recorder.write_link(t_ns, "robot_to_host", sent_message.kind, payload)
+                recorder.write_link_message(t_ns, "robot_to_host", sent_message)
 
         for message in host.feed(to_host.deliver(t_s), t_s):
             if message.kind in LINK_KINDS and recorder is not None:
-                recorder.write_link(t_ns, "robot_to_host", message.kind, to_payload(message))
+                recorder.write_link_message(t_ns, "robot_to_host", message)
             if isinstance(message, HelloReply):
                 mismatch = _handshake_mismatch(message, robot_params.tables_hash)
                 if mismatch and recorder is not None:
@@ -261,8 +259,7 @@ def drive_sim(
         if recorder is not None:
             for sent in host.drain_sent():
                 if sent.message.kind in LINK_KINDS:
-                    payload = {**to_payload(sent.message), "seq": sent.seq}
-                    recorder.write_link(t_ns, "host_to_robot", sent.message.kind, payload)
+                    recorder.write_link_message(t_ns, "host_to_robot", sent.message, sent.seq)
         else:
             host.drain_sent()
 

@@ -16,15 +16,17 @@ control tick more, a fifth of its recording.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import signal
 import subprocess
 import threading
 import time
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime, timedelta
+from operator import attrgetter
 from pathlib import Path
 from types import FrameType, TracebackType
 from typing import Any, Protocol
@@ -161,6 +163,8 @@ _CONTROL_STATE_KEYS = _keys(
 )  # fmt: skip
 _POSE_KEYS = _keys("t_s", "x_m", "y_m", "theta_rad", "cell")
 _LINK_KEYS = _keys("t_s", "direction", "kind", "payload")
+_LINK_HEAD_KEYS = _LINK_KEYS[:3]  # a message without a payload, or before it
+_LINK_PAYLOAD = b',"payload":'
 # write_tick's topics, in order, and their messages' keys (None: /tf, encoded already)
 _TICK_TOPICS = (REFLECTANCE, MAGNETOMETER, ENCODERS, CONTROL_STATE, TRUTH_POSE, TF)
 _TICK_KEYS = (
@@ -193,6 +197,26 @@ def _control_values(
         t_s, operation, action_index, action_code, decision, c.duty_left, c.duty_right,
         c.dir_left, c.dir_right, c.stop_left_at, c.stop_right_at, c.stop_sum_at,
     )  # fmt: skip
+
+
+@functools.cache
+def _fields_of(
+    cls: type, with_seq: bool
+) -> tuple[Callable[[Any], tuple[Any, ...]], tuple[str, ...], int | None]:
+    """A link message class's field values as a tuple (``attrgetter``, in C), the keys of
+    its payload (with ``"seq"`` last if ``with_seq`` and no field has that name) and the
+    index of its own ``seq`` field, if any."""
+    names = tuple(f.name for f in dataclasses.fields(cls))
+    get: Callable[[Any], Any]
+    if len(names) > 1:
+        get = attrgetter(*names)
+    elif names:
+        one = attrgetter(names[0])
+        get = lambda message: (one(message),)  # noqa: E731
+    else:
+        get = lambda message: ()  # noqa: E731
+    at = names.index("seq") if "seq" in names else None
+    return get, _keys(*names, "seq") if with_seq and at is None else _keys(*names), at
 
 
 def _json(values: tuple[Any, ...], keys: tuple[str, ...]) -> bytes:
@@ -531,9 +555,30 @@ class Recorder:
     ) -> None:
         """A message that crossed the link: ``host_to_robot`` or ``robot_to_host``."""
         if payload is None:
-            self._write_json(LINK, t_ns, (t_ns / 1e9, direction, kind), _LINK_KEYS[:3])
+            self._write_json(LINK, t_ns, (t_ns / 1e9, direction, kind), _LINK_HEAD_KEYS)
         else:
             self._write_json(LINK, t_ns, (t_ns / 1e9, direction, kind, payload), _LINK_KEYS)
+
+    def write_link_message(
+        self, t_ns: int, direction: str, message: Any, seq: int | None = None
+    ) -> None:
+        """``write_link`` of a link message (a dataclass with a ``kind``): its fields the
+        payload, as ``link.messages.to_payload`` gives them, and ``seq`` after them when
+        given; the payload encoded from the message itself."""
+        cls: type = type(message)
+        get, keys, at = _fields_of(cls, seq is not None)
+        values = get(message)
+        if seq is not None:  # as {**fields, "seq": seq}: a field of that name takes it
+            values = (*values, seq) if at is None else (*values[:at], seq, *values[at + 1 :])
+        t = t_ns / 1e9
+        try:
+            head = _kernels.json_object(
+                _LINK_HEAD_KEYS, (t, direction, message.kind), _ENCODE_STR, _JSON.encode
+            )
+            payload = _json(values, keys) if keys else b"{}"  # Resume, Stop: no fields
+        except TypeError as e:
+            raise TypeError(f"message on {LINK!r} cannot be JSON-encoded: {e}") from None
+        self._write_bytes(LINK, t_ns, head[:-1] + _LINK_PAYLOAD + payload + b"}")
 
     def write_event(self, t_ns: int, event_type: str, detail: str = "") -> None:
         """An event on ``/events`` and, for Foxglove's Log panel, on ``/events/log``."""

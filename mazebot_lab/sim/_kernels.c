@@ -1576,6 +1576,26 @@ static int text_add_str(Text *t, PyObject *str) { /* a str; NULL (an error) pass
     return r;
 }
 
+/* a str as escape (json.encoder.encode_basestring_ascii) writes it: one of printable
+ * ASCII but for '"' and '\\' between quotes as it is (every key and most values), any
+ * other through escape itself */
+static int json_str(Text *t, PyObject *s, PyObject *escape) {
+#if PY_VERSION_HEX < 0x030C0000 /* a str is always ready from 3.12 on */
+    if (PyUnicode_READY(s) != 0) return -1;
+#endif
+    if (PyUnicode_IS_ASCII(s)) {
+        Py_ssize_t n = PyUnicode_GET_LENGTH(s), i = 0;
+        const Py_UCS1 *c = PyUnicode_1BYTE_DATA(s);
+        while (i < n && c[i] >= 0x20 && c[i] <= 0x7e && c[i] != '"' && c[i] != '\\') i++;
+        if (i == n) {
+            int r = text_add(t, "\"", 1);
+            if (r == 0) r = text_add(t, (const char *)c, n);
+            return r == 0 ? text_add(t, "\"", 1) : -1;
+        }
+    }
+    return text_add_str(t, PyObject_CallOneArg(escape, s));
+}
+
 /* one value as json.JSONEncoder(separators=(",", ":")) writes it; what it does not know
  * (dicts, numpy scalars, ...) goes to fallback, the encoder's own encode */
 static int json_value(Text *t, PyObject *v, PyObject *escape, PyObject *fallback, int depth) {
@@ -1586,23 +1606,46 @@ static int json_value(Text *t, PyObject *v, PyObject *escape, PyObject *fallback
         double d = PyFloat_AS_DOUBLE(v);
         if (d != d) return text_add(t, "NaN", 3);
         if (isinf(d)) return d > 0 ? text_add(t, "Infinity", 8) : text_add(t, "-Infinity", 9);
-        /* float.__repr__'s own conversion, without its str */
-        char *r = PyOS_double_to_string(d, 'r', 0, Py_DTSF_ADD_DOT_0, NULL);
-        if (!r) return -1;
-        int ok = text_add(t, r, (Py_ssize_t)strlen(r));
-        PyMem_Free(r);
-        return ok;
+        /* float.__repr__'s own conversion, without its str; the last one's text kept, as
+         * a tick's messages all begin with its time (the text depends on the bits alone) */
+        static uint64_t last_bits = 0x7ff8dead00000000ULL; /* a NaN: never looked up */
+        static char last_text[32];
+        static Py_ssize_t last_len = 0;
+        uint64_t bits;
+        memcpy(&bits, &d, sizeof bits);
+        if (bits != last_bits) {
+            char *r = PyOS_double_to_string(d, 'r', 0, Py_DTSF_ADD_DOT_0, NULL);
+            if (!r) return -1;
+            size_t n = strlen(r);
+            if (n >= sizeof last_text) {
+                int ok = text_add(t, r, (Py_ssize_t)n);
+                PyMem_Free(r);
+                return ok;
+            }
+            memcpy(last_text, r, n);
+            PyMem_Free(r);
+            last_bits = bits;
+            last_len = (Py_ssize_t)n;
+        }
+        return text_add(t, last_text, last_len);
     }
     if (PyLong_CheckExact(v)) {
         int overflow = 0;
         long long x = PyLong_AsLongLongAndOverflow(v, &overflow);
-        if (!overflow) {
-            char digits[24];
-            return text_add(t, digits, snprintf(digits, sizeof digits, "%lld", x));
+        if (!overflow) { /* the digits from the last, as int.__repr__ writes them */
+            char digits[24], *end = digits + sizeof digits, *p = end;
+            unsigned long long u = x < 0 ? 0ULL - (unsigned long long)x : (unsigned long long)x;
+            do {
+                *--p = (char)('0' + u % 10);
+                u /= 10;
+            } while (u);
+            if (x < 0) *--p = '-';
+            return text_add(t, p, end - p);
         }
+        if (PyErr_Occurred()) return -1;
     }
     if (PyLong_Check(v)) return text_add_str(t, PyLong_Type.tp_repr(v));
-    if (PyUnicode_Check(v)) return text_add_str(t, PyObject_CallOneArg(escape, v));
+    if (PyUnicode_Check(v)) return json_str(t, v, escape);
     if (PyDict_CheckExact(v) && depth < 8) {
         /* the encoder's {"key":value,...} in the dict's order, when every key is a str
          * (it writes other keys its own way: the fallback does) */
@@ -1614,7 +1657,7 @@ static int json_value(Text *t, PyObject *v, PyObject *escape, PyObject *fallback
         pos = 0;
         for (Py_ssize_t i = 0; r == 0 && PyDict_Next(v, &pos, &key, &item); i++) {
             if (i) r = text_add(t, ",", 1);
-            if (r == 0) r = text_add_str(t, PyObject_CallOneArg(escape, key));
+            if (r == 0) r = json_str(t, key, escape);
             if (r == 0) r = text_add(t, ":", 1);
             if (r == 0) r = json_value(t, item, escape, fallback, depth + 1);
         }
