@@ -1,4 +1,5 @@
-"""Registers the schemas with Hydra's ConfigStore: each group's in ``schema/<group>``."""
+"""Registers the schemas with Hydra's ConfigStore (each group's in ``schema/<group>``), the
+project's plugins, and the config files' loader (``yaml_load``: libyaml)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from hydra._internal.core_plugins.basic_sweeper import BasicSweeperConf
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
+from mazebot_lab.config import yaml_load
 from mazebot_lab.config.schema import GROUPS, RunConfig
 
 
@@ -29,6 +31,7 @@ class RecordingSweeperConf(BasicSweeperConf):
 
 
 def register() -> None:
+    yaml_load.install()  # every composition after this reads its files through libyaml
     if not OmegaConf.has_resolver("path_safe"):
         OmegaConf.register_new_resolver("path_safe", path_safe)
     cs = ConfigStore.instance()
