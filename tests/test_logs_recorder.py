@@ -836,3 +836,47 @@ def test_a_link_message_is_logged_as_its_payload_would_be(
                     rec.write_link(t_ns, direction, message.kind, payload)
             logs[how] = _messages(path)[LINK]
     assert logs["message"] == logs["payload"] and len(logs["message"]) == len(sent)
+
+
+class _Kept:
+    """A sink that keeps what it is given."""
+
+    def __init__(self) -> None:
+        self.messages: list[tuple[str, int, bytes]] = []
+
+    def publish(self, topic: str, log_time_ns: int, data: bytes) -> None:
+        self.messages.append((topic, log_time_ns, data))
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    poses=st.lists(
+        st.tuples(
+            st.lists(st.floats(-1e3, 1e3), min_size=3, max_size=3),
+            st.sampled_from([TRUTH_POSE, CAMERA_POSE]),
+            st.booleans(),
+        ),
+        min_size=1,
+        max_size=5,
+    )
+)
+def test_a_pose_in_one_call_is_the_messages_written_one_by_one(
+    poses: list[tuple[list[float], str, bool]],
+) -> None:
+    """``write_pose`` without a sink hands its messages (the pose, the camera's PoseInFrame,
+    /tf) to their channels in one call; with a sink it writes them one at a time, as the
+    sink gets them: the same log, and the sink gets each message as logged."""
+    with tempfile.TemporaryDirectory() as tmp:
+        logs, sink = [], _Kept()
+        for with_sink in (False, True):
+            path = Path(tmp) / f"{with_sink}.mcap"
+            with Recorder(path, META, epoch_ns=10**18, sink=sink if with_sink else None) as rec:
+                for i, (xyt, topic, transform) in enumerate(poses):
+                    rec.write_pose(i * 50_000_000, Pose(*xyt), (i, 2 * i), topic, transform)
+                count = rec.message_count
+            logs.append(_messages(path))
+        assert logs[0] == logs[1]
+        assert count == sum(len(v) for k, v in logs[1].items() if k != SCENE_TRAIL)
+        assert sorted((t, d) for t, _, d in sink.messages) == sorted(
+            (k, d) for k, v in logs[1].items() for d in v
+        )

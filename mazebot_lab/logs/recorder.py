@@ -291,6 +291,7 @@ class Recorder:
         self._trail_due_ns = 0
         self._trail_pending_ns: int | None = None  # a pose not yet drawn in the trail
         self._tick_logs: tuple[Any, ...] | None = None  # write_tick's channels
+        self._pose_logs: dict[tuple[str, bool], tuple[Any, ...]] = {}  # write_pose's
 
     # ------------------------------------------------------------------ lifetime
 
@@ -447,6 +448,13 @@ class Recorder:
         if topic not in _POSE_TOPICS:
             raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
         x_m, y_m, theta_rad = pose
+        if self._sink is None and not self._closed and t_ns >= 0:  # in one call, as a tick's
+            self._log_pose(t_ns, x_m, y_m, theta_rad, cell, topic, transform)
+            if topic == TRUTH_POSE:
+                self._draw_trail(t_ns, pose)
+            if self._pending_signal is not None:
+                self._close_for_signal(self._pending_signal)
+            return
         payload = _json((t_ns / 1e9, x_m, y_m, theta_rad, cell), _POSE_KEYS)
         self._write_bytes(topic, t_ns, payload)
         stamp_ns = self.epoch_ns + t_ns
@@ -459,6 +467,56 @@ class Recorder:
             self._write_bytes(TF, t_ns, tf)
         if topic == TRUTH_POSE:
             self._draw_trail(t_ns, pose)
+
+    def _log_pose(
+        self,
+        t_ns: int,
+        x_m: float,
+        y_m: float,
+        theta_rad: float,
+        cell: Cell,
+        topic: str,
+        transform: bool,
+    ) -> None:
+        """write_pose's messages (the pose; the camera's PoseInFrame; /tf) handed to their
+        channels in one ``_kernels.log_json`` call."""
+        logs = self._pose_logs.get((topic, transform))
+        if logs is None:
+            in_frame = (CAMERA_POSE_IN_FRAME,) if topic == CAMERA_POSE else ()
+            topics = (topic, *in_frame, *((TF,) if transform else ()))
+            logs = self._pose_logs[topic, transform] = tuple(self._log(t) for t in topics)
+        t = t_ns / 1e9
+        stamp_ns = self.epoch_ns + t_ns
+        values: tuple[Any, ...] = ((t, x_m, y_m, theta_rad, cell),)
+        if topic == CAMERA_POSE:
+            values += (_kernels.pose_in_frame(stamp_ns, MAZE_FRAME, x_m, y_m, theta_rad),)
+        if transform:
+            tf = _kernels.frame_transform(stamp_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad)
+            values += (tf,)
+        keys = (_POSE_KEYS, None, None)[: len(logs)]
+        self._log_messages(logs, keys, values, t_ns, f"a pose on {topic!r} at {t} s")
+
+    def _log_messages(
+        self,
+        logs: tuple[Any, ...],
+        keys: tuple[tuple[str, ...] | None, ...],
+        values: tuple[Any, ...],
+        t_ns: int,
+        what: str,
+    ) -> None:
+        """Messages of one time, each JSON-encoded with its keys (or bytes already, where
+        its keys are None), handed to their channels (``logs``) in one C call
+        (``_kernels.log_json``); then the flush when due. Only for a recorder open, without
+        a sink, and a time not negative (``_write_bytes``'s checks)."""
+        self._busy = True
+        try:
+            _kernels.log_json(logs, keys, values, self.epoch_ns + t_ns, _ENCODE_STR, _JSON.encode)
+            self.message_count += len(logs)
+            self._flush_when_due()
+        except TypeError as e:
+            raise TypeError(f"{what} cannot be JSON-encoded: {e}") from None
+        finally:
+            self._busy = False
 
     def write_tick(
         self,
@@ -498,15 +556,7 @@ class Recorder:
             transform,
         )
         keys = _TICK_KEYS if frame.td_off_us is None else _TICK_OFF_KEYS
-        self._busy = True
-        try:
-            _kernels.log_json(logs, keys, values, log_time_ns, _ENCODE_STR, _JSON.encode)
-            self.message_count += len(logs)
-            self._flush_when_due()
-        except TypeError as e:
-            raise TypeError(f"a message of the tick at {t} s cannot be JSON-encoded: {e}") from None
-        finally:
-            self._busy = False
+        self._log_messages(logs, keys, values, t_ns, f"a message of the tick at {t} s")
         self._draw_trail(t_ns, pose)
         if self._pending_signal is not None:
             self._close_for_signal(self._pending_signal)
