@@ -494,7 +494,7 @@ class Recorder:
             tf = _kernels.frame_transform(stamp_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad)
             values += (tf,)
         keys = (_POSE_KEYS, None, None)[: len(logs)]
-        self._log_messages(logs, keys, values, t_ns, f"a pose on {topic!r} at {t} s")
+        self._log_messages(logs, keys, values, t_ns, "a pose")
 
     def _log_messages(
         self,
@@ -514,7 +514,7 @@ class Recorder:
             self.message_count += len(logs)
             self._flush_when_due()
         except TypeError as e:
-            raise TypeError(f"{what} cannot be JSON-encoded: {e}") from None
+            raise TypeError(f"{what} at {t_ns / 1e9} s cannot be JSON-encoded: {e}") from None
         finally:
             self._busy = False
 
@@ -556,7 +556,7 @@ class Recorder:
             transform,
         )
         keys = _TICK_KEYS if frame.td_off_us is None else _TICK_OFF_KEYS
-        self._log_messages(logs, keys, values, t_ns, f"a message of the tick at {t} s")
+        self._log_messages(logs, keys, values, t_ns, "a message of the tick")
         self._draw_trail(t_ns, pose)
         if self._pending_signal is not None:
             self._close_for_signal(self._pending_signal)
