@@ -702,7 +702,8 @@ def test_the_compiled_trail_is_foxglove_s_bytes(
     from mazebot_lab.logs import scene
     from mazebot_lab.sim import _kernels
 
-    want = scene.trail_scene([Point3(x=x, y=y, z=z) for x, y in points], log_time_ns).encode()
+    line = [Point3(x=x, y=y, z=0.0) for x, y in points]
+    want = scene.trail_scene(line, log_time_ns, z).encode()
     got = _kernels.line_strip_scene(
         log_time_ns, "maze", scene.TRAIL_ENTITY, points, z, scene.TRAIL_THICKNESS_M,
         *scene.TRAIL_RGBA,

@@ -569,7 +569,7 @@ class Recorder:
 
     def _write_trail(self, t_ns: int) -> None:
         points = self._trail.points_m
-        if len(points) >= 2:  # scene.trail_scene(...).encode()'s bytes, in C
+        if len(points) >= 2:  # scene.trail_scene(points, t, TRAIL_Z_M)'s bytes, in C
             update = _kernels.line_strip_scene(
                 self.epoch_ns + t_ns, MAZE_FRAME, scene.TRAIL_ENTITY, points, TRAIL_Z_M,
                 scene.TRAIL_THICKNESS_M, *scene.TRAIL_RGBA,

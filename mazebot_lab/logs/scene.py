@@ -141,13 +141,14 @@ def robot_scene(body_size_m: tuple[float, float, float], log_time_ns: int) -> Sc
     )
 
 
-def trail_scene(points: list[Point3], log_time_ns: int) -> SceneUpdate:
-    """The whole trail so far as one line strip; each message replaces the last. (The
-    recorder writes its bytes in C, ``_kernels.line_strip_scene``; this is the reference
-    tests/test_logs_recorder.py holds that to.)"""
+def trail_scene(points: list[Point3], log_time_ns: int, height_m: float = 0.0) -> SceneUpdate:
+    """The whole trail so far as one line strip; each message replaces the last. The line's
+    pose lifts it ``height_m`` above the maze frame (the points' z, 0 for the trail, left out
+    of their bytes). (The recorder writes its bytes in C, ``_kernels.line_strip_scene``; this
+    is the reference tests/test_logs_recorder.py holds that to.)"""
     line = LinePrimitive(
         type=LinePrimitiveLineType.LineStrip,
-        pose=_pose(0.0, 0.0, 0.0),
+        pose=_pose(0.0, 0.0, height_m),
         thickness=TRAIL_THICKNESS_M,
         scale_invariant=False,
         points=points,

@@ -16,7 +16,7 @@ from foxglove.messages import Point3
 
 TRAIL_SPACING_M = 0.01  # finer than the 4 mm line is wide is invisible at a maze's scale
 TRAIL_MAX_POINTS = 1000  # about 20 KiB a message in protobuf
-TRAIL_Z_M = 0.001  # just above the floor
+TRAIL_Z_M = 0.001  # just above the floor: the height of the line's pose, its points at 0
 
 
 class Trail:
@@ -47,9 +47,9 @@ class Trail:
     @property
     def points(self) -> list[Point3]:
         """The kept points from the start, ending where the robot is now, as Foxglove's
-        points at the trail's height, as ``scene.trail_scene`` takes them (the reference
-        the recorder's compiled trail is tested against)."""
-        return [Point3(x=x_m, y=y_m, z=TRAIL_Z_M) for x_m, y_m in self.points_m]
+        points in the trail line's frame (z 0: ``scene.trail_scene(points, t, TRAIL_Z_M)``
+        lifts the line), the reference the recorder's compiled trail is tested against."""
+        return [Point3(x=x_m, y=y_m, z=0.0) for x_m, y_m in self.points_m]
 
     @property
     def points_m(self) -> list[tuple[float, float]]:

@@ -1827,13 +1827,17 @@ static void pb_timestamp(Pb *b, int field, long long ns) {
     pb_close(b, length);
 }
 
-/* foxglove.Vector3 (x, y, 0) */
-static void pb_xy(Pb *b, int field, double x, double y) {
+/* foxglove.Vector3 (x, y, z) */
+static void pb_xyz(Pb *b, int field, double x, double y, double z) {
     uint8_t *length = pb_open(b, field);
     pb_double(b, 1, x);
     pb_double(b, 2, y);
+    pb_double(b, 3, z);
     pb_close(b, length);
 }
+
+/* foxglove.Vector3 (x, y, 0) */
+static void pb_xy(Pb *b, int field, double x, double y) { pb_xyz(b, field, x, y, 0.0); }
 
 /* foxglove.Quaternion of a rotation by theta about +z (logs/scene.py's yaw_quaternion) */
 static void pb_yaw(Pb *b, int field, double theta) {
@@ -1957,10 +1961,11 @@ static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ss
     for (int i = 0; i < 4; i++) rgba[i] = PyFloat_AsDouble(args[6 + i]);
     if (pb_time_ok("line_strip_scene", ns) < 0) return NULL;
 
-    /* the points, each a foxglove.Point3 (field 5 of LinePrimitive): at most 29 bytes */
+    /* the points, each a foxglove.Point3 (field 5 of LinePrimitive) at z 0 in the line's
+     * own frame (its pose lifts it to z): at most 20 bytes */
     PyObject *points = args[3];
     Py_ssize_t n = PyList_GET_SIZE(points);
-    uint8_t *point_bytes = PyMem_Malloc((size_t)(n * 29 + 1));
+    uint8_t *point_bytes = PyMem_Malloc((size_t)(n * 20 + 1));
     if (!point_bytes) return PyErr_NoMemory();
     Pb b = {point_bytes};
     for (Py_ssize_t i = 0; i < n; i++) {
@@ -1979,17 +1984,17 @@ static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ss
         uint8_t *length = pb_open(&b, 5);
         pb_double(&b, 1, x);
         pb_double(&b, 2, y);
-        pb_double(&b, 3, z);
         pb_close(&b, length);
     }
     Py_ssize_t n_points = b.p - point_bytes;
 
-    /* LinePrimitive: its pose (field 2, the frame's own) and thickness before the points,
+    /* LinePrimitive: its pose (field 2, the frame's own raised to z) and thickness before the
+     * points,
      * its colour (field 6) after; the type (a line strip, 0) left out as a zero */
     uint8_t head[64], tail[64];
     b.p = head;
     uint8_t *length = pb_open(&b, 2); /* foxglove.Pose */
-    pb_xy(&b, 1, 0.0, 0.0);
+    pb_xyz(&b, 1, 0.0, 0.0, z);
     pb_yaw(&b, 2, 0.0);
     pb_close(&b, length);
     pb_double(&b, 3, thickness);
