@@ -818,7 +818,8 @@ def test_a_link_message_is_logged_as_its_payload_would_be(
     sent: list[tuple[str, Any, int | None]],
 ) -> None:
     """``write_link_message`` writes the bytes ``write_link`` writes for the message's
-    ``to_payload`` (with ``seq`` as ``{**payload, "seq": seq}`` sets it), message for message."""
+    ``to_payload`` (and the frame's ``frame_seq`` after its fields), message for message: an
+    ``Ack``'s own ``seq`` stays beside the frame's."""
     from mazebot_lab.link.messages import to_payload
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -833,7 +834,8 @@ def test_a_link_message_is_logged_as_its_payload_would_be(
                         continue
                     payload = to_payload(message)
                     if seq is not None:
-                        payload = {**payload, "seq": seq}
+                        assert "frame_seq" not in payload
+                        payload = {**payload, "frame_seq": seq}
                     rec.write_link(t_ns, direction, message.kind, payload)
             logs[how] = _messages(path)[LINK]
     assert logs["message"] == logs["payload"] and len(logs["message"]) == len(sent)

@@ -263,10 +263,10 @@ class SerialSession:
         for sent in self.link.drain_sent():
             if self.recorder is not None:
                 # every frame written, resends too (they crossed the link again); the
-                # payload is the message's fields, as on a simulated run's /link
-                payload = _payload(sent.message)
-                self.recorder.write_link(
-                    self._t_ns(rel_s), HOST_TO_ROBOT, sent.message.kind, payload
+                # payload is the message's fields and the frame's sequence number, as on a
+                # simulated run's /link
+                self.recorder.write_link_message(
+                    self._t_ns(rel_s), HOST_TO_ROBOT, sent.message, sent.seq
                 )
         try:
             self.port.write(data)

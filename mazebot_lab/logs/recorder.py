@@ -201,11 +201,10 @@ def _control_values(
 
 @functools.cache
 def _fields_of(
-    cls: type, with_seq: bool
-) -> tuple[Callable[[Any], tuple[Any, ...]], tuple[str, ...], int | None]:
-    """A link message class's field values as a tuple (``attrgetter``, in C), the keys of
-    its payload (with ``"seq"`` last if ``with_seq`` and no field has that name) and the
-    index of its own ``seq`` field, if any."""
+    cls: type, with_frame_seq: bool
+) -> tuple[Callable[[Any], tuple[Any, ...]], tuple[str, ...]]:
+    """A link message class's field values as a tuple (``attrgetter``, in C) and the keys
+    of its payload, with ``"frame_seq"`` after them if ``with_frame_seq``."""
     names = tuple(f.name for f in dataclasses.fields(cls))
     get: Callable[[Any], Any]
     if len(names) > 1:
@@ -215,8 +214,7 @@ def _fields_of(
         get = lambda message: (one(message),)  # noqa: E731
     else:
         get = lambda message: ()  # noqa: E731
-    at = names.index("seq") if "seq" in names else None
-    return get, _keys(*names, "seq") if with_seq and at is None else _keys(*names), at
+    return get, _keys(*names, "frame_seq") if with_frame_seq else _keys(*names)
 
 
 def _json(values: tuple[Any, ...], keys: tuple[str, ...]) -> bytes:
@@ -610,16 +608,15 @@ class Recorder:
             self._write_json(LINK, t_ns, (t_ns / 1e9, direction, kind, payload), _LINK_KEYS)
 
     def write_link_message(
-        self, t_ns: int, direction: str, message: Any, seq: int | None = None
+        self, t_ns: int, direction: str, message: Any, frame_seq: int | None = None
     ) -> None:
         """``write_link`` of a link message (a dataclass with a ``kind``): its fields the
-        payload, as ``link.messages.to_payload`` gives them, and ``seq`` after them when
-        given; the payload encoded from the message itself."""
+        payload, as ``link.messages.to_payload`` gives them, then ``frame_seq`` when given
+        (the sequence number of the link frame that carried it; 0: a frame that wants no
+        ack); the payload encoded from the message itself."""
         cls: type = type(message)
-        get, keys, at = _fields_of(cls, seq is not None)
-        values = get(message)
-        if seq is not None:  # as {**fields, "seq": seq}: a field of that name takes it
-            values = (*values, seq) if at is None else (*values[:at], seq, *values[at + 1 :])
+        get, keys = _fields_of(cls, frame_seq is not None)
+        values = get(message) if frame_seq is None else (*get(message), frame_seq)
         t = t_ns / 1e9
         try:
             head = _kernels.json_object(
