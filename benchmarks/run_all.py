@@ -27,7 +27,7 @@ RESULTS = ROOT / "benchmarks" / "results"
 BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "physics": (["--seconds", "100", "--repeats", "5", "--rates", "200"],
                 ["--seconds", "5", "--repeats", "2", "--rates", "200"]),
-    "run": (["--repeats", "3"], ["--repeats", "1", "--no-profile"]),
+    "run": (["--repeats", "7"], ["--repeats", "1", "--no-profile"]),
     "sweep": (["--runs", "40"], ["--runs", "6"]),
     "scale": (["--minutes", "1", "10", "60", "--jobs", "1000", "3000", "10000"],
               ["--minutes", "0.5", "2", "--jobs", "200", "1000"]),

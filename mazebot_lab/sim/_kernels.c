@@ -1398,10 +1398,29 @@ static PyObject *period_step(PeriodObject *self, PyObject *const *args, const do
     Py_ssize_t m = self->near_n;
     double field[3];
     magnetometer_core(self->mag, self->near_pos, self->near_mom, m, sx, sy, c, s, zm, field);
-    return Py_BuildValue("(ddddiLiLLdddlllldddd)", st.v[0], st.v[1], st.travel[0],
-                         st.travel[1], st.pin[0], st.count[0], st.pin[1], st.count[1],
-                         st.step_index, at.x, at.y, theta, td[0], td[1], td[2], td[3],
-                         field[0], field[1], field[2], read_time);
+    /* Py_BuildValue("(ddddiLiLLdddlllldddd)", ...)'s tuple, without parsing its format */
+    PyObject *out = PyTuple_New(20);
+    if (!out) return NULL;
+    PyObject *items[20] = {
+        PyFloat_FromDouble(st.v[0]), PyFloat_FromDouble(st.v[1]),
+        PyFloat_FromDouble(st.travel[0]), PyFloat_FromDouble(st.travel[1]),
+        PyLong_FromLong(st.pin[0]), PyLong_FromLongLong(st.count[0]),
+        PyLong_FromLong(st.pin[1]), PyLong_FromLongLong(st.count[1]),
+        PyLong_FromLongLong(st.step_index), PyFloat_FromDouble(at.x), PyFloat_FromDouble(at.y),
+        PyFloat_FromDouble(theta), PyLong_FromLong(td[0]), PyLong_FromLong(td[1]),
+        PyLong_FromLong(td[2]), PyLong_FromLong(td[3]), PyFloat_FromDouble(field[0]),
+        PyFloat_FromDouble(field[1]), PyFloat_FromDouble(field[2]), PyFloat_FromDouble(read_time),
+    };
+    int failed = 0;
+    for (Py_ssize_t i = 0; i < 20; i++) {
+        if (!items[i]) failed = 1;
+        PyTuple_SET_ITEM(out, i, items[i] ? items[i] : Py_NewRef(Py_None));
+    }
+    if (failed) {
+        Py_DECREF(out);
+        return NULL;
+    }
+    return out;
 }
 
 /* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
