@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 import json
 import math
 import os
@@ -782,11 +783,16 @@ def test_an_unknown_log_compression_is_refused_by_name(tmp_path: Path) -> None:
     assert not (tmp_path / "run.mcap").exists()
 
 
+class _Operation(enum.StrEnum):
+    EXIT_CELL = "exit_cell"
+
+
 @pytest.mark.parametrize(
     "value",
     [
         0, -1, 9, 10, -10, 2**63 - 1, -(2**63), 2**63, -(2**63) - 1, 10**30,
         "", " ", "~", "plain text", '"', "\\", "\x7f", "\x1f", "\n", "é", "a\u2028b",
+        _Operation.EXIT_CELL, True, False, None,
         0.0, -0.0, 0.1, 1e16, 1e-5, 123456789.125, 5e-324,
     ],
 )  # fmt: skip
