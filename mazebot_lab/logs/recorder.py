@@ -7,8 +7,9 @@ about the last second; ``python -m mazebot_lab.logs recover`` makes the rest a v
 SIGINT and SIGTERM close the file properly (``install_signal_close``).
 
 The file is written by foxglove-sdk's MCAP writer (Rust, with its own context per log, so
-nothing else logs into it): a message costs about a microsecond and a half to write, a
-third of the pure-Python ``mcap`` writer's. Each channel numbers its own messages from 1.
+nothing else logs into it): handing it a message costs under a microsecond (0.66 us with lz4
+in a tight loop), a fraction of the pure-Python ``mcap`` writer's cost. Each channel numbers
+its own messages from 1.
 Chunks are compressed with lz4 unless the config says otherwise (``backend.log_compression``):
 zstd's logs are about a fifth smaller, and compressing them cost a uk2019f run about 15 us a
 control tick more, a fifth of its recording.
