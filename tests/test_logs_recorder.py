@@ -889,3 +889,17 @@ def test_a_pose_in_one_call_is_the_messages_written_one_by_one(
         assert sorted((t, d) for t, _, d in sink.messages) == sorted(
             (k, d) for k, v in logs[1].items() for d in v
         )
+
+
+@pytest.mark.parametrize("topic", [TRUTH_POSE, CAMERA_POSE])
+def test_a_pose_at_a_negative_time_or_to_a_closed_log_is_refused_by_name(
+    tmp_path: Path, topic: str
+) -> None:
+    """A pose is refused as any message is (the time named, or the closed log), before its
+    protobuf stamps would refuse the time in their own words."""
+    rec = Recorder(tmp_path / "run.mcap", META, epoch_ns=0)
+    with pytest.raises(ValueError, match=f"sim time -5 ns on '{topic}' is negative"):
+        rec.write_pose(-5, Pose(0.1, 0.2, 0.3), (0, 0), topic)
+    rec.close()
+    with pytest.raises(ValueError, match=f"is closed; cannot write '{topic}'"):
+        rec.write_pose(5, Pose(0.1, 0.2, 0.3), (0, 0), topic)

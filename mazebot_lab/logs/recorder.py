@@ -290,7 +290,7 @@ class Recorder:
         self._trail_due_ns = 0
         self._trail_pending_ns: int | None = None  # a pose not yet drawn in the trail
         self._tick_logs: tuple[Any, ...] | None = None  # write_tick's channels
-        self._pose_logs: dict[tuple[str, bool], tuple[Any, ...]] = {}  # write_pose's
+        self._pose_logs: dict[tuple[str, ...], tuple[Any, ...]] = {}  # write_pose's
 
     # ------------------------------------------------------------------ lifetime
 
@@ -362,11 +362,15 @@ class Recorder:
             raise ValueError(f"{topic!r} is a JSON topic: write it with write")
         self._write_bytes(topic, t_ns, message.encode())
 
-    def _write_bytes(self, topic: str, t_ns: int, data: bytes) -> None:
+    def _check_writable(self, topic: str, t_ns: int) -> None:
+        """Refuse a message to a closed log, or at a negative sim time."""
         if self._closed:
             raise ValueError(f"log {str(self.path)!r} is closed; cannot write {topic!r}")
         if t_ns < 0:
             raise ValueError(f"sim time {t_ns} ns on {topic!r} is negative")
+
+    def _write_bytes(self, topic: str, t_ns: int, data: bytes) -> None:
+        self._check_writable(topic, t_ns)
         log_time_ns = self.epoch_ns + t_ns
         self._busy = True
         try:
@@ -446,54 +450,47 @@ class Recorder:
         that moves the robot in Foxglove. The true poses draw the trail."""
         if topic not in _POSE_TOPICS:
             raise ValueError(f"pose topic {topic!r} is not one of {', '.join(_POSE_TOPICS)}")
-        x_m, y_m, theta_rad = pose
-        if self._sink is None and not self._closed and t_ns >= 0:  # in one call, as a tick's
-            self._log_pose(t_ns, x_m, y_m, theta_rad, cell, topic, transform)
-            if topic == TRUTH_POSE:
-                self._draw_trail(t_ns, pose)
-            if self._pending_signal is not None:
-                self._close_for_signal(self._pending_signal)
-            return
-        payload = _json((t_ns / 1e9, x_m, y_m, theta_rad, cell), _POSE_KEYS)
-        self._write_bytes(topic, t_ns, payload)
-        stamp_ns = self.epoch_ns + t_ns
-        # foxglove-sdk's bytes for scene.pose_in_frame and scene.frame_transform, in C
-        if topic == CAMERA_POSE:
-            in_frame = _kernels.pose_in_frame(stamp_ns, MAZE_FRAME, x_m, y_m, theta_rad)
-            self._write_bytes(CAMERA_POSE_IN_FRAME, t_ns, in_frame)
-        if transform:
-            tf = _kernels.frame_transform(stamp_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad)
-            self._write_bytes(TF, t_ns, tf)
+        one_call = self._sink is None and not self._closed and t_ns >= 0  # as a tick's
+        if not one_call:
+            self._check_writable(topic, t_ns)  # before the protobufs refuse the time
+        topics, keys, values = self._pose_messages(t_ns, pose, cell, topic, transform)
+        if one_call:
+            logs = self._pose_logs.get(topics)
+            if logs is None:
+                logs = self._pose_logs[topics] = tuple(self._log(t) for t in topics)
+            self._log_messages(logs, keys, values, t_ns, "a pose")
+        else:  # one at a time, each through _write_bytes's checks (and to the sink)
+            for each_topic, each_keys, value in zip(topics, keys, values, strict=True):
+                data = value if each_keys is None else _json(value, each_keys)
+                self._write_bytes(each_topic, t_ns, data)
         if topic == TRUTH_POSE:
             self._draw_trail(t_ns, pose)
+        if self._pending_signal is not None:
+            self._close_for_signal(self._pending_signal)
 
-    def _log_pose(
-        self,
-        t_ns: int,
-        x_m: float,
-        y_m: float,
-        theta_rad: float,
-        cell: Cell,
-        topic: str,
-        transform: bool,
-    ) -> None:
-        """write_pose's messages (the pose; the camera's PoseInFrame; /tf) handed to their
-        channels in one ``_kernels.log_json`` call."""
-        logs = self._pose_logs.get((topic, transform))
-        if logs is None:
-            in_frame = (CAMERA_POSE_IN_FRAME,) if topic == CAMERA_POSE else ()
-            topics = (topic, *in_frame, *((TF,) if transform else ()))
-            logs = self._pose_logs[topic, transform] = tuple(self._log(t) for t in topics)
-        t = t_ns / 1e9
+    def _pose_messages(
+        self, t_ns: int, pose: Pose, cell: Cell, topic: str, transform: bool
+    ) -> tuple[tuple[str, ...], tuple[tuple[str, ...] | None, ...], tuple[Any, ...]]:
+        """write_pose's messages, in order: their topics, their JSON keys (None: encoded
+        already) and their values. The pose; the camera's also as a PoseInFrame; with
+        ``transform``, /tf (foxglove-sdk's bytes for scene.pose_in_frame and
+        scene.frame_transform, in C)."""
+        x_m, y_m, theta_rad = pose
         stamp_ns = self.epoch_ns + t_ns
-        values: tuple[Any, ...] = ((t, x_m, y_m, theta_rad, cell),)
+        topics: tuple[str, ...] = (topic,)
+        keys: tuple[tuple[str, ...] | None, ...] = (_POSE_KEYS,)
+        values: tuple[Any, ...] = ((t_ns / 1e9, x_m, y_m, theta_rad, cell),)
         if topic == CAMERA_POSE:
+            topics += (CAMERA_POSE_IN_FRAME,)
+            keys += (None,)
             values += (_kernels.pose_in_frame(stamp_ns, MAZE_FRAME, x_m, y_m, theta_rad),)
         if transform:
-            tf = _kernels.frame_transform(stamp_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad)
-            values += (tf,)
-        keys = (_POSE_KEYS, None, None)[: len(logs)]
-        self._log_messages(logs, keys, values, t_ns, "a pose")
+            topics += (TF,)
+            keys += (None,)
+            values += (
+                _kernels.frame_transform(stamp_ns, MAZE_FRAME, ROBOT_FRAME, x_m, y_m, theta_rad),
+            )
+        return topics, keys, values
 
     def _log_messages(
         self,

@@ -1958,9 +1958,10 @@ static Py_ssize_t pb_varint_len(uint64_t v) {
 }
 
 /* line_strip_scene(log_time_ns, frame, entity_id, points, z, thickness, r, g, b, a) ->
- * bytes: logs/scene.py's trail_scene(...).encode() for these points ((x, y) pairs, each
- * at height z): a foxglove.SceneUpdate of one entity (at that time, in that frame, with no
- * lifetime) holding one line strip of that thickness and colour, its pose the frame's. */
+ * bytes: logs/scene.py's trail_scene(points, log_time_ns, z).encode() for these points
+ * ((x, y) pairs, at z 0 in the line's own frame): a foxglove.SceneUpdate of one entity (at
+ * that time, in that frame, with no lifetime) holding one line strip of that thickness and
+ * colour, its pose the frame's raised to z. */
 static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
     (void)module;
     static const char usage[] =
