@@ -18,6 +18,7 @@ from composed import compose_run
 from subprocesses import python_m
 
 from mazebot_lab.backends.serial import (
+    ABORT_SEQS,
     STOP_GRACE_S,
     RobotIdentity,
     SerialResult,
@@ -553,6 +554,21 @@ def test_one_reset_too_many_ends_the_run_robot_reset(tmp_path: Path) -> None:
     result = rig.drive(reset, after_s=1)
     assert result.outcome == "robot_reset", result.detail
     assert not rig.standin.moving
+
+
+def test_the_frames_the_host_wrote_are_logged_with_their_sequence_numbers(tmp_path: Path) -> None:
+    """Every host frame on /link carries its frame_seq, the end's two stops past what is in
+    flight (ABORT_SEQS) too, and an ack's own seq (the robot's frame it answers) beside it."""
+    rig = Rig(tmp_path, ["maze=lab1", "backend.max_sim_time_s=8", *QUIET])
+    result = rig.drive(lambda t_s, rig: None, after_s=1)
+    assert result.outcome == "timeout", result.detail  # a run cut short: the host stops it
+    link = load_log(rig.log)["/link"]
+    host = link[link["direction"] == "host_to_robot"]
+    assert host["payload_frame_seq"].notna().all()
+    stops = host[host["kind"] == "stop"]
+    assert set(ABORT_SEQS) <= set(stops["payload_frame_seq"].tolist())
+    acks = host[host["kind"] == "ack"]
+    assert (acks["payload_frame_seq"] == 0).all() and (acks["payload_seq"] > 0).all()
 
 
 def test_an_interrupted_run_stops_the_robot_past_what_is_in_flight(tmp_path: Path) -> None:

@@ -26,14 +26,12 @@ answer the handshake is a ``SerialLinkError`` (exit status 2), naming what diffe
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import logging
 import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -61,6 +59,7 @@ from mazebot_lab.link.messages import (
     Stopped,
     Telemetry,
     WireMessage,
+    to_payload,
 )
 from mazebot_lab.link.robot_link import FIRMWARE_VERSION
 from mazebot_lab.link.settings import describe, host_timing
@@ -164,12 +163,6 @@ def identity_mismatch(reply: HelloReply, expected: RobotIdentity) -> str | None:
             "config it was built from"
         )
     return None
-
-
-def _payload(message: WireMessage) -> dict[str, Any]:
-    """A link message's fields as JSON values (tuples as lists): the /link payload."""
-    fields = dataclasses.asdict(message)
-    return {k: list(v) if isinstance(v, tuple) else v for k, v in fields.items()}
 
 
 def _ns(t_s: float) -> int:
@@ -289,7 +282,7 @@ class SerialSession:
 
     def _on_hello(self, reply: HelloReply, rel_s: float) -> None:
         if self.recorder is not None:
-            self.recorder.write_link(self._t_ns(rel_s), ROBOT_TO_HOST, reply.kind, _payload(reply))
+            self.recorder.write_link_message(self._t_ns(rel_s), ROBOT_TO_HOST, reply)
         mismatch = identity_mismatch(reply, self.expected)
         if mismatch is not None:
             self._write_event(rel_s, "handshake_failed", mismatch)
@@ -350,9 +343,7 @@ class SerialSession:
             self._on_telemetry(message, rel_s)
             return
         if self.recorder is not None:
-            self.recorder.write_link(
-                self._t_ns(rel_s), ROBOT_TO_HOST, message.kind, _payload(message)
-            )
+            self.recorder.write_link_message(self._t_ns(rel_s), ROBOT_TO_HOST, message)
         if isinstance(message, RobotEvent):
             self._on_event(message, rel_s)
         elif self.state != "running":
@@ -570,9 +561,9 @@ class SerialSession:
         robot does not acknowledge would hold a queued stop back): two stops with the top
         two sequence numbers, so at least one differs from the last the robot took (it
         drops a repeat). PortClosed when the port is gone."""
-        for _seq in ABORT_SEQS:
+        for seq in ABORT_SEQS:  # frames the host wrote: with their sequence numbers
             if self.recorder is not None:
-                self.recorder.write_link(self._t_ns(rel_s), HOST_TO_ROBOT, Stop.kind, {})
+                self.recorder.write_link_message(self._t_ns(rel_s), HOST_TO_ROBOT, Stop(), seq)
         self.port.write(b"".join(encode(seq, Stop()) for seq in ABORT_SEQS))
 
     def _close(self, rel_s: float) -> None:
@@ -792,7 +783,7 @@ def fill_summary(
     robot = result.robot
     summary.extra["serial"] = {
         "final_cell_from": "camera",
-        "robot": None if robot is None else _payload(robot),
+        "robot": None if robot is None else to_payload(robot),
         "camera_readings": result.camera_readings,
         "telemetry_skipped_ticks": result.skipped_ticks,
         "robot_resets": result.robot_resets,
