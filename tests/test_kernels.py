@@ -392,6 +392,9 @@ def test_bad_step_input_is_a_clear_error() -> None:
         MotorCommand(2**70, 0, 1, 1),
         MotorCommand(0, 0, -(2**70), 1),
         MotorCommand(90, 90, 1, 1, stop_right_at=-(2**70)),
+        MotorCommand(np.int64(300), 0, 1, 1),  # type: ignore[arg-type]
+        MotorCommand(0, 0, 1, np.uint8(2)),  # type: ignore[arg-type]
+        MotorCommand(90, 90, 1, 1, stop_sum_at=np.int32(-5)),  # type: ignore[arg-type]
     ],
 )
 def test_the_compiled_step_refuses_a_command_as_check_command_does(cmd: MotorCommand) -> None:
@@ -408,6 +411,66 @@ def test_the_compiled_step_refuses_a_command_as_check_command_does(cmd: MotorCom
     assert sim.rng.bit_generator.state == before
     with pytest.raises(TypeError, match="step_drawn takes 18 arguments"):
         sim._period.step_drawn(1, 2)  # type: ignore[union-attr]
+
+
+def test_the_compiled_step_takes_a_command_of_numpy_integers() -> None:
+    """A command whose fields are numpy integers (a controller's arithmetic) steps as the
+    same command of ints does."""
+    plain, numpy_ints = simulator("lab3"), simulator("lab3")
+    for i in range(30):
+        cmd = MotorCommand(90 + i, 80, 1, i % 2, stop_sum_at=400)
+        as_numpy = MotorCommand(*(np.int64(v) for v in dataclasses.astuple(cmd)))
+        assert plain.step_control(cmd) == numpy_ints.step_control(as_numpy), i
+    assert plain.truth() == numpy_ints.truth()
+
+
+def test_the_period_holds_the_simulator_s_state() -> None:
+    """The Period made at reset holds the state its step_frame steps (the Simulator reads and
+    sets it there); before reset the state is at rest and stepping is refused."""
+    cfg = compose_run(["maze=lab3"])
+    maze = load_maze(cfg.maze, Path("."), cfg.camera)
+    sim = Simulator(maze, cfg, np.random.default_rng(0))
+    assert sim._state == (0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0)
+    assert (sim.t_s, sim._polls_resume_s, sim._camera_frames) == (0.0, 0.0, 0)
+    with pytest.raises(RuntimeError, match="reset"):
+        sim.step_control(MotorCommand(90, 90, 1, 1))
+    with pytest.raises(RuntimeError, match="reset"):
+        sim._step_index = 3
+    sim.reset(maze.start or (0, 0), Heading.N)
+    period = sim._period
+    assert period is not None
+    assert sim._camera_frames == 1  # the frame at t = 0
+    frame = sim.step_control(MotorCommand(120, 120, 1, 1))
+    assert period.step_index == sim.substeps and frame.t_s == sim.t_s
+    assert (frame.enc_left, frame.enc_right) == (period.state[5], period.state[7])
+    assert period.resume_s > frame.t_s  # the reads took their time
+    period.state = (0.1, 0.2, 0.3, 0.4, 1, 5, 0, 6)
+    assert sim._motor.left_mps == 0.1 and sim._encoders[1].count == 6
+    with pytest.raises(ValueError, match="state must hold 8 numbers"):
+        period.state = (0.0, 1.0)
+    with pytest.raises(TypeError, match="cannot be deleted"):
+        del period.step_index
+    with pytest.raises(TypeError):
+        period.resume_s = "soon"  # type: ignore[assignment]
+
+
+def test_bad_frame_settings_are_a_clear_error() -> None:
+    sim = simulator("lab3")
+    period = sim.body.period_kernel(
+        [10, 0.005, 0.05, 1.0, 25, 0.4, 1.0, 1.0, 0.9, 0.95, 400.0, 1000.0, 5]
+    )
+    with pytest.raises(ValueError, match="set_sensing, set_random and set_frames come first"):
+        period.step_frame(MotorCommand(90, 90, 1, 1))
+    with pytest.raises(TypeError, match="set_frames"):
+        period.set_frames(SensorFrame, FRAME_FIELDS)  # type: ignore[call-arg]
+    with pytest.raises(TypeError, match="pose_type a tuple subclass"):
+        period.set_frames(SensorFrame, FRAME_FIELDS, SensorFrame, 10.0, 0.0)
+    with pytest.raises(TypeError, match="frame_names a tuple of its 6 fields"):
+        period.set_frames(SensorFrame, FRAME_FIELDS[:3], Pose, 10.0, 0.0)
+    with pytest.raises(ValueError, match=r"camera_rate_hz 0\.0 must be positive"):
+        period.set_frames(SensorFrame, FRAME_FIELDS, Pose, 0.0, 0.0)
+    with pytest.raises(AttributeError, match="duty_left"):
+        sim._period.step_frame("forward")  # type: ignore[union-attr]
 
 
 @given(

@@ -22,6 +22,9 @@
  *                     light): the period, then the reflective sensors and the magnetometer
  *   Period.step_drawn the same, its random numbers drawn here from the run's numpy bit
  *                     generator, in the order the Python step draws them
+ *   Period.step_frame Simulator.step_control's compiled step: step_drawn from the state the
+ *                     Period holds (the Simulator's, read and set as its attributes), its
+ *                     camera frame's timing, the SensorFrame and the Pose, in one call
  *   json_object       logs/recorder.py's _JSON.encode of one message
  *   log_json          a tick's messages, each encoded so and handed to its channel
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
@@ -1028,6 +1031,15 @@ static PyObject *poll_encoder(PyObject *module, PyObject *const *args, Py_ssize_
 #define NO_LIMIT (-1) /* robot.frames.NO_LIMIT */
 #define DUTY_MAX 255  /* sim.motors.DUTY_MAX */
 
+/* The state a control period starts from and ends in: the motors' rim speeds, each wheel's
+ * signed rim travel, the encoders' pins and counts, the physics steps since reset. */
+typedef struct {
+    double v[2], travel[2];
+    int pin[2];
+    long long count[2];
+    long long step_index;
+} PeriodState;
+
 /* Period(functions, space, body, control, clock, constants): Simulator._advance and the
  * pulse-limit loop of Simulator.step_control for one control period in one call (the
  * motor model, RobotBody.drive's steps, both encoders' polls). functions, space, body,
@@ -1064,6 +1076,14 @@ typedef struct {
     /* the run's random numbers (set_random): its numpy bit generator */
     PyObject *bit_generator;
     bitgen_t *bitgen;
+    /* the state step_frame steps from and leaves, held here (read and set as state,
+     * step_index, resume_s and camera_frames; zero until set) */
+    PeriodState held;
+    double held_resume;
+    long long camera_frames;
+    /* set_frames: what step_frame makes its answer of */
+    PyObject *frame_type, *frame_names, *pose_type;
+    double camera_rate, read_time_us;
 } PeriodObject;
 
 static void period_free_sensing(PeriodObject *self) {
@@ -1085,6 +1105,9 @@ static void period_free_sensing(PeriodObject *self) {
 static void Period_dealloc(PeriodObject *self) {
     period_free_sensing(self);
     Py_XDECREF(self->bit_generator);
+    Py_XDECREF(self->frame_type);
+    Py_XDECREF(self->frame_names);
+    Py_XDECREF(self->pose_type);
     if (self->has_clock) PyBuffer_Release(&self->clock);
     Py_XDECREF(self->clock_owner);
     Py_TYPE(self)->tp_free((PyObject *)self);
@@ -1171,13 +1194,6 @@ static double side_speeds(const PeriodObject *p, double v, long duty, long rd, i
     }
     return v;
 }
-
-typedef struct {
-    double v[2], travel[2];
-    int pin[2];
-    long long count[2];
-    long long step_index;
-} PeriodState;
 
 /* Simulator._advance: hold duties for n steps from the state's step */
 static int advance(PeriodObject *p, PeriodState *st, const long duty[2], const long rd[2],
@@ -1359,6 +1375,32 @@ static int period_state_args(PeriodObject *self, PyObject *const *args, long dut
 static int period_advance(PeriodObject *self, PeriodState *st, const long duty[2],
                           const long rd[2], const long long stops[3], double resume);
 
+/* What period_sense reads: the pose (theta in [-pi, pi]), the four discharge times, the
+ * magnetometer's field and the reflectance read's duration (us). */
+typedef struct {
+    double x, y, theta;
+    long td[4];
+    double field[3], read_time;
+} Sensed;
+
+static void period_sense(PeriodObject *self, const double z[8], const double u[4],
+                         const double zm[3], Sensed *r);
+
+/* out (a new tuple of n) holding items, each a new reference or NULL (an error): out, or
+ * NULL with out and the items released */
+static PyObject *filled_tuple(PyObject *out, PyObject **items, Py_ssize_t n) {
+    int failed = 0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        if (!items[i]) failed = 1;
+        PyTuple_SET_ITEM(out, i, items[i] ? items[i] : Py_NewRef(Py_None));
+    }
+    if (failed) {
+        Py_DECREF(out);
+        return NULL;
+    }
+    return out;
+}
+
 /* The end of step and step_drawn: run, then the reflective sensors (read_on, z its 8 and
  * u its 4 draws) and the magnetometer (z_mag its 3 draws) at the pose the period ends in;
  * the 20 results. */
@@ -1370,11 +1412,36 @@ static PyObject *period_step(PeriodObject *self, PyObject *const *args, const do
     double resume;
     if (period_state_args(self, args, duty, rd, stops, &st, &resume) < 0) return NULL;
     if (period_advance(self, &st, duty, rd, stops, resume) < 0) return NULL;
+    Sensed r;
+    period_sense(self, z, u, zm, &r);
+    /* Py_BuildValue("(ddddiLiLLdddlllldddd)", ...)'s tuple, without parsing its format */
+    PyObject *out = PyTuple_New(20);
+    if (!out) return NULL;
+    PyObject *items[20] = {
+        PyFloat_FromDouble(st.v[0]), PyFloat_FromDouble(st.v[1]),
+        PyFloat_FromDouble(st.travel[0]), PyFloat_FromDouble(st.travel[1]),
+        PyLong_FromLong(st.pin[0]), PyLong_FromLongLong(st.count[0]),
+        PyLong_FromLong(st.pin[1]), PyLong_FromLongLong(st.count[1]),
+        PyLong_FromLongLong(st.step_index), PyFloat_FromDouble(r.x), PyFloat_FromDouble(r.y),
+        PyFloat_FromDouble(r.theta), PyLong_FromLong(r.td[0]), PyLong_FromLong(r.td[1]),
+        PyLong_FromLong(r.td[2]), PyLong_FromLong(r.td[3]), PyFloat_FromDouble(r.field[0]),
+        PyFloat_FromDouble(r.field[1]), PyFloat_FromDouble(r.field[2]),
+        PyFloat_FromDouble(r.read_time),
+    };
+    return filled_tuple(out, items, 20);
+}
+
+/* The sensors at the end of a period, at the body's pose: the reflective sensors (read_on,
+ * z its 8 and u its 4 draws) and the magnetometer (zm its 3 draws). */
+static void period_sense(PeriodObject *self, const double z[8], const double u[4],
+                         const double zm[3], Sensed *r) {
     /* RobotBody.pose */
     cpVect at = self->get_position(self->body);
     double theta = remainder(self->cp.get_angle(self->body), 2 * M_PI);
-    long td[4];
-    double read_time = read_on(self->optics, self->boxes, at.x, at.y, theta, z, u, td);
+    r->x = at.x;
+    r->y = at.y;
+    r->theta = theta;
+    r->read_time = read_on(self->optics, self->boxes, at.x, at.y, theta, z, u, r->td);
     /* Magnetometer.read: the dipoles within reach of the sensor's cell, in their order
      * (gathered again when the sensor enters another cell) */
     double c = cos(theta), s = sin(theta);
@@ -1396,31 +1463,7 @@ static PyObject *period_step(PeriodObject *self, PyObject *const *args, const do
         self->near_n = m;
     }
     Py_ssize_t m = self->near_n;
-    double field[3];
-    magnetometer_core(self->mag, self->near_pos, self->near_mom, m, sx, sy, c, s, zm, field);
-    /* Py_BuildValue("(ddddiLiLLdddlllldddd)", ...)'s tuple, without parsing its format */
-    PyObject *out = PyTuple_New(20);
-    if (!out) return NULL;
-    PyObject *items[20] = {
-        PyFloat_FromDouble(st.v[0]), PyFloat_FromDouble(st.v[1]),
-        PyFloat_FromDouble(st.travel[0]), PyFloat_FromDouble(st.travel[1]),
-        PyLong_FromLong(st.pin[0]), PyLong_FromLongLong(st.count[0]),
-        PyLong_FromLong(st.pin[1]), PyLong_FromLongLong(st.count[1]),
-        PyLong_FromLongLong(st.step_index), PyFloat_FromDouble(at.x), PyFloat_FromDouble(at.y),
-        PyFloat_FromDouble(theta), PyLong_FromLong(td[0]), PyLong_FromLong(td[1]),
-        PyLong_FromLong(td[2]), PyLong_FromLong(td[3]), PyFloat_FromDouble(field[0]),
-        PyFloat_FromDouble(field[1]), PyFloat_FromDouble(field[2]), PyFloat_FromDouble(read_time),
-    };
-    int failed = 0;
-    for (Py_ssize_t i = 0; i < 20; i++) {
-        if (!items[i]) failed = 1;
-        PyTuple_SET_ITEM(out, i, items[i] ? items[i] : Py_NewRef(Py_None));
-    }
-    if (failed) {
-        Py_DECREF(out);
-        return NULL;
-    }
-    return out;
+    magnetometer_core(self->mag, self->near_pos, self->near_mom, m, sx, sy, c, s, zm, r->field);
 }
 
 /* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
@@ -1442,18 +1485,24 @@ static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize
     return period_step(self, args, z, u, zm);
 }
 
-/* sim/motors.py check_command on a command's arguments given as plain ints (anything else
- * is left to the conversions, which refuse it): a duty 0..DUTY_MAX, a direction 0 or 1, a
- * pulse limit a count or NO_LIMIT; ValueError naming the bad value, as it words it. */
-#define DUTY_MAX 255 /* sim/motors.py */
-#define NO_LIMIT -1  /* robot/frames.py */
+/* sim/motors.py check_command on a command's arguments given as ints (a bool or a numpy
+ * integer by its value; anything else is left to the conversions, which refuse it): a
+ * duty 0..DUTY_MAX, a direction 0 or 1, a pulse limit a count or NO_LIMIT; ValueError
+ * naming the bad value, as it words it. */
 static int period_check_command(PyObject *const *args) {
     static const char *names[7] = {"duty_left",    "duty_right",    "dir_left",   "dir_right",
                                    "stop_left_at", "stop_right_at", "stop_sum_at"};
     for (int i = 0; i < 7; i++) {
-        if (!PyLong_CheckExact(args[i])) continue;
+        /* an int, or what stands for one (a bool, a numpy integer): its value */
+        PyObject *value = NULL;
+        if (PyLong_CheckExact(args[i]))
+            value = Py_NewRef(args[i]);
+        else if (PyIndex_Check(args[i]) && !(value = PyNumber_Index(args[i])))
+            return -1;
+        if (!value) continue;
         int overflow = 0; /* past long long: +1 or -1, its sign */
-        long long v = PyLong_AsLongLongAndOverflow(args[i], &overflow);
+        long long v = PyLong_AsLongLongAndOverflow(value, &overflow);
+        Py_DECREF(value);
         if (v == -1 && PyErr_Occurred()) return -1;
         if (i < 2 && (overflow || v < 0 || v > DUTY_MAX)) {
             PyErr_Format(PyExc_ValueError, "%s %S is outside 0..%d", names[i], args[i],
@@ -1524,7 +1573,253 @@ static PyObject *Period_step_drawn(PeriodObject *self, PyObject *const *args,
     return both;
 }
 
+/* The command's seven fields, as MotorCommand names them (interned at import) */
+static PyObject *command_names[7];
+
+/* Build the frozen dataclass cls from its field names and values, as its own __init__
+ * sets them (new_frozen's core); steals nothing. */
+static PyObject *make_frozen(PyTypeObject *cls, PyObject *names, PyObject *const *values) {
+    PyObject *obj = cls->tp_alloc(cls, 0);
+    if (!obj) return NULL;
+    for (Py_ssize_t i = 0; i < PyTuple_GET_SIZE(names); i++) {
+        if (PyObject_GenericSetAttr(obj, PyTuple_GET_ITEM(names, i), values[i]) < 0) {
+            Py_DECREF(obj);
+            return NULL;
+        }
+    }
+    return obj;
+}
+
+/* set_frames(frame_type, frame_names, pose_type, camera_rate_hz, read_time_us): what
+ * step_frame answers with (the SensorFrame dataclass and its six field names, the Pose
+ * named tuple), the camera's frame rate and the magnetometer's read time. */
+static PyObject *Period_set_frames(PeriodObject *self, PyObject *const *args,
+                                   Py_ssize_t nargs) {
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "set_frames(frame_type, frame_names, pose_type, "
+                                         "camera_rate_hz, read_time_us)");
+        return NULL;
+    }
+    if (!PyType_Check(args[0]) || ((PyTypeObject *)args[0])->tp_alloc == NULL ||
+        !PyTuple_CheckExact(args[1]) || PyTuple_GET_SIZE(args[1]) != 6 ||
+        !PyType_Check(args[2]) || !PyType_IsSubtype((PyTypeObject *)args[2], &PyTuple_Type)) {
+        PyErr_SetString(PyExc_TypeError, "set_frames: frame_type a type, frame_names a tuple "
+                                         "of its 6 fields, pose_type a tuple subclass");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < 6; i++) {
+        if (!PyUnicode_Check(PyTuple_GET_ITEM(args[1], i))) {
+            PyErr_SetString(PyExc_TypeError, "set_frames: frame_names must be strings");
+            return NULL;
+        }
+    }
+    int failed = 0;
+    double rate = arg(args, 3, &failed), read_time = arg(args, 4, &failed);
+    if (failed) return NULL;
+    if (!(rate > 0 && isfinite(rate)) || !(read_time >= 0 && isfinite(read_time))) {
+        PyErr_Format(PyExc_ValueError,
+                     "set_frames: camera_rate_hz %R must be positive, read_time_us %R "
+                     "at least 0",
+                     args[3], args[4]);
+        return NULL;
+    }
+    Py_XSETREF(self->frame_type, Py_NewRef(args[0]));
+    Py_XSETREF(self->frame_names, Py_NewRef(args[1]));
+    Py_XSETREF(self->pose_type, Py_NewRef(args[2]));
+    self->camera_rate = rate;
+    self->read_time_us = read_time;
+    Py_RETURN_NONE;
+}
+
+/* step_frame(cmd) -> (frame, pose, camera_z or None): Simulator._step_compiled from the
+ * state held here (state, step_index, resume_s, camera_frames), which it leaves where the
+ * period ends: step_drawn on the command's fields and that state, the camera due when a
+ * frame falls due by the period's end (a frame at each multiple of 1 / camera_rate_hz,
+ * counted in camera_frames), the main loop's polls resumed after the reads; the
+ * SensorFrame and the Pose (set_frames) made here. */
+static PyObject *Period_step_frame(PeriodObject *self, PyObject *cmd) {
+    if (!self->has_sensing || !self->bitgen || !self->frame_type) {
+        PyErr_SetString(PyExc_ValueError,
+                        "step_frame: set_sensing, set_random and set_frames come first");
+        return NULL;
+    }
+    PyObject *fields[7];
+    for (int i = 0; i < 7; i++) {
+        fields[i] = PyObject_GetAttr(cmd, command_names[i]);
+        if (!fields[i]) {
+            for (int j = 0; j < i; j++) Py_DECREF(fields[j]);
+            return NULL;
+        }
+    }
+    long duty[2], rd[2];
+    long long stops[3];
+    int failed = period_check_command(fields) < 0;
+    if (!failed) {
+        duty[0] = (long)long_arg(fields, 0, &failed);
+        duty[1] = (long)long_arg(fields, 1, &failed);
+        rd[0] = (long)long_arg(fields, 2, &failed);
+        rd[1] = (long)long_arg(fields, 3, &failed);
+        for (int i = 0; i < 3; i++) stops[i] = long_arg(fields, 4 + i, &failed);
+    }
+    for (int i = 0; i < 7; i++) Py_DECREF(fields[i]);
+    if (failed) return NULL;
+    PeriodState st = self->held;
+    double t_s = (double)(st.step_index + self->substeps) * self->dt; /* the period's end */
+    long long frames_due = (long long)floor(t_s * self->camera_rate + 1e-6) + 1;
+    int camera_due = frames_due > self->camera_frames;
+    double cz[3], z[8], u[4], zm[3];
+    if (camera_due) random_standard_normal_fill(self->bitgen, 3, cz);
+    random_standard_normal_fill(self->bitgen, 8, z);
+    random_standard_uniform_fill(self->bitgen, 4, u);
+    random_standard_normal_fill(self->bitgen, 3, zm);
+    if (period_advance(self, &st, duty, rd, stops, self->held_resume) < 0) return NULL;
+    Sensed r;
+    period_sense(self, z, u, zm, &r);
+    self->held = st;
+    self->held_resume = t_s + (r.read_time + self->read_time_us) * 1e-6;
+    if (camera_due) self->camera_frames = frames_due;
+    /* the frame: SensorFrame(t_s, td_us, mag_uT, enc_left, enc_right, None) */
+    PyObject *td = PyTuple_New(4), *mag = PyTuple_New(3);
+    if (td) {
+        PyObject *items[4] = {PyLong_FromLong(r.td[0]), PyLong_FromLong(r.td[1]),
+                              PyLong_FromLong(r.td[2]), PyLong_FromLong(r.td[3])};
+        td = filled_tuple(td, items, 4);
+    }
+    if (mag) {
+        PyObject *items[3] = {PyFloat_FromDouble(r.field[0]), PyFloat_FromDouble(r.field[1]),
+                              PyFloat_FromDouble(r.field[2])};
+        mag = filled_tuple(mag, items, 3);
+    }
+    PyObject *values[6] = {PyFloat_FromDouble(t_s), td, mag, PyLong_FromLongLong(st.count[0]),
+                           PyLong_FromLongLong(st.count[1]), Py_NewRef(Py_None)};
+    PyObject *frame = NULL, *pose = NULL, *camera = NULL;
+    if (values[0] && td && mag && values[3] && values[4])
+        frame = make_frozen((PyTypeObject *)self->frame_type, self->frame_names, values);
+    for (int i = 0; i < 6; i++) Py_XDECREF(values[i]);
+    PyTypeObject *pose_type = (PyTypeObject *)self->pose_type;
+    pose = frame ? pose_type->tp_alloc(pose_type, 3) : NULL;
+    if (pose) {
+        PyObject *items[3] = {PyFloat_FromDouble(r.x), PyFloat_FromDouble(r.y),
+                              PyFloat_FromDouble(r.theta)};
+        int bad = 0;
+        for (int i = 0; i < 3; i++) {
+            if (!items[i]) bad = 1;
+            PyTuple_SET_ITEM(pose, i, items[i] ? items[i] : Py_NewRef(Py_None));
+        }
+        if (bad) Py_CLEAR(pose);
+    }
+    if (pose)
+        camera = camera_due ? Py_BuildValue("(ddd)", cz[0], cz[1], cz[2]) : Py_NewRef(Py_None);
+    PyObject *out = camera ? PyTuple_Pack(3, frame, pose, camera) : NULL;
+    Py_XDECREF(frame);
+    Py_XDECREF(pose);
+    Py_XDECREF(camera);
+    return out;
+}
+
+/* The held state, read and set (step_frame's) */
+static PyObject *Period_get_state(PeriodObject *self, void *closure) {
+    (void)closure;
+    PeriodState *h = &self->held;
+    return Py_BuildValue("(ddddiLiL)", h->v[0], h->v[1], h->travel[0], h->travel[1], h->pin[0],
+                         h->count[0], h->pin[1], h->count[1]);
+}
+
+static int no_delete(PyObject *value, const char *name) {
+    if (value) return 0;
+    PyErr_Format(PyExc_TypeError, "Period.%s cannot be deleted", name);
+    return -1;
+}
+
+static int Period_set_state(PeriodObject *self, PyObject *value, void *closure) {
+    (void)closure;
+    if (no_delete(value, "state") < 0) return -1;
+    PyObject *fast = PySequence_Fast(value, "state must be a sequence of 8 numbers");
+    if (!fast) return -1;
+    if (PySequence_Fast_GET_SIZE(fast) != 8) {
+        Py_DECREF(fast);
+        PyErr_SetString(PyExc_ValueError, "state must hold 8 numbers (v_left, v_right, "
+                                          "travel_left, travel_right, pin_left, count_left, "
+                                          "pin_right, count_right)");
+        return -1;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    int failed = 0;
+    PeriodState h = self->held;
+    h.v[0] = arg(items, 0, &failed);
+    h.v[1] = arg(items, 1, &failed);
+    h.travel[0] = arg(items, 2, &failed);
+    h.travel[1] = arg(items, 3, &failed);
+    h.pin[0] = (int)long_arg(items, 4, &failed);
+    h.count[0] = long_arg(items, 5, &failed);
+    h.pin[1] = (int)long_arg(items, 6, &failed);
+    h.count[1] = long_arg(items, 7, &failed);
+    Py_DECREF(fast);
+    if (failed) return -1;
+    self->held = h;
+    return 0;
+}
+
+static PyObject *Period_get_step_index(PeriodObject *self, void *closure) {
+    (void)closure;
+    return PyLong_FromLongLong(self->held.step_index);
+}
+
+static int Period_set_step_index(PeriodObject *self, PyObject *value, void *closure) {
+    (void)closure;
+    if (no_delete(value, "step_index") < 0) return -1;
+    long long v = PyLong_AsLongLong(value);
+    if (v == -1 && PyErr_Occurred()) return -1;
+    self->held.step_index = v;
+    return 0;
+}
+
+static PyObject *Period_get_resume_s(PeriodObject *self, void *closure) {
+    (void)closure;
+    return PyFloat_FromDouble(self->held_resume);
+}
+
+static int Period_set_resume_s(PeriodObject *self, PyObject *value, void *closure) {
+    (void)closure;
+    if (no_delete(value, "resume_s") < 0) return -1;
+    double v = PyFloat_AsDouble(value);
+    if (v == -1.0 && PyErr_Occurred()) return -1;
+    self->held_resume = v;
+    return 0;
+}
+
+static PyObject *Period_get_camera_frames(PeriodObject *self, void *closure) {
+    (void)closure;
+    return PyLong_FromLongLong(self->camera_frames);
+}
+
+static int Period_set_camera_frames(PeriodObject *self, PyObject *value, void *closure) {
+    (void)closure;
+    if (no_delete(value, "camera_frames") < 0) return -1;
+    long long v = PyLong_AsLongLong(value);
+    if (v == -1 && PyErr_Occurred()) return -1;
+    self->camera_frames = v;
+    return 0;
+}
+
+static PyGetSetDef Period_getset[] = {
+    {"state", (getter)Period_get_state, (setter)Period_set_state,
+     "(v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right, "
+     "count_right): the held state step_frame steps from", NULL},
+    {"step_index", (getter)Period_get_step_index, (setter)Period_set_step_index,
+     "physics steps since reset (held)", NULL},
+    {"resume_s", (getter)Period_get_resume_s, (setter)Period_set_resume_s,
+     "when the main loop came back from the last sensor read, s (held)", NULL},
+    {"camera_frames", (getter)Period_get_camera_frames, (setter)Period_set_camera_frames,
+     "camera frames taken since reset (held)", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
+};
+
 static PyMethodDef Period_methods[] = {
+    {"set_frames", (PyCFunction)(void (*)(void))Period_set_frames, METH_FASTCALL,
+     "set_frames(frame_type, frame_names, pose_type, camera_rate_hz, read_time_us)"},
+    {"step_frame", (PyCFunction)Period_step_frame, METH_O,
+     "step_frame(cmd) -> (frame, pose, camera_z or None), from and to the held state"},
     {"set_sensing", (PyCFunction)(void (*)(void))Period_set_sensing, METH_FASTCALL,
      "set_sensing(position_fn, optics, boxes, positions, moments, cells_x, cells_y, "
      "constants, mount_x_m, mount_y_m, cell_m, reach_cells)"},
@@ -1552,6 +1847,7 @@ static PyTypeObject PeriodType = {
     .tp_init = (initproc)Period_init,
     .tp_dealloc = (destructor)Period_dealloc,
     .tp_methods = Period_methods,
+    .tp_getset = Period_getset,
 };
 
 
@@ -2164,6 +2460,13 @@ PyMODINIT_FUNC PyInit__kernels(void) {
     if (PyType_Ready(&BoxesType) < 0 || PyType_Ready(&OpticsType) < 0 ||
         PyType_Ready(&PeriodType) < 0)
         return NULL;
+    static const char *command_fields[7] = {"duty_left",    "duty_right",    "dir_left",
+                                            "dir_right",    "stop_left_at",  "stop_right_at",
+                                            "stop_sum_at"};
+    for (int i = 0; i < 7; i++) {
+        command_names[i] = PyUnicode_InternFromString(command_fields[i]);
+        if (!command_names[i]) return NULL;
+    }
     PyObject *m = PyModule_Create(&module_def);
     if (!m) return NULL;
     Py_INCREF(&BoxesType);

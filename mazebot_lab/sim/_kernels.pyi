@@ -167,6 +167,22 @@ class Period:
     def step_drawn(
         self, *args: Any
     ) -> tuple[tuple[Any, ...], tuple[float, float, float] | None]: ...
+    def set_frames(
+        self,
+        frame_type: type[Any],
+        frame_names: tuple[str, ...],
+        pose_type: type[tuple[float, float, float]],
+        camera_rate_hz: float,
+        read_time_us: float,
+    ) -> None: ...
+    def step_frame(self, cmd: Any) -> tuple[Any, Any, tuple[float, float, float] | None]: ...
+    @property
+    def state(self) -> tuple[float, float, float, float, int, int, int, int]: ...
+    @state.setter
+    def state(self, value: Sequence[float]) -> None: ...
+    step_index: int
+    resume_s: float
+    camera_frames: int
 
 def json_object(
     keys: tuple[str, ...],

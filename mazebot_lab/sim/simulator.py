@@ -42,9 +42,9 @@ MAX_SUBSTEPS = 1024  # physics steps in one control period (_kernels.c MAX_SUBST
 # A period's motor and encoder state as _kernels.Period takes and answers it: both rim
 # speeds (m/s), both wheels' travel (m), the left encoder's pin and count, the right's.
 PeriodState = tuple[float, float, float, float, int, int, int, int]
-# SensorFrame's fields, in order (the compiled step makes its frames with _kernels.new_frozen).
+REST_STATE: PeriodState = (0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0)
+# SensorFrame's fields, in order (the compiled step makes its frames from them in C).
 FRAME_FIELDS = tuple(field.name for field in dataclasses.fields(SensorFrame))
-_new_tuple = tuple.__new__  # what a NamedTuple's __new__ calls with its fields
 
 
 def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
@@ -112,17 +112,53 @@ class Simulator:
         self._period: _kernels.Period | None = None  # made with the body, at reset
         self._compiled_step = False  # step_control in one call (_step_compiled)
         self._pose: Pose | None = None  # the pose the last compiled step ended in
-        self._step_index = 0  # physics steps since reset
-        # The motors' rim speeds, each wheel's signed rim travel (disc phase included) and
-        # the encoders' pins and counts, kept as Period takes them (read and set as _motor,
-        # _travel_m and _encoders).
-        self._state: PeriodState = (0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0)
-        self._polls_resume_s = 0.0  # when the main loop came back from the last sensor read
         self._camera: CameraReading | None = None
-        self._camera_frames = 0
-        # the two settings _step_compiled reads every period, read once
-        self._camera_rate_hz = camera_hz
-        self._read_time_us = cfg.sensors.magnetometer.read_time_us
+
+    # The period's state is held by the Period kernel (made at reset), which steps it in
+    # _step_compiled without a Python call; until reset, the state at rest.
+
+    def _held(self) -> _kernels.Period:
+        if self._period is None:
+            raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
+        return self._period
+
+    @property
+    def _state(self) -> PeriodState:
+        """The motors' rim speeds, each wheel's signed rim travel (disc phase included) and
+        the encoders' pins and counts, as Period takes them (read and set as _motor,
+        _travel_m and _encoders)."""
+        return REST_STATE if self._period is None else self._period.state
+
+    @_state.setter
+    def _state(self, state: Sequence[Any]) -> None:
+        self._held().state = state
+
+    @property
+    def _step_index(self) -> int:
+        """Physics steps since reset."""
+        return 0 if self._period is None else self._period.step_index
+
+    @_step_index.setter
+    def _step_index(self, steps: int) -> None:
+        self._held().step_index = steps
+
+    @property
+    def _polls_resume_s(self) -> float:
+        """When the main loop came back from the last sensor read."""
+        return 0.0 if self._period is None else self._period.resume_s
+
+    @_polls_resume_s.setter
+    def _polls_resume_s(self, t_s: float) -> None:
+        self._held().resume_s = t_s
+
+    @property
+    def _camera_frames(self) -> int:
+        """Camera frames taken since reset."""
+        return 0 if self._period is None else self._period.camera_frames
+
+    @_camera_frames.setter
+    def _camera_frames(self, frames: int) -> None:
+        self._held().camera_frames = frames
 
     @property
     def t_s(self) -> float:
@@ -173,13 +209,6 @@ class Simulator:
         x_m, y_m = cell_centre_m(start)
         self._body.place(Pose(x_m, y_m, heading.theta_rad))
         self._pose = None
-        self._step_index = 0
-        self._motor = MotorState()
-        # The discs stop wherever they stopped last time.
-        phase_l, phase_r = self.rng.uniform(0.0, self.pulse_m, 2)
-        self._travel_m = (float(phase_l), float(phase_r))
-        pins = disc_pins(np.array(self._travel_m), self.segments_per_m)
-        self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
         motors = self.cfg.robot.motors
         self._period = self._body.period_kernel(
             (
@@ -198,6 +227,14 @@ class Simulator:
                 self._max_pulses_per_period,
             )
         )
+        # at rest, no steps since reset (the new Period's state is all zeros)
+        self._step_index = 0
+        self._motor = MotorState()
+        # The discs stop wherever they stopped last time.
+        phase_l, phase_r = self.rng.uniform(0.0, self.pulse_m, 2)
+        self._travel_m = (float(phase_l), float(phase_r))
+        pins = disc_pins(np.array(self._travel_m), self.segments_per_m)
+        self._encoders = (EncoderState(int(pins[0])), EncoderState(int(pins[1])))
         # the usual reading (emitters on, steady light): the whole step in one call
         self._compiled_step = self.reflectance.steady_on
         if self._compiled_step:
@@ -207,6 +244,13 @@ class Simulator:
                 BODY_POSITION_FN, optics, boxes, *self.magnetometer.sensing_args()
             )
             self._period.set_random(self.rng.bit_generator)
+            self._period.set_frames(
+                SensorFrame,
+                FRAME_FIELDS,
+                Pose,
+                self.cfg.sensors.camera.rate_hz,
+                self.cfg.sensors.magnetometer.read_time_us,
+            )
         self._camera = observe(self._body.pose(), 0.0, self.cfg.sensors.camera, self.rng)
         self._camera_frames = 1  # frames taken since reset, the first at t = 0
         return self._sense()
@@ -236,32 +280,19 @@ class Simulator:
         return self._sense()
 
     def _step_compiled(self, cmd: MotorCommand) -> SensorFrame:
-        """``step_control`` in one C call (``_kernels.Period.step_drawn``: the command checked
-        as ``check_command`` checks it, the period, then the reflective sensors and the
-        magnetometer at its end), its random numbers drawn
-        there from the run's bit generator in the order the Python step draws them: the
-        camera's (when a frame falls due; the physics draws none), the reflectance's, the
-        magnetometer's."""
+        """``step_control`` in one C call (``_kernels.Period.step_frame``, from and to the
+        state the Period holds: the command checked as ``check_command`` checks it, the
+        period, then the reflective sensors and the magnetometer at its end; the frame and
+        the pose made there), its random numbers drawn there from the run's bit generator
+        in the order the Python step draws them: the camera's (when a frame falls due; the
+        physics draws none), the reflectance's, the magnetometer's."""
         if self._period is None:
             raise RuntimeError("Simulator.reset(start, heading) must come before stepping")
-        t_s = (self._step_index + self.substeps) * self.dt_s  # when the period ends
-        frames_due = math.floor(t_s * self._camera_rate_hz + 1e-6) + 1
-        camera_due = frames_due > self._camera_frames
-        out, camera_z = self._period.step_drawn(*self._period_args(cmd), camera_due)
-        self._state = out[:8]
-        self._step_index = out[8]
-        td0, td1, td2, td3, x_uT, y_uT, z_uT, reflectance_us = out[12:]
-        # Pose(x_m, y_m, theta_rad) as its own __new__ makes it, without that Python call
-        pose = self._pose = _new_tuple(Pose, out[9:12])
+        frame, pose, camera_z = self._period.step_frame(cmd)
+        self._pose = pose
         if camera_z is not None:
-            self._camera = observe_drawn(pose, t_s, self.cfg.sensors.camera, camera_z)
-            self._camera_frames = frames_due
-        read_us = reflectance_us + self._read_time_us
-        self._polls_resume_s = t_s + read_us * 1e-6
-        return _kernels.new_frozen(
-            SensorFrame, FRAME_FIELDS, t_s, (td0, td1, td2, td3), (x_uT, y_uT, z_uT),
-            out[5], out[7], None,
-        )  # fmt: skip
+            self._camera = observe_drawn(pose, frame.t_s, self.cfg.sensors.camera, camera_z)
+        return frame  # type: ignore[no-any-return]  # step_frame makes a SensorFrame
 
     def _run_period(self, cmd: MotorCommand) -> None:
         """The period's motors, physics steps and encoder polls, in C (``_kernels.Period``;
