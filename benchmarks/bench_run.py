@@ -40,7 +40,7 @@ RESULTS = ROOT / "benchmarks" / "results" / "run.json"
 MAZES_DIR = Path(os.environ.get("MAZEBOT_MAZES_DIR", ROOT.parent / "shared" / "mazes"))
 # The parts of a run the profile names, by the function that does them (file:function).
 PARTS = {
-    # one C call under the usual reading (emitters on, steady light): Period.step
+    # one C call under the usual reading (emitters on, steady light): Period.step_frame
     "simulator (physics, motors, encoders, sensors)": "simulator.py:step_control",
     "onboard controller": "controller.py:step",
     "recording (JSON, protobuf, MCAP)": "recorder.py:write*",

@@ -334,7 +334,7 @@ def test_other_readings_take_the_python_path(overrides: tuple[str, ...]) -> None
     ],
 )
 def test_a_compiled_step_is_the_python_step(overrides: tuple[str, ...]) -> None:
-    """``step_control`` in one call (``_kernels.Period.step``) against the Python step
+    """``step_control`` in one call (``_kernels.Period.step_frame``) against the Python step
     through the references (``_run_period_reference``, the camera, ``_sense``),
     from one seed: the same frames, camera frames, state and collisions after every
     period, through random commands with and without pulse limits, into walls."""
@@ -362,12 +362,8 @@ def test_bad_step_input_is_a_clear_error() -> None:
     period = sim.body.period_kernel(
         [10, 0.005, 0.05, 1.0, 25, 0.4, 1.0, 1.0, 0.9, 0.95, 400.0, 1000.0, 5]
     )
-    args = [90, 90, 1, 1, -1, -1, -1, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0, 0, 0.0]
-    draws = [np.zeros(8), np.zeros(4), np.zeros(3)]
-    with pytest.raises(ValueError, match="set_sensing must come first"):
-        period.step(*args, *draws)
-    with pytest.raises(TypeError, match="step takes 20 arguments"):
-        period.step(*args)
+    with pytest.raises(ValueError, match="set_sensing, set_random and set_frames come first"):
+        period.step_frame(MotorCommand(90, 90, 1, 1))
     optics = _kernels.Optics(sim.reflectance.optics_params())
     boxes = rays.boxes_of(sim.body.space).compiled
     sensing = sim.magnetometer.sensing_args()
@@ -376,8 +372,19 @@ def test_bad_step_input_is_a_clear_error() -> None:
     with pytest.raises(TypeError, match="optics must be an Optics"):
         period.set_sensing(1, boxes, boxes, *sensing)
     period.set_sensing(1, sim.reflectance.steady_on_optics(sim.body.space), boxes, *sensing)
-    with pytest.raises(ValueError, match="z must be 8 float64 values"):
-        period.step(*args, np.zeros(4), *draws[1:])
+    period.set_random(sim.rng.bit_generator)
+    with pytest.raises(ValueError, match="set_frames come first"):
+        period.step_frame(MotorCommand(90, 90, 1, 1))
+    with pytest.raises(TypeError, match="set_frames"):
+        period.set_frames(SensorFrame, FRAME_FIELDS)  # type: ignore[call-arg]
+    with pytest.raises(TypeError, match="pose_type a tuple subclass"):
+        period.set_frames(SensorFrame, FRAME_FIELDS, SensorFrame, 10.0, 0.0)
+    with pytest.raises(TypeError, match="frame_names a tuple of its 6 fields"):
+        period.set_frames(SensorFrame, FRAME_FIELDS[:3], Pose, 10.0, 0.0)
+    with pytest.raises(ValueError, match=r"camera_rate_hz 0\.0 must be positive"):
+        period.set_frames(SensorFrame, FRAME_FIELDS, Pose, 0.0, 0.0)
+    with pytest.raises(AttributeError, match="duty_left"):
+        sim._period.step_frame("forward")  # type: ignore[union-attr]
 
 
 @pytest.mark.parametrize(
@@ -409,8 +416,6 @@ def test_the_compiled_step_refuses_a_command_as_check_command_does(cmd: MotorCom
         sim.step_control(cmd)
     assert str(got.value) == str(expected.value)
     assert sim.rng.bit_generator.state == before
-    with pytest.raises(TypeError, match="step_drawn takes 18 arguments"):
-        sim._period.step_drawn(1, 2)  # type: ignore[union-attr]
 
 
 def test_the_compiled_step_takes_a_command_of_numpy_integers() -> None:
@@ -452,25 +457,6 @@ def test_the_period_holds_the_simulator_s_state() -> None:
         del period.step_index
     with pytest.raises(TypeError):
         period.resume_s = "soon"  # type: ignore[assignment]
-
-
-def test_bad_frame_settings_are_a_clear_error() -> None:
-    sim = simulator("lab3")
-    period = sim.body.period_kernel(
-        [10, 0.005, 0.05, 1.0, 25, 0.4, 1.0, 1.0, 0.9, 0.95, 400.0, 1000.0, 5]
-    )
-    with pytest.raises(ValueError, match="set_sensing, set_random and set_frames come first"):
-        period.step_frame(MotorCommand(90, 90, 1, 1))
-    with pytest.raises(TypeError, match="set_frames"):
-        period.set_frames(SensorFrame, FRAME_FIELDS)  # type: ignore[call-arg]
-    with pytest.raises(TypeError, match="pose_type a tuple subclass"):
-        period.set_frames(SensorFrame, FRAME_FIELDS, SensorFrame, 10.0, 0.0)
-    with pytest.raises(TypeError, match="frame_names a tuple of its 6 fields"):
-        period.set_frames(SensorFrame, FRAME_FIELDS[:3], Pose, 10.0, 0.0)
-    with pytest.raises(ValueError, match=r"camera_rate_hz 0\.0 must be positive"):
-        period.set_frames(SensorFrame, FRAME_FIELDS, Pose, 0.0, 0.0)
-    with pytest.raises(AttributeError, match="duty_left"):
-        sim._period.step_frame("forward")  # type: ignore[union-attr]
 
 
 @given(

@@ -18,13 +18,12 @@
  *   poll_encoder      Simulator's encoder polling over one control period, one wheel
  *   Period.run        Simulator._run_period_reference: a whole control period's motors,
  *                     physics steps and encoder polls, pulse limits one step at a time
- *   Period.step       Simulator._step_python under the usual reading (emitters on, steady
- *                     light): the period, then the reflective sensors and the magnetometer
- *   Period.step_drawn the same, its random numbers drawn here from the run's numpy bit
- *                     generator, in the order the Python step draws them
- *   Period.step_frame Simulator.step_control's compiled step: step_drawn from the state the
- *                     Period holds (the Simulator's, read and set as its attributes), its
- *                     camera frame's timing, the SensorFrame and the Pose, in one call
+ *   Period.step_frame Simulator._step_python under the usual reading (emitters on, steady
+ *                     light), from the state the Period holds (the Simulator's, read and
+ *                     set as its attributes): the period, then the reflective sensors and
+ *                     the magnetometer, its random numbers drawn here from the run's numpy
+ *                     bit generator in the order the Python step draws them, the camera
+ *                     frame's timing, the SensorFrame and the Pose, in one call
  *   json_object       logs/recorder.py's _JSON.encode of one message
  *   log_json          a tick's messages, each encoded so and handed to its channel
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
@@ -35,7 +34,7 @@
  *                     SensorFrame, made once a control period)
  *
  * No randomness of its own: the caller draws every random number, in its fixed order, or
- * (step_drawn) the same numbers are drawn here from the caller's numpy bit generator with
+ * (step_frame) the same numbers are drawn here from the caller's numpy bit generator with
  * numpy's own functions.
  */
 #define PY_SSIZE_T_CLEAN
@@ -1370,8 +1369,6 @@ static PyObject *Period_set_sensing(PeriodObject *self, PyObject *const *args,
     Py_RETURN_NONE;
 }
 
-static int period_state_args(PeriodObject *self, PyObject *const *args, long duty[2],
-                             long rd[2], long long stops[3], PeriodState *st, double *resume);
 static int period_advance(PeriodObject *self, PeriodState *st, const long duty[2],
                           const long rd[2], const long long stops[3], double resume);
 
@@ -1399,36 +1396,6 @@ static PyObject *filled_tuple(PyObject *out, PyObject **items, Py_ssize_t n) {
         return NULL;
     }
     return out;
-}
-
-/* The end of step and step_drawn: run, then the reflective sensors (read_on, z its 8 and
- * u its 4 draws) and the magnetometer (z_mag its 3 draws) at the pose the period ends in;
- * the 20 results. */
-static PyObject *period_step(PeriodObject *self, PyObject *const *args, const double z[8],
-                             const double u[4], const double zm[3]) {
-    long duty[2], rd[2];
-    long long stops[3];
-    PeriodState st;
-    double resume;
-    if (period_state_args(self, args, duty, rd, stops, &st, &resume) < 0) return NULL;
-    if (period_advance(self, &st, duty, rd, stops, resume) < 0) return NULL;
-    Sensed r;
-    period_sense(self, z, u, zm, &r);
-    /* Py_BuildValue("(ddddiLiLLdddlllldddd)", ...)'s tuple, without parsing its format */
-    PyObject *out = PyTuple_New(20);
-    if (!out) return NULL;
-    PyObject *items[20] = {
-        PyFloat_FromDouble(st.v[0]), PyFloat_FromDouble(st.v[1]),
-        PyFloat_FromDouble(st.travel[0]), PyFloat_FromDouble(st.travel[1]),
-        PyLong_FromLong(st.pin[0]), PyLong_FromLongLong(st.count[0]),
-        PyLong_FromLong(st.pin[1]), PyLong_FromLongLong(st.count[1]),
-        PyLong_FromLongLong(st.step_index), PyFloat_FromDouble(r.x), PyFloat_FromDouble(r.y),
-        PyFloat_FromDouble(r.theta), PyLong_FromLong(r.td[0]), PyLong_FromLong(r.td[1]),
-        PyLong_FromLong(r.td[2]), PyLong_FromLong(r.td[3]), PyFloat_FromDouble(r.field[0]),
-        PyFloat_FromDouble(r.field[1]), PyFloat_FromDouble(r.field[2]),
-        PyFloat_FromDouble(r.read_time),
-    };
-    return filled_tuple(out, items, 20);
 }
 
 /* The sensors at the end of a period, at the body's pose: the reflective sensors (read_on,
@@ -1464,25 +1431,6 @@ static void period_sense(PeriodObject *self, const double z[8], const double u[4
     }
     Py_ssize_t m = self->near_n;
     magnetometer_core(self->mag, self->near_pos, self->near_mom, m, sx, sy, c, s, zm, r->field);
-}
-
-/* step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, td0, td1,
- * td2, td3, x_uT, y_uT, z_uT, read_time_us): run, then the reflective sensors and the
- * magnetometer, as Simulator._sense reads them, with these draws; theta in [-pi, pi]. */
-static PyObject *Period_step(PeriodObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 20) {
-        PyErr_SetString(PyExc_TypeError, "step takes 20 arguments (see _kernels.c)");
-        return NULL;
-    }
-    if (!self->has_sensing) {
-        PyErr_SetString(PyExc_ValueError, "step: set_sensing must come first");
-        return NULL;
-    }
-    double z[8], u[4], zm[3];
-    if (read_buffer(args[17], "z", 'd', 8, z) < 0 || read_buffer(args[18], "u", 'd', 4, u) < 0 ||
-        read_buffer(args[19], "z_mag", 'd', 3, zm) < 0)
-        return NULL;
-    return period_step(self, args, z, u, zm);
 }
 
 /* sim/motors.py check_command on a command's arguments given as ints (a bool or a numpy
@@ -1522,7 +1470,7 @@ static int period_check_command(PyObject *const *args) {
     return 0;
 }
 
-/* set_random(bit_generator): the numpy bit generator step_drawn draws from (the run's
+/* set_random(bit_generator): the numpy bit generator step_frame draws from (the run's
  * Generator's: its state advances as the Generator's own draws advance it). */
 static PyObject *Period_set_random(PeriodObject *self, PyObject *bit_generator) {
     PyObject *capsule = PyObject_GetAttrString(bit_generator, "capsule");
@@ -1534,43 +1482,6 @@ static PyObject *Period_set_random(PeriodObject *self, PyObject *bit_generator) 
     Py_XSETREF(self->bit_generator, bit_generator);
     self->bitgen = bitgen;
     Py_RETURN_NONE;
-}
-
-/* step_drawn(run's 17 arguments, camera_due) -> (step's 20 results, camera_z): the command
- * checked as check_command checks it (nothing drawn if it is refused), then step with
- * its draws made here, in Simulator._step_compiled's order from the bit generator: when
- * camera_due, the camera's 3 normals first (camera_z, else None); then the reflectance's 8
- * normals and 4 uniforms, the magnetometer's 3 normals (rng.standard_normal(3).tolist(),
- * rng.standard_normal(8), rng.random(4), rng.standard_normal(3)). The Generator's lock is
- * not taken: a run's generator is its own thread's. */
-static PyObject *Period_step_drawn(PeriodObject *self, PyObject *const *args,
-                                   Py_ssize_t nargs) {
-    if (nargs != 18) {
-        PyErr_SetString(PyExc_TypeError, "step_drawn takes 18 arguments (see _kernels.c)");
-        return NULL;
-    }
-    if (!self->has_sensing || !self->bitgen) {
-        PyErr_SetString(PyExc_ValueError, "step_drawn: set_sensing and set_random come first");
-        return NULL;
-    }
-    int camera_due = PyObject_IsTrue(args[17]);
-    if (camera_due < 0 || period_check_command(args) < 0) return NULL;
-    double cz[3], z[8], u[4], zm[3];
-    if (camera_due) random_standard_normal_fill(self->bitgen, 3, cz);
-    random_standard_normal_fill(self->bitgen, 8, z);
-    random_standard_uniform_fill(self->bitgen, 4, u);
-    random_standard_normal_fill(self->bitgen, 3, zm);
-    PyObject *out = period_step(self, args, z, u, zm);
-    if (!out) return NULL;
-    PyObject *camera = camera_due ? Py_BuildValue("(ddd)", cz[0], cz[1], cz[2]) : Py_NewRef(Py_None);
-    if (!camera) {
-        Py_DECREF(out);
-        return NULL;
-    }
-    PyObject *both = PyTuple_Pack(2, out, camera);
-    Py_DECREF(out);
-    Py_DECREF(camera);
-    return both;
 }
 
 /* The command's seven fields, as MotorCommand names them (interned at import) */
@@ -1633,10 +1544,15 @@ static PyObject *Period_set_frames(PeriodObject *self, PyObject *const *args,
 
 /* step_frame(cmd) -> (frame, pose, camera_z or None): Simulator._step_compiled from the
  * state held here (state, step_index, resume_s, camera_frames), which it leaves where the
- * period ends: step_drawn on the command's fields and that state, the camera due when a
- * frame falls due by the period's end (a frame at each multiple of 1 / camera_rate_hz,
- * counted in camera_frames), the main loop's polls resumed after the reads; the
- * SensorFrame and the Pose (set_frames) made here. */
+ * period ends. The command checked as check_command checks it (nothing drawn if it is
+ * refused); then the draws, in Simulator._step_python's order: when a camera frame falls
+ * due by the period's end (a frame at each multiple of 1 / camera_rate_hz, counted in
+ * camera_frames), the camera's 3 normals (camera_z, else None); the reflectance's 8 normals
+ * and 4 uniforms, the magnetometer's 3 normals (rng.standard_normal(3).tolist(),
+ * rng.standard_normal(8), rng.random(4), rng.standard_normal(3)); the period (run), the
+ * reflective sensors and the magnetometer at the pose it ends in (period_sense), the main
+ * loop's polls resumed after the reads; the SensorFrame and the Pose (set_frames) made
+ * here. The Generator's lock is not taken: a run's generator is its own thread's. */
 static PyObject *Period_step_frame(PeriodObject *self, PyObject *cmd) {
     if (!self->has_sensing || !self->bitgen || !self->frame_type) {
         PyErr_SetString(PyExc_ValueError,
@@ -1823,13 +1739,8 @@ static PyMethodDef Period_methods[] = {
     {"set_sensing", (PyCFunction)(void (*)(void))Period_set_sensing, METH_FASTCALL,
      "set_sensing(position_fn, optics, boxes, positions, moments, cells_x, cells_y, "
      "constants, mount_x_m, mount_y_m, cell_m, reach_cells)"},
-    {"step", (PyCFunction)(void (*)(void))Period_step, METH_FASTCALL,
-     "step(run's 17 arguments, z, u, z_mag) -> (run's 9 results, x_m, y_m, theta_rad, 4 td, "
-     "3 uT, read_time_us)"},
     {"set_random", (PyCFunction)Period_set_random, METH_O,
-     "set_random(bit_generator): the numpy bit generator step_drawn draws from"},
-    {"step_drawn", (PyCFunction)(void (*)(void))Period_step_drawn, METH_FASTCALL,
-     "step_drawn(run's 17 arguments, camera_due) -> (step's 20 results, camera_z or None)"},
+     "set_random(bit_generator): the numpy bit generator step_frame draws from"},
     {"run", (PyCFunction)(void (*)(void))Period_run, METH_FASTCALL,
      "run(duty_left, duty_right, dir_left, dir_right, stop_left_at, stop_right_at, "
      "stop_sum_at, v_left, v_right, travel_left, travel_right, pin_left, count_left, "

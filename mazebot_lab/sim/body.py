@@ -42,7 +42,7 @@ _CHIPMUNK = tuple(
 )
 
 
-# cpBodyGetPosition, for _kernels.Period.step's reading of the pose
+# cpBodyGetPosition, for _kernels.Period.step_frame's reading of the pose
 BODY_POSITION_FN = int(ffi.cast("uintptr_t", ffi.addressof(lib, "cpBodyGetPosition")))
 
 

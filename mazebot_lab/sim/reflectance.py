@@ -296,7 +296,7 @@ class ReflectanceArray:
 
     @property
     def steady_on(self) -> bool:
-        """Whether the compiled step can read (``_kernels.Period.step``, with
+        """Whether the compiled step can read (``_kernels.Period.step_frame``, with
         ``steady_on_optics``): the emitters-on mode under light that is the same everywhere
         and at all times."""
         return self.cfg.mode == "on" and self._steady

@@ -311,8 +311,7 @@ class Simulator:
         )  # fmt: skip
 
     def _take_period_state(self, state: Sequence[Any]) -> tuple[int, int]:
-        """The state ``Period.run`` (or the start of ``Period.step``'s answer) ends the
-        period in; the encoder totals."""
+        """The state ``Period.run`` ends the period in; the encoder totals."""
         self._state = tuple(state[:8])
         self._step_index = state[8]
         return state[5], state[7]
