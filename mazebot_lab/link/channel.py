@@ -56,7 +56,7 @@ class ByteChannel:
     def backlog(self, t_s: float) -> int:
         """Bytes written but not yet on the line at ``t_s`` (the sender's buffer)."""
         waiting = (self._free_s - t_s) / self.byte_s
-        return max(0, int(np.ceil(waiting - 1e-9)))
+        return max(0, math.ceil(waiting - 1e-9))
 
     def send(self, data: bytes, t_s: float) -> None:
         """Write ``data`` (whole frames, each ending in 0x00) at ``t_s``."""

@@ -15,7 +15,7 @@ on, as in ``SensorFrame``); ``NO_LIMIT`` means none.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 NO_LIMIT = -1  # a pulse limit that is not set
 
@@ -44,10 +44,27 @@ class MotorCommand:
         cut_right = cut_sum or NO_LIMIT < self.stop_right_at <= enc_right
         if not (cut_left or cut_right):
             return self
-        return replace(
-            self,
-            duty_left=0 if cut_left else self.duty_left,
-            duty_right=0 if cut_right else self.duty_right,
+        return MotorCommand(
+            0 if cut_left else self.duty_left,
+            0 if cut_right else self.duty_right,
+            self.dir_left,
+            self.dir_right,
+            self.stop_left_at,
+            self.stop_right_at,
+            self.stop_sum_at,
+        )
+
+    def limited(self, stop_left_at: int, stop_right_at: int, stop_sum_at: int) -> MotorCommand:
+        """The same duties and directions with these pulse limits (``dataclasses.replace``
+        of the three, without its field-by-field lookups: a tick makes one)."""
+        return MotorCommand(
+            self.duty_left,
+            self.duty_right,
+            self.dir_left,
+            self.dir_right,
+            stop_left_at,
+            stop_right_at,
+            stop_sum_at,
         )
 
 
@@ -102,14 +119,22 @@ class ControlFrame:
         last_frame, last = _LAST_OF[0]  # one tuple, read at once: safe between threads
         if frame is last_frame and last is not None:
             return last
-        a, b, c, d = frame.td_us
-        x, y, z = frame.mag_uT
-        converted = cls(
-            (_uint16(a), _uint16(b), _uint16(c), _uint16(d)),
-            (whole_uT(x), whole_uT(y), whole_uT(z)),
-            frame.enc_left,
-            frame.enc_right,
-        )
+        td, mag = frame.td_us, frame.mag_uT
+        a, b, c, d = td
+        if not (0 <= a <= UINT16_MAX and 0 <= b <= UINT16_MAX and 0 <= c <= UINT16_MAX):
+            td = (_uint16(a), _uint16(b), _uint16(c), _uint16(d))
+        elif not 0 <= d <= UINT16_MAX:
+            td = (a, b, c, _uint16(d))
+        x, y, z = mag
+        # within int16 (NaN is not), a flux's whole uT is its floor(x + 0.5) as whole_uT has it
+        if -INT16_MAX <= x <= INT16_MAX and -INT16_MAX <= y <= INT16_MAX:
+            if -INT16_MAX <= z <= INT16_MAX:
+                mag = (math.floor(x + 0.5), math.floor(y + 0.5), math.floor(z + 0.5))
+            else:
+                mag = (math.floor(x + 0.5), math.floor(y + 0.5), whole_uT(z))
+        else:
+            mag = (whole_uT(x), whole_uT(y), whole_uT(z))
+        converted = cls(td, mag, frame.enc_left, frame.enc_right)
         _LAST_OF[0] = (frame, converted)
         return converted
 

@@ -224,10 +224,10 @@ class Supervisor:
             if not done:
                 # The main loop cuts each wheel at its ne, between ticks (Table 2).
                 ne_left, ne_right = self._executive.turn_pulses(s.turn_action)
-                return replace(
-                    command,
-                    stop_left_at=s.reset_left + ne_left if ne_left else NO_LIMIT,
-                    stop_right_at=s.reset_right + ne_right if ne_right else NO_LIMIT,
+                return command.limited(
+                    s.reset_left + ne_left if ne_left else NO_LIMIT,
+                    s.reset_right + ne_right if ne_right else NO_LIMIT,
+                    command.stop_sum_at,
                 ), None
             if self._settling():
                 return STOP, None
@@ -275,7 +275,7 @@ class Supervisor:
                 return command, decision  # drives on through the centre into the next exit
             # The robot stops at the centre to turn: the main loop cuts both wheels at ne.
             limit = s.reset_left + s.reset_right + self._entrance_sum
-            return replace(command, stop_sum_at=limit), decision
+            return command.limited(command.stop_left_at, command.stop_right_at, limit), decision
         if s.operation is Operation.EXIT_CELL:
             return self._linear(frame)
         return STOP, None  # idle or stopped
