@@ -25,6 +25,7 @@ from mazebot_lab.link.codec import (
     cobs_encode,
     crc16,
     encode,
+    encode_reference,
 )
 from mazebot_lab.link.messages import (
     CHUNK_ACTIONS,
@@ -47,6 +48,7 @@ from mazebot_lab.link.messages import (
     plan_chunks,
     to_payload,
 )
+from mazebot_lab.sim import _kernels
 
 TELEMETRY = Telemetry(
     tick=513,
@@ -398,6 +400,61 @@ def test_cobs_decode_undoes_the_encoder(data: bytes) -> None:
     assert cobs_decode(encoded) == data
     if encoded[0] > 1:  # a first block cut short: bytes were lost
         assert cobs_decode(encoded[: encoded[0] - 1]) is None
+
+
+# bytes with long runs of non-zero bytes (COBS's 254-byte blocks) and runs of zeros
+_STUFFABLE = st.binary(max_size=700) | st.lists(
+    st.binary(min_size=1, max_size=600).map(lambda b: b.replace(b"\x00", b"\x07"))
+    | st.just(b"\x00" * 3)
+    | st.just(b"\x01" * 254),
+    max_size=5,
+).map(b"".join)
+
+
+@given(_STUFFABLE)
+def test_the_compiled_cobs_is_the_python_cobs(data: bytes) -> None:
+    """``_kernels.cobs_encode`` and ``cobs_decode`` give the Python functions' bytes, on any
+    data and on any zero-free bytes (damaged frames included)."""
+    encoded = _kernels.cobs_encode(data)
+    assert encoded == cobs_encode(data)
+    assert _kernels.cobs_decode(encoded) == data
+    stray = data.replace(b"\x00", b"")  # zero-free bytes: not always a whole frame
+    assert _kernels.cobs_decode(stray) == cobs_decode(stray)
+    for cut in (1, 2, 255):
+        assert _kernels.cobs_decode(encoded[:-cut]) == cobs_decode(encoded[:-cut])
+
+
+def test_the_compiled_cobs_decode_refuses_a_zero_code() -> None:
+    """A 0x00 ends a frame, so none is inside one: the compiled decoder answers None where
+    the Python one, which is never handed one, would loop."""
+    assert _kernels.cobs_decode(b"\x03\x11\x22\x00\x01") is None
+    assert _kernels.cobs_decode(b"") == b""
+
+
+@fuzz(300)
+@given(st.integers(0, 255), messages)
+def test_a_frame_is_the_python_encoders_frame(seq: int, message: WireMessage) -> None:
+    """``encode`` (``_kernels.link_frame``: LEN, SEQ, TYPE, payload and CRC-16 under COBS)
+    writes ``encode_reference``'s bytes for every message."""
+    assert encode(seq, message) == encode_reference(seq, message)
+
+
+@given(st.integers(0, 255), st.integers(0, 255), st.binary(max_size=255))
+def test_any_payload_is_framed_as_the_python_encoder_frames_it(
+    seq: int, kind: int, data: bytes
+) -> None:
+    body = bytes([len(data), seq, kind]) + data
+    body += crc16(body).to_bytes(2, "little")
+    assert _kernels.link_frame(seq, kind, data) == cobs_encode(body) + b"\x00"
+
+
+def test_a_frame_the_protocol_cannot_hold_is_refused() -> None:
+    with pytest.raises(ValueError, match="payload of 256 bytes is over 255"):
+        _kernels.link_frame(0, 1, bytes(256))
+    with pytest.raises(ValueError, match=r"seq 256 and kind 1 must be 0\.\.255"):
+        _kernels.link_frame(256, 1, b"")
+    with pytest.raises(TypeError):
+        _kernels.link_frame(0, 1, "text")  # type: ignore[arg-type]
 
 
 _FIELD = (

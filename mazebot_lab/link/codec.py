@@ -42,6 +42,7 @@ from mazebot_lab.link.messages import (
     WireMessage,
 )
 from mazebot_lab.robot.plan import PLAN_CAPACITY
+from mazebot_lab.sim import _kernels
 
 MAX_PAYLOAD = 40
 MAX_BODY = MAX_PAYLOAD + 5  # LEN SEQ TYPE ... CRC CRC
@@ -89,7 +90,8 @@ def crc16(data: bytes) -> int:
 
 def cobs_encode(data: bytes) -> bytes:
     """``data`` with its zero bytes stuffed away (no 0x00 in the result): each run of
-    non-zero bytes after its length code, a run of 254 closed by the code 255."""
+    non-zero bytes after its length code, a run of 254 closed by the code 255. (The
+    reference of ``_kernels.cobs_encode``, which ``encode`` frames with.)"""
     out = bytearray()
     for run in bytes(data).split(b"\x00"):
         while len(run) >= 254:
@@ -102,8 +104,9 @@ def cobs_encode(data: bytes) -> bytes:
 
 
 def cobs_decode(encoded: bytes) -> bytes | None:
-    """The body of one whole frame's bytes (its 0x00 left off), or None when its blocks do
-    not end with it (bytes were lost)."""
+    """The body of one whole frame's bytes (its 0x00 left off, so none in ``encoded``), or
+    None when its blocks do not end with it (bytes were lost). (The reference of
+    ``_kernels.cobs_decode``, which the decoder uses.)"""
     out = bytearray()
     i, n = 0, len(encoded)
     while i < n:
@@ -116,6 +119,9 @@ def cobs_decode(encoded: bytes) -> bytes | None:
         if i < n and code != 255:
             out.append(0)
     return bytes(out)
+
+
+_cobs_decode = _kernels.cobs_decode  # cobs_decode in C
 
 
 @dataclass(frozen=True, slots=True)
@@ -209,6 +215,12 @@ def encode(seq: int, message: WireMessage) -> bytes:
     """The frame of ``message`` with sequence number ``seq`` (0..255), 0x00-terminated."""
     if not 0 <= seq <= 255:
         raise ValueError(f"sequence number {seq} is not 0..255")
+    kind, data = payload(message)
+    return _kernels.link_frame(seq, kind, data)  # encode_reference's bytes
+
+
+def encode_reference(seq: int, message: WireMessage) -> bytes:
+    """``encode`` in Python (the reference ``_kernels.link_frame`` is tested against)."""
     kind, data = payload(message)
     body = bytes([len(data), seq, kind]) + data
     body += crc16(body).to_bytes(2, "little")
@@ -322,7 +334,7 @@ class FrameDecoder:
     def feed_raw(self, data: bytes) -> list[RawFrame]:
         """The frames completed by ``data`` that pass the framing checks; never raises.
 
-        A frame is decoded in one go (``cobs_decode``) once its 0x00 has arrived: the
+        A frame is decoded in one go (``cobs_decode``, in C) once its 0x00 has arrived: the
         bytes of a frame still under way are held undecoded until then (at most MAX_BODY of
         them). A frame whose bytes overflow that, or that is badly stuffed, goes a byte at a
         time, as ``mb_decoder_feed`` does; both give the same frames and drop counts.
@@ -342,7 +354,7 @@ class FrameDecoder:
                 else:
                     out += self._feed_bytes(piece)
                 break
-            body = cobs_decode(piece) if clean and 0 < len(piece) <= MAX_ENCODED else None
+            body = _cobs_decode(piece) if clean and 0 < len(piece) <= MAX_ENCODED else None
             if body is None:
                 out += self._feed_bytes(piece + b"\x00")
                 continue

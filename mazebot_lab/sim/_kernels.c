@@ -29,6 +29,8 @@
  *   frame_transform   logs/scene.py's frame_transform(...).encode(): /tf's protobuf
  *   pose_in_frame     logs/scene.py's pose_in_frame(...).encode(): the camera's pose
  *   line_strip_scene  logs/scene.py's trail_scene(...).encode(): the trail
+ *   cobs_encode, cobs_decode, link_frame  link/codec.py's COBS and a frame's bytes (the
+ *                     CRC-16 binascii.crc_hqx computes)
  *   ints_within       link/messages.py Telemetry's range checks, when they all pass
  *   new_frozen        a frozen dataclass's __init__ given every field (robot/frames.py's
  *                     SensorFrame, made once a control period)
@@ -2266,6 +2268,134 @@ static PyObject *line_strip_scene(PyObject *module, PyObject *const *args, Py_ss
 }
 
 
+/* ---------------------------------------------------------------- the link's frames */
+
+/* link/codec.py cobs_encode over n bytes into out (room for n + n / 254 + 1): each run of
+ * non-zero bytes after its length code, a run of 254 closed by the code 255; the length
+ * written */
+static Py_ssize_t cobs_stuff(const uint8_t *in, Py_ssize_t n, uint8_t *out) {
+    uint8_t *o = out;
+    Py_ssize_t i = 0;
+    for (;;) {
+        Py_ssize_t start = i;
+        while (i < n && in[i] != 0) i++;
+        const uint8_t *run = in + start;
+        Py_ssize_t len = i - start;
+        while (len >= 254) {
+            *o++ = 255;
+            memcpy(o, run, 254);
+            o += 254;
+            run += 254;
+            len -= 254;
+        }
+        *o++ = (uint8_t)(len + 1);
+        memcpy(o, run, (size_t)len);
+        o += len;
+        if (i >= n) break;
+        i++; /* the zero the run ended at */
+    }
+    return o - out;
+}
+
+static PyObject *cobs_encode_c(PyObject *module, PyObject *data) {
+    (void)module;
+    Py_buffer view;
+    if (PyObject_GetBuffer(data, &view, PyBUF_SIMPLE) < 0) return NULL;
+    PyObject *out = PyBytes_FromStringAndSize(NULL, view.len + view.len / 254 + 1);
+    if (out) {
+        Py_ssize_t n = cobs_stuff(view.buf, view.len, (uint8_t *)PyBytes_AS_STRING(out));
+        _PyBytes_Resize(&out, n);
+    }
+    PyBuffer_Release(&view);
+    return out;
+}
+
+/* link/codec.py cobs_decode: the body of one frame's bytes (its 0x00 left off), or None
+ * when its blocks do not end with it (bytes were lost) or a code is 0 (no frame holds
+ * one: it ends the frame) */
+static PyObject *cobs_decode_c(PyObject *module, PyObject *encoded) {
+    (void)module;
+    Py_buffer view;
+    if (PyObject_GetBuffer(encoded, &view, PyBUF_SIMPLE) < 0) return NULL;
+    const uint8_t *in = view.buf;
+    Py_ssize_t n = view.len, i = 0;
+    PyObject *out = PyBytes_FromStringAndSize(NULL, n); /* a body is never longer */
+    if (!out) {
+        PyBuffer_Release(&view);
+        return NULL;
+    }
+    uint8_t *o = (uint8_t *)PyBytes_AS_STRING(out), *o0 = o;
+    int bad = 0;
+    while (i < n) {
+        uint8_t code = in[i];
+        Py_ssize_t end = i + code;
+        if (code == 0 || end > n) {
+            bad = 1;
+            break;
+        }
+        memcpy(o, in + i + 1, (size_t)(code - 1));
+        o += code - 1;
+        i = end;
+        if (i < n && code != 255) *o++ = 0;
+    }
+    PyBuffer_Release(&view);
+    if (bad) {
+        Py_DECREF(out);
+        Py_RETURN_NONE;
+    }
+    _PyBytes_Resize(&out, o - o0);
+    return out;
+}
+
+/* CRC-16/CCITT-FALSE (binascii.crc_hqx from 0xFFFF: polynomial 0x1021, no reflection) */
+static uint16_t crc16_ccitt(const uint8_t *p, Py_ssize_t n, uint16_t crc) {
+    for (Py_ssize_t i = 0; i < n; i++) {
+        crc ^= (uint16_t)(p[i] << 8);
+        for (int k = 0; k < 8; k++)
+            crc = crc & 0x8000 ? (uint16_t)((crc << 1) ^ 0x1021) : (uint16_t)(crc << 1);
+    }
+    return crc;
+}
+
+/* link_frame(seq, kind, payload) -> bytes: link/codec.py encode's frame of a type and
+ * payload: COBS over (LEN, SEQ, TYPE, payload, CRC-16 little-endian), then 0x00 */
+static PyObject *link_frame(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    (void)module;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "link_frame(seq, kind, payload)");
+        return NULL;
+    }
+    long seq = PyLong_AsLong(args[0]), kind = PyLong_AsLong(args[1]);
+    if ((seq == -1 || kind == -1) && PyErr_Occurred()) return NULL;
+    if (seq < 0 || seq > 255 || kind < 0 || kind > 255) {
+        PyErr_Format(PyExc_ValueError, "link_frame: seq %ld and kind %ld must be 0..255", seq,
+                     kind);
+        return NULL;
+    }
+    Py_buffer view;
+    if (PyObject_GetBuffer(args[2], &view, PyBUF_SIMPLE) < 0) return NULL;
+    if (view.len > 255) {
+        PyBuffer_Release(&view);
+        PyErr_Format(PyExc_ValueError, "link_frame: a payload of %zd bytes is over 255",
+                     view.len);
+        return NULL;
+    }
+    uint8_t body[3 + 255 + 2];
+    Py_ssize_t n = 3 + view.len;
+    body[0] = (uint8_t)view.len;
+    body[1] = (uint8_t)seq;
+    body[2] = (uint8_t)kind;
+    memcpy(body + 3, view.buf, (size_t)view.len);
+    PyBuffer_Release(&view);
+    uint16_t crc = crc16_ccitt(body, n, 0xFFFF);
+    body[n++] = (uint8_t)(crc & 0xFF);
+    body[n++] = (uint8_t)(crc >> 8);
+    uint8_t out[sizeof body + sizeof body / 254 + 2];
+    Py_ssize_t m = cobs_stuff(body, n, out);
+    out[m++] = 0;
+    return PyBytes_FromStringAndSize((const char *)out, m);
+}
+
 /* ---------------------------------------------------------------- the link's range checks */
 
 /* ints_within(values, lows, highs) -> bool: every value a plain int (not a bool, nor a
@@ -2328,6 +2458,12 @@ static PyMethodDef module_methods[] = {
     {"new_frozen", (PyCFunction)(void (*)(void))new_frozen, METH_FASTCALL,
      "new_frozen(cls, names, *values) -> cls's instance, each field set as a frozen "
      "dataclass's __init__ sets it"},
+    {"cobs_encode", (PyCFunction)cobs_encode_c, METH_O,
+     "cobs_encode(data) -> bytes: link/codec.py cobs_encode"},
+    {"cobs_decode", (PyCFunction)cobs_decode_c, METH_O,
+     "cobs_decode(encoded) -> bytes or None: link/codec.py cobs_decode"},
+    {"link_frame", (PyCFunction)(void (*)(void))link_frame, METH_FASTCALL,
+     "link_frame(seq, kind, payload) -> bytes: link/codec.py encode's frame"},
     {"ints_within", (PyCFunction)(void (*)(void))ints_within, METH_FASTCALL,
      "ints_within(values, lows, highs) -> bool: every value a plain int in its range"},
     {"json_object", (PyCFunction)(void (*)(void))json_object, METH_FASTCALL,
