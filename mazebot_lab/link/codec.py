@@ -40,6 +40,7 @@ from mazebot_lab.link.messages import (
     Stopped,
     Telemetry,
     WireMessage,
+    new_telemetry,
 )
 from mazebot_lab.robot.plan import PLAN_CAPACITY
 from mazebot_lab.sim import _kernels
@@ -275,23 +276,23 @@ def parse(kind: int, data: bytes) -> WireMessage | None:
             dirs = v[16]
             if dirs > 3:
                 return None
-            return Telemetry(
-                tick=v[0],
-                td_us=(v[1], v[2], v[3], v[4]),
-                mag_uT=(v[5], v[6], v[7]),
-                enc_left=v[8],
-                enc_right=v[9],
-                operation=v[10],
-                action_index=v[11],
-                action_code=v[12],
-                decision=v[13],
-                duty_left=v[14],
-                duty_right=v[15],
-                dir_left=dirs & 1,
-                dir_right=dirs >> 1,
-                enc_left_since_reset=v[17],
-                enc_right_since_reset=v[18],
-                skipped=v[19],
+            return new_telemetry(
+                v[0],  # tick
+                (v[1], v[2], v[3], v[4]),  # td_us
+                (v[5], v[6], v[7]),  # mag_uT
+                v[8],  # enc_left
+                v[9],  # enc_right
+                v[10],  # operation
+                v[11],  # action_index
+                v[12],  # action_code
+                v[13],  # decision
+                v[14],  # duty_left
+                v[15],  # duty_right
+                dirs & 1,  # dir_left
+                dirs >> 1,  # dir_right
+                v[17],  # enc_left_since_reset
+                v[18],  # enc_right_since_reset
+                v[19],  # skipped
             )
         if kind == EVENT and n >= 2 and data[1] <= MAX_EVENT_ARGS and n == 2 + 4 * data[1]:
             args = struct.unpack(f"<{data[1]}i", data[2:])

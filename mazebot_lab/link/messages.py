@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal, TypeVar
 
+from mazebot_lab.frozen import maker
 from mazebot_lab.robot.actions import ACTION_CODES
 from mazebot_lab.sim import _kernels
 
@@ -326,6 +327,11 @@ class Telemetry:
         _check_int("enc_right_since_reset", self.enc_right_since_reset, 16)
         _check_uint("skipped", self.skipped, 8)
 
+
+# Telemetry(*fields), every field in order, checked as its __init__ checks them, without
+# the generated __init__'s Python call a field (each telemetry is made twice: by the robot
+# and by the host that reads it)
+new_telemetry = maker(Telemetry)
 
 # Telemetry's fields' ranges, in __post_init__'s order (its checks, at once, in C)
 _TELEMETRY_BITS = (

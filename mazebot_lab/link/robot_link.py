@@ -45,6 +45,7 @@ from mazebot_lab.link.messages import (
     Stop,
     Telemetry,
     WireMessage,
+    new_telemetry,
 )
 from mazebot_lab.robot.actions import Decision
 from mazebot_lab.robot.frames import ControlFrame
@@ -337,30 +338,30 @@ class RobotLink:
     def _telemetry(self, out: TickOutput, frame: ControlFrame) -> Telemetry:
         held = self._host_stop or self._watchdog
         c = out.command
-        return Telemetry(
-            tick=self._tick,
-            td_us=(
+        return new_telemetry(
+            self._tick,
+            (
                 _clip(frame.td_us[0], 0, 65535),
                 _clip(frame.td_us[1], 0, 65535),
                 _clip(frame.td_us[2], 0, 65535),
                 _clip(frame.td_us[3], 0, 65535),
             ),
-            mag_uT=(
+            (
                 _clip(frame.mag_uT[0], -32768, 32767),
                 _clip(frame.mag_uT[1], -32768, 32767),
                 _clip(frame.mag_uT[2], -32768, 32767),
             ),
-            enc_left=_clip(frame.enc_left, -(2**31), 2**31 - 1),
-            enc_right=_clip(frame.enc_right, -(2**31), 2**31 - 1),
-            operation=Operation(out.operation).code,
-            action_index=_clip(out.action_index, -32768, 32767),
-            action_code=-1 if out.action_code is None else out.action_code,
-            decision=NO_DECISION if out.decision is None else Decision(out.decision).code,
-            duty_left=0 if held else c.duty_left,
-            duty_right=0 if held else c.duty_right,
-            dir_left=c.dir_left,
-            dir_right=c.dir_right,
-            enc_left_since_reset=_clip(out.enc_left_since_reset, -32768, 32767),
-            enc_right_since_reset=_clip(out.enc_right_since_reset, -32768, 32767),
-            skipped=min(self._since_telemetry, 255),
+            _clip(frame.enc_left, -(2**31), 2**31 - 1),  # enc_left
+            _clip(frame.enc_right, -(2**31), 2**31 - 1),  # enc_right
+            Operation(out.operation).code,
+            _clip(out.action_index, -32768, 32767),
+            -1 if out.action_code is None else out.action_code,
+            NO_DECISION if out.decision is None else Decision(out.decision).code,
+            0 if held else c.duty_left,
+            0 if held else c.duty_right,
+            c.dir_left,
+            c.dir_right,
+            _clip(out.enc_left_since_reset, -32768, 32767),
+            _clip(out.enc_right_since_reset, -32768, 32767),
+            min(self._since_telemetry, 255),  # skipped
         )

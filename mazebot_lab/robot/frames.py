@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from mazebot_lab.frozen import maker
+
 NO_LIMIT = -1  # a pulse limit that is not set
 
 
@@ -44,7 +46,7 @@ class MotorCommand:
         cut_right = cut_sum or NO_LIMIT < self.stop_right_at <= enc_right
         if not (cut_left or cut_right):
             return self
-        return MotorCommand(
+        return _new_command(
             0 if cut_left else self.duty_left,
             0 if cut_right else self.duty_right,
             self.dir_left,
@@ -57,7 +59,7 @@ class MotorCommand:
     def limited(self, stop_left_at: int, stop_right_at: int, stop_sum_at: int) -> MotorCommand:
         """The same duties and directions with these pulse limits (``dataclasses.replace``
         of the three, without its field-by-field lookups: a tick makes one)."""
-        return MotorCommand(
+        return _new_command(
             self.duty_left,
             self.duty_right,
             self.dir_left,
@@ -68,6 +70,8 @@ class MotorCommand:
         )
 
 
+# MotorCommand(*fields), every field in order, without its generated __init__ (frozen.py)
+_new_command = maker(MotorCommand)
 STOP = MotorCommand(0, 0, 1, 1)
 
 
@@ -134,10 +138,12 @@ class ControlFrame:
                 mag = (math.floor(x + 0.5), math.floor(y + 0.5), whole_uT(z))
         else:
             mag = (whole_uT(x), whole_uT(y), whole_uT(z))
-        converted = cls(td, mag, frame.enc_left, frame.enc_right)
+        converted = _new_control_frame(td, mag, frame.enc_left, frame.enc_right)
         _LAST_OF[0] = (frame, converted)
         return converted
 
 
+# ControlFrame(*fields), every field in order, without its generated __init__ (frozen.py)
+_new_control_frame = maker(ControlFrame)
 # ControlFrame.of's last frame and its conversion
 _LAST_OF: list[tuple[SensorFrame | None, ControlFrame | None]] = [(None, None)]

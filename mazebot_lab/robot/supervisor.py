@@ -30,6 +30,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
+from mazebot_lab.frozen import maker
 from mazebot_lab.link.messages import (
     FINISH_REASONS,
     FinishReason,
@@ -108,6 +109,9 @@ class TickOutput:
     events: tuple[ControllerEvent, ...]
 
 
+# TickOutput(*fields), every field in order, without its generated __init__ (mazebot_lab.frozen)
+_new_tick_output = maker(TickOutput)
+
 _LINEAR = (Operation.EXIT_CELL, Operation.ENTER_CELL)
 
 
@@ -140,16 +144,16 @@ class Supervisor:
             self._receive(message, frame)
         command, decision = self._run(frame)
         s = self._state
-        return TickOutput(
-            command=command,
-            outbox=tuple(self._outbox),
-            operation=s.operation.value,
-            action_index=s.action_index,
-            action_code=self._action_code(),
-            decision=None if decision is None else decision.value,
-            enc_left_since_reset=frame.enc_left - s.reset_left,
-            enc_right_since_reset=frame.enc_right - s.reset_right,
-            events=tuple(self._events),
+        return _new_tick_output(
+            command,
+            tuple(self._outbox),
+            s.operation.value,
+            s.action_index,
+            self._action_code(),
+            None if decision is None else decision.value,  # decision
+            frame.enc_left - s.reset_left,  # enc_left_since_reset
+            frame.enc_right - s.reset_right,  # enc_right_since_reset
+            tuple(self._events),
         )
 
     def _emit(self, code: EventCode, *args: int) -> None:
