@@ -21,6 +21,7 @@ import struct
 from collections import Counter
 from dataclasses import dataclass
 
+from mazebot_lab.frozen import maker
 from mazebot_lab.link.messages import (
     ACK_STATUSES,
     CHUNK_ACTIONS,
@@ -340,6 +341,8 @@ class FrameDecoder:
         them). A frame whose bytes overflow that, or that is badly stuffed, goes a byte at a
         time, as ``mb_decoder_feed`` does; both give the same frames and drop counts.
         """
+        if not data:  # nothing arrived (most ticks, one way or the other): nothing changes
+            return []
         data = bytes(data)
         if self._raw:  # the start of a frame held from an earlier call
             data = bytes(self._raw) + data
@@ -359,11 +362,16 @@ class FrameDecoder:
             if body is None:
                 out += self._feed_bytes(piece + b"\x00")
                 continue
+            n = len(body)
+            sound = n >= 5 and body[0] == n - 5
+            if sound and crc16(body[:-2]) == int.from_bytes(body[-2:], "little"):
+                # _finish's checks pass, and a clean decoder holds nothing to reset
+                self.frames += 1
+                out.append(_new_raw_frame(body[1], body[2], body[3:-2]))
+                continue
             self._body += body
             self._encoded = len(piece)
-            frame = self._finish()
-            if frame is not None:
-                out.append(frame)
+            self._finish()  # drops it, counting its reason
         return out
 
     def _feed_bytes(self, data: bytes) -> list[RawFrame]:
@@ -418,6 +426,11 @@ class FrameDecoder:
         return RawFrame(body[1], body[2], body[3:-2])
 
 
+# RawFrame(seq, type, payload) and Frame(seq, message) without their generated __init__
+_new_raw_frame = maker(RawFrame)
+_new_frame = maker(Frame)
+
+
 class Decoder(FrameDecoder):
     """Frames in, messages out: feed it whatever arrives."""
 
@@ -427,6 +440,8 @@ class Decoder(FrameDecoder):
 
     def feed(self, data: bytes) -> list[Frame]:
         """The frames completed by ``data``, parsed; never raises on bad bytes."""
+        if not data:
+            return []
         out: list[Frame] = []
         before = sum(self.dropped.values())
         for raw in self.feed_raw(data):
@@ -437,7 +452,7 @@ class Decoder(FrameDecoder):
                     f"{MALFORMED}: type 0x{raw.type:02x} with {len(raw.payload)} payload bytes"
                 )
             else:
-                out.append(Frame(raw.seq, message))
+                out.append(_new_frame(raw.seq, message))
         if sum(self.dropped.values()) > before and self.last_error is None:
             self.last_error = ", ".join(sorted(self.dropped))
         return out
