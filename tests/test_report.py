@@ -304,8 +304,10 @@ def test_a_picture_drawn_over_the_maze_s_pixels_is_the_whole_figure_drawn(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Each picture is drawn over the kept pixels of its maze, with the legend's pixels
-    copied when its labels were drawn before: the file is byte for byte the one savefig
-    writes drawing the whole figure."""
+    copied when its labels were drawn before: the file's pixels, dpi and Software text are
+    those of the file savefig writes drawing the whole figure."""
+    from PIL import Image
+
     from mazebot_lab.report import trajectory
 
     pairs: list[tuple[Path, Path]] = []
@@ -314,7 +316,7 @@ def test_a_picture_drawn_over_the_maze_s_pixels_is_the_whole_figure_drawn(
     def save_both(kept: trajectory._KeptFigure, path: Path) -> None:
         drawn_over(kept, path)
         whole = path.with_suffix(".whole.png")
-        kept.fig.savefig(whole, dpi=trajectory.DPI, pil_kwargs=dict(trajectory.PNG_OPTIONS))
+        kept.fig.savefig(whole, dpi=trajectory.DPI)
         pairs.append((path, whole))
 
     monkeypatch.setattr(trajectory, "_save", save_both)
@@ -331,5 +333,8 @@ def test_a_picture_drawn_over_the_maze_s_pixels_is_the_whole_figure_drawn(
     trajectory._KEPT.clear()
     assert len(pairs) == len(cases)
     for drawn, whole in pairs:
-        assert drawn.read_bytes() == whole.read_bytes(), drawn.name
+        with Image.open(drawn) as ours, Image.open(whole) as theirs:
+            assert ours.format == "PNG" and (ours.mode, ours.size) == (theirs.mode, theirs.size)
+            assert np.array_equal(np.asarray(ours), np.asarray(theirs)), drawn.name
+            assert ours.info == theirs.info  # the dpi and the Software text
     assert len({drawn.read_bytes() for drawn, _ in pairs}) == len(cases)

@@ -9,9 +9,12 @@ from operator import attrgetter
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from mazebot_lab.geometry import Cell, Pose, cell_centre_m
 from mazebot_lab.maze.draw import draw_maze, draw_path
 from mazebot_lab.maze.model import Maze
+from mazebot_lab.report.png import write_png
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
@@ -39,8 +42,9 @@ def plot_trajectory(
     The figure with the maze drawn is made once per maze in a process and kept, with its
     pixels (a sweep's jobs draw the same maze): each picture adds its own lines, markers,
     title and legend, draws only them over the maze's pixels, saves, and takes them off
-    again. tests/test_report.py holds each picture to the one ``savefig`` draws whole,
-    and a picture drawn on a kept figure to the one drawn on a new figure, byte for byte.
+    again. tests/test_report.py holds each picture to the one ``savefig`` draws whole, pixel
+    for pixel (with its dpi and Software text), and a picture drawn on a kept figure to the
+    one drawn on a new figure, byte for byte.
     """
     kept = _maze_figure(maze)
     fig, ax = kept.fig, kept.ax
@@ -109,8 +113,9 @@ def plot_trajectory(
 
 
 DPI = 110
-# zlib level 1: a file about half as large again, 20 ms less encoding (16x16)
-PNG_OPTIONS = {"compress_level": 1}
+# The PNG: matplotlib's pixels with the Up row filter and zlib at level 1 (report/png.py),
+# with the Software text matplotlib's imsave writes.
+SOFTWARE = "Matplotlib version{}, https://matplotlib.org/"
 
 
 @dataclass
@@ -127,7 +132,8 @@ class _KeptFigure:
 
 
 def _save(kept: _KeptFigure, path: Path) -> None:
-    """The PNG ``savefig`` writes, drawing only what was added to the kept figure.
+    """The picture ``savefig`` draws (report/png.py writes its pixels), drawing only what
+    was added to the kept figure.
 
     The static artists' pixels are put back, then the added ones and the title are drawn
     over them in the order ``Axes.draw`` draws them (by zorder, in the order they were
@@ -135,7 +141,7 @@ def _save(kept: _KeptFigure, path: Path) -> None:
     before in a whole draw (the axis and its spines, zorder 2.5, after the lines, zorder
     2) lies outside the axes, where the added artists, clipped to the axes, do not reach.
     """
-    from matplotlib.image import imsave
+    from matplotlib import __version__
 
     fig, ax = kept.fig, kept.ax
     canvas = fig.canvas
@@ -149,14 +155,8 @@ def _save(kept: _KeptFigure, path: Path) -> None:
             _draw_legend(kept, legend, renderer)
         else:
             artist.draw(renderer)
-    imsave(
-        path,
-        canvas.buffer_rgba(),  # type: ignore[attr-defined]
-        format="png",
-        origin="upper",
-        dpi=fig.dpi,
-        pil_kwargs=dict(PNG_OPTIONS),
-    )
+    pixels = np.asarray(canvas.buffer_rgba())  # type: ignore[attr-defined]
+    write_png(path, pixels, fig.dpi, SOFTWARE.format(__version__))
 
 
 KEEP_LEGENDS = 32
