@@ -454,6 +454,8 @@ def test_the_period_holds_the_simulator_s_state() -> None:
     with pytest.raises(ValueError, match="state must hold 8 numbers"):
         period.state = (0.0, 1.0)
     with pytest.raises(TypeError, match="cannot be deleted"):
+        del period.state
+    with pytest.raises(TypeError, match="can't delete"):
         del period.step_index
     with pytest.raises(TypeError):
         period.resume_s = "soon"  # type: ignore[assignment]

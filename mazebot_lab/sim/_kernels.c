@@ -41,6 +41,7 @@
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <structmember.h>
 
 #include <math.h>
 #include <stdint.h>
@@ -1643,15 +1644,12 @@ static PyObject *Period_get_state(PeriodObject *self, void *closure) {
                          h->count[0], h->pin[1], h->count[1]);
 }
 
-static int no_delete(PyObject *value, const char *name) {
-    if (value) return 0;
-    PyErr_Format(PyExc_TypeError, "Period.%s cannot be deleted", name);
-    return -1;
-}
-
 static int Period_set_state(PeriodObject *self, PyObject *value, void *closure) {
     (void)closure;
-    if (no_delete(value, "state") < 0) return -1;
+    if (!value) {
+        PyErr_SetString(PyExc_TypeError, "Period.state cannot be deleted");
+        return -1;
+    }
     PyObject *fast = PySequence_Fast(value, "state must be a sequence of 8 numbers");
     if (!fast) return -1;
     if (PySequence_Fast_GET_SIZE(fast) != 8) {
@@ -1678,59 +1676,21 @@ static int Period_set_state(PeriodObject *self, PyObject *value, void *closure) 
     return 0;
 }
 
-static PyObject *Period_get_step_index(PeriodObject *self, void *closure) {
-    (void)closure;
-    return PyLong_FromLongLong(self->held.step_index);
-}
-
-static int Period_set_step_index(PeriodObject *self, PyObject *value, void *closure) {
-    (void)closure;
-    if (no_delete(value, "step_index") < 0) return -1;
-    long long v = PyLong_AsLongLong(value);
-    if (v == -1 && PyErr_Occurred()) return -1;
-    self->held.step_index = v;
-    return 0;
-}
-
-static PyObject *Period_get_resume_s(PeriodObject *self, void *closure) {
-    (void)closure;
-    return PyFloat_FromDouble(self->held_resume);
-}
-
-static int Period_set_resume_s(PeriodObject *self, PyObject *value, void *closure) {
-    (void)closure;
-    if (no_delete(value, "resume_s") < 0) return -1;
-    double v = PyFloat_AsDouble(value);
-    if (v == -1.0 && PyErr_Occurred()) return -1;
-    self->held_resume = v;
-    return 0;
-}
-
-static PyObject *Period_get_camera_frames(PeriodObject *self, void *closure) {
-    (void)closure;
-    return PyLong_FromLongLong(self->camera_frames);
-}
-
-static int Period_set_camera_frames(PeriodObject *self, PyObject *value, void *closure) {
-    (void)closure;
-    if (no_delete(value, "camera_frames") < 0) return -1;
-    long long v = PyLong_AsLongLong(value);
-    if (v == -1 && PyErr_Occurred()) return -1;
-    self->camera_frames = v;
-    return 0;
-}
-
 static PyGetSetDef Period_getset[] = {
     {"state", (getter)Period_get_state, (setter)Period_set_state,
      "(v_left, v_right, travel_left, travel_right, pin_left, count_left, pin_right, "
      "count_right): the held state step_frame steps from", NULL},
-    {"step_index", (getter)Period_get_step_index, (setter)Period_set_step_index,
-     "physics steps since reset (held)", NULL},
-    {"resume_s", (getter)Period_get_resume_s, (setter)Period_set_resume_s,
-     "when the main loop came back from the last sensor read, s (held)", NULL},
-    {"camera_frames", (getter)Period_get_camera_frames, (setter)Period_set_camera_frames,
-     "camera frames taken since reset (held)", NULL},
     {NULL, NULL, NULL, NULL, NULL},
+};
+
+static PyMemberDef Period_members[] = {
+    {"step_index", T_LONGLONG, offsetof(PeriodObject, held.step_index), 0,
+     "physics steps since reset (held)"},
+    {"resume_s", T_DOUBLE, offsetof(PeriodObject, held_resume), 0,
+     "when the main loop came back from the last sensor read, s (held)"},
+    {"camera_frames", T_LONGLONG, offsetof(PeriodObject, camera_frames), 0,
+     "camera frames taken since reset (held)"},
+    {NULL, 0, 0, 0, NULL},
 };
 
 static PyMethodDef Period_methods[] = {
@@ -1761,6 +1721,7 @@ static PyTypeObject PeriodType = {
     .tp_dealloc = (destructor)Period_dealloc,
     .tp_methods = Period_methods,
     .tp_getset = Period_getset,
+    .tp_members = Period_members,
 };
 
 
