@@ -7,6 +7,7 @@ such messages. ``maker(cls)`` is a constructor that sets the same fields in the 
 from C (``_kernels.new_frozen``): every field given, positionally, in field order; then
 the class's ``__post_init__``, if it has one, as its ``__init__`` would call it. The object
 is the one ``cls(*values)`` makes: equal, with the same hash and repr, and as frozen.
+``field_names(cls)``: a dataclass's field names, which those and the log's encoders read.
 """
 
 from __future__ import annotations
@@ -21,11 +22,17 @@ from mazebot_lab.sim import _kernels
 T = TypeVar("T")
 
 
+@functools.cache
+def field_names(cls: type) -> tuple[str, ...]:
+    """The dataclass ``cls``'s field names, in order (looked up once a class)."""
+    return tuple(field.name for field in dataclasses.fields(cls))
+
+
 def maker(cls: type[T]) -> Callable[..., T]:
     """A constructor of the frozen dataclass ``cls`` taking every field, in order."""
     if not dataclasses.is_dataclass(cls) or not cls.__dataclass_params__.frozen:  # type: ignore[attr-defined]
         raise TypeError(f"{cls.__name__} is not a frozen dataclass")
-    names = tuple(field.name for field in dataclasses.fields(cls))
+    names = field_names(cls)
     new: Callable[..., T] = functools.partial(_kernels.new_frozen, cls, names)
     post_init = getattr(cls, "__post_init__", None)
     if post_init is None:

@@ -7,12 +7,11 @@ end of a plan, a front stop. Each kind has a ``kind`` string for logs.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal, TypeVar
 
-from mazebot_lab.frozen import maker
+from mazebot_lab.frozen import field_names, maker
 from mazebot_lab.robot.actions import ACTION_CODES
 from mazebot_lab.sim import _kernels
 
@@ -121,20 +120,11 @@ def to_payload(message: Message | WireMessage) -> dict[str, Any]:
     Every field is a number, a string or a flat tuple of numbers, so this is
     ``dataclasses.asdict`` without its deep copy (a tenth of its cost)."""
     payload: dict[str, Any] = {}
-    for name in _field_names(type(message)):
+    cls: type = type(message)
+    for name in field_names(cls):
         value = getattr(message, name)
         payload[name] = list(value) if isinstance(value, tuple) else value
     return payload
-
-
-_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
-
-
-def _field_names(cls: type) -> tuple[str, ...]:
-    names = _FIELD_NAMES.get(cls)
-    if names is None:
-        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
-    return names
 
 
 def from_payload(cls: type[M], fields: Mapping[str, Any]) -> M:

@@ -17,7 +17,6 @@ control tick more, a fifth of its recording.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import json
 import signal
@@ -38,6 +37,7 @@ from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
 from mazebot_lab import __version__
 from mazebot_lab.errors import RunInterrupted
+from mazebot_lab.frozen import field_names
 from mazebot_lab.geometry import CELL_M, Cell, Pose
 from mazebot_lab.logs import scene
 from mazebot_lab.logs.errors import LogError
@@ -206,7 +206,7 @@ def _fields_of(
 ) -> tuple[Callable[[Any], tuple[Any, ...]], tuple[str, ...]]:
     """A link message class's field values as a tuple (``attrgetter``, in C) and the keys
     of its payload, with ``"frame_seq"`` after them if ``with_frame_seq``."""
-    names = tuple(f.name for f in dataclasses.fields(cls))
+    names = field_names(cls)
     get: Callable[[Any], Any]
     if len(names) > 1:
         get = attrgetter(*names)

@@ -11,7 +11,6 @@ order, so one seed gives bit-identical frames.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -20,6 +19,7 @@ import numpy as np
 
 from mazebot_lab.config.schema import RunConfig
 from mazebot_lab.errors import ConfigError
+from mazebot_lab.frozen import field_names
 from mazebot_lab.geometry import Cell, Heading, Pose, cell_centre_m
 from mazebot_lab.maze.model import Maze
 from mazebot_lab.robot.frames import NO_LIMIT, MotorCommand, SensorFrame
@@ -44,7 +44,7 @@ MAX_SUBSTEPS = 1024  # physics steps in one control period (_kernels.c MAX_SUBST
 PeriodState = tuple[float, float, float, float, int, int, int, int]
 REST_STATE: PeriodState = (0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0)
 # SensorFrame's fields, in order (the compiled step makes its frames from them in C).
-FRAME_FIELDS = tuple(field.name for field in dataclasses.fields(SensorFrame))
+FRAME_FIELDS = field_names(SensorFrame)
 
 
 def _substeps(physics_rate_hz: float, loop_rate_hz: float) -> int:
