@@ -53,10 +53,6 @@ def install() -> bool:
     loader = libyaml_loader()
     if loader is None:
         return False
-    omegaconf_utils.get_yaml_loader = _cached
-    omegaconf_basecontainer.get_yaml_loader = _cached  # type: ignore[attr-defined]  # by name
+    omegaconf_utils.get_yaml_loader = libyaml_loader
+    omegaconf_basecontainer.get_yaml_loader = libyaml_loader  # type: ignore[attr-defined]  # by name
     return True
-
-
-def _cached() -> Any:
-    return libyaml_loader()

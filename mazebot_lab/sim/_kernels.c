@@ -1620,12 +1620,7 @@ static PyObject *Period_step_frame(PeriodObject *self, PyObject *cmd) {
     if (pose) {
         PyObject *items[3] = {PyFloat_FromDouble(r.x), PyFloat_FromDouble(r.y),
                               PyFloat_FromDouble(r.theta)};
-        int bad = 0;
-        for (int i = 0; i < 3; i++) {
-            if (!items[i]) bad = 1;
-            PyTuple_SET_ITEM(pose, i, items[i] ? items[i] : Py_NewRef(Py_None));
-        }
-        if (bad) Py_CLEAR(pose);
+        pose = filled_tuple(pose, items, 3);
     }
     if (pose)
         camera = camera_due ? Py_BuildValue("(ddd)", cz[0], cz[1], cz[2]) : Py_NewRef(Py_None);
