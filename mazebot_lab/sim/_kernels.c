@@ -2397,15 +2397,7 @@ static PyObject *new_frozen(PyObject *module, PyObject *const *args, Py_ssize_t 
         PyErr_Format(PyExc_TypeError, "new_frozen: %s cannot be made", cls->tp_name);
         return NULL;
     }
-    PyObject *obj = cls->tp_alloc(cls, 0);
-    if (!obj) return NULL;
-    for (Py_ssize_t i = 0; i < nargs - 2; i++) {
-        if (PyObject_GenericSetAttr(obj, PyTuple_GET_ITEM(args[1], i), args[i + 2]) < 0) {
-            Py_DECREF(obj);
-            return NULL;
-        }
-    }
-    return obj;
+    return make_frozen(cls, args[1], args + 2);
 }
 
 /* ---------------------------------------------------------------- the module */
